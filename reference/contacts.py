@@ -1,0 +1,226 @@
+"""Contact detection: which disc pairs and disc-wall pairs touch at t, and their geometry.
+
+Definition (docs/model-decisions.md, "Contacts"): a disc pair i < j is in contact when
+d^2 = dx^2 + dy^2 <= (R_i + R_j)^2 (touching counts); a disc and a wall segment when the closest point q of the
+segment (parameter clamped to [0, 1]) is within R_i of the centre. Two driven discs never form a contact, and
+(a reading of ours, see the report) neither do a driven disc and a wall: both have infinite mass.
+
+The candidate search is brute force over all pairs (the definition) or, for many discs, a uniform cell grid
+whose cells are wider than the largest contact range; both give exactly the same contact set, sorted by
+(i, j), because the grid only drops pairs that cannot pass the exact test.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .laws import effective_mass, series_stiffness
+
+BRUTE_FORCE_LIMIT = 600  # discs; above this the cell grid finds the candidates
+
+
+@dataclass(frozen=True)
+class DiscPairContacts:
+    """Disc-disc contacts, sorted by (i, j), i < j. Arrays of length C."""
+
+    i: np.ndarray  # int64
+    j: np.ndarray  # int64
+    normal: np.ndarray  # (C, 2), unit, from i to j
+    overlap: np.ndarray  # delta = R_i + R_j - d, m (>= 0)
+    point: np.ndarray  # (C, 2) contact point x_c = x_i + (R_i - delta/2) n
+
+
+@dataclass(frozen=True)
+class DiscWallContacts:
+    """Disc-wall contacts, sorted by (disc, wall). The wall is body j; n points from the disc to the wall."""
+
+    i: np.ndarray  # int64 disc
+    w: np.ndarray  # int64 wall
+    normal: np.ndarray  # (C, 2)
+    overlap: np.ndarray  # delta = R_i - d
+    point: np.ndarray  # (C, 2)
+
+
+def candidate_pairs_brute_force(count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every pair i < j, sorted by (i, j)."""
+    i, j = np.triu_indices(count, k=1)
+    return i.astype(np.int64), j.astype(np.int64)
+
+
+def candidate_pairs_cell_grid(position: np.ndarray, radius: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs i < j in the same or a neighbouring cell of a grid of cells wider than 2 max(R), sorted by (i, j).
+
+    Any pair with d <= R_i + R_j <= 2 max(R) lies in the same or adjacent cells; the cell size carries a margin
+    (1e-6 relative) so that the rounding of x / h cannot push such a pair two cells apart.
+    """
+    count = position.shape[0]
+    if count < 2:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    cell_size = 2.0 * float(radius.max()) * (1.0 + 1e-6)
+    origin = position.min(axis=0)
+    cell = np.floor((position - origin) / cell_size).astype(np.int64)
+    columns = int(cell[:, 0].max()) + 2
+    key = cell[:, 1] * columns + cell[:, 0]
+    order = np.argsort(key, kind="stable")
+    sorted_key = key[order]
+    first, second = [], []
+    # own cell and 4 of the 8 neighbours: every unordered pair of distinct cells is visited once
+    for offset_x, offset_y in ((0, 0), (1, 0), (-1, 1), (0, 1), (1, 1)):
+        neighbour_x = cell[:, 0] + offset_x
+        valid = neighbour_x >= 0  # columns has a spare column on the right, so x + 1 never wraps
+        neighbour_key = (cell[:, 1] + offset_y) * columns + neighbour_x
+        low = np.searchsorted(sorted_key, neighbour_key, side="left")
+        high = np.searchsorted(sorted_key, neighbour_key, side="right")
+        counts = np.where(valid, high - low, 0)
+        total = int(counts.sum())
+        if total == 0:
+            continue
+        owner = np.repeat(np.arange(count), counts)
+        run_start = np.repeat(np.cumsum(counts) - counts, counts)
+        other = order[np.repeat(low, counts) + (np.arange(total) - run_start)]
+        if offset_x == 0 and offset_y == 0:
+            keep = owner < other
+            owner, other = owner[keep], other[keep]
+        first.append(np.minimum(owner, other))
+        second.append(np.maximum(owner, other))
+    if not first:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    i = np.concatenate(first)
+    j = np.concatenate(second)
+    sort = np.lexsort((j, i))
+    return i[sort], j[sort]
+
+
+def find_disc_pairs(position: np.ndarray, radius: np.ndarray, driven: np.ndarray,
+                    use_grid: bool | None = None) -> DiscPairContacts:
+    """All disc pairs in contact at these positions (m), except pairs of two driven discs."""
+    count = position.shape[0]
+    if use_grid is None:
+        use_grid = count > BRUTE_FORCE_LIMIT
+    if use_grid:
+        i, j = candidate_pairs_cell_grid(position, radius)
+    else:
+        i, j = candidate_pairs_brute_force(count)
+    dx = position[j, 0] - position[i, 0]
+    dy = position[j, 1] - position[i, 1]
+    reach = radius[i] + radius[j]
+    touching = (dx * dx + dy * dy <= reach * reach) & ~(driven[i] & driven[j])
+    i, j, dx, dy = i[touching], j[touching], dx[touching], dy[touching]
+    distance = np.sqrt(dx * dx + dy * dy)
+    coincident = distance == 0.0
+    safe = np.where(coincident, 1.0, distance)
+    normal = np.stack([np.where(coincident, 1.0, dx / safe), np.where(coincident, 0.0, dy / safe)], axis=1)
+    overlap = radius[i] + radius[j] - distance
+    point = position[i] + (radius[i] - overlap / 2.0)[:, None] * normal
+    return DiscPairContacts(i=i, j=j, normal=normal, overlap=overlap, point=point)
+
+
+def closest_point_on_segment(point: np.ndarray, seg_from: np.ndarray, seg_to: np.ndarray) -> np.ndarray:
+    """q = a + s (b - a), s = ((p - a).(b - a)) / |b - a|^2 clamped to [0, 1]. Broadcasts over leading axes."""
+    direction = seg_to - seg_from
+    length_sq = direction[..., 0] * direction[..., 0] + direction[..., 1] * direction[..., 1]
+    rel = point - seg_from
+    s = (rel[..., 0] * direction[..., 0] + rel[..., 1] * direction[..., 1]) / length_sq
+    s = np.clip(s, 0.0, 1.0)
+    return seg_from + s[..., None] * direction
+
+
+def find_disc_wall_contacts(position: np.ndarray, radius: np.ndarray, wall_from: np.ndarray,
+                            wall_to: np.ndarray, driven: np.ndarray) -> DiscWallContacts:
+    """All (free disc, wall) pairs with |q - x_i| <= R_i, sorted by disc then wall."""
+    discs = np.flatnonzero(~driven)
+    walls = wall_from.shape[0]
+    if discs.size == 0 or walls == 0:
+        empty = np.zeros(0, np.int64)
+        return DiscWallContacts(empty, empty.copy(), np.zeros((0, 2)), np.zeros(0), np.zeros((0, 2)))
+    i = np.repeat(discs, walls)  # disc-major order: sorted by (disc, wall)
+    w = np.tile(np.arange(walls, dtype=np.int64), discs.size)
+    closest = closest_point_on_segment(position[i], wall_from[w], wall_to[w])
+    rel = closest - position[i]
+    distance = np.sqrt(rel[:, 0] * rel[:, 0] + rel[:, 1] * rel[:, 1])
+    touching = distance <= radius[i]
+    i, w, rel, distance = i[touching], w[touching], rel[touching], distance[touching]
+    direction = wall_to[w] - wall_from[w]
+    length = np.sqrt(direction[:, 0] * direction[:, 0] + direction[:, 1] * direction[:, 1])
+    # centre on the segment: the segment's left normal (-e_y, e_x) of its unit direction
+    left_normal = np.stack([-direction[:, 1] / length, direction[:, 0] / length], axis=1)
+    coincident = distance == 0.0
+    safe = np.where(coincident, 1.0, distance)
+    normal = np.where(coincident[:, None], left_normal, rel / safe[:, None])
+    overlap = radius[i] - distance
+    point = position[i] + (radius[i] - overlap / 2.0)[:, None] * normal
+    return DiscWallContacts(i=i, w=w, normal=normal, overlap=overlap, point=point)
+
+
+@dataclass(frozen=True)
+class Contacts:
+    """Every contact at t, in contact order: disc pairs by (i, j), then disc-wall contacts by (disc, wall).
+
+    Entries [0, pair_count) are disc pairs (j a disc, w = -1); the rest are wall contacts (j = -1, w a wall).
+    Material parameters (docs/model-decisions.md): K_n, K_s in series, mu and e the smaller of the two bodies',
+    effective mass 1/(1/m_i + 1/m_j) with 1/m = 0 for walls and driven discs; K_s = 0 with tangential "none".
+    """
+
+    pair_count: int
+    i: np.ndarray  # int64 disc (body i)
+    j: np.ndarray  # int64 disc (body j) or -1
+    w: np.ndarray  # int64 wall (body j) or -1
+    normal: np.ndarray  # (C, 2)
+    overlap: np.ndarray  # m
+    point: np.ndarray  # (C, 2) m
+    kn: np.ndarray  # N/m
+    ks: np.ndarray  # N/m
+    friction: np.ndarray  # mu
+    restitution: np.ndarray  # e
+    mass: np.ndarray  # kg, effective
+
+    @property
+    def count(self) -> int:
+        return int(self.i.shape[0])
+
+    @property
+    def is_wall(self) -> np.ndarray:
+        return self.w >= 0
+
+
+def find_contacts(scene, position: np.ndarray, wall_from: np.ndarray, wall_to: np.ndarray) -> Contacts:
+    """Stage 2's contact list of docs/model-decisions.md at these positions and wall geometry."""
+    pairs = find_disc_pairs(position, scene.radius, scene.driven)
+    walls = find_disc_wall_contacts(position, scene.radius, wall_from, wall_to, scene.driven)
+    materials = scene.materials
+    material_i = np.concatenate([scene.disc_material[pairs.i], scene.disc_material[walls.i]])
+    material_j = np.concatenate([scene.disc_material[pairs.j], scene.wall_material[walls.w]])
+    kn = series_stiffness(materials.normal_stiffness[material_i], materials.normal_stiffness[material_j])
+    if scene.tangential == "coulomb":
+        ks = series_stiffness(materials.shear_stiffness[material_i], materials.shear_stiffness[material_j])
+    else:
+        ks = np.zeros_like(kn)
+    inv_mass_j = np.concatenate([scene.inv_mass[pairs.j], np.zeros(walls.i.shape[0])])
+    i = np.concatenate([pairs.i, walls.i])
+    return Contacts(
+        pair_count=int(pairs.i.shape[0]),
+        i=i,
+        j=np.concatenate([pairs.j, np.full(walls.i.shape[0], -1, np.int64)]),
+        w=np.concatenate([np.full(pairs.i.shape[0], -1, np.int64), walls.w]),
+        normal=np.concatenate([pairs.normal, walls.normal]),
+        overlap=np.concatenate([pairs.overlap, walls.overlap]),
+        point=np.concatenate([pairs.point, walls.point]),
+        kn=kn,
+        ks=ks,
+        friction=np.minimum(materials.friction[material_i], materials.friction[material_j]),
+        restitution=np.minimum(materials.restitution[material_i], materials.restitution[material_j]),
+        mass=effective_mass(scene.inv_mass[i], inv_mass_j),
+    )
+
+
+def sum_per_disc(count: int, contacts: Contacts, value_i: np.ndarray, value_j: np.ndarray) -> np.ndarray:
+    """Per-disc sums of per-contact values, added in contact order (for a pair: i's term, then j's).
+
+    value_i goes to body i of every contact, value_j to body j of the disc pairs (ignored for wall contacts).
+    np.bincount adds its weights one after another in the order given, so the sums are reproducible.
+    """
+    p = contacts.pair_count
+    index = np.concatenate([np.stack([contacts.i[:p], contacts.j[:p]], axis=1).reshape(-1), contacts.i[p:]])
+    value = np.concatenate([np.stack([value_i[:p], value_j[:p]], axis=1).reshape(-1), value_i[p:]])
+    return np.bincount(index, weights=value, minlength=count)[:count]

@@ -1,0 +1,114 @@
+"""Energy ledger and mean unbalanced force ratio (docs/model-decisions.md, same-named sections).
+
+Energies are J per unit of the disc model (per metre of thickness t for `disc`), taken at time t:
+  kinetic       E_k = sum over free discs 1/2 m |vbar|^2 + 1/2 I wbar^2   (vbar, wbar: mean of the half steps)
+  gravitational E_g = - sum over free discs m g . x
+  strain        E_s = sum over contacts K_n delta^2/2 + F_s^2/(2 K_s)    (second term only with coulomb)
+Work accumulated per step and contact (v_n, v_s at t - dt/2, forces as applied):
+  dashpot       D_dash += ((K_n delta - F_n) v_n + (F_s - F_s_applied) v_s) dt
+  slip          D_slip += |F_s| |F_s* - F_s| / K_s   while sliding
+  local damping D_local += -sum (F_d . vbar + M_d wbar) dt
+  boundary work W_b += sum over contacts with a wall or driven disc (-force on that body) . (its velocity at x_c) dt
+residual = (E_k + E_g + E_s) - (same at step 0) - W_b + D_dash + D_slip + D_local; the accumulators hold the work
+of steps 0..n-1 when the ledger of step n is taken. It is O(dt), reported, not forced to zero.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .state import LedgerTotals, Scene
+
+
+@dataclass(frozen=True)
+class Ledger:
+    kinetic: float
+    gravitational: float
+    strain: float
+    dashpot: float
+    slip: float
+    local_damping: float
+    boundary_work: float
+    residual: float
+
+    def as_trace(self) -> dict:
+        return {
+            "kinetic": self.kinetic,
+            "gravitational": self.gravitational,
+            "strain": self.strain,
+            "dashpot": self.dashpot,
+            "slip": self.slip,
+            "localDamping": self.local_damping,
+            "boundaryWork": self.boundary_work,
+            "residual": self.residual,
+        }
+
+
+@dataclass(frozen=True)
+class StepWork:
+    """Work booked by one step (J)."""
+
+    dashpot: float
+    slip: float
+    local_damping: float
+    boundary_work: float
+
+
+def kinetic_energy(scene: Scene, mean_velocity: np.ndarray, mean_spin: np.ndarray) -> float:
+    free = scene.free
+    v = mean_velocity[free]
+    w = mean_spin[free]
+    return float(np.sum(0.5 * scene.mass[free] * (v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1])
+                        + 0.5 * scene.inertia[free] * w * w))
+
+
+def gravitational_energy(scene: Scene, position: np.ndarray) -> float:
+    free = scene.free
+    x = position[free]
+    g = scene.gravity
+    return float(-np.sum(scene.mass[free] * (g[0] * x[:, 0] + g[1] * x[:, 1])))
+
+
+def strain_energy(scene: Scene, kn, ks, overlap, shear) -> float:
+    energy = kn * overlap * overlap / 2.0
+    if scene.tangential == "coulomb":
+        energy = energy + shear * shear / (2.0 * ks)
+    return float(np.sum(energy))
+
+
+def take_ledger(scene: Scene, totals: LedgerTotals, kinetic: float, gravitational: float,
+                strain: float) -> tuple[Ledger, LedgerTotals]:
+    """The ledger at t from the energies at t and the work of the steps before; fixes E(step 0) the first time."""
+    energy = kinetic + gravitational + strain
+    if totals.initial_energy is None:
+        totals = replace(totals, initial_energy=energy)
+    residual = (energy - totals.initial_energy - totals.boundary_work + totals.dashpot + totals.slip
+                + totals.local_damping)
+    ledger = Ledger(kinetic=kinetic, gravitational=gravitational, strain=strain, dashpot=totals.dashpot,
+                    slip=totals.slip, local_damping=totals.local_damping, boundary_work=totals.boundary_work,
+                    residual=residual)
+    return ledger, totals
+
+
+def book_work(totals: LedgerTotals, work: StepWork) -> LedgerTotals:
+    return replace(totals, dashpot=totals.dashpot + work.dashpot, slip=totals.slip + work.slip,
+                   local_damping=totals.local_damping + work.local_damping,
+                   boundary_work=totals.boundary_work + work.boundary_work)
+
+
+def unbalanced_ratio(scene: Scene, contact_force_sum: np.ndarray, contact_force: np.ndarray) -> float | None:
+    """ratio = mean over free discs |F_p + m_p g| / mean over contacts |F_n n + F_s t| (applied shear).
+
+    F_p is the contact force sum at t (local damping excluded). None (undefined) without a contact, without a
+    free disc, or when every contact force is zero.
+    """
+    free = scene.free
+    if contact_force.shape[0] == 0 or not free.any():
+        return None
+    out_of_balance = contact_force_sum[free] + scene.mass[free][:, None] * scene.gravity[None, :]
+    numerator = np.mean(np.sqrt(out_of_balance[:, 0] ** 2 + out_of_balance[:, 1] ** 2))
+    denominator = np.mean(np.sqrt(contact_force[:, 0] ** 2 + contact_force[:, 1] ** 2))
+    if denominator == 0.0:
+        return None
+    return float(numerator / denominator)

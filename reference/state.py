@@ -1,0 +1,146 @@
+"""The data the reference passes around: the scene's constants and the state of one instant.
+
+Everything is an immutable dataclass of float64 / int64 NumPy arrays. A step reads a `Scene` and a `State`
+and returns a new `State` (see `step.py`); nothing is changed in place, so a state can be kept and re-run.
+
+Conventions (physics.md, docs/model-decisions.md): SI units, y up, compression positive; velocities and spins in
+a `State` are at t - dt/2 (central differences), positions, angles and wall geometry at t.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Materials:
+    """Per-material constants, indexed by material id (the order of `scene.materials` in the file)."""
+
+    names: tuple[str, ...]
+    density: np.ndarray  # kg/m^3, > 0
+    normal_stiffness: np.ndarray  # N/m, > 0 (per body; a contact combines two in series)
+    shear_stiffness: np.ndarray  # N/m, > 0
+    friction: np.ndarray  # mu >= 0
+    restitution: np.ndarray  # e in (0, 1]
+
+
+@dataclass(frozen=True)
+class TimeStepSettings:
+    mode: str  # "auto" | "fixed"
+    fraction: float = 0.8  # auto: dt = fraction * dt_crit, in (0, 1]
+    every: int = 10  # auto: re-estimate dt_crit every `every` steps
+    dt: float = 0.0  # fixed: s
+    above_critical: str = "error"  # fixed: "error" | "warn"
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    until_equilibrium: bool = False
+    steps: int = 1000  # plain run: number of steps; equilibrium run: maxSteps
+    ratio: float = 1e-5  # equilibrium threshold on the mean unbalanced force ratio
+
+
+@dataclass(frozen=True)
+class RecordSettings:
+    every: int = 100
+    particles: bool = True
+    energy: bool = True
+    walls: bool = True
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Constants of a run, built from a validated scene file by `scene.build_scene`."""
+
+    name: str
+    description: str
+    mass_model: str  # "disc" | "sphere"
+    thickness: float  # m (disc mass model only)
+    gravity: np.ndarray  # (2,) m/s^2
+    materials: Materials
+    tangential: str  # "none" | "coulomb"
+    damping: str  # "none" | "viscous"
+    local_damping: float  # alpha in [0, 1)
+    skin: float  # m; the reference finds contacts exactly every step, so it only records it
+    # discs (N)
+    radius: np.ndarray  # m
+    mass: np.ndarray  # kg (also for driven discs, which use 1/m = 0 in contacts)
+    inertia: np.ndarray  # kg m^2
+    inv_mass: np.ndarray  # 1/kg, 0 for driven discs
+    inv_inertia: np.ndarray  # 1/(kg m^2), 0 for driven discs
+    disc_material: np.ndarray  # int64 material id
+    driven: np.ndarray  # bool: fixed or prescribed
+    # walls (W)
+    wall_from0: np.ndarray  # (W, 2) m, at t = 0
+    wall_to0: np.ndarray  # (W, 2) m, at t = 0
+    wall_pivot0: np.ndarray  # (W, 2) m, at t = 0
+    wall_velocity: np.ndarray  # (W, 2) m/s
+    wall_spin: np.ndarray  # (W,) rad/s
+    wall_material: np.ndarray  # int64 material id
+    # initial kinematics (velocity is v(-dt/2); driven discs: their prescribed velocity, zero when fixed)
+    position0: np.ndarray  # (N, 2)
+    angle0: np.ndarray
+    velocity0: np.ndarray  # (N, 2)
+    spin0: np.ndarray
+    time_step: TimeStepSettings
+    run: RunSettings
+    record: RecordSettings
+    dt_critical0: float  # critical time step of the initial positions (s; inf without a free disc)
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def particle_count(self) -> int:
+        return int(self.radius.shape[0])
+
+    @property
+    def wall_count(self) -> int:
+        return int(self.wall_material.shape[0])
+
+    @property
+    def free(self) -> np.ndarray:
+        return ~self.driven
+
+
+@dataclass(frozen=True)
+class ContactHistory:
+    """Stored elastic shear force of the contacts of the last step, keyed by ordered pair.
+
+    Disc-disc contacts by (i, j), i < j; disc-wall contacts by (disc, wall); both sorted lexicographically.
+    With `tangential: "none"` the arrays stay empty (no history exists).
+    """
+
+    pair_i: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    pair_j: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    pair_shear: np.ndarray = field(default_factory=lambda: np.zeros(0))  # N, along t
+    wall_i: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    wall_w: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    wall_shear: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+
+@dataclass(frozen=True)
+class LedgerTotals:
+    """The energy ledger's accumulators (J): work of the steps already done (0..n-1 at the start of step n)."""
+
+    dashpot: float = 0.0
+    slip: float = 0.0
+    local_damping: float = 0.0
+    boundary_work: float = 0.0
+    initial_energy: float | None = None  # E_k + E_g + E_s of the step-0 ledger, once taken
+
+
+@dataclass(frozen=True)
+class State:
+    step: int  # index n of the next step
+    time: float  # t, s
+    dt: float  # the step the next step uses, s
+    dt_critical: float  # the latest estimate, s
+    position: np.ndarray  # (N, 2) at t
+    angle: np.ndarray  # (N,) at t
+    velocity: np.ndarray  # (N, 2) at t - dt/2
+    spin: np.ndarray  # (N,) at t - dt/2
+    wall_from: np.ndarray  # (W, 2) at t
+    wall_to: np.ndarray  # (W, 2) at t
+    wall_pivot: np.ndarray  # (W, 2) at t
+    history: ContactHistory
+    ledger: LedgerTotals

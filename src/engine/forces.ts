@@ -1,0 +1,259 @@
+/**
+ * Contact forces (physics.md "Kinematics of a contact" and "Contact laws"): for every candidate pair, the exact
+ * contact test, then the kinematics at the contact point and the scene's laws, summed into the discs' forces and
+ * moments and the walls' reactions. Positions at t, velocities at t - dt/2.
+ *
+ * Conventions: n from i to j (from the disc to the wall), t = (-n_y, n_x), overlap delta > 0 in compression,
+ * v_n > 0 opening; the force on j is F_n n + F_s t, on i its opposite. With a_k = R_k - delta/2 the contact point
+ * is x_i + a_i n = x_j - a_j n, so v_s = (v_j - v_i).t - w_i a_i - w_j a_j and the moment on each body is
+ * -a_k F_s (the general cross(x_c - x_k, F_k) of eq. 36 written out for this geometry).
+ *
+ * The loop allocates nothing and branches only on the scene's model flags, which are constant in a run.
+ */
+import { coulombCap, shearTrial } from '../laws/tangential-coulomb.ts';
+import { linearNormalForce } from '../laws/normal-linear.ts';
+import { dashpotCoefficient } from '../laws/damping-viscous.ts';
+import type { DiscState } from './discs.ts';
+import type { MaterialTable } from './materials.ts';
+import type { PairList } from './contacts.ts';
+import type { WallState } from './walls.ts';
+
+/** What the scene's contact model turns on. */
+export interface ModelFlags {
+  shear: boolean;
+  viscous: boolean;
+}
+
+/** Sums of one step's contact pass; reset by the caller. */
+export interface ContactTotals {
+  contacts: number;
+  /** Sum over contacts of |F_c| (N), for the unbalanced force ratio. */
+  forceMagnitude: number;
+  /** Energy of this step (J): dashpot and slip dissipation, strain energy at t. */
+  dashpotWork: number;
+  slipWork: number;
+  strainEnergy: number;
+}
+
+export function resetTotals(t: ContactTotals): void {
+  t.contacts = 0;
+  t.forceMagnitude = 0;
+  t.dashpotWork = 0;
+  t.slipWork = 0;
+  t.strainEnergy = 0;
+}
+
+export function discDiscForces(
+  discs: DiscState,
+  pairs: PairList,
+  table: MaterialTable,
+  flags: ModelFlags,
+  dt: number,
+  ledger: boolean,
+  totals: ContactTotals,
+): void {
+  const { posX, posY, velX, velY, angVel, radius, invMass, material, forceX, forceY, torque, count } = discs;
+  const { rowStart, partner, shear, normalForce, shearForce, active, sliding } = pairs;
+  const kTable = table.pairNormalStiffness;
+  const ksTable = table.pairShearStiffness;
+  const muTable = table.pairFriction;
+  const betaTable = table.pairDampingRatio;
+  const m = table.count;
+  const hasShear = flags.shear;
+  const viscous = flags.viscous;
+  let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+
+  for (let i = 0; i < count; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    const rowMaterial = material[i] * m;
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const rj = radius[j];
+      const sum = ri + rj;
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          if (hasShear) shear[k] = 0;
+        }
+        continue;
+      }
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      const p = rowMaterial + material[j];
+      const kn = kTable[p];
+      let cn = 0;
+      let effectiveMass = 0;
+      if (viscous) {
+        effectiveMass = 1 / (invMass[i] + invMass[j]);
+        cn = dashpotCoefficient(betaTable[p], kn, effectiveMass);
+      }
+      const fn = linearNormalForce(kn, delta, cn, vn);
+      let fs = 0;
+      if (hasShear) {
+        const ks = ksTable[p];
+        const trial = shearTrial(shear[k], ks, vs * dt);
+        const elastic = coulombCap(trial, muTable[p] * kn * delta);
+        shear[k] = elastic;
+        const slides = elastic !== trial;
+        sliding[k] = slides ? 1 : 0;
+        fs = elastic;
+        if (!slides && viscous) fs = elastic - dashpotCoefficient(betaTable[p], ks, effectiveMass) * vs;
+        if (ledger) {
+          strainEnergy += (elastic * elastic) / (2 * ks);
+          dashpotWork += (elastic - fs) * vs * dt;
+          if (slides) slipWork += (Math.abs(elastic) * Math.abs(trial - elastic)) / ks;
+        }
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      forceX[j] += fx;
+      forceY[j] += fy;
+      torque[j] -= aj * fs;
+      if (ledger) {
+        strainEnergy += 0.5 * kn * delta * delta;
+        dashpotWork += (kn * delta - fn) * vn * dt;
+      }
+      forceMagnitude += Math.sqrt(fx * fx + fy * fy);
+    }
+    forceX[i] += fxi;
+    forceY[i] += fyi;
+    torque[i] += mi;
+  }
+  totals.contacts += contacts;
+  totals.forceMagnitude += forceMagnitude;
+  totals.dashpotWork += dashpotWork;
+  totals.slipWork += slipWork;
+  totals.strainEnergy += strainEnergy;
+}
+
+export function discWallForces(
+  discs: DiscState,
+  walls: WallState,
+  pairs: PairList,
+  table: MaterialTable,
+  flags: ModelFlags,
+  dt: number,
+  ledger: boolean,
+  totals: ContactTotals,
+): void {
+  const { posX, posY, velX, velY, angVel, radius, mass, material, forceX, forceY, torque, count } = discs;
+  const { rowStart, partner, shear, normalForce, shearForce, active, sliding } = pairs;
+  const kTable = table.pairNormalStiffness;
+  const ksTable = table.pairShearStiffness;
+  const muTable = table.pairFriction;
+  const betaTable = table.pairDampingRatio;
+  const m = table.count;
+  const hasShear = flags.shear;
+  const viscous = flags.viscous;
+  const { startX, startY, endX, endY, pivotX, pivotY, velX: wallVX, velY: wallVY, spin, material: wallMaterial } = walls;
+  const wallFX = walls.forceX, wallFY = walls.forceY, wallMoment = walls.moment;
+  let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+
+  for (let i = 0; i < count; i++) {
+    const begin = rowStart[i], end = rowStart[i + 1];
+    if (begin === end) continue;
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const rowMaterial = material[i] * m;
+    for (let k = begin; k < end; k++) {
+      const w = partner[k];
+      const ax = startX[w], ay = startY[w];
+      const ex = endX[w] - ax, ey = endY[w] - ay;
+      const px = xi - ax, py = yi - ay;
+      const length2 = ex * ex + ey * ey;
+      let u = (px * ex + py * ey) / length2;
+      if (u < 0) u = 0; else if (u > 1) u = 1;
+      const dx = ax + u * ex - xi;
+      const dy = ay + u * ey - yi;
+      const d2 = dx * dx + dy * dy;
+      if (d2 > ri * ri) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          if (hasShear) shear[k] = 0;
+        }
+        continue;
+      }
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx: number, ny: number;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      else { const l = Math.sqrt(length2); nx = -ey / l; ny = ex / l; }
+      const delta = ri - d;
+      const ai = ri - 0.5 * delta;
+      const cx = xi + ai * nx, cy = yi + ai * ny;
+      const ws = spin[w];
+      const rx = cx - pivotX[w], ry = cy - pivotY[w];
+      const dvx = wallVX[w] - ws * ry - velX[i];
+      const dvy = wallVY[w] + ws * rx - velY[i];
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - angVel[i] * ai;
+      const p = rowMaterial + wallMaterial[w];
+      const kn = kTable[p];
+      let cn = 0;
+      if (viscous) cn = dashpotCoefficient(betaTable[p], kn, mass[i]);
+      const fn = linearNormalForce(kn, delta, cn, vn);
+      let fs = 0;
+      if (hasShear) {
+        const ks = ksTable[p];
+        const trial = shearTrial(shear[k], ks, vs * dt);
+        const elastic = coulombCap(trial, muTable[p] * kn * delta);
+        shear[k] = elastic;
+        const slides = elastic !== trial;
+        sliding[k] = slides ? 1 : 0;
+        fs = elastic;
+        if (!slides && viscous) fs = elastic - dashpotCoefficient(betaTable[p], ks, mass[i]) * vs;
+        if (ledger) {
+          strainEnergy += (elastic * elastic) / (2 * ks);
+          dashpotWork += (elastic - fs) * vs * dt;
+          if (slides) slipWork += (Math.abs(elastic) * Math.abs(trial - elastic)) / ks;
+        }
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      forceX[i] -= fx;
+      forceY[i] -= fy;
+      torque[i] -= ai * fs;
+      wallFX[w] += fx;
+      wallFY[w] += fy;
+      wallMoment[w] += rx * fy - ry * fx;
+      if (ledger) {
+        strainEnergy += 0.5 * kn * delta * delta;
+        dashpotWork += (kn * delta - fn) * vn * dt;
+      }
+      forceMagnitude += Math.sqrt(fx * fx + fy * fy);
+    }
+  }
+  totals.contacts += contacts;
+  totals.forceMagnitude += forceMagnitude;
+  totals.dashpotWork += dashpotWork;
+  totals.slipWork += slipWork;
+  totals.strainEnergy += strainEnergy;
+}

@@ -1,0 +1,90 @@
+/**
+ * Central-difference integration (physics.md "Integration", seed eq. 48-52) with PFC's local damping:
+ * v(t+dt/2) = v(t-dt/2) + ((F + F_d)/m + g) dt, w likewise without gravity (eq. 51's g is a typo), then
+ * x(t+dt) = x(t) + v(t+dt/2) dt. Driven discs keep their velocity and move with it. While at it, the pass books
+ * what only it sees: kinetic and gravitational energy at t, local-damping work, the work of driven discs and the
+ * unbalanced force sum.
+ */
+import { localDampingForce } from '../laws/local-damping.ts';
+import type { DiscState } from './discs.ts';
+import { MOTION_FREE } from '../scenes/build.ts';
+
+export interface MotionTotals {
+  /** Kinetic and gravitational energy at t of the free discs (J). */
+  kinetic: number;
+  gravitational: number;
+  /** Work removed by local damping this step (J, >= 0 up to the half-step lag of sign(v)). */
+  localDampingWork: number;
+  /** Work done on the free discs by driven discs this step (J). */
+  drivenWork: number;
+  /** Sum over free discs of |F_contact + m g| (N). */
+  unbalanced: number;
+}
+
+export function resetMotionTotals(t: MotionTotals): void {
+  t.kinetic = 0;
+  t.gravitational = 0;
+  t.localDampingWork = 0;
+  t.drivenWork = 0;
+  t.unbalanced = 0;
+}
+
+export function integrateVelocities(
+  discs: DiscState,
+  gx: number,
+  gy: number,
+  alpha: number,
+  dt: number,
+  ledger: boolean,
+  unbalanced: boolean,
+  totals: MotionTotals,
+): void {
+  const { posX, posY, velX, velY, angVel, mass, inertia, invMass, invInertia, forceX, forceY, torque, motion, count } = discs;
+  let kinetic = 0, gravitational = 0, localWork = 0, drivenWork = 0, unbalancedSum = 0;
+  for (let i = 0; i < count; i++) {
+    const fx = forceX[i], fy = forceY[i], mz = torque[i];
+    const vx = velX[i], vy = velY[i], w = angVel[i];
+    if (motion[i] !== MOTION_FREE) {
+      if (ledger) drivenWork -= (fx * vx + fy * vy + mz * w) * dt;
+      continue;
+    }
+    const m = mass[i];
+    let dampX = 0, dampY = 0, dampM = 0;
+    if (alpha > 0 || unbalanced) {
+      const totalX = fx + m * gx;
+      const totalY = fy + m * gy;
+      if (unbalanced) unbalancedSum += Math.sqrt(totalX * totalX + totalY * totalY);
+      if (alpha > 0) {
+        dampX = localDampingForce(alpha, totalX, vx);
+        dampY = localDampingForce(alpha, totalY, vy);
+        dampM = localDampingForce(alpha, mz, w);
+      }
+    }
+    const nvx = vx + ((fx + dampX) * invMass[i] + gx) * dt;
+    const nvy = vy + ((fy + dampY) * invMass[i] + gy) * dt;
+    const nw = w + (mz + dampM) * invInertia[i] * dt;
+    velX[i] = nvx;
+    velY[i] = nvy;
+    angVel[i] = nw;
+    if (ledger) {
+      const mx = 0.5 * (vx + nvx), my = 0.5 * (vy + nvy), mw = 0.5 * (w + nw);
+      kinetic += 0.5 * m * (mx * mx + my * my) + 0.5 * inertia[i] * mw * mw;
+      gravitational -= m * (gx * posX[i] + gy * posY[i]);
+      localWork -= (dampX * mx + dampY * my + dampM * mw) * dt;
+    }
+  }
+  totals.kinetic += kinetic;
+  totals.gravitational += gravitational;
+  totals.localDampingWork += localWork;
+  totals.drivenWork += drivenWork;
+  totals.unbalanced += unbalancedSum;
+}
+
+export function integratePositions(discs: DiscState, dt: number): void {
+  const { posX, posY, velX, velY, angle, angVel, count } = discs;
+  for (let i = 0; i < count; i++) {
+    posX[i] += velX[i] * dt;
+    posY[i] += velY[i] * dt;
+    angle[i] += angVel[i] * dt;
+  }
+}

@@ -1,0 +1,66 @@
+/**
+ * Running a scene to its end (its `run`: N steps, or until equilibrium) and collecting the trace that
+ * docs/model-decisions.md "The trace" describes: samples every `record.every` steps and at the last step.
+ */
+import type { Scene } from '../scenes/schema.ts';
+import { Simulation, type Sample, type SampleRequest } from './simulation.ts';
+
+export interface Trace {
+  format: 'dem2d-trace';
+  version: 1;
+  engine: 'typescript';
+  scene: string;
+  particleCount: number;
+  wallCount: number;
+  radius: Float64Array;
+  driven: Int32Array;
+  samples: Sample[];
+  summary: { steps: number; time: number; stoppedBy: 'steps' | 'equilibrium' };
+}
+
+export interface RunOptions {
+  /** Overrides the scene's run with a plain run of this many steps. */
+  steps?: number;
+  /** Overrides record.every. */
+  every?: number;
+}
+
+export function runScene(scene: Scene, options: RunOptions = {}): { simulation: Simulation; trace: Trace } {
+  const simulation = new Simulation(scene);
+  const trace = runSimulation(simulation, options);
+  return { simulation, trace };
+}
+
+export function runSimulation(simulation: Simulation, options: RunOptions = {}): Trace {
+  const scene = simulation.scene;
+  const run = options.steps !== undefined ? { steps: options.steps } : scene.run;
+  const every = options.every ?? scene.record.every;
+  const request: SampleRequest = { particles: scene.record.particles, energy: scene.record.energy, walls: scene.record.walls };
+  const equilibrium = 'untilEquilibrium' in run;
+  const maxSteps = equilibrium ? run.maxSteps : run.steps;
+  const threshold = equilibrium ? run.ratio : 0;
+  const samples: Sample[] = [];
+  let stoppedBy: 'steps' | 'equilibrium' = 'steps';
+  for (let n = 0; n < maxSteps; n++) {
+    const last = n === maxSteps - 1;
+    const wantSample = n % every === 0 || last;
+    const sample = simulation.step(request, wantSample, threshold);
+    if (sample) samples.push(sample);
+    if (equilibrium && simulation.ratio !== null && simulation.ratio < threshold) {
+      stoppedBy = 'equilibrium';
+      break;
+    }
+  }
+  return {
+    format: 'dem2d-trace',
+    version: 1,
+    engine: 'typescript',
+    scene: scene.name,
+    particleCount: simulation.discs.count,
+    wallCount: simulation.walls.count,
+    radius: Float64Array.from(simulation.discs.radius),
+    driven: simulation.drivenIds,
+    samples,
+    summary: { steps: simulation.stepIndex, time: simulation.time, stoppedBy },
+  };
+}

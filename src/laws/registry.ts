@@ -1,0 +1,57 @@
+/**
+ * The registry of contact sub-models, by role, each role with an explicit `none`. A scene names one per role
+ * (its `contactModel`) and the engine computes only those: `tangential: none` keeps no shear history and skips
+ * the shear arithmetic, `damping: none` skips the dashpots, `localDamping: 0` skips local damping.
+ */
+export type Role = 'normal' | 'tangential' | 'damping' | 'local';
+
+export interface SubModel {
+  role: Role;
+  name: string;
+  /** Equation, in the symbols of the kernel, and its source. */
+  equation: string;
+  /** Parameters it reads, with unit and valid range. */
+  parameters: { name: string; unit: string; range: string }[];
+  /** Values of history stored per contact. */
+  historySize: number;
+  kernel: string;
+}
+
+export const SUB_MODELS: readonly SubModel[] = [
+  {
+    role: 'normal', name: 'linear', kernel: 'src/laws/normal-linear.ts',
+    equation: 'F_n = max(K_n delta - c_n v_n, 0); K_n = k_ni k_nj/(k_ni + k_nj)  (physics.md eq. 17, seed 4-7)',
+    parameters: [{ name: 'normalStiffness', unit: 'N/m', range: '> 0' }],
+    historySize: 0,
+  },
+  { role: 'tangential', name: 'none', kernel: '', equation: 'F_s = 0', parameters: [], historySize: 0 },
+  {
+    role: 'tangential', name: 'coulomb', kernel: 'src/laws/tangential-coulomb.ts',
+    equation: 'F_s = clip(F_s_old - K_s v_s dt, +-mu K_n delta)  (physics.md eq. 8-10)',
+    parameters: [
+      { name: 'shearStiffness', unit: 'N/m', range: '> 0' },
+      { name: 'friction', unit: '-', range: '>= 0' },
+    ],
+    historySize: 1,
+  },
+  { role: 'damping', name: 'none', kernel: '', equation: 'c_n = c_s = 0', parameters: [], historySize: 0 },
+  {
+    role: 'damping', name: 'viscous', kernel: 'src/laws/damping-viscous.ts',
+    equation: 'c = 2 beta sqrt(K m), beta = -ln e/sqrt(ln^2 e + pi^2)  (physics.md eq. 19-24)',
+    parameters: [{ name: 'restitution', unit: '-', range: '(0, 1]' }],
+    historySize: 0,
+  },
+  { role: 'local', name: 'none', kernel: '', equation: 'F_d = 0 (alpha = 0)', parameters: [], historySize: 0 },
+  {
+    role: 'local', name: 'local', kernel: 'src/laws/local-damping.ts',
+    equation: 'F_d = -alpha sign(v) |F|  (seed eq. 54-59)',
+    parameters: [{ name: 'localDamping', unit: '-', range: '[0, 1)' }],
+    historySize: 0,
+  },
+];
+
+export function subModel(role: Role, name: string): SubModel {
+  const found = SUB_MODELS.find((m) => m.role === role && m.name === name);
+  if (!found) throw new Error(`no ${role} sub-model named "${name}"`);
+  return found;
+}

@@ -1,0 +1,173 @@
+/**
+ * Scene -> the initial bodies: discs from every particle group in order (ids 0..N-1), materials by index, walls.
+ * The generators follow `docs/model-decisions.md` to the letter (draw order, expressions, comparisons), so that
+ * the NumPy reference builds bit-identical discs from the same seed.
+ */
+import { Mulberry32 } from '../engine/rng.ts';
+import { SceneError } from './load.ts';
+import type { Material, Scene } from './schema.ts';
+
+export const MOTION_FREE = 0;
+export const MOTION_FIXED = 1;
+export const MOTION_PRESCRIBED = 2;
+
+export interface DiscSpec {
+  count: number;
+  x: Float64Array;
+  y: Float64Array;
+  radius: Float64Array;
+  angle: Float64Array;
+  vx: Float64Array;
+  vy: Float64Array;
+  spin: Float64Array;
+  /** Index into `materialNames`. */
+  material: Int32Array;
+  /** MOTION_FREE | MOTION_FIXED | MOTION_PRESCRIBED. */
+  motion: Uint8Array;
+}
+
+export interface BuiltScene {
+  materialNames: string[];
+  materials: Material[];
+  discs: DiscSpec;
+  /** Wall material index per wall, in scene order. */
+  wallMaterial: Int32Array;
+}
+
+export function countParticles(scene: Scene): number {
+  let n = 0;
+  for (const group of scene.particles) {
+    if (group.kind === 'list') n += group.discs.length;
+    else if (group.kind === 'random') n += group.count;
+    else n += group.rows * group.columns;
+  }
+  return n;
+}
+
+/** Uniform hash grid of already placed discs, for the exact no-overlap test of random placement. */
+class PlacementGrid {
+  private readonly cells = new Map<string, number[]>();
+
+  constructor(private readonly cellSize: number, private readonly discs: DiscSpec) {}
+
+  private key(cx: number, cy: number): string {
+    return `${cx},${cy}`;
+  }
+
+  add(id: number): void {
+    const k = this.key(Math.floor(this.discs.x[id] / this.cellSize), Math.floor(this.discs.y[id] / this.cellSize));
+    const cell = this.cells.get(k);
+    if (cell) cell.push(id);
+    else this.cells.set(k, [id]);
+  }
+
+  /** True when a disc (x, y, r) overlaps no placed disc: (x - x_k)^2 + (y - y_k)^2 >= (r + r_k)^2 for all k. */
+  isFree(x: number, y: number, r: number): boolean {
+    const cx = Math.floor(x / this.cellSize);
+    const cy = Math.floor(y / this.cellSize);
+    const { x: px, y: py, radius } = this.discs;
+    for (let ox = -1; ox <= 1; ox++) {
+      for (let oy = -1; oy <= 1; oy++) {
+        const cell = this.cells.get(this.key(cx + ox, cy + oy));
+        if (!cell) continue;
+        for (const k of cell) {
+          const dx = x - px[k];
+          const dy = y - py[k];
+          const sum = r + radius[k];
+          if (dx * dx + dy * dy < sum * sum) return false;
+        }
+      }
+    }
+    return true;
+  }
+}
+
+function largestRadius(scene: Scene): number {
+  let rmax = 0;
+  for (const group of scene.particles) {
+    if (group.kind === 'list') for (const d of group.discs) rmax = Math.max(rmax, d.radius);
+    else if (group.kind === 'random') rmax = Math.max(rmax, group.radius[1]);
+    else rmax = Math.max(rmax, group.radius);
+  }
+  return rmax;
+}
+
+export function buildScene(scene: Scene): BuiltScene {
+  const materialNames = Object.keys(scene.materials);
+  const materials = materialNames.map((name) => scene.materials[name]);
+  const materialIndex = new Map(materialNames.map((name, i) => [name, i]));
+  const n = countParticles(scene);
+  const discs: DiscSpec = {
+    count: n,
+    x: new Float64Array(n),
+    y: new Float64Array(n),
+    radius: new Float64Array(n),
+    angle: new Float64Array(n),
+    vx: new Float64Array(n),
+    vy: new Float64Array(n),
+    spin: new Float64Array(n),
+    material: new Int32Array(n),
+    motion: new Uint8Array(n),
+  };
+  const needsGrid = scene.particles.some((g) => g.kind === 'random');
+  const grid = needsGrid ? new PlacementGrid(2 * largestRadius(scene), discs) : null;
+  let id = 0;
+  const put = (x: number, y: number, r: number, material: number, vx: number, vy: number, spin: number) => {
+    discs.x[id] = x;
+    discs.y[id] = y;
+    discs.radius[id] = r;
+    discs.material[id] = material;
+    discs.vx[id] = vx;
+    discs.vy[id] = vy;
+    discs.spin[id] = spin;
+    grid?.add(id);
+    id++;
+  };
+
+  scene.particles.forEach((group, g) => {
+    const groupMaterial = materialIndex.get(group.material)!;
+    if (group.kind === 'list') {
+      for (const d of group.discs) {
+        const motion = d.motion === 'fixed' ? MOTION_FIXED : d.motion === 'prescribed' ? MOTION_PRESCRIBED : MOTION_FREE;
+        const material = d.material === undefined ? groupMaterial : materialIndex.get(d.material)!;
+        discs.angle[id] = d.angle;
+        discs.motion[id] = motion;
+        if (motion === MOTION_FIXED) put(d.x, d.y, d.radius, material, 0, 0, 0);
+        else put(d.x, d.y, d.radius, material, d.vx, d.vy, d.spin);
+      }
+    } else if (group.kind === 'random') {
+      const rng = new Mulberry32(group.seed);
+      const [xmin, ymin, xmax, ymax] = group.box;
+      const [rmin, rmax] = group.radius;
+      for (let k = 0; k < group.count; k++) {
+        const r = rmin + (rmax - rmin) * rng.next();
+        let placed = false;
+        for (let attempt = 0; attempt < group.maxAttempts && !placed; attempt++) {
+          const x = xmin + r + (xmax - xmin - 2 * r) * rng.next();
+          const y = ymin + r + (ymax - ymin - 2 * r) * rng.next();
+          if (grid!.isFree(x, y, r)) {
+            put(x, y, r, groupMaterial, group.vx, group.vy, group.spin);
+            placed = true;
+          }
+        }
+        if (!placed) {
+          throw SceneError.at(`particles.${g}`, `could place only ${k} of ${group.count} discs without overlap in ${group.maxAttempts} attempts each: enlarge the box or lower the count`);
+        }
+      }
+    } else {
+      const r = group.radius;
+      const [x0, y0] = group.origin;
+      const hex = group.kind === 'hexagonal';
+      const rowPitch = hex ? Math.sqrt(3) * r : 2 * r;
+      for (let a = 0; a < group.rows; a++) {
+        const shift = hex && a % 2 === 1 ? r : 0;
+        for (let b = 0; b < group.columns; b++) {
+          put(x0 + 2 * r * b + shift, y0 + rowPitch * a, r, groupMaterial, group.vx, group.vy, group.spin);
+        }
+      }
+    }
+  });
+
+  const wallMaterial = Int32Array.from(scene.walls, (w) => materialIndex.get(w.material)!);
+  return { materialNames, materials, discs, wallMaterial };
+}

@@ -1,0 +1,175 @@
+/**
+ * The scene file, version 1: its zod schema, the one definition of the format. The JSON Schema in
+ * `public/scene.schema.json` is generated from it (`npm run schema`) for the Python side and for users; the
+ * prose is `docs/scene-format.md`. Every object is strict (unknown keys are errors) and every number finite
+ * (zod 4's `z.number()` refuses Infinity and NaN), SI units throughout.
+ */
+import { z } from 'zod';
+
+export const SCENE_VERSION = 1;
+export const MAX_PARTICLES = 1_000_000;
+export const MAX_WALLS = 10_000;
+
+const finite = () => z.number();
+const positive = (unit: string) => z.number().gt(0).describe(unit);
+const nonNegative = (unit: string) => z.number().gte(0).describe(unit);
+const vec2 = z.tuple([finite(), finite()]);
+const name = z.string().regex(/^[A-Za-z0-9_-]{1,64}$/, 'a name is 1-64 characters of A-Z a-z 0-9 _ -');
+
+export const materialSchema = z.strictObject({
+  density: positive('kg/m^3'),
+  normalStiffness: positive('N/m; per body, combined in series'),
+  shearStiffness: positive('N/m; per body, combined in series'),
+  friction: nonNegative('Coulomb coefficient mu (-); a contact takes the smaller of its two bodies'),
+  restitution: z.number().gt(0).lte(1).default(1).describe('e in (0, 1]; a contact takes the smaller'),
+});
+
+export const contactModelSchema = z.strictObject({
+  normal: z.literal('linear').default('linear'),
+  tangential: z.enum(['none', 'coulomb']).default('none'),
+  damping: z.enum(['none', 'viscous']).default('none'),
+  localDamping: z.number().gte(0).lt(1).default(0).describe('alpha of local damping, [0, 1)'),
+});
+
+const discSchema = z.strictObject({
+  x: finite().describe('m'),
+  y: finite().describe('m'),
+  radius: positive('m'),
+  angle: finite().default(0).describe('rad'),
+  vx: finite().default(0).describe('m/s; initial, or the prescribed velocity'),
+  vy: finite().default(0).describe('m/s'),
+  spin: finite().default(0).describe('rad/s'),
+  motion: z.enum(['free', 'fixed', 'prescribed']).default('free'),
+  material: name.optional(),
+});
+
+const groupMotion = {
+  vx: finite().default(0).describe('m/s, given to every disc of the group'),
+  vy: finite().default(0).describe('m/s'),
+  spin: finite().default(0).describe('rad/s'),
+};
+
+const listGroup = z.strictObject({
+  kind: z.literal('list'),
+  material: name,
+  discs: z.array(discSchema).min(1).max(MAX_PARTICLES),
+});
+
+const randomGroup = z.strictObject({
+  kind: z.literal('random'),
+  material: name,
+  count: z.number().int().gte(1).lte(MAX_PARTICLES),
+  seed: z.number().int().gte(0).lte(0xffffffff),
+  box: z.tuple([finite(), finite(), finite(), finite()]).describe('[xmin, ymin, xmax, ymax] in m'),
+  radius: z.tuple([positive('m'), positive('m')]).describe('[rmin, rmax] in m'),
+  maxAttempts: z.number().int().gte(1).lte(1_000_000).default(10_000),
+  ...groupMotion,
+});
+
+const latticeFields = {
+  material: name,
+  origin: vec2.describe('centre of the first disc, m'),
+  rows: z.number().int().gte(1).lte(MAX_PARTICLES),
+  columns: z.number().int().gte(1).lte(MAX_PARTICLES),
+  radius: positive('m'),
+  ...groupMotion,
+};
+const hexagonalGroup = z.strictObject({ kind: z.literal('hexagonal'), ...latticeFields });
+const squareGroup = z.strictObject({ kind: z.literal('square'), ...latticeFields });
+
+export const particleGroupSchema = z.discriminatedUnion('kind', [listGroup, randomGroup, hexagonalGroup, squareGroup]);
+
+export const wallSchema = z.strictObject({
+  from: vec2.describe('m'),
+  to: vec2.describe('m'),
+  material: name,
+  velocity: vec2.default([0, 0]).describe('m/s, of the pivot'),
+  spin: finite().default(0).describe('rad/s about the pivot'),
+  pivot: vec2.optional().describe('m; default the midpoint'),
+});
+
+const autoStep = z.strictObject({
+  mode: z.literal('auto'),
+  fraction: z.number().gt(0).lte(1).default(0.8).describe('dt = fraction * dt_crit'),
+  every: z.number().int().gte(1).lte(1_000_000).default(10).describe('steps between estimates of dt_crit'),
+});
+const fixedStep = z.strictObject({
+  mode: z.literal('fixed'),
+  dt: positive('s'),
+  aboveCritical: z.enum(['error', 'warn']).default('error'),
+});
+
+const stepsRun = z.strictObject({ steps: z.number().int().gte(1).lte(1e9) });
+const equilibriumRun = z.strictObject({
+  untilEquilibrium: z.literal(true),
+  ratio: z.number().gt(0).lt(1).default(1e-5),
+  maxSteps: z.number().int().gte(1).lte(1e9),
+});
+
+export const sceneSchema = z
+  .strictObject({
+    version: z.literal(SCENE_VERSION),
+    name: z.string().min(1).max(200),
+    description: z.string().max(5000).default(''),
+    massModel: z.enum(['disc', 'sphere']).default('disc'),
+    thickness: positive('m, of the disc mass model').default(1),
+    gravity: vec2.default([0, -9.81]).describe('m/s^2'),
+    materials: z.record(name, materialSchema).refine((m) => Object.keys(m).length > 0, 'at least one material'),
+    contactModel: contactModelSchema.default({ normal: 'linear', tangential: 'none', damping: 'none', localDamping: 0 }),
+    particles: z.array(particleGroupSchema).min(1).max(10_000),
+    walls: z.array(wallSchema).max(MAX_WALLS).default([]),
+    neighbor: z.strictObject({ skin: nonNegative('m, Verlet skin; 0 rebuilds every step').default(0) }).default({ skin: 0 }),
+    timeStep: z.discriminatedUnion('mode', [autoStep, fixedStep]).default({ mode: 'auto', fraction: 0.8, every: 10 }),
+    run: z.union([stepsRun, equilibriumRun]).default({ steps: 1000 }),
+    record: z
+      .strictObject({
+        every: z.number().int().gte(1).lte(1e9).default(100),
+        particles: z.boolean().default(true),
+        energy: z.boolean().default(true),
+        walls: z.boolean().default(true),
+      })
+      .default({ every: 100, particles: true, energy: true, walls: true }),
+  })
+  .superRefine((scene, ctx) => {
+    const known = new Set(Object.keys(scene.materials));
+    const check = (material: string | undefined, path: (string | number)[]) => {
+      if (material !== undefined && !known.has(material)) {
+        ctx.addIssue({ code: 'custom', path, message: `unknown material "${material}"` });
+      }
+    };
+    let count = 0;
+    scene.particles.forEach((group, g) => {
+      check(group.material, ['particles', g, 'material']);
+      if (group.kind === 'list') {
+        count += group.discs.length;
+        group.discs.forEach((disc, d) => check(disc.material, ['particles', g, 'discs', d, 'material']));
+      } else if (group.kind === 'random') {
+        count += group.count;
+        const [xmin, ymin, xmax, ymax] = group.box;
+        const [rmin, rmax] = group.radius;
+        if (rmin > rmax) ctx.addIssue({ code: 'custom', path: ['particles', g, 'radius'], message: 'rmin must be <= rmax' });
+        if (xmax - xmin < 2 * rmax || ymax - ymin < 2 * rmax) {
+          ctx.addIssue({ code: 'custom', path: ['particles', g, 'box'], message: 'the box must be at least 2 rmax wide and high' });
+        }
+      } else {
+        count += group.rows * group.columns;
+      }
+    });
+    if (count > MAX_PARTICLES) {
+      ctx.addIssue({ code: 'custom', path: ['particles'], message: `${count} particles: more than the cap of ${MAX_PARTICLES}` });
+    }
+    scene.walls.forEach((wall, w) => {
+      check(wall.material, ['walls', w, 'material']);
+      if (wall.from[0] === wall.to[0] && wall.from[1] === wall.to[1]) {
+        ctx.addIssue({ code: 'custom', path: ['walls', w, 'to'], message: 'a wall needs two distinct end points' });
+      }
+    });
+  });
+
+/** A scene as written in a file (defaults optional). */
+export type SceneInput = z.input<typeof sceneSchema>;
+/** A validated scene with every default filled in. */
+export type Scene = z.output<typeof sceneSchema>;
+export type Material = z.output<typeof materialSchema>;
+export type ParticleGroup = z.output<typeof particleGroupSchema>;
+export type Wall = z.output<typeof wallSchema>;

@@ -1,0 +1,42 @@
+#!/usr/bin/env node
+// Runs every test: vitest (the engine, the scene loader, the CLI) and pytest (the NumPy reference and the
+// TypeScript-against-NumPy cross-checks). Creates the Python venv (.venv, numpy + pytest + jsonschema) when it
+// is missing or incomplete, so a fresh machine needs nothing but Node 20 and Python 3.11.
+import { spawnSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
+import { join } from 'node:path';
+
+const root = new URL('..', import.meta.url).pathname;
+const venv = join(root, '.venv');
+const venvPython = join(venv, 'bin', 'python');
+const pythonOnly = process.argv.includes('--python-only');
+
+function run(cmd, args, opts = {}) {
+  const result = spawnSync(cmd, args, { stdio: 'inherit', cwd: root, ...opts });
+  if (result.error) throw result.error;
+  return result.status ?? 1;
+}
+
+function ensureVenv() {
+  const probe = existsSync(venvPython)
+    ? spawnSync(venvPython, ['-c', 'import numpy, pytest, jsonschema'], { cwd: root })
+    : { status: 1 };
+  if (probe.status === 0) return;
+  const python = process.env.PYTHON ?? 'python3';
+  if (!existsSync(venvPython) && run(python, ['-m', 'venv', venv]) !== 0) {
+    throw new Error(`could not create the Python venv at ${venv} with ${python}`);
+  }
+  const requirements = join(root, 'reference', 'requirements.txt');
+  if (run(venvPython, ['-m', 'pip', 'install', '--quiet', '--disable-pip-version-check', '-r', requirements]) !== 0) {
+    throw new Error('pip install -r reference/requirements.txt failed');
+  }
+}
+
+ensureVenv();
+let failed = 0;
+if (!pythonOnly) {
+  if (run('npx', ['tsc', '--noEmit']) !== 0) { console.error('typecheck failed'); failed++; }
+  if (run('npx', ['vitest', 'run']) !== 0) failed++;
+}
+if (run(venvPython, ['-m', 'pytest', '-q', 'tests']) !== 0) failed++;
+process.exit(failed === 0 ? 0 : 1);
