@@ -56,24 +56,29 @@ export class PairList {
 }
 
 /**
- * Copies the history of each pair present in both `from` and `to` (rows sorted ascending) from `from` into `to`;
- * pairs new in `to` start with zero shear.
+ * Copies the history of each pair present in both `from` and `to` (rows sorted ascending) from `from` into `to`:
+ * the shear force and whether it was in contact (so a carried contact that then opens is forgotten at once, as
+ * it would be without a skin). Pairs new in `to` start with zero shear, not in contact.
  */
 function carryHistory(from: PairList, to: PairList, discCount: number): void {
-  if (!to.hasShear) return;
   const fromStart = from.rowStart;
   const toStart = to.rowStart;
   const fromPartner = from.partner;
   const toPartner = to.partner;
   const fromShear = from.shear;
   const toShear = to.shear;
+  const fromActive = from.active;
+  const toActive = to.active;
+  const shear = to.hasShear;
   for (let i = 0; i < discCount; i++) {
     let a = fromStart[i];
     const aEnd = fromStart[i + 1];
     for (let b = toStart[i], bEnd = toStart[i + 1]; b < bEnd; b++) {
       const j = toPartner[b];
       while (a < aEnd && fromPartner[a] < j) a++;
-      toShear[b] = a < aEnd && fromPartner[a] === j ? fromShear[a] : 0;
+      const found = a < aEnd && fromPartner[a] === j;
+      toActive[b] = found ? fromActive[a] : 0;
+      if (shear) toShear[b] = found ? fromShear[a] : 0;
     }
   }
 }
@@ -296,13 +301,9 @@ export class NeighborSearch {
       }
       rowStart[i + 1] = slots;
     }
+    // On overflow slotCount is the size the grown list needs.
     list.slotCount = slots;
-    if (slots > capacity) {
-      list.slotCount = slots; // the size the grown list needs
-      return false;
-    }
-    list.active.fill(0, 0, slots);
-    return true;
+    return slots <= capacity;
   }
 
   private growDiscPairs(): void {
@@ -371,7 +372,6 @@ export class NeighborSearch {
     }
     for (let i = count; i > 0; i--) rowStart[i] = rowStart[i - 1];
     rowStart[0] = 0;
-    list.active.fill(0, 0, emitted);
     return true;
   }
 

@@ -1,0 +1,47 @@
+"""A run: steps until the scene's stopping rule, with trace samples at steps n % every == 0 and the last one."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .state import Scene, State
+from .step import StepResult, initial_state, step
+
+
+@dataclass(frozen=True)
+class RunResult:
+    samples: list[StepResult]
+    last: StepResult  # what the last step saw (at its time t)
+    final_state: State  # after the last step
+    steps: int  # steps done
+    time: float  # t after the last step, s
+    stopped_by: str  # "steps" | "equilibrium"
+
+
+def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
+              state: State | None = None, no_pull: bool = True) -> RunResult:
+    """Run `scene` from its initial state (or `state`).
+
+    steps: overrides the scene's run with a plain run of that many steps; every: overrides record.every.
+    """
+    if steps is None and scene.run.until_equilibrium:
+        limit, threshold = scene.run.steps, scene.run.ratio
+    else:
+        limit, threshold = (scene.run.steps if steps is None else steps), None
+    if limit < 1:
+        raise ValueError("a run needs at least one step")
+    every = scene.record.every if every is None else every
+    state = initial_state(scene) if state is None else state
+    samples = []
+    stopped_by = "steps"
+    for n in range(limit):
+        state, result = step(scene, state, no_pull=no_pull)
+        in_equilibrium = threshold is not None and result.ratio is not None and result.ratio < threshold
+        last = in_equilibrium or n == limit - 1
+        if n % every == 0 or last:
+            samples.append(result)
+        if in_equilibrium:
+            stopped_by = "equilibrium"
+        if last:
+            break
+    return RunResult(samples=samples, last=result, final_state=state, steps=state.step, time=state.time,
+                     stopped_by=stopped_by)

@@ -1,0 +1,512 @@
+"""Scene files (docs/scene-format.md, version 1): parse, validate by hand, apply defaults, build the Scene.
+
+Every object is strict (an unknown key is an error), every number finite; an invalid file raises `SceneError`
+whose message starts with the path of the offending field, e.g. `materials.glass.density: must be > 0`.
+The checks are written from scene-format.md and stand on their own (no JSON Schema needed).
+"""
+from __future__ import annotations
+
+import json
+import math
+import re
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .assemblies import PlacementError, hexagonal_packing, random_placement, square_packing
+from .contacts import find_contacts
+from .state import Materials, RecordSettings, RunSettings, Scene, TimeStepSettings
+from .timestep import critical_time_step
+
+MAX_PARTICLES = 1_000_000
+MAX_WALLS = 10_000
+MAX_RUN_STEPS = 1_000_000_000
+MATERIAL_NAME = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
+
+
+class SceneError(ValueError):
+    """An invalid scene file; the message names the field path."""
+
+
+# ---------------------------------------------------------------- primitive checks
+
+def _fail(path: str, message: str):
+    raise SceneError(f"{path or '(scene)'}: {message}")
+
+
+def _join(path: str, key: str) -> str:
+    return f"{path}.{key}" if path else key
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _object(value, path: str, required: tuple[str, ...], optional: tuple[str, ...]) -> dict:
+    if not isinstance(value, dict):
+        _fail(path, "must be an object")
+    allowed = set(required) | set(optional)
+    for key in value:
+        if key not in allowed:
+            _fail(_join(path, key), "unknown key")
+    for key in required:
+        if key not in value:
+            _fail(_join(path, key), "is required")
+    return value
+
+
+def _number(value, path: str, *, gt=None, ge=None, lt=None, le=None) -> float:
+    if not _is_number(value):
+        _fail(path, "must be a number")
+    try:
+        number = float(value)
+    except OverflowError:
+        _fail(path, "must be a finite number")
+    if not math.isfinite(number):
+        _fail(path, "must be a finite number")
+    if gt is not None and not number > gt:
+        _fail(path, f"must be > {gt}")
+    if ge is not None and not number >= ge:
+        _fail(path, f"must be >= {ge}")
+    if lt is not None and not number < lt:
+        _fail(path, f"must be < {lt}")
+    if le is not None and not number <= le:
+        _fail(path, f"must be <= {le}")
+    return number
+
+
+def _integer(value, path: str, *, ge=None, le=None) -> int:
+    number = _number(value, path)
+    if number != math.floor(number):
+        _fail(path, "must be an integer")
+    integer = int(value) if isinstance(value, int) else int(number)
+    if ge is not None and integer < ge:
+        _fail(path, f"must be >= {ge}")
+    if le is not None and integer > le:
+        _fail(path, f"must be <= {le}")
+    return integer
+
+
+def _string(value, path: str, *, min_length=0, max_length=None) -> str:
+    if not isinstance(value, str):
+        _fail(path, "must be a string")
+    if len(value) < min_length:
+        _fail(path, f"must have at least {min_length} character(s)")
+    if max_length is not None and len(value) > max_length:
+        _fail(path, f"must have at most {max_length} characters")
+    return value
+
+
+def _choice(value, path: str, options: tuple[str, ...]) -> str:
+    if not isinstance(value, str) or value not in options:
+        _fail(path, "must be one of " + ", ".join(json.dumps(o) for o in options))
+    return value
+
+
+def _boolean(value, path: str) -> bool:
+    if not isinstance(value, bool):
+        _fail(path, "must be true or false")
+    return value
+
+
+def _numbers(value, path: str, length: int) -> list[float]:
+    if not isinstance(value, list) or len(value) != length:
+        _fail(path, f"must be an array of {length} numbers")
+    return [_number(item, f"{path}[{k}]") for k, item in enumerate(value)]
+
+
+def _array(value, path: str, *, min_items=0) -> list:
+    if not isinstance(value, list):
+        _fail(path, "must be an array")
+    if len(value) < min_items:
+        _fail(path, f"must have at least {min_items} item(s)")
+    return value
+
+
+def _first_non_finite(value, path: str) -> str | None:
+    """Path of the first number that is NaN or infinite (Python's json reads NaN, Infinity and 1e999)."""
+    if isinstance(value, float):
+        return None if math.isfinite(value) else path
+    if isinstance(value, int) and not isinstance(value, bool):
+        return None if abs(value) <= 1.7976931348623157e308 else path
+    if isinstance(value, dict):
+        for key, item in value.items():
+            found = _first_non_finite(item, _join(path, str(key)))
+            if found:
+                return found
+    if isinstance(value, list):
+        for k, item in enumerate(value):
+            found = _first_non_finite(item, f"{path}[{k}]")
+            if found:
+                return found
+    return None
+
+
+# ---------------------------------------------------------------- the format
+
+TOP_REQUIRED = ("version", "name", "materials", "particles")
+TOP_OPTIONAL = ("description", "massModel", "thickness", "gravity", "contactModel", "walls", "neighbor",
+                "timeStep", "run", "record")
+MATERIAL_REQUIRED = ("density", "normalStiffness", "shearStiffness", "friction")
+GENERATED_VELOCITY = ("vx", "vy", "spin")
+
+
+def _material(value, path: str) -> dict:
+    _object(value, path, MATERIAL_REQUIRED, ("restitution",))
+    return {
+        "density": _number(value["density"], _join(path, "density"), gt=0),
+        "normalStiffness": _number(value["normalStiffness"], _join(path, "normalStiffness"), gt=0),
+        "shearStiffness": _number(value["shearStiffness"], _join(path, "shearStiffness"), gt=0),
+        "friction": _number(value["friction"], _join(path, "friction"), ge=0),
+        "restitution": _restitution(value.get("restitution", 1), _join(path, "restitution")),
+    }
+
+
+def _restitution(value, path: str) -> float:
+    number = _number(value, path)
+    if not (0 < number <= 1):
+        _fail(path, "must be in (0, 1]")
+    return number
+
+
+def _material_ref(value, path: str, materials: dict) -> str:
+    name = _string(value, path)
+    if name not in materials:
+        _fail(path, f"unknown material {json.dumps(name)}")
+    return name
+
+
+def _contact_model(value, path: str) -> dict:
+    _object(value, path, (), ("normal", "tangential", "damping", "localDamping"))
+    local = _number(value.get("localDamping", 0), _join(path, "localDamping"))
+    if not (0 <= local < 1):
+        _fail(_join(path, "localDamping"), "must be in [0, 1)")
+    return {
+        "normal": _choice(value.get("normal", "linear"), _join(path, "normal"), ("linear",)),
+        "tangential": _choice(value.get("tangential", "none"), _join(path, "tangential"), ("none", "coulomb")),
+        "damping": _choice(value.get("damping", "none"), _join(path, "damping"), ("none", "viscous")),
+        "localDamping": local,
+    }
+
+
+def _group_velocity(group: dict, path: str) -> dict:
+    return {key: _number(group.get(key, 0), _join(path, key)) for key in GENERATED_VELOCITY}
+
+
+def _group(value, path: str, materials: dict) -> dict:
+    if not isinstance(value, dict):
+        _fail(path, "must be an object")
+    if "kind" not in value:
+        _fail(_join(path, "kind"), "is required")
+    kind = _choice(value["kind"], _join(path, "kind"), ("list", "random", "hexagonal", "square"))
+    if kind == "list":
+        _object(value, path, ("kind", "material", "discs"), ())
+        material = _material_ref(value["material"], _join(path, "material"), materials)
+        discs = _array(value["discs"], _join(path, "discs"))
+        return {"kind": kind, "material": material,
+                "discs": [_list_disc(d, f"{path}.discs[{k}]", materials, material) for k, d in enumerate(discs)]}
+    if kind == "random":
+        _object(value, path, ("kind", "material", "count", "seed", "box", "radius"),
+                ("maxAttempts",) + GENERATED_VELOCITY)
+        box = _numbers(value["box"], _join(path, "box"), 4)
+        if not box[0] < box[2]:
+            _fail(_join(path, "box"), "xmin must be < xmax")
+        if not box[1] < box[3]:
+            _fail(_join(path, "box"), "ymin must be < ymax")
+        radius = _numbers(value["radius"], _join(path, "radius"), 2)
+        if not radius[0] > 0:
+            _fail(_join(path, "radius") + "[0]", "must be > 0")
+        if not radius[0] <= radius[1]:
+            _fail(_join(path, "radius"), "rmin must be <= rmax")
+        return {"kind": kind,
+                "material": _material_ref(value["material"], _join(path, "material"), materials),
+                "count": _integer(value["count"], _join(path, "count"), ge=1),
+                "seed": _integer(value["seed"], _join(path, "seed"), ge=0, le=2 ** 32 - 1),
+                "box": box, "radius": radius,
+                "maxAttempts": _integer(value.get("maxAttempts", 10_000), _join(path, "maxAttempts"), ge=1),
+                **_group_velocity(value, path)}
+    _object(value, path, ("kind", "material", "origin", "rows", "columns", "radius"), GENERATED_VELOCITY)
+    return {"kind": kind,
+            "material": _material_ref(value["material"], _join(path, "material"), materials),
+            "origin": _numbers(value["origin"], _join(path, "origin"), 2),
+            "rows": _integer(value["rows"], _join(path, "rows"), ge=1),
+            "columns": _integer(value["columns"], _join(path, "columns"), ge=1),
+            "radius": _number(value["radius"], _join(path, "radius"), gt=0),
+            **_group_velocity(value, path)}
+
+
+def _list_disc(value, path: str, materials: dict, group_material: str) -> dict:
+    _object(value, path, ("x", "y", "radius"), ("angle", "vx", "vy", "spin", "motion", "material"))
+    material = group_material
+    if "material" in value:
+        material = _material_ref(value["material"], _join(path, "material"), materials)
+    return {
+        "x": _number(value["x"], _join(path, "x")),
+        "y": _number(value["y"], _join(path, "y")),
+        "radius": _number(value["radius"], _join(path, "radius"), gt=0),
+        "angle": _number(value.get("angle", 0), _join(path, "angle")),
+        "vx": _number(value.get("vx", 0), _join(path, "vx")),
+        "vy": _number(value.get("vy", 0), _join(path, "vy")),
+        "spin": _number(value.get("spin", 0), _join(path, "spin")),
+        "motion": _choice(value.get("motion", "free"), _join(path, "motion"), ("free", "fixed", "prescribed")),
+        "material": material,
+    }
+
+
+def _wall(value, path: str, materials: dict) -> dict:
+    _object(value, path, ("from", "to", "material"), ("velocity", "spin", "pivot"))
+    start = _numbers(value["from"], _join(path, "from"), 2)
+    end = _numbers(value["to"], _join(path, "to"), 2)
+    if start == end:
+        _fail(path, "zero-length wall: from and to must be distinct points")
+    wall = {
+        "from": start, "to": end,
+        "material": _material_ref(value["material"], _join(path, "material"), materials),
+        "velocity": _numbers(value.get("velocity", [0, 0]), _join(path, "velocity"), 2),
+        "spin": _number(value.get("spin", 0), _join(path, "spin")),
+    }
+    if "pivot" in value:
+        wall["pivot"] = _numbers(value["pivot"], _join(path, "pivot"), 2)
+    else:
+        wall["pivot"] = [(start[0] + end[0]) / 2.0, (start[1] + end[1]) / 2.0]
+    return wall
+
+
+def _time_step(value, path: str) -> dict:
+    if not isinstance(value, dict):
+        _fail(path, "must be an object")
+    if "mode" not in value:
+        _fail(_join(path, "mode"), "is required")
+    mode = _choice(value["mode"], _join(path, "mode"), ("auto", "fixed"))
+    if mode == "auto":
+        _object(value, path, ("mode",), ("fraction", "every"))
+        fraction = _number(value.get("fraction", 0.8), _join(path, "fraction"))
+        if not (0 < fraction <= 1):
+            _fail(_join(path, "fraction"), "must be in (0, 1]")
+        return {"mode": mode, "fraction": fraction,
+                "every": _integer(value.get("every", 10), _join(path, "every"), ge=1)}
+    _object(value, path, ("mode", "dt"), ("aboveCritical",))
+    return {"mode": mode, "dt": _number(value["dt"], _join(path, "dt"), gt=0),
+            "aboveCritical": _choice(value.get("aboveCritical", "error"), _join(path, "aboveCritical"),
+                                     ("error", "warn"))}
+
+
+def _run(value, path: str) -> dict:
+    if not isinstance(value, dict):
+        _fail(path, "must be an object")
+    if "untilEquilibrium" in value:
+        _object(value, path, ("untilEquilibrium", "maxSteps"), ("ratio",))
+        if value["untilEquilibrium"] is not True:
+            _fail(_join(path, "untilEquilibrium"), "must be true")
+        return {"untilEquilibrium": True,
+                "ratio": _number(value.get("ratio", 1e-5), _join(path, "ratio"), gt=0),
+                "maxSteps": _integer(value["maxSteps"], _join(path, "maxSteps"), ge=1, le=MAX_RUN_STEPS)}
+    if "steps" not in value:
+        _fail(path, "must be { steps } or { untilEquilibrium, ratio, maxSteps }")
+    _object(value, path, ("steps",), ())
+    return {"steps": _integer(value["steps"], _join(path, "steps"), ge=1, le=MAX_RUN_STEPS)}
+
+
+def _record(value, path: str) -> dict:
+    _object(value, path, (), ("every", "particles", "energy", "walls"))
+    return {"every": _integer(value.get("every", 100), _join(path, "every"), ge=1),
+            "particles": _boolean(value.get("particles", True), _join(path, "particles")),
+            "energy": _boolean(value.get("energy", True), _join(path, "energy")),
+            "walls": _boolean(value.get("walls", True), _join(path, "walls"))}
+
+
+def _group_size(group: dict) -> int:
+    if group["kind"] == "list":
+        return len(group["discs"])
+    if group["kind"] == "random":
+        return group["count"]
+    return group["rows"] * group["columns"]
+
+
+def validate_scene(raw: Any) -> dict:
+    """Check a parsed scene file and return it with every default filled in (a plain dict)."""
+    bad = _first_non_finite(raw, "")
+    if bad is not None:
+        _fail(bad, "must be a finite number")
+    _object(raw, "", TOP_REQUIRED, TOP_OPTIONAL)
+    if not _is_number(raw["version"]) or raw["version"] != 1:
+        _fail("version", "unknown version (only 1 is supported)")
+    spec: dict[str, Any] = {"version": 1}
+    spec["name"] = _string(raw["name"], "name", min_length=1, max_length=200)
+    spec["description"] = _string(raw.get("description", ""), "description", max_length=5000)
+    spec["massModel"] = _choice(raw.get("massModel", "disc"), "massModel", ("disc", "sphere"))
+    spec["thickness"] = _number(raw.get("thickness", 1), "thickness", gt=0)
+    spec["gravity"] = _numbers(raw.get("gravity", [0, -9.81]), "gravity", 2)
+
+    materials_raw = raw["materials"]
+    if not isinstance(materials_raw, dict):
+        _fail("materials", "must be an object of name -> material")
+    if len(materials_raw) < 1:
+        _fail("materials", "must have at least one material")
+    materials = {}
+    for name, material in materials_raw.items():
+        if not MATERIAL_NAME.match(name):
+            _fail(_join("materials", name), "name must be 1-64 characters of [A-Za-z0-9_-]")
+        materials[name] = _material(material, _join("materials", name))
+    spec["materials"] = materials
+
+    spec["contactModel"] = _contact_model(raw.get("contactModel", {}), "contactModel")
+
+    groups = _array(raw["particles"], "particles", min_items=1)
+    total = 0
+    checked = []
+    for k, group in enumerate(groups):
+        checked.append(_group(group, f"particles[{k}]", materials))
+        total += _group_size(checked[-1])
+        if total > MAX_PARTICLES:
+            _fail("particles", f"at most {MAX_PARTICLES} particles in a scene (got {total} or more)")
+    spec["particles"] = checked
+
+    walls = _array(raw.get("walls", []), "walls")
+    if len(walls) > MAX_WALLS:
+        _fail("walls", f"at most {MAX_WALLS} walls in a scene (got {len(walls)})")
+    spec["walls"] = [_wall(w, f"walls[{k}]", materials) for k, w in enumerate(walls)]
+
+    neighbor = _object(raw.get("neighbor", {}), "neighbor", (), ("skin",))
+    spec["neighbor"] = {"skin": _number(neighbor.get("skin", 0), "neighbor.skin", ge=0)}
+    spec["timeStep"] = _time_step(raw.get("timeStep", {"mode": "auto", "fraction": 0.8}), "timeStep")
+    spec["run"] = _run(raw.get("run", {"steps": 1000}), "run")
+    spec["record"] = _record(raw.get("record", {"every": 100}), "record")
+    return spec
+
+
+# ---------------------------------------------------------------- building
+
+def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
+    """All discs in id order: groups in order, discs in group order."""
+    out = {key: [] for key in ("x", "y", "radius", "angle", "vx", "vy", "spin", "material", "driven")}
+
+    def add(x, y, radius, material, angle=0.0, vx=0.0, vy=0.0, spin=0.0, motion="free"):
+        if motion == "fixed":
+            vx = vy = spin = 0.0
+        for key, val in (("x", x), ("y", y), ("radius", radius), ("angle", angle), ("vx", vx), ("vy", vy),
+                         ("spin", spin), ("material", material_id[material]), ("driven", motion != "free")):
+            out[key].append(val)
+
+    for k, group in enumerate(spec["particles"]):
+        path = f"particles[{k}]"
+        kind = group["kind"]
+        velocity = {key: group.get(key, 0.0) for key in GENERATED_VELOCITY}
+        if kind == "list":
+            for disc in group["discs"]:
+                add(disc["x"], disc["y"], disc["radius"], disc["material"], disc["angle"], disc["vx"], disc["vy"],
+                    disc["spin"], disc["motion"])
+            continue
+        if kind == "random":
+            box, (rmin, rmax) = group["box"], group["radius"]
+            if box[2] - box[0] < 2 * rmax or box[3] - box[1] < 2 * rmax:
+                _fail(_join(path, "box"), f"narrower than 2 rmax = {2 * rmax} (the largest disc does not fit)")
+            try:
+                xs, ys, rs = random_placement(
+                    np.array(out["x"], dtype=np.float64), np.array(out["y"], dtype=np.float64),
+                    np.array(out["radius"], dtype=np.float64), group["count"], group["seed"], box, rmin, rmax,
+                    group["maxAttempts"])
+            except PlacementError as error:
+                _fail(path, f"random placement failed: {error}")
+        else:
+            packing = hexagonal_packing if kind == "hexagonal" else square_packing
+            xs, ys = packing(group["origin"], group["rows"], group["columns"], group["radius"])
+            rs = [group["radius"]] * len(xs)
+        for x, y, r in zip(xs, ys, rs):
+            add(float(x), float(y), float(r), group["material"], 0.0, velocity["vx"], velocity["vy"],
+                velocity["spin"])
+    return out
+
+
+def build_scene(spec: dict) -> Scene:
+    """Build the Scene (constants and initial kinematics) from a validated spec; checks the fixed dt."""
+    names = tuple(spec["materials"])
+    material_id = {name: k for k, name in enumerate(names)}
+    table = spec["materials"]
+    materials = Materials(
+        names=names,
+        density=np.array([table[n]["density"] for n in names], dtype=np.float64),
+        normal_stiffness=np.array([table[n]["normalStiffness"] for n in names], dtype=np.float64),
+        shear_stiffness=np.array([table[n]["shearStiffness"] for n in names], dtype=np.float64),
+        friction=np.array([table[n]["friction"] for n in names], dtype=np.float64),
+        restitution=np.array([table[n]["restitution"] for n in names], dtype=np.float64),
+    )
+    discs = _disc_list(spec, material_id)
+    radius = np.array(discs["radius"], dtype=np.float64)
+    disc_material = np.array(discs["material"], dtype=np.int64)
+    density = materials.density[disc_material]
+    if spec["massModel"] == "disc":
+        mass = density * np.pi * radius ** 2 * spec["thickness"]
+        inertia = mass * radius ** 2 / 2.0
+    else:
+        mass = 4.0 / 3.0 * np.pi * density * radius ** 3
+        inertia = 2.0 / 5.0 * mass * radius ** 2
+    driven = np.array(discs["driven"], dtype=bool)
+    walls = spec["walls"]
+
+    def wall_array(key):
+        return np.array([w[key] for w in walls], dtype=np.float64).reshape(len(walls), 2)
+
+    ts = spec["timeStep"]
+    run = spec["run"]
+    rec = spec["record"]
+    cm = spec["contactModel"]
+    scene = Scene(
+        name=spec["name"], description=spec["description"], mass_model=spec["massModel"],
+        thickness=spec["thickness"], gravity=np.array(spec["gravity"], dtype=np.float64), materials=materials,
+        tangential=cm["tangential"], damping=cm["damping"], local_damping=cm["localDamping"],
+        skin=spec["neighbor"]["skin"],
+        radius=radius, mass=mass, inertia=inertia,
+        inv_mass=np.where(driven, 0.0, 1.0 / mass), inv_inertia=np.where(driven, 0.0, 1.0 / inertia),
+        disc_material=disc_material, driven=driven,
+        wall_from0=wall_array("from"), wall_to0=wall_array("to"), wall_pivot0=wall_array("pivot"),
+        wall_velocity=wall_array("velocity"), wall_spin=np.array([w["spin"] for w in walls], dtype=np.float64),
+        wall_material=np.array([material_id[w["material"]] for w in walls], dtype=np.int64),
+        position0=np.column_stack([np.array(discs["x"], dtype=np.float64),
+                                   np.array(discs["y"], dtype=np.float64)]).reshape(len(radius), 2),
+        angle0=np.array(discs["angle"], dtype=np.float64),
+        velocity0=np.column_stack([np.array(discs["vx"], dtype=np.float64),
+                                   np.array(discs["vy"], dtype=np.float64)]).reshape(len(radius), 2),
+        spin0=np.array(discs["spin"], dtype=np.float64),
+        time_step=TimeStepSettings(mode=ts["mode"], fraction=ts.get("fraction", 0.8), every=ts.get("every", 10),
+                                   dt=ts.get("dt", 0.0), above_critical=ts.get("aboveCritical", "error")),
+        run=RunSettings(until_equilibrium=run.get("untilEquilibrium", False),
+                        steps=run["maxSteps"] if "maxSteps" in run else run["steps"],
+                        ratio=run.get("ratio", 1e-5)),
+        record=RecordSettings(every=rec["every"], particles=rec["particles"], energy=rec["energy"],
+                              walls=rec["walls"]),
+        dt_critical0=float("inf"),
+    )
+    dt_critical = critical_time_step(scene, find_contacts(scene, scene.position0, scene.wall_from0,
+                                                          scene.wall_to0))
+    warnings = []
+    if ts["mode"] == "auto" and not math.isfinite(dt_critical):
+        _fail("timeStep.mode", "auto needs at least one free disc (the critical time step is infinite)")
+    if ts["mode"] == "fixed" and ts["dt"] > dt_critical:
+        message = (f"dt = {ts['dt']:.6g} s exceeds the critical time step {dt_critical:.6g} s estimated at load")
+        if ts["aboveCritical"] == "error":
+            _fail("timeStep.dt", message + ' (set "aboveCritical": "warn" to run anyway)')
+        warnings.append("timeStep.dt: " + message)
+    return replace(scene, dt_critical0=dt_critical, warnings=tuple(warnings))
+
+
+def parse_scene_text(text: str) -> Any:
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as error:
+        raise SceneError(f"(scene): invalid JSON: {error}") from None
+
+
+def load_scene(source: str | Path | dict) -> Scene:
+    """Load a scene from a file path or an already parsed dict; raises SceneError when it is invalid."""
+    if isinstance(source, dict):
+        raw = source
+    else:
+        try:
+            text = Path(source).read_text(encoding="utf-8")
+        except OSError as error:
+            raise SceneError(f"(scene): cannot read {source}: {error.strerror}") from None
+        raw = parse_scene_text(text)
+    return build_scene(validate_scene(raw))

@@ -1,0 +1,305 @@
+"""One step of the model, in the order of docs/model-decisions.md ("One step"): state in, state out.
+
+  1-2. contacts at t and their forces (velocities at t - dt/2)      -> find_contacts, contact_forces
+       sums per disc, wall and driven disc                           -> sum_loads
+  3.   local damping of the free discs                              -> local_damping
+  4.   integrate: v(t + dt/2), then x(t + dt)                       -> integrate_velocities, advance positions
+  5.   ledger and sample at t (positions at t, velocity at t = mean of the half steps)
+  6.   walls move to their geometry at t + dt; t += dt              -> wall_geometry
+  7.   auto mode: every `every` steps, dt = fraction * dt_crit of this step's contacts
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .contacts import Contacts, find_contacts, sum_per_disc
+from .laws import (damping_ratio_from_restitution, dashpot_coefficient, normal_linear, tangential_coulomb,
+                   tangential_none)
+from .ledger import (Ledger, StepWork, book_work, gravitational_energy, kinetic_energy, strain_energy,
+                     take_ledger, unbalanced_ratio)
+from .state import ContactHistory, LedgerTotals, Scene, State
+from .timestep import critical_time_step
+
+
+@dataclass(frozen=True)
+class ContactForces:
+    """Per-contact kinematics and forces of stage 2, in contact order."""
+
+    contacts: Contacts
+    velocity_i: np.ndarray  # (C, 2) velocity of body i at x_c, m/s
+    velocity_j: np.ndarray  # (C, 2) velocity of body j (disc or wall) at x_c
+    normal_velocity: np.ndarray  # v_n, > 0 opening
+    shear_velocity: np.ndarray  # v_s
+    normal_force: np.ndarray  # F_n, N (>= 0 with no-pull)
+    shear: np.ndarray  # stored elastic F_s, N
+    shear_trial: np.ndarray  # F_s*
+    shear_applied: np.ndarray  # F_s - c_s v_s sticking, F_s sliding
+    sliding: np.ndarray  # bool
+    force: np.ndarray  # (C, 2) force on body j: F_n n + F_s_applied t
+
+
+@dataclass(frozen=True)
+class Loads:
+    force: np.ndarray  # (N, 2) contact force sum per disc, N
+    moment: np.ndarray  # (N,) contact moment sum per disc, N m
+    wall_force: np.ndarray  # (W, 2) force the discs put on each wall
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """What a step saw at time t: enough for a trace sample and the run's stopping rule."""
+
+    step: int
+    time: float
+    dt: float
+    dt_critical: float
+    position: np.ndarray  # (N, 2) at t
+    angle: np.ndarray
+    velocity: np.ndarray  # (N, 2) at t (mean of the half steps)
+    spin: np.ndarray
+    contact_count: int
+    ratio: float | None
+    ledger: Ledger
+    wall_force: np.ndarray  # (W, 2)
+    driven_force: np.ndarray  # (D, 3): fx, fy, moment on each driven disc, in id order
+
+
+def perp_times(spin: np.ndarray, arm: np.ndarray) -> np.ndarray:
+    """w perp(a) with perp(a_x, a_y) = (-a_y, a_x): the velocity of a point at arm a of a body spinning at w."""
+    return np.stack([-spin * arm[:, 1], spin * arm[:, 0]], axis=1)
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a_x b_y - a_y b_x, row by row."""
+    return a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+
+
+def previous_shear(old_i, old_j, old_shear, new_i, new_j, stride: int) -> np.ndarray:
+    """The stored F_s of each new contact found among the old ones by its ordered key (i, j); 0 if new."""
+    if old_i.size == 0 or new_i.size == 0:
+        return np.zeros(new_i.size)
+    old_key = old_i * stride + old_j  # both lists are sorted by (i, j), hence by key
+    new_key = new_i * stride + new_j
+    position = np.searchsorted(old_key, new_key)
+    clipped = np.minimum(position, old_key.size - 1)
+    found = (position < old_key.size) & (old_key[clipped] == new_key)
+    return np.where(found, old_shear[clipped], 0.0)
+
+
+def wall_velocity_at(scene: Scene, wall: np.ndarray, pivot: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """v_w + w_w perp(x_c - p_w) of walls `wall` at points `point`; p_w the pivots at t."""
+    return scene.wall_velocity[wall] + perp_times(scene.wall_spin[wall], point - pivot[wall])
+
+
+def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool = True) -> ContactForces:
+    """Stage 2: v_rel, v_n, v_s and the laws of the scene for every contact (physics.md, "Contact laws")."""
+    p = contacts.pair_count
+    i = contacts.i
+    j_disc = contacts.j[:p]
+    wall = contacts.w[p:]
+    point = contacts.point
+    position, velocity, spin = state.position, state.velocity, state.spin
+
+    velocity_i = velocity[i] + perp_times(spin[i], point - position[i])
+    velocity_j = np.concatenate([
+        velocity[j_disc] + perp_times(spin[j_disc], point[:p] - position[j_disc]),
+        wall_velocity_at(scene, wall, state.wall_pivot, point[p:]),
+    ])
+    relative = velocity_j - velocity_i
+    normal = contacts.normal
+    tangent = np.stack([-normal[:, 1], normal[:, 0]], axis=1)
+    vn = relative[:, 0] * normal[:, 0] + relative[:, 1] * normal[:, 1]
+    vs = relative[:, 0] * tangent[:, 0] + relative[:, 1] * tangent[:, 1]
+
+    if scene.damping == "viscous":
+        beta = damping_ratio_from_restitution(contacts.restitution)
+        cn = dashpot_coefficient(beta, contacts.kn, contacts.mass)
+        cs = dashpot_coefficient(beta, contacts.ks, contacts.mass)
+    else:
+        cn = np.zeros(contacts.count)
+        cs = np.zeros(contacts.count)
+
+    fn = normal_linear(contacts.kn, cn, contacts.overlap, vn, no_pull=no_pull)
+    if scene.tangential == "coulomb":
+        history = state.history
+        old = np.concatenate([
+            previous_shear(history.pair_i, history.pair_j, history.pair_shear, i[:p], j_disc,
+                           max(scene.particle_count, 1)),
+            previous_shear(history.wall_i, history.wall_w, history.wall_shear, i[p:], wall,
+                           max(scene.wall_count, 1)),
+        ])
+        shear, applied, sliding, trial = tangential_coulomb(contacts.ks, cs, contacts.friction, contacts.kn,
+                                                            contacts.overlap, vs, old, state.dt)
+    else:
+        shear, applied, sliding, trial = tangential_none(contacts.count)
+
+    force = fn[:, None] * normal + applied[:, None] * tangent
+    return ContactForces(contacts=contacts, velocity_i=velocity_i, velocity_j=velocity_j, normal_velocity=vn,
+                         shear_velocity=vs, normal_force=fn, shear=shear, shear_trial=trial,
+                         shear_applied=applied, sliding=sliding, force=force)
+
+
+def sum_loads(scene: Scene, state: State, forces: ContactForces) -> Loads:
+    """Force on j = f, on i = -f; torque on k = cross(x_c - x_k, force on k) (physics.md eq. 36)."""
+    contacts = forces.contacts
+    p = contacts.pair_count
+    count = scene.particle_count
+    f = forces.force
+    j_disc = np.where(contacts.j >= 0, contacts.j, 0)
+    arm_i = contacts.point - state.position[contacts.i]
+    arm_j = contacts.point - state.position[j_disc]
+    force = np.stack([sum_per_disc(count, contacts, -f[:, 0], f[:, 0]),
+                      sum_per_disc(count, contacts, -f[:, 1], f[:, 1])], axis=1)
+    moment = sum_per_disc(count, contacts, cross(arm_i, -f), cross(arm_j, f))
+    walls = scene.wall_count
+    wall = contacts.w[p:]
+    wall_force = np.stack([np.bincount(wall, weights=f[p:, 0], minlength=walls)[:walls],
+                           np.bincount(wall, weights=f[p:, 1], minlength=walls)[:walls]], axis=1)
+    return Loads(force=force, moment=moment, wall_force=wall_force)
+
+
+def local_damping(scene: Scene, state: State, loads: Loads) -> tuple[np.ndarray, np.ndarray]:
+    """Stage 3 (seed eq. 54-59): F_d = -alpha sign(v) |F + m g| per component, M_d = -alpha sign(w) |M|.
+
+    v, w at t - dt/2; sign(0) = 0; zero for driven discs and when alpha = 0.
+    """
+    alpha = scene.local_damping
+    count = scene.particle_count
+    if alpha == 0.0:
+        return np.zeros((count, 2)), np.zeros(count)
+    body_force = loads.force + scene.mass[:, None] * scene.gravity[None, :]
+    damping_force = -alpha * np.sign(state.velocity) * np.abs(body_force)
+    damping_moment = -alpha * np.sign(state.spin) * np.abs(loads.moment)
+    free = scene.free
+    damping_force = np.where(free[:, None], damping_force, 0.0)
+    damping_moment = np.where(free, damping_moment, 0.0)
+    return damping_force, damping_moment
+
+
+def integrate_velocities(scene: Scene, state: State, loads: Loads, damping_force: np.ndarray,
+                         damping_moment: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Stage 4, velocities (seed eq. 50-51): v += ((F + F_d)/m + g) dt, w += (M + M_d)/I dt for free discs.
+
+    Driven discs keep their prescribed velocity and spin (zero when fixed).
+    """
+    dt = state.dt
+    free = scene.free
+    mass = np.where(free, scene.mass, 1.0)
+    inertia = np.where(free, scene.inertia, 1.0)
+    velocity = state.velocity + ((loads.force + damping_force) / mass[:, None] + scene.gravity[None, :]) * dt
+    spin = state.spin + (loads.moment + damping_moment) / inertia * dt
+    velocity = np.where(free[:, None], velocity, state.velocity)
+    spin = np.where(free, spin, state.spin)
+    return velocity, spin
+
+
+def wall_geometry(scene: Scene, time: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Exact rigid motion of the walls: p(t) = p_0 + v t; each end p(t) + Rot(w t)(end_0 - p_0)."""
+    pivot = scene.wall_pivot0 + scene.wall_velocity * time
+    angle = scene.wall_spin * time
+    c, s = np.cos(angle), np.sin(angle)
+
+    def moved(end0):
+        arm = end0 - scene.wall_pivot0
+        return pivot + np.stack([c * arm[:, 0] - s * arm[:, 1], s * arm[:, 0] + c * arm[:, 1]], axis=1)
+
+    return moved(scene.wall_from0), moved(scene.wall_to0), pivot
+
+
+def step_work(scene: Scene, forces: ContactForces, damping_force, damping_moment, mean_velocity, mean_spin,
+              dt: float) -> StepWork:
+    """The work one step books into the ledger (see ledger.py for the formulas)."""
+    contacts = forces.contacts
+    p = contacts.pair_count
+    kn, delta = contacts.kn, contacts.overlap
+    vn, vs = forces.normal_velocity, forces.shear_velocity
+    dashpot = np.sum(((kn * delta - forces.normal_force) * vn + (forces.shear - forces.shear_applied) * vs) * dt)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slip_each = np.abs(forces.shear) * np.abs(forces.shear_trial - forces.shear) / contacts.ks
+    slip = np.sum(np.where(forces.sliding, slip_each, 0.0))
+    free = scene.free
+    local = -np.sum((damping_force[free, 0] * mean_velocity[free, 0] + damping_force[free, 1]
+                     * mean_velocity[free, 1] + damping_moment[free] * mean_spin[free]) * dt)
+
+    f = forces.force
+    driven = scene.driven
+    # the body of a driven disc or wall gets `force on it`; the term is (-force on it) . (its velocity) dt
+    i_driven = driven[contacts.i]
+    j_driven = np.concatenate([driven[contacts.j[:p]], np.ones(contacts.count - p, dtype=bool)])
+    dot_i = f[:, 0] * forces.velocity_i[:, 0] + f[:, 1] * forces.velocity_i[:, 1]  # (-(-f)) . v_i
+    dot_j = -(f[:, 0] * forces.velocity_j[:, 0] + f[:, 1] * forces.velocity_j[:, 1])  # (-f) . v_j
+    boundary = np.sum(np.where(i_driven, dot_i * dt, 0.0) + np.where(j_driven, dot_j * dt, 0.0))
+    return StepWork(dashpot=float(dashpot), slip=float(slip), local_damping=float(local),
+                    boundary_work=float(boundary))
+
+
+def new_history(scene: Scene, forces: ContactForces) -> ContactHistory:
+    """Stored F_s of the contacts of this step; contacts that opened are forgotten simply by not being here."""
+    if scene.tangential != "coulomb":
+        return ContactHistory()
+    contacts = forces.contacts
+    p = contacts.pair_count
+    return ContactHistory(pair_i=contacts.i[:p], pair_j=contacts.j[:p], pair_shear=forces.shear[:p],
+                          wall_i=contacts.i[p:], wall_w=contacts.w[p:], wall_shear=forces.shear[p:])
+
+
+def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepResult]:
+    """Advance one step from t to t + dt. `no_pull=False` (tests only) lets unbonded contacts pull."""
+    dt = state.dt
+    # 1-2. contacts and forces at t
+    contacts = find_contacts(scene, state.position, state.wall_from, state.wall_to)
+    forces = contact_forces(scene, state, contacts, no_pull=no_pull)
+    loads = sum_loads(scene, state, forces)
+    # 3. local damping
+    damping_force, damping_moment = local_damping(scene, state, loads)
+    # 4. integrate (velocities now, positions after the ledger has read x(t))
+    velocity, spin = integrate_velocities(scene, state, loads, damping_force, damping_moment)
+    mean_velocity = 0.5 * (state.velocity + velocity)
+    mean_spin = 0.5 * (state.spin + spin)
+    position = state.position + velocity * dt
+    angle = state.angle + spin * dt
+    # 5. ledger at t, then this step's work is booked
+    ledger, totals = take_ledger(
+        scene, state.ledger,
+        kinetic_energy(scene, mean_velocity, mean_spin),
+        gravitational_energy(scene, state.position),
+        strain_energy(scene, contacts.kn, contacts.ks, contacts.overlap, forces.shear),
+    )
+    totals = book_work(totals, step_work(scene, forces, damping_force, damping_moment, mean_velocity,
+                                         mean_spin, dt))
+    driven_ids = np.flatnonzero(scene.driven)
+    result = StepResult(
+        step=state.step, time=state.time, dt=dt, dt_critical=state.dt_critical,
+        position=state.position, angle=state.angle, velocity=mean_velocity, spin=mean_spin,
+        contact_count=contacts.count, ratio=unbalanced_ratio(scene, loads.force, forces.force),
+        ledger=ledger, wall_force=loads.wall_force,
+        driven_force=np.column_stack([loads.force[driven_ids], loads.moment[driven_ids]]),
+    )
+    # 6. walls to t + dt
+    time = state.time + dt
+    wall_from, wall_to, wall_pivot = wall_geometry(scene, time)
+    # 7. time step (auto mode)
+    dt_next, dt_critical = dt, state.dt_critical
+    settings = scene.time_step
+    if settings.mode == "auto" and (state.step + 1) % settings.every == 0:
+        dt_critical = critical_time_step(scene, contacts)
+        dt_next = settings.fraction * dt_critical
+    new_state = State(step=state.step + 1, time=time, dt=dt_next, dt_critical=dt_critical, position=position,
+                      angle=angle, velocity=velocity, spin=spin, wall_from=wall_from, wall_to=wall_to,
+                      wall_pivot=wall_pivot, history=new_history(scene, forces), ledger=totals)
+    return new_state, result
+
+
+def initial_state(scene: Scene) -> State:
+    """The state at t = 0: positions from the scene, velocities taken as v(-dt/2), walls as given."""
+    settings = scene.time_step
+    if settings.mode == "auto":
+        dt = settings.fraction * scene.dt_critical0
+    else:
+        dt = settings.dt
+    return State(step=0, time=0.0, dt=dt, dt_critical=scene.dt_critical0, position=scene.position0.copy(),
+                 angle=scene.angle0.copy(), velocity=scene.velocity0.copy(), spin=scene.spin0.copy(),
+                 wall_from=scene.wall_from0.copy(), wall_to=scene.wall_to0.copy(),
+                 wall_pivot=scene.wall_pivot0.copy(), history=ContactHistory(), ledger=LedgerTotals())
