@@ -1,0 +1,115 @@
+// The scene file: every bad input gets a SceneError naming the field; defaults are filled; the committed JSON
+// Schema is the one generated from the zod schema.
+import { readFileSync, readdirSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { parseScene, parseSceneText, SceneError } from '../src/scenes/load.ts';
+import { sceneJsonSchema } from '../src/scenes/json-schema.ts';
+import { Simulation } from '../src/engine/simulation.ts';
+import { headOnPair } from '../src/scenes/library.ts';
+
+function base(): any {
+  return JSON.parse(JSON.stringify(headOnPair()));
+}
+
+function errorOf(build: () => unknown): SceneError {
+  try {
+    build();
+  } catch (error) {
+    if (error instanceof SceneError) return error;
+    throw new Error(`expected a SceneError, got ${String(error)}`);
+  }
+  throw new Error('expected a SceneError, got a valid scene');
+}
+
+const load = (scene: unknown) => () => new Simulation(parseScene(scene));
+
+describe('bad scene files: a clear error naming the field', () => {
+  const cases: [string, (s: any) => void, string, RegExp][] = [
+    ['non-finite number (1e999 parses to Infinity)', (s) => { s.materials.glass.density = Infinity; }, 'materials.glass.density', /finite|number/i],
+    ['NaN', (s) => { s.particles[0].discs[0].x = NaN; }, 'particles.0.discs.0.x', /number/i],
+    ['radius <= 0', (s) => { s.particles[0].discs[1].radius = 0; }, 'particles.0.discs.1.radius', />0/],
+    ['density <= 0', (s) => { s.materials.glass.density = -1; }, 'materials.glass.density', />0/],
+    ['normal stiffness <= 0', (s) => { s.materials.glass.normalStiffness = 0; }, 'materials.glass.normalStiffness', />0/],
+    ['shear stiffness <= 0', (s) => { s.materials.glass.shearStiffness = -5; }, 'materials.glass.shearStiffness', />0/],
+    ['restitution 0', (s) => { s.materials.glass.restitution = 0; }, 'materials.glass.restitution', />0/],
+    ['restitution above 1', (s) => { s.materials.glass.restitution = 1.2; }, 'materials.glass.restitution', /<=1/],
+    ['friction < 0', (s) => { s.materials.glass.friction = -0.1; }, 'materials.glass.friction', />=0/],
+    ['unknown key at the top', (s) => { s.colour = 'red'; }, '', /unknown key "colour"/],
+    ['unknown key in a disc', (s) => { s.particles[0].discs[0].mass = 2; }, 'particles.0.discs.0', /unknown key "mass"/],
+    ['unknown version', (s) => { s.version = 2; }, 'version', /unknown version 2/],
+    ['unknown material', (s) => { s.particles[0].material = 'steel'; }, 'particles.0.material', /unknown material "steel"/],
+    ['local damping >= 1', (s) => { s.contactModel.localDamping = 1; }, 'contactModel.localDamping', /<1/],
+    ['zero-length wall', (s) => { s.walls = [{ from: [0, 0], to: [0, 0], material: 'glass' }]; }, 'walls.0.to', /distinct/],
+    ['wrong type', (s) => { s.gravity = 'down'; }, 'gravity', /expected/i],
+  ];
+  it.each(cases)('%s', (_label, mutate, path, message) => {
+    const scene = base();
+    mutate(scene);
+    const error = errorOf(load(scene));
+    expect(error.issues.map((i) => i.path)).toContain(path);
+    expect(error.message).toMatch(message);
+  });
+
+  it('a fixed dt above the critical one is refused, naming timeStep.dt and the limit', () => {
+    const scene = base();
+    scene.timeStep = { mode: 'fixed', dt: 0.01 };
+    const error = errorOf(load(scene));
+    expect(error.issues[0].path).toBe('timeStep.dt');
+    expect(error.message).toMatch(/exceeds the critical time step/);
+    // ... and runs with a warning when the scene asks for that.
+    scene.timeStep.aboveCritical = 'warn';
+    expect(new Simulation(parseScene(scene)).warnings[0]).toMatch(/exceeds the critical/);
+  });
+
+  it('more particles than the cap (1,000,000) is refused before anything is built', () => {
+    const scene = base();
+    scene.particles = [{ kind: 'hexagonal', material: 'glass', origin: [0, 0], rows: 1001, columns: 1000, radius: 0.01 }];
+    const error = errorOf(load(scene));
+    expect(error.issues[0].path).toBe('particles');
+    expect(error.message).toMatch(/1001000 particles: more than the cap/);
+  });
+
+  it('not JSON, or 1e999 in the text, gives a SceneError', () => {
+    expect(errorOf(() => parseSceneText('{"version": 1,')).message).toMatch(/not valid JSON/);
+    const text = JSON.stringify(base()).replace('"density":2500', '"density":1e999');
+    expect(errorOf(() => parseSceneText(text)).issues[0].path).toBe('materials.glass.density');
+  });
+
+  it('random placement that cannot fit is refused naming the group', () => {
+    const scene = base();
+    scene.particles = [{ kind: 'random', material: 'glass', count: 100, seed: 1, box: [0, 0, 0.05, 0.05], radius: [0.01, 0.01], maxAttempts: 200 }];
+    const error = errorOf(load(scene));
+    expect(error.issues[0].path).toBe('particles.0');
+    expect(error.message).toMatch(/could place only \d+ of 100/);
+  });
+});
+
+describe('defaults and the JSON Schema', () => {
+  it('a minimal scene gets the documented defaults', () => {
+    const scene = parseScene({
+      version: 1, name: 'min',
+      materials: { m: { density: 1000, normalStiffness: 1e5, shearStiffness: 1e5, friction: 0.3 } },
+      particles: [{ kind: 'list', material: 'm', discs: [{ x: 0, y: 0, radius: 0.1 }] }],
+    });
+    expect(scene.gravity).toEqual([0, -9.81]);
+    expect(scene.massModel).toBe('disc');
+    expect(scene.contactModel).toEqual({ normal: 'linear', tangential: 'none', damping: 'none', localDamping: 0 });
+    expect(scene.timeStep).toEqual({ mode: 'auto', fraction: 0.8, every: 10 });
+    expect(scene.materials.m.restitution).toBe(1);
+    expect(scene.neighbor.skin).toBe(0);
+  });
+
+  it('public/scene.schema.json is the schema generated from src/scenes/schema.ts (run npm run schema)', () => {
+    const committed = readFileSync(new URL('../public/scene.schema.json', import.meta.url), 'utf8');
+    expect(committed).toBe(sceneJsonSchema());
+  });
+
+  it('every scene in public/scenes loads', () => {
+    const dir = new URL('../public/scenes/', import.meta.url);
+    const files = readdirSync(dir).filter((f) => f.endsWith('.json'));
+    expect(files.length).toBeGreaterThan(0);
+    for (const f of files) {
+      expect(() => new Simulation(parseSceneText(readFileSync(new URL(f, dir), 'utf8')))).not.toThrow();
+    }
+  });
+});
