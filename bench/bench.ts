@@ -1,0 +1,70 @@
+/**
+ * `npm run bench`: particle-steps per second of the engine on a dense, settled, frictional bed (issue 2's speed
+ * bar: >= 6 million at 10,000 discs, one core), for 1,000, 10,000 and 100,000 discs, dt = 0.2 dt_crit, skin 0.2
+ * of the mean radius. Settled beds are cached in bench/.cache (the pour is not what is measured).
+ * Options: --sizes 1000,10000  --steps N  --skin F (fraction of the mean radius; 0 rebuilds every step).
+ */
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { parseScene } from '../src/scenes/load.ts';
+import type { SceneInput } from '../src/scenes/schema.ts';
+import { Simulation } from '../src/engine/simulation.ts';
+import { bedScene } from '../src/scenes/bed.ts';
+
+const args = process.argv.slice(2);
+const option = (name: string, fallback: string) => {
+  const k = args.indexOf(name);
+  return k >= 0 && args[k + 1] !== undefined ? args[k + 1] : fallback;
+};
+const sizes = option('--sizes', '1000,10000,100000').split(',').map(Number);
+const skinFraction = Number(option('--skin', '0.2'));
+const stepsOverride = option('--steps', '');
+const cacheDir = new URL('./.cache/', import.meta.url);
+
+interface SettledBed { scene: SceneInput; x: number[]; y: number[]; r: number[] }
+
+function settle(count: number): SettledBed {
+  const file = new URL(`bed-${count}.json`, cacheDir);
+  if (existsSync(file)) return JSON.parse(readFileSync(file, 'utf8')) as SettledBed;
+  const scene = bedScene({ count });
+  const sim = new Simulation(parseScene(scene), { ledger: false });
+  const t0 = performance.now();
+  let n = 0;
+  const max = 400_000;
+  for (; n < max; n++) {
+    const check = n % 50 === 0;
+    sim.step(null, false, check ? 1e-3 : 0);
+    if (check && n > 2000 && sim.ratio !== null && sim.ratio < 2e-3) break;
+  }
+  process.stderr.write(`settled ${count} discs in ${n} steps (${((performance.now() - t0) / 1000).toFixed(1)} s), ratio ${sim.ratio}\n`);
+  const d = sim.discs;
+  const bed = { scene, x: Array.from(d.posX), y: Array.from(d.posY), r: Array.from(d.radius) };
+  mkdirSync(cacheDir, { recursive: true });
+  writeFileSync(file, JSON.stringify(bed));
+  return bed;
+}
+
+function measurementScene(bed: SettledBed, skin: number): SceneInput {
+  const scene = structuredClone(bed.scene);
+  scene.particles = [{ kind: 'list', material: 'sand', discs: bed.x.map((x, i) => ({ x, y: bed.y[i], radius: bed.r[i] })) }];
+  scene.contactModel = { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0 };
+  scene.neighbor = { skin: skin * 0.001 };
+  scene.timeStep = { mode: 'auto', fraction: 0.2, every: 10 };
+  return scene;
+}
+
+console.log('engine speed on a dense settled frictional bed (Node, one core), dt = 0.2 dt_crit');
+console.log('discs      steps   contacts/disc   builds   wall s   particle-steps/s');
+for (const count of sizes) {
+  const bed = settle(count);
+  const sim = new Simulation(parseScene(measurementScene(bed, skinFraction)), { ledger: false });
+  const steps = stepsOverride ? Number(stepsOverride) : Math.max(200, Math.round(2e7 / count));
+  for (let n = 0; n < Math.min(200, steps); n++) sim.step(); // warm-up (JIT)
+  const builds0 = sim.neighbors.stats.builds;
+  const t0 = performance.now();
+  for (let n = 0; n < steps; n++) sim.step();
+  const seconds = (performance.now() - t0) / 1000;
+  const rate = (count * steps) / seconds;
+  console.log(
+    `${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${(sim.lastContacts / count).toFixed(2).padEnd(15)} ${String(sim.neighbors.stats.builds - builds0).padEnd(8)} ${seconds.toFixed(2).padEnd(8)} ${(rate / 1e6).toFixed(2)} M`,
+  );
+}

@@ -1,0 +1,126 @@
+"""TypeScript engine against the NumPy reference, from the same scene files.
+
+Few-body scenes must agree sample by sample to float64 round-off (relative 1e-10 of each field's scale over
+1,000 steps): the two codes implement physics.md and docs/model-decisions.md independently, and only the order of
+floating-point operations differs between them, which leaves differences of order 1e-16 per operation. A
+200-disc frictional pile is chaotic (round-off grows exponentially with collisions), so it must agree step by step
+over its first steps and afterwards only in its statistics.
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = Path(__file__).resolve().parent / "scenes"
+TSX = ROOT / "node_modules" / ".bin" / "tsx"
+
+FIELDS = ("x", "y", "angle", "vx", "vy", "spin")
+ENERGY = ("kinetic", "gravitational", "strain", "dashpot", "slip", "localDamping", "boundaryWork", "residual")
+
+
+def run_typescript(scene: Path, out: Path, steps: int | None = None) -> dict:
+    cmd = [str(TSX), str(ROOT / "src" / "cli" / "sim.ts"), str(scene), "--out", str(out)]
+    if steps is not None:
+        cmd += ["--steps", str(steps)]
+    subprocess.run(cmd, check=True, cwd=ROOT, capture_output=True, text=True)
+    return json.loads(out.read_text())
+
+
+def run_numpy(scene: Path, out: Path, steps: int | None = None) -> dict:
+    cmd = [sys.executable, "-m", "reference.sim", str(scene), "--out", str(out)]
+    if steps is not None:
+        cmd += ["--steps", str(steps)]
+    subprocess.run(cmd, check=True, cwd=ROOT, capture_output=True, text=True)
+    return json.loads(out.read_text())
+
+
+def relative_difference(a, b) -> float:
+    """max |a - b| over the largest |a| (a field's scale), 0 when both are zero."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    scale = max(np.max(np.abs(a)), np.max(np.abs(b)))
+    if scale == 0:
+        return 0.0
+    return float(np.max(np.abs(a - b)) / scale)
+
+
+def compare(ts: dict, py: dict, upto: int | None = None) -> dict[str, float]:
+    """Largest relative difference per field over the samples (up to step `upto`)."""
+    assert ts["particleCount"] == py["particleCount"]
+    assert ts["wallCount"] == py["wallCount"]
+    np.testing.assert_array_equal(ts["radius"], py["radius"])
+    assert [s["step"] for s in ts["samples"]] == [s["step"] for s in py["samples"]]
+    worst: dict[str, float] = {}
+    for a, b in zip(ts["samples"], py["samples"]):
+        if upto is not None and a["step"] > upto:
+            break
+        assert a["contacts"] == b["contacts"], f"step {a['step']}: {a['contacts']} contacts against {b['contacts']}"
+        for key in FIELDS + ("dt", "dtCritical", "time"):
+            worst[key] = max(worst.get(key, 0.0), relative_difference(a[key], b[key]))
+        for key in ENERGY:
+            worst["energy." + key] = max(worst.get("energy." + key, 0.0), relative_difference(a["energy"][key], b["energy"][key]))
+        if a["wallForces"]:
+            worst["wallForces"] = max(worst.get("wallForces", 0.0), relative_difference(a["wallForces"], b["wallForces"]))
+        if a["drivenForces"]:
+            worst["drivenForces"] = max(worst.get("drivenForces", 0.0), relative_difference(a["drivenForces"], b["drivenForces"]))
+    return worst
+
+
+FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster"]
+
+
+@pytest.mark.parametrize("name", FEW_BODY)
+def test_few_body_scenes_agree_to_round_off(name: str, tmp_path: Path) -> None:
+    scene = SCENES / f"{name}.json"
+    ts = run_typescript(scene, tmp_path / "ts.json")
+    py = run_numpy(scene, tmp_path / "py.json")
+    assert ts["summary"]["steps"] == py["summary"]["steps"] == 1000
+    worst = compare(ts, py)
+    print(name, json.dumps({k: f"{v:.2e}" for k, v in worst.items()}))
+    # The energy residual is itself a small difference of large terms: compare it on the scale of the energies.
+    worst.pop("energy.residual")
+    for key, value in worst.items():
+        assert value <= 1e-10, f"{name}: {key} differs by {value:.3e} (relative)"
+    scale = max(abs(s["energy"][k]) for s in ts["samples"] for k in ("kinetic", "dashpot", "gravitational"))
+    residual_abs = max(abs(a["energy"]["residual"] - b["energy"]["residual"]) for a, b in zip(ts["samples"], py["samples"]))
+    assert residual_abs <= 1e-10 * scale, f"{name}: energy residual differs by {residual_abs:.3e} J"
+
+
+def test_pile_agrees_step_by_step_then_in_statistics(tmp_path: Path) -> None:
+    scene = SCENES / "pile-200.json"
+    ts = run_typescript(scene, tmp_path / "ts.json")
+    py = run_numpy(scene, tmp_path / "py.json")
+    # Before the first collisions multiply round-off (the discs fall freely for ~0.1 s, 1,000 steps), step by step.
+    early = compare(ts, py, upto=400)
+    for key in FIELDS:
+        assert early[key] <= 1e-10, f"pile: {key} differs by {early[key]:.3e} in the first 400 steps"
+
+    def stats(trace: dict) -> dict[str, float]:
+        last = trace["samples"][-1]
+        r = np.asarray(trace["radius"])
+        y = np.asarray(last["y"])
+        return {
+            "kinetic": last["energy"]["kinetic"],
+            "floor": -last["wallForces"][0][1],
+            # packing fraction of the bed below its 90th-percentile top, within the box width
+            "packing": float(np.pi * np.sum(r[y < np.quantile(y, 0.9)] ** 2) / (0.2 * np.quantile(y, 0.9))),
+            "dissipated": last["energy"]["dashpot"] + last["energy"]["slip"],
+        }
+
+    a, b = stats(ts), stats(py)
+    print("pile statistics", a, b)
+    r = np.asarray(ts["radius"])
+    weight = float(np.sum(2650 * np.pi * r**2) * 9.81)
+    # After 6,000 steps the pile has landed: both floors carry most of the weight (the side walls the rest), within
+    # 5 % of each other; the packing fractions agree within 0.02; the dissipated energies within 5 %.
+    assert abs(a["floor"] - b["floor"]) < 0.05 * weight
+    assert abs(a["packing"] - b["packing"]) < 0.02
+    assert abs(a["dissipated"] - b["dissipated"]) < 0.05 * max(a["dissipated"], b["dissipated"])
+    # kinetic energy has decayed by orders of magnitude in both, from ~20 J released
+    assert a["kinetic"] < 1e-2 and b["kinetic"] < 1e-2
