@@ -223,4 +223,5 @@ def sum_per_disc(count: int, contacts: Contacts, value_i: np.ndarray, value_j: n
     p = contacts.pair_count
     index = np.concatenate([np.stack([contacts.i[:p], contacts.j[:p]], axis=1).reshape(-1), contacts.i[p:]])
     value = np.concatenate([np.stack([value_i[:p], value_j[:p]], axis=1).reshape(-1), value_i[p:]])
-    return np.bincount(index, weights=value, minlength=count)[:count]
+    # bincount returns int64 for empty input: force float64, or a lone disc's stiffness is truncated later.
+    return np.bincount(index, weights=value, minlength=count)[:count].astype(np.float64)

@@ -23,7 +23,7 @@ from .timestep import critical_time_step
 MAX_PARTICLES = 1_000_000
 MAX_WALLS = 10_000
 MAX_RUN_STEPS = 1_000_000_000
-MATERIAL_NAME = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
+MATERIAL_NAME = re.compile(r"[A-Za-z0-9_-]{1,64}")
 
 
 class SceneError(ValueError):
@@ -347,7 +347,7 @@ def validate_scene(raw: Any) -> dict:
         _fail("materials", "must have at least one material")
     materials = {}
     for name, material in materials_raw.items():
-        if not MATERIAL_NAME.match(name):
+        if not MATERIAL_NAME.fullmatch(name):
             _fail(_join("materials", name), "name must be 1-64 characters of [A-Za-z0-9_-]")
         materials[name] = _material(material, _join("materials", name))
     spec["materials"] = materials

@@ -208,7 +208,8 @@ export class Simulation {
       }
     }
     if (wantRatio) {
-      this.ratio = totals.contacts > 0 && discs.freeCount > 0
+      // Undefined (null) without contacts, free discs or any contact force: never NaN or Infinity.
+      this.ratio = totals.contacts > 0 && discs.freeCount > 0 && totals.forceMagnitude > 0
         ? motion.unbalanced / discs.freeCount / (totals.forceMagnitude / totals.contacts)
         : null;
     }

@@ -52,7 +52,7 @@ const groupMotion = {
 const listGroup = z.strictObject({
   kind: z.literal('list'),
   material: name,
-  discs: z.array(discSchema).min(1).max(MAX_PARTICLES),
+  discs: z.array(discSchema).max(MAX_PARTICLES),
 });
 
 const randomGroup = z.strictObject({

@@ -41,9 +41,11 @@ def run_numpy(scene: Path, out: Path, steps: int | None = None) -> dict:
 
 
 def relative_difference(a, b) -> float:
-    """max |a - b| over the largest |a| (a field's scale), 0 when both are zero."""
+    """max |a - b| over the largest |a| or |b| (the field's scale over the compared samples); 0 when all zero."""
     a = np.asarray(a, dtype=float)
     b = np.asarray(b, dtype=float)
+    if a.size == 0:
+        return 0.0
     scale = max(np.max(np.abs(a)), np.max(np.abs(b)))
     if scale == 0:
         return 0.0
@@ -51,24 +53,23 @@ def relative_difference(a, b) -> float:
 
 
 def compare(ts: dict, py: dict, upto: int | None = None) -> dict[str, float]:
-    """Largest relative difference per field over the samples (up to step `upto`)."""
+    """Largest difference per field over the samples (up to step `upto`), relative to the field's scale over
+    those samples (a per-sample scale would call 1e-18 against 1e-16 a 1 % error in an angle just starting)."""
     assert ts["particleCount"] == py["particleCount"]
     assert ts["wallCount"] == py["wallCount"]
     np.testing.assert_array_equal(ts["radius"], py["radius"])
     assert [s["step"] for s in ts["samples"]] == [s["step"] for s in py["samples"]]
-    worst: dict[str, float] = {}
-    for a, b in zip(ts["samples"], py["samples"]):
-        if upto is not None and a["step"] > upto:
-            break
+    pairs = [(a, b) for a, b in zip(ts["samples"], py["samples"]) if upto is None or a["step"] <= upto]
+    for a, b in pairs:
         assert a["contacts"] == b["contacts"], f"step {a['step']}: {a['contacts']} contacts against {b['contacts']}"
-        for key in FIELDS + ("dt", "dtCritical", "time"):
-            worst[key] = max(worst.get(key, 0.0), relative_difference(a[key], b[key]))
-        for key in ENERGY:
-            worst["energy." + key] = max(worst.get("energy." + key, 0.0), relative_difference(a["energy"][key], b["energy"][key]))
-        if a["wallForces"]:
-            worst["wallForces"] = max(worst.get("wallForces", 0.0), relative_difference(a["wallForces"], b["wallForces"]))
-        if a["drivenForces"]:
-            worst["drivenForces"] = max(worst.get("drivenForces", 0.0), relative_difference(a["drivenForces"], b["drivenForces"]))
+    worst: dict[str, float] = {}
+    for key in FIELDS + ("dt", "dtCritical", "time"):
+        worst[key] = relative_difference([a[key] for a, _ in pairs], [b[key] for _, b in pairs])
+    for key in ENERGY:
+        worst["energy." + key] = relative_difference([a["energy"][key] for a, _ in pairs], [b["energy"][key] for _, b in pairs])
+    for key in ("wallForces", "drivenForces"):
+        if pairs and pairs[0][0][key]:
+            worst[key] = relative_difference([a[key] for a, _ in pairs], [b[key] for _, b in pairs])
     return worst
 
 
@@ -96,7 +97,7 @@ def test_pile_agrees_step_by_step_then_in_statistics(tmp_path: Path) -> None:
     scene = SCENES / "pile-200.json"
     ts = run_typescript(scene, tmp_path / "ts.json")
     py = run_numpy(scene, tmp_path / "py.json")
-    # Before the first collisions multiply round-off (the discs fall freely for ~0.1 s, 1,000 steps), step by step.
+    # Over the first 400 steps (the first collisions, before they multiply round-off), step by step.
     early = compare(ts, py, upto=400)
     for key in FIELDS:
         assert early[key] <= 1e-10, f"pile: {key} differs by {early[key]:.3e} in the first 400 steps"

@@ -1,26 +1,7 @@
-"""Shared helpers for the NumPy reference tests: the repo root on sys.path and a small scene builder."""
-from __future__ import annotations
-
-import copy
+"""pytest setup for the NumPy reference tests: the repo root and this folder on sys.path."""
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-SCENES = Path(__file__).resolve().parent / "scenes"
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
-GLASS = {"density": 2500, "normalStiffness": 1e6, "shearStiffness": 5e5, "friction": 0.5, "restitution": 1}
-
-
-def make_scene(**overrides) -> dict:
-    """A valid minimal scene dict (one free disc, no gravity), with top-level keys replaced by `overrides`."""
-    scene = {
-        "version": 1,
-        "name": "test",
-        "gravity": [0, 0],
-        "materials": {"glass": copy.deepcopy(GLASS)},
-        "particles": [{"kind": "list", "material": "glass", "discs": [{"x": 0, "y": 0, "radius": 0.01}]}],
-    }
-    scene.update(copy.deepcopy(overrides))
-    return scene
+for folder in (Path(__file__).resolve().parents[2], Path(__file__).resolve().parent):
+    if str(folder) not in sys.path:
+        sys.path.insert(0, str(folder))

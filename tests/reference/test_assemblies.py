@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from conftest import make_scene
+from ref_helpers import make_scene
 from reference.rng import mulberry32_sequence
 from reference.scene import load_scene
 

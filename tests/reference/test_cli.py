@@ -3,7 +3,7 @@ import json
 import subprocess
 import sys
 
-from conftest import ROOT, SCENES, make_scene
+from ref_helpers import ROOT, SCENES, make_scene
 
 
 def run_cli(*args):

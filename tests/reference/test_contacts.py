@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from conftest import make_scene
+from ref_helpers import make_scene
 from reference.contacts import (candidate_pairs_brute_force, candidate_pairs_cell_grid, find_contacts,
                                 find_disc_pairs, find_disc_wall_contacts)
 from reference.scene import load_scene

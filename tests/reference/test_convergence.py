@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from conftest import GLASS, make_scene
+from ref_helpers import GLASS, make_scene
 from reference.run import run_scene
 from reference.scene import load_scene
 from reference.step import contact_forces, initial_state, step

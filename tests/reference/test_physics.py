@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import GLASS, make_scene
+from ref_helpers import GLASS, make_scene
 from reference.run import run_scene
 from reference.scene import load_scene
 from reference.step import initial_state, step
@@ -266,7 +266,7 @@ def test_ratio_undefined_without_contact():
 
 def test_determinism_bit_identical(tmp_path):
     # same input, same output: run the 200-disc pile twice and compare every array bit for bit
-    from conftest import SCENES
+    from ref_helpers import SCENES
     scene = load_scene(SCENES / "pile-200.json")
     a = run_scene(scene, steps=150, every=50)
     b = run_scene(load_scene(SCENES / "pile-200.json"), steps=150, every=50)
@@ -276,3 +276,16 @@ def test_determinism_bit_identical(tmp_path):
         assert sa.spin.tobytes() == sb.spin.tobytes()
         assert sa.ledger == sb.ledger
     assert a.final_state.history.pair_shear.tobytes() == b.final_state.history.pair_shear.tobytes()
+
+
+def test_critical_time_step_lone_disc_against_a_wall_with_non_integer_series_stiffness():
+    # Regression (found by the TypeScript cross-check): with no contact anywhere the per-disc stiffness sums were
+    # int64 and a lone disc's best stiffness was truncated. Series(2e5, 2e6) = 181818.18..., series(1e5, 1e6) =
+    # 90909.09...: k_tran = 272727.27... N/m, dt_crit = sqrt(m/k_tran) to round-off (1e-13 relative).
+    sand = {"density": 2650, "normalStiffness": 2e5, "shearStiffness": 1e5, "friction": 0.3}
+    steel = {"density": 7800, "normalStiffness": 2e6, "shearStiffness": 1e6, "friction": 0.5}
+    scene = load_scene(make_scene(materials={"glass": sand, "steel": steel}, contactModel={"tangential": "coulomb"},
+                                  walls=[{"from": [5, 5], "to": [6, 5], "material": "steel"}]))
+    m = 2650 * math.pi * 1e-4
+    k_tran = 2e5 * 2e6 / 2.2e6 + 1e5 * 1e6 / 1.1e6
+    assert abs(scene.dt_critical0 - math.sqrt(m / k_tran)) < 1e-13 * scene.dt_critical0

@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from conftest import make_scene
+from ref_helpers import make_scene
 from reference.scene import SceneError, load_scene, parse_scene_text, validate_scene
 
 
@@ -168,6 +168,6 @@ def test_defaults_are_applied():
 
 
 def test_scene_files_in_tests_are_valid():
-    from conftest import SCENES
+    from ref_helpers import SCENES
     for path in sorted(SCENES.glob("*.json")):
         load_scene(path)

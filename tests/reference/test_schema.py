@@ -1,0 +1,21 @@
+"""If the engine's JSON Schema (public/scene.schema.json) exists, the reference's test scenes must satisfy it.
+
+The reference's own validation (scene.py) does not depend on the schema; this only cross-checks the two readings.
+"""
+import json
+
+import pytest
+
+from ref_helpers import ROOT, SCENES
+
+SCHEMA = ROOT / "public" / "scene.schema.json"
+
+
+@pytest.mark.skipif(not SCHEMA.exists(), reason="public/scene.schema.json not written yet")
+def test_reference_scenes_satisfy_the_schema():
+    jsonschema = pytest.importorskip("jsonschema")
+    schema = json.loads(SCHEMA.read_text())
+    validator = jsonschema.validators.validator_for(schema)(schema)
+    for path in sorted(SCENES.glob("*.json")):
+        errors = sorted(validator.iter_errors(json.loads(path.read_text())), key=str)
+        assert not errors, f"{path.name}: {errors[0].message}"
