@@ -19,18 +19,18 @@ interface Measured {
   expected: ReturnType<typeof springDashpotImpact>;
 }
 
-function pairImpact(e: number, fraction: number): Measured {
-  const sim = simulate(headOnPair({ restitution: e, fraction, speed: 1 }));
+function pairImpact(e: number, fraction: number, clipped = true): Measured {
+  const sim = simulate(headOnPair({ restitution: e, fraction, speed: 1 }), { allowPull: !clipped });
   const { contactStart, contactEnd } = runThroughImpact(sim);
   const m = sim.discs.mass[0] / 2; // effective mass of two equal discs
-  const expected = springDashpotImpact(m, K, dampingRatioFromRestitution(e), 2, true);
+  const expected = springDashpotImpact(m, K, dampingRatioFromRestitution(e), 2, clipped);
   return { restitution: (sim.discs.velX[1] - sim.discs.velX[0]) / 2, duration: contactEnd - contactStart, dt: sim.dt, omega: Math.sqrt(K / m), expected };
 }
 
-function wallImpact(e: number, fraction: number): Measured {
-  const sim = simulate(discOnFloor({ restitution: e, fraction, speed: 1 }));
+function wallImpact(e: number, fraction: number, clipped = true): Measured {
+  const sim = simulate(discOnFloor({ restitution: e, fraction, speed: 1 }), { allowPull: !clipped });
   const { contactStart, contactEnd } = runThroughImpact(sim);
-  const expected = springDashpotImpact(sim.discs.mass[0], K, dampingRatioFromRestitution(e), 1, true);
+  const expected = springDashpotImpact(sim.discs.mass[0], K, dampingRatioFromRestitution(e), 1, clipped);
   const omega = Math.sqrt(K / sim.discs.mass[0]);
   return { restitution: sim.discs.velY[0] / 1, duration: contactEnd - contactStart, dt: sim.dt, omega, expected };
 }
@@ -72,6 +72,21 @@ describe.each([
     // the restitution by beta w0 dt (1 + e), with c/m = 2 beta w0.
     const beta = dampingRatioFromRestitution(e);
     runs.forEach((r, k) => expect(errors[k]).toBeLessThan(beta * r.omega * r.dt * (1 + e)));
+  });
+
+  it.each([0.8, 0.5, 0.2])('e = %s without the clip (the contact may pull): restitution e, within an O(dt) bound', (e) => {
+    const runs = FRACTIONS.map((f) => impact(e, f, false));
+    for (const r of runs) {
+      expect(r.expected.restitution).toBeCloseTo(e, 12);
+      expect(Math.abs(r.duration - r.expected.overlapDuration)).toBeLessThanOrEqual(2 * r.dt);
+    }
+    const errors = runs.map((r) => Math.abs(r.restitution - e));
+    // No clean slope here: at the end of an unclipped contact the force is the dashpot's pull c v_exit, a jump
+    // that the last step catches at a fraction of dt that varies irregularly with dt. The error is bounded by
+    // the lag bound above plus one step of that pull, c v_exit dt / m = 2 beta w0 dt e: O(dt) with a
+    // phase-dependent constant, so each run is held to the bound instead of a fitted order.
+    const beta = dampingRatioFromRestitution(e);
+    runs.forEach((r, k) => expect(errors[k]).toBeLessThan(beta * r.omega * r.dt * (1 + 3 * e)));
   });
 });
 

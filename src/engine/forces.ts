@@ -22,6 +22,9 @@ import type { WallState } from './walls.ts';
 export interface ModelFlags {
   shear: boolean;
   viscous: boolean;
+  /** Lets unbonded contacts pull (no clip at F_n = 0). Not a scene option: only tests that measure the unclipped
+   * spring-dashpot of physics.md's restitution check use it. */
+  pull: boolean;
 }
 
 /** Sums of one step's contact pass; reset by the caller. */
@@ -61,6 +64,7 @@ export function discDiscForces(
   const m = table.count;
   const hasShear = flags.shear;
   const viscous = flags.viscous;
+  const pull = flags.pull;
   let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
 
   for (let i = 0; i < count; i++) {
@@ -105,7 +109,7 @@ export function discDiscForces(
         effectiveMass = 1 / (invMass[i] + invMass[j]);
         cn = dashpotCoefficient(betaTable[p], kn, effectiveMass);
       }
-      const fn = linearNormalForce(kn, delta, cn, vn);
+      const fn = pull ? kn * delta - cn * vn : linearNormalForce(kn, delta, cn, vn);
       let fs = 0;
       if (hasShear) {
         const ks = ksTable[p];
@@ -168,6 +172,7 @@ export function discWallForces(
   const m = table.count;
   const hasShear = flags.shear;
   const viscous = flags.viscous;
+  const pull = flags.pull;
   const { startX, startY, endX, endY, pivotX, pivotY, velX: wallVX, velY: wallVY, spin, material: wallMaterial } = walls;
   const wallFX = walls.forceX, wallFY = walls.forceY, wallMoment = walls.moment;
   let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
@@ -217,7 +222,7 @@ export function discWallForces(
       const kn = kTable[p];
       let cn = 0;
       if (viscous) cn = dashpotCoefficient(betaTable[p], kn, mass[i]);
-      const fn = linearNormalForce(kn, delta, cn, vn);
+      const fn = pull ? kn * delta - cn * vn : linearNormalForce(kn, delta, cn, vn);
       let fs = 0;
       if (hasShear) {
         const ks = ksTable[p];

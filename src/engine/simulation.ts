@@ -56,6 +56,8 @@ export interface SampleRequest {
 export interface SimulationOptions {
   /** Keep the energy ledger (costs a few flops per contact). Default: the scene's record.energy. */
   ledger?: boolean;
+  /** Tests only: unbonded contacts may pull (the unclipped spring-dashpot). */
+  allowPull?: boolean;
 }
 
 export class Simulation {
@@ -100,7 +102,7 @@ export class Simulation {
     this.discs = new DiscState(built.discs, this.materials.density, scene.massModel, scene.thickness);
     this.walls = new WallState(scene.walls, built.wallMaterial);
     const model = scene.contactModel;
-    this.flags = { shear: model.tangential === 'coulomb', viscous: model.damping === 'viscous' };
+    this.flags = { shear: model.tangential === 'coulomb', viscous: model.damping === 'viscous', pull: options.allowPull ?? false };
     this.localDamping = model.localDamping;
     this.gravityX = scene.gravity[0];
     this.gravityY = scene.gravity[1];

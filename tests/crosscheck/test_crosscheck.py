@@ -125,3 +125,18 @@ def test_pile_agrees_step_by_step_then_in_statistics(tmp_path: Path) -> None:
     assert abs(a["dissipated"] - b["dissipated"]) < 0.05 * max(a["dissipated"], b["dissipated"])
     # kinetic energy has decayed by orders of magnitude in both, from ~20 J released
     assert a["kinetic"] < 1e-2 and b["kinetic"] < 1e-2
+
+    def decay(trace: dict) -> tuple[float, float, float]:
+        ke = np.array([s["energy"]["kinetic"] for s in trace["samples"]])
+        time = np.array([s["time"] for s in trace["samples"]])
+        peak = int(np.argmax(ke))
+        below = peak + int(np.nonzero(ke[peak:] < 0.01 * ke[peak])[0][0])
+        late = np.log10(ke[len(ke) // 2:])
+        return ke[peak], time[below], float(np.mean(late))
+
+    (peak_a, t_a, late_a), (peak_b, t_b, late_b) = decay(ts), decay(py)
+    # The kinetic energy decay: the same peak (the impact of the first discs, before chaos: 1e-6), the same time
+    # to fall to 1 % of it (within 5 %), and the same late level on average (within half a decade).
+    assert abs(peak_a - peak_b) < 1e-6 * peak_a
+    assert abs(t_a - t_b) < 0.05 * t_a
+    assert abs(late_a - late_b) < 0.5

@@ -1,10 +1,10 @@
 /** Small helpers for the physics tests: build a simulation from a scene object, step until a condition. */
 import { parseScene } from '../../src/scenes/load.ts';
 import type { SceneInput } from '../../src/scenes/schema.ts';
-import { Simulation } from '../../src/engine/simulation.ts';
+import { Simulation, type SimulationOptions } from '../../src/engine/simulation.ts';
 
-export function simulate(scene: SceneInput): Simulation {
-  return new Simulation(parseScene(scene));
+export function simulate(scene: SceneInput, options: SimulationOptions = {}): Simulation {
+  return new Simulation(parseScene(scene), options);
 }
 
 export interface ImpactRecord {
