@@ -1,14 +1,16 @@
 /**
  * `npm run bench`: particle-steps per second of the engine on a dense, settled, frictional bed (issue 2's speed
  * bar: >= 6 million at 10,000 discs, one core), for 1,000, 10,000 and 100,000 discs, dt = 0.2 dt_crit, skin 0.2
- * of the mean radius. Settled beds are cached in bench/.cache (the pour is not what is measured).
+ * of the mean radius. Settled beds are cached in bench/.cache (the pour is not what is measured); beds above
+ * 10,000 discs are tiles of the settled 10,000-disc bed side by side (a pour of 100,000 takes hours), so they
+ * stay as deep and as dense, only wider.
  * Options: --sizes 1000,10000  --steps N  --skin F (fraction of the mean radius; 0 rebuilds every step).
  */
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { parseScene } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
-import { bedScene } from '../src/scenes/bed.ts';
+import { bedScene, bedWidth } from '../src/scenes/bed.ts';
 
 const args = process.argv.slice(2);
 const option = (name: string, fallback: string) => {
@@ -22,7 +24,32 @@ const cacheDir = new URL('./.cache/', import.meta.url);
 
 interface SettledBed { scene: SceneInput; x: number[]; y: number[]; r: number[] }
 
+const TILE = 10_000;
+
+function tiled(count: number): SettledBed {
+  const tile = settle(TILE);
+  const copies = Math.ceil(count / TILE);
+  const width = bedWidth(TILE, 0.001);
+  const x: number[] = [], y: number[] = [], r: number[] = [];
+  for (let c = 0; c < copies; c++) {
+    for (let i = 0; i < TILE && x.length < count; i++) {
+      x.push(tile.x[i] + c * width);
+      y.push(tile.y[i]);
+      r.push(tile.r[i]);
+    }
+  }
+  const scene = structuredClone(tile.scene);
+  const total = copies * width;
+  const walls = scene.walls!;
+  walls[0].to = [total, 0];
+  walls[2].from = [total, 0];
+  walls[2].to = [total, walls[2].to[1]];
+  scene.name = `bed-${count}`;
+  return { scene, x, y, r };
+}
+
 function settle(count: number): SettledBed {
+  if (count > TILE) return tiled(count);
   const file = new URL(`bed-${count}.json`, cacheDir);
   if (existsSync(file)) return JSON.parse(readFileSync(file, 'utf8')) as SettledBed;
   const scene = bedScene({ count });

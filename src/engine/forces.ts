@@ -9,6 +9,9 @@
  * -a_k F_s (the general cross(x_c - x_k, F_k) of eq. 36 written out for this geometry).
  *
  * The loop allocates nothing and branches only on the scene's model flags, which are constant in a run.
+ * The disc-disc and disc-wall loops repeat the law block on purpose: a shared law function (tried, with the
+ * slot's results passed back through the pair arrays) cost 15 to 25 % of the benchmark's speed (9.5 -> 7.3 M
+ * particle-steps/s at 1,000 discs, 8.7 -> 6.6 M at 10,000), since V8 does not inline a body that size.
  */
 import { coulombCap, shearTrial } from '../laws/tangential-coulomb.ts';
 import { linearNormalForce } from '../laws/normal-linear.ts';
