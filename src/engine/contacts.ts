@@ -186,13 +186,7 @@ export class NeighborSearch {
     this.spareWallPairs = t;
     this.refX.set(this.discs.posX);
     this.refY.set(this.discs.posY);
-    const w = this.walls;
-    for (let k = 0; k < w.count; k++) {
-      this.wallRef[4 * k] = w.startX[k];
-      this.wallRef[4 * k + 1] = w.startY[k];
-      this.wallRef[4 * k + 2] = w.endX[k];
-      this.wallRef[4 * k + 3] = w.endY[k];
-    }
+    this.walls.copyEndpoints(this.wallRef);
     this.built = true;
     this.stats.builds++;
   }

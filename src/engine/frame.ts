@@ -59,11 +59,6 @@ export function fillFrame(sim: Simulation, out: FrameArrays): { contacts: number
       if (f > maxForce) maxForce = f;
     }
   }
-  for (let k = 0; k < w.count; k++) {
-    out.walls[4 * k] = w.startX[k];
-    out.walls[4 * k + 1] = w.startY[k];
-    out.walls[4 * k + 2] = w.endX[k];
-    out.walls[4 * k + 3] = w.endY[k];
-  }
+  w.copyEndpoints(out.walls);
   return { contacts: c, maxNormalForce: maxForce };
 }

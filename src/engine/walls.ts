@@ -51,6 +51,16 @@ export class WallState {
     this.moveTo(0);
   }
 
+  /** Writes the current end points, stride 4 (x1, y1, x2, y2), into `out`. */
+  copyEndpoints(out: Float64Array | Float32Array): void {
+    for (let k = 0; k < this.count; k++) {
+      out[4 * k] = this.startX[k];
+      out[4 * k + 1] = this.startY[k];
+      out[4 * k + 2] = this.endX[k];
+      out[4 * k + 3] = this.endY[k];
+    }
+  }
+
   /** Places every wall at its geometry at time t (s). */
   moveTo(time: number): void {
     for (let k = 0; k < this.count; k++) {
