@@ -138,6 +138,11 @@ export class NeighborSearch {
     this.wallRef = new Float64Array(4 * walls.count);
   }
 
+  /** Forces a rebuild at the next update (a disc changed between free and driven). */
+  invalidate(): void {
+    this.built = false;
+  }
+
   /** Rebuilds the candidate lists if the half-skin rule asks for it (always with skin 0). */
   update(): boolean {
     if (this.built && this.skin > 0 && !this.movedTooFar()) {

@@ -30,7 +30,7 @@ export class DiscState {
   /** MOTION_FREE, MOTION_FIXED or MOTION_PRESCRIBED. */
   readonly motion: Uint8Array;
   readonly largestRadius: number;
-  readonly freeCount: number;
+  freeCount: number;
 
   constructor(spec: DiscSpec, densities: ArrayLike<number>, massModel: MassModel, thickness: number) {
     const n = spec.count;
@@ -70,5 +70,15 @@ export class DiscState {
     }
     this.largestRadius = rmax;
     this.freeCount = free;
+  }
+
+  /** Changes how disc i moves (MOTION_FREE, MOTION_FIXED or MOTION_PRESCRIBED), between steps. */
+  setMotion(i: number, motion: number): void {
+    const wasFree = this.motion[i] === MOTION_FREE;
+    this.motion[i] = motion;
+    const free = motion === MOTION_FREE;
+    this.invMass[i] = free ? 1 / this.mass[i] : 0;
+    this.invInertia[i] = free ? 1 / this.inertia[i] : 0;
+    if (wasFree !== free) this.freeCount += free ? 1 : -1;
   }
 }

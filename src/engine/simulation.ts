@@ -4,9 +4,9 @@
  * positions -> walls -> next time step. Pure engine: no DOM, no timers, no clock; runs unchanged in the worker,
  * in vitest and in the Node CLI.
  */
-import { buildScene } from '../scenes/build.ts';
+import { buildScene, MOTION_FIXED, MOTION_PRESCRIBED } from '../scenes/build.ts';
 import { SceneError } from '../scenes/load.ts';
-import type { Scene } from '../scenes/schema.ts';
+import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { NeighborSearch } from './contacts.ts';
 import { DiscState } from './discs.ts';
 import { discDiscForces, discWallForces, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
@@ -53,6 +53,14 @@ export interface SampleRequest {
   walls: boolean;
 }
 
+/** What `setParameters` may change while a scene runs. */
+export interface ParameterChange {
+  materials?: Record<string, Partial<Material>>;
+  gravity?: [number, number];
+  localDamping?: number;
+  fraction?: number;
+}
+
 export interface SimulationOptions {
   /** Keep the energy ledger (costs a few flops per contact). Default: the scene's record.energy. */
   ledger?: boolean;
@@ -64,15 +72,15 @@ export class Simulation {
   readonly scene: Scene;
   readonly discs: DiscState;
   readonly walls: WallState;
-  readonly materials: MaterialTable;
+  materials: MaterialTable;
   readonly neighbors: NeighborSearch;
   readonly flags: ModelFlags;
-  readonly gravityX: number;
-  readonly gravityY: number;
-  readonly localDamping: number;
+  gravityX: number;
+  gravityY: number;
+  localDamping: number;
   readonly ledgerOn: boolean;
   readonly warnings: string[] = [];
-  readonly drivenIds: Int32Array;
+  drivenIds: Int32Array;
 
   time = 0;
   stepIndex = 0;
@@ -81,7 +89,11 @@ export class Simulation {
   /** The mean unbalanced force ratio of the last step that computed it; null when undefined (no contacts). */
   ratio: number | null = null;
 
-  private readonly critical: CriticalStep;
+  private critical: CriticalStep;
+  private materialList: Material[];
+  private readonly materialNames: string[];
+  private fraction: number;
+  private readonly initialMotion: Uint8Array;
   private readonly contactTotals: ContactTotals = { contacts: 0, forceMagnitude: 0, dashpotWork: 0, slipWork: 0, strainEnergy: 0 };
   private readonly motionTotals: MotionTotals = { kinetic: 0, gravitational: 0, localDampingWork: 0, drivenWork: 0, unbalanced: 0 };
   private readonly oldVelX: Float64Array;
@@ -98,7 +110,9 @@ export class Simulation {
   constructor(scene: Scene, options: SimulationOptions = {}) {
     this.scene = scene;
     const built = buildScene(scene);
-    this.materials = new MaterialTable(built.materials);
+    this.materialList = built.materials.map((m) => ({ ...m }));
+    this.materialNames = built.materialNames;
+    this.materials = new MaterialTable(this.materialList);
     this.discs = new DiscState(built.discs, this.materials.density, scene.massModel, scene.thickness);
     this.walls = new WallState(scene.walls, built.wallMaterial);
     const model = scene.contactModel;
@@ -116,11 +130,13 @@ export class Simulation {
     const ids: number[] = [];
     for (let i = 0; i < n; i++) if (this.discs.motion[i] !== 0) ids.push(i);
     this.drivenIds = Int32Array.from(ids);
+    this.initialMotion = Uint8Array.from(this.discs.motion);
 
     this.neighbors.rebuild();
     this.markInitialContacts();
     this.dtCritical = this.estimateCritical();
     const step = scene.timeStep;
+    this.fraction = step.mode === 'auto' ? step.fraction : 1;
     if (step.mode === 'auto') {
       if (!Number.isFinite(this.dtCritical)) throw SceneError.at('timeStep', 'an automatic time step needs at least one free disc');
       this.dt = step.fraction * this.dtCritical;
@@ -249,9 +265,89 @@ export class Simulation {
     const ts = this.scene.timeStep;
     if (ts.mode === 'auto' && this.stepIndex % ts.every === 0) {
       this.dtCritical = this.estimateCritical();
-      this.dt = ts.fraction * this.dtCritical;
+      this.dt = this.fraction * this.dtCritical;
     }
     return result;
+  }
+
+  /**
+   * Changes parameters of the running scene between steps, keeping its state (the page's live controls).
+   * Everything is validated first: on a bad value a SceneError names the field and nothing changes.
+   * A change of stiffness re-estimates dt_crit at once (auto mode); a fixed dt that the change makes
+   * unstable is refused like a scene file's.
+   */
+  setParameters(change: ParameterChange): void {
+    const issues: { path: string; message: string }[] = [];
+    const next = this.materialList.map((m) => ({ ...m }));
+    for (const [name, partial] of Object.entries(change.materials ?? {})) {
+      const index = this.materialNames.indexOf(name);
+      if (index < 0) { issues.push({ path: `materials.${name}`, message: `unknown material "${name}"` }); continue; }
+      const merged = materialSchema.safeParse({ ...next[index], ...partial });
+      if (!merged.success) {
+        for (const issue of merged.error.issues) issues.push({ path: ['materials', name, ...issue.path].join('.'), message: issue.message });
+      } else next[index] = merged.data;
+    }
+    const finite = (v: unknown) => typeof v === 'number' && Number.isFinite(v);
+    if (change.gravity !== undefined && !(Array.isArray(change.gravity) && change.gravity.length === 2 && change.gravity.every(finite))) {
+      issues.push({ path: 'gravity', message: 'expected two finite numbers (m/s^2)' });
+    }
+    if (change.localDamping !== undefined && !(finite(change.localDamping) && change.localDamping >= 0 && change.localDamping < 1)) {
+      issues.push({ path: 'contactModel.localDamping', message: 'expected a number in [0, 1)' });
+    }
+    if (change.fraction !== undefined) {
+      if (this.scene.timeStep.mode !== 'auto') issues.push({ path: 'timeStep.fraction', message: 'the scene has a fixed time step' });
+      else if (!(finite(change.fraction) && change.fraction > 0 && change.fraction <= 1)) issues.push({ path: 'timeStep.fraction', message: 'expected a number in (0, 1]' });
+    }
+    if (issues.length > 0) throw new SceneError(issues);
+    const table = new MaterialTable(next);
+    const critical = new CriticalStep(this.discs, this.walls, table, this.flags.shear);
+    const dtCritical = critical.estimate(this.discs, this.neighbors.discPairs, this.neighbors.wallPairs, this.walls);
+    if (this.scene.timeStep.mode === 'fixed' && this.dt > dtCritical) {
+      throw SceneError.at('materials', `with these stiffnesses the critical time step is ${dtCritical} s, below the scene's fixed dt ${this.dt} s`);
+    }
+    this.materialList = next;
+    this.materials = table;
+    this.critical = critical;
+    this.dtCritical = dtCritical;
+    if (change.gravity) { this.gravityX = change.gravity[0]; this.gravityY = change.gravity[1]; }
+    if (change.localDamping !== undefined) this.localDamping = change.localDamping;
+    if (change.fraction !== undefined) this.fraction = change.fraction;
+    if (this.scene.timeStep.mode === 'auto') this.dt = this.fraction * dtCritical;
+  }
+
+  /** The current parameters (what setParameters changes). */
+  parameters(): { materials: Record<string, Material>; gravity: [number, number]; localDamping: number; fraction: number | null } {
+    return {
+      materials: Object.fromEntries(this.materialNames.map((n, i) => [n, { ...this.materialList[i] }])),
+      gravity: [this.gravityX, this.gravityY],
+      localDamping: this.localDamping,
+      fraction: this.scene.timeStep.mode === 'auto' ? this.fraction : null,
+    };
+  }
+
+  /**
+   * Drives disc i at a velocity (m/s) from now on (the page's mouse drag), or frees it again (`null`). A driven
+   * disc moves as told, has infinite mass in its contacts, and the work it does is booked as boundary work.
+   */
+  drive(i: number, velocity: [number, number] | null): void {
+    if (!Number.isInteger(i) || i < 0 || i >= this.discs.count) throw new RangeError(`no disc ${i}`);
+    const d = this.discs;
+    if (velocity !== null && !(Number.isFinite(velocity[0]) && Number.isFinite(velocity[1]))) throw new RangeError('the velocity must be finite');
+    const wasFree = d.motion[i] === 0;
+    if (velocity === null) {
+      if (this.initialMotion[i] !== 0 || wasFree) return;
+      d.setMotion(i, 0);
+    } else {
+      if (this.initialMotion[i] === MOTION_FIXED) return; // a fixed disc stays fixed
+      d.setMotion(i, MOTION_PRESCRIBED);
+      d.velX[i] = velocity[0];
+      d.velY[i] = velocity[1];
+      d.angVel[i] = 0;
+    }
+    const ids: number[] = [];
+    for (let k = 0; k < d.count; k++) if (d.motion[k] !== 0) ids.push(k);
+    this.drivenIds = Int32Array.from(ids);
+    this.neighbors.invalidate();
   }
 
   /** The ledger of the last step (null before the first step or with the ledger off). */
