@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .state import Scene, State
+from .state import Scene, SimulationError, State
 from .step import StepResult, initial_state, step
 
 
@@ -14,7 +14,8 @@ class RunResult:
     final_state: State  # after the last step
     steps: int  # steps done
     time: float  # t after the last step, s
-    stopped_by: str  # "steps" | "equilibrium"
+    stopped_by: str  # "steps" | "equilibrium" | "guard"
+    error: str | None = None  # why a guard stopped the run (its samples up to then are kept)
 
 
 def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
@@ -33,8 +34,14 @@ def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
     state = initial_state(scene) if state is None else state
     samples = []
     stopped_by = "steps"
+    error = None
+    result = None
     for n in range(limit):
-        state, result = step(scene, state, no_pull=no_pull)
+        try:
+            state, result = step(scene, state, no_pull=no_pull)
+        except SimulationError as stop:
+            stopped_by, error = "guard", str(stop)
+            break
         in_equilibrium = threshold is not None and result.ratio is not None and result.ratio < threshold
         last = in_equilibrium or n == limit - 1
         if n % every == 0 or last:
@@ -44,4 +51,4 @@ def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
         if last:
             break
     return RunResult(samples=samples, last=result, final_state=state, steps=state.step, time=state.time,
-                     stopped_by=stopped_by)
+                     stopped_by=stopped_by, error=error)

@@ -17,7 +17,7 @@ import numpy as np
 
 from .assemblies import PlacementError, hexagonal_packing, random_placement, square_packing
 from .contacts import find_contacts
-from .state import Materials, RecordSettings, RunSettings, Scene, TimeStepSettings
+from .state import GuardSettings, Materials, RecordSettings, RunSettings, Scene, TimeStepSettings
 from .timestep import critical_time_step
 
 MAX_PARTICLES = 1_000_000
@@ -148,7 +148,7 @@ def _first_non_finite(value, path: str) -> str | None:
 
 TOP_REQUIRED = ("version", "name", "materials", "particles")
 TOP_OPTIONAL = ("description", "massModel", "thickness", "gravity", "contactModel", "walls", "neighbor",
-                "timeStep", "run", "record")
+                "guards", "timeStep", "run", "record")
 MATERIAL_REQUIRED = ("density", "normalStiffness", "shearStiffness", "friction")
 GENERATED_VELOCITY = ("vx", "vy", "spin")
 
@@ -371,10 +371,48 @@ def validate_scene(raw: Any) -> dict:
 
     neighbor = _object(raw.get("neighbor", {}), "neighbor", (), ("skin",))
     spec["neighbor"] = {"skin": _number(neighbor.get("skin", 0), "neighbor.skin", ge=0)}
+    spec["guards"] = _guards(raw.get("guards", {}), "guards")
     spec["timeStep"] = _time_step(raw.get("timeStep", {"mode": "auto", "fraction": 0.8}), "timeStep")
     spec["run"] = _run(raw.get("run", {"steps": 1000}), "run")
     spec["record"] = _record(raw.get("record", {"every": 100}), "record")
     return spec
+
+
+def _guards(value, path: str) -> dict:
+    g = _object(value, path, (), ("maxOverlap", "maxTravel", "warnTravel", "initialOverlap", "domain"))
+    out = {
+        "maxOverlap": _number(g.get("maxOverlap", 0.5), _join(path, "maxOverlap"), gt=0, le=100),
+        "maxTravel": _number(g.get("maxTravel", 0.5), _join(path, "maxTravel"), gt=0, le=100),
+        "warnTravel": _number(g.get("warnTravel", 0.1), _join(path, "warnTravel"), gt=0, le=100),
+        "initialOverlap": _choice(g.get("initialOverlap", "allow"), _join(path, "initialOverlap"), ("allow", "error")),
+        "domain": None,
+    }
+    if out["warnTravel"] > out["maxTravel"]:
+        _fail(_join(path, "warnTravel"), "must not exceed maxTravel")
+    if "domain" in g:
+        box = _numbers(g["domain"], _join(path, "domain"), 4)
+        if box[2] <= box[0] or box[3] <= box[1]:
+            _fail(_join(path, "domain"), "xmax must exceed xmin and ymax ymin")
+        out["domain"] = tuple(box)
+    return out
+
+
+def _initial_overlaps(scene: Scene, contacts) -> tuple[int, list[tuple[int, str, float]]]:
+    """Overlaps at t = 0 deeper than 1e-9 of the smaller radius, deepest first: (disc, partner, fraction)."""
+    found = []
+    for k in range(contacts.count):
+        i = int(contacts.i[k])
+        if contacts.j[k] >= 0:
+            j = int(contacts.j[k])
+            fraction = float(contacts.overlap[k]) / min(scene.radius[i], scene.radius[j])
+            partner = f"disc {j}"
+        else:
+            fraction = float(contacts.overlap[k]) / scene.radius[i]
+            partner = f"wall {int(contacts.w[k])}"
+        if fraction > 1e-9:
+            found.append((i, partner, fraction))
+    found.sort(key=lambda x: -x[2])
+    return len(found), found
 
 
 # ---------------------------------------------------------------- building
@@ -478,10 +516,20 @@ def build_scene(spec: dict) -> Scene:
         record=RecordSettings(every=rec["every"], particles=rec["particles"], energy=rec["energy"],
                               walls=rec["walls"]),
         dt_critical0=float("inf"),
+        guards=GuardSettings(max_overlap=spec["guards"]["maxOverlap"], max_travel=spec["guards"]["maxTravel"],
+                             warn_travel=spec["guards"]["warnTravel"], initial_overlap=spec["guards"]["initialOverlap"],
+                             domain=spec["guards"]["domain"]),
     )
-    dt_critical = critical_time_step(scene, find_contacts(scene, scene.position0, scene.wall_from0,
-                                                          scene.wall_to0))
+    contacts0 = find_contacts(scene, scene.position0, scene.wall_from0, scene.wall_to0)
+    dt_critical = critical_time_step(scene, contacts0)
     warnings = []
+    count, overlaps = _initial_overlaps(scene, contacts0)
+    if count:
+        listed = "; ".join(f"disc {i} and {p} by {f:.3g}" for i, p, f in overlaps[:5])
+        message = f"{count} overlap{'s' if count > 1 else ''} at t = 0 (deepest, as a fraction of the smaller radius: {listed})"
+        if spec["guards"]["initialOverlap"] == "error":
+            _fail("particles", message + '; set guards.initialOverlap to "allow" to run anyway')
+        warnings.append(message)
     if ts["mode"] == "auto" and not math.isfinite(dt_critical):
         _fail("timeStep.mode", "auto needs at least one free disc (the critical time step is infinite)")
     if ts["mode"] == "fixed" and ts["dt"] > dt_critical:

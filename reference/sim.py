@@ -1,6 +1,7 @@
 """Command line: python -m reference.sim SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE]
 
-Runs a scene with the NumPy reference, prints a summary, writes the trace. Exit code 2 for a bad scene.
+Runs a scene with the NumPy reference, prints a summary, writes the trace. Exit code 2 for a bad scene, 3 when a
+guard stopped the run (the trace up to it is written).
 """
 from __future__ import annotations
 
@@ -54,11 +55,15 @@ def main(argv: list[str] | None = None) -> int:
     for warning in scene.warnings:
         print(f"warning: {warning}", file=sys.stderr)
     result = run_scene(scene, steps=args.steps, every=args.every)
-    print("\n".join(summary_lines(scene, result)))
+    if result.last is not None:
+        print("\n".join(summary_lines(scene, result)))
     if args.out:
         write_trace_json(args.out, scene, result)
     if args.csv:
         write_trace_csv(args.csv, scene, result)
+    if result.error is not None:
+        print(f"stopped: {result.error}", file=sys.stderr)
+        return 3
     return 0
 
 

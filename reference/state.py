@@ -50,6 +50,28 @@ class RecordSettings:
 
 
 @dataclass(frozen=True)
+class GuardSettings:
+    """The step guards (docs/model-decisions.md "Guards"): fractions of a radius, and the domain box or None."""
+
+    max_overlap: float = 0.5
+    max_travel: float = 0.5
+    warn_travel: float = 0.1
+    initial_overlap: str = "allow"  # "allow" | "error"
+    domain: tuple[float, float, float, float] | None = None
+
+
+class SimulationError(RuntimeError):
+    """A guard stopped the run; `kind` is "non-finite" | "overlap" | "travel" | "domain", `step` the step whose
+    state is kept (nothing of it has moved)."""
+
+    def __init__(self, kind: str, step: int, disc: int, message: str):
+        super().__init__(message)
+        self.kind = kind
+        self.step = step
+        self.disc = disc
+
+
+@dataclass(frozen=True)
 class Scene:
     """Constants of a run, built from a validated scene file by `scene.build_scene`."""
 
@@ -88,6 +110,7 @@ class Scene:
     record: RecordSettings
     dt_critical0: float  # critical time step of the initial positions (s; inf without a free disc)
     warnings: tuple[str, ...] = ()
+    guards: GuardSettings = GuardSettings()
 
     @property
     def particle_count(self) -> int:

@@ -19,7 +19,7 @@ from .laws import (damping_ratio_from_restitution, dashpot_coefficient, normal_l
                    tangential_none)
 from .ledger import (Ledger, StepWork, book_work, gravitational_energy, kinetic_energy, strain_energy,
                      take_ledger, unbalanced_ratio)
-from .state import ContactHistory, LedgerTotals, Scene, State
+from .state import SimulationError, ContactHistory, LedgerTotals, Scene, State
 from .timestep import critical_time_step
 
 
@@ -245,6 +245,48 @@ def new_history(scene: Scene, forces: ContactForces) -> ContactHistory:
                           wall_i=contacts.i[p:], wall_w=contacts.w[p:], wall_shear=forces.shear[p:])
 
 
+def check_guards(scene: Scene, state: State, contacts: Contacts, loads: Loads) -> None:
+    """The step guards, before anything moves (docs/model-decisions.md "Guards"); raises SimulationError.
+
+    Order: per disc in id order, a non-finite force, moment, predicted velocity or position; then the first
+    contact (in contact order) deeper than max_overlap of the smaller radius; then the first disc whose predicted
+    step (v + (F/m + g) dt for free discs, its velocity for driven ones) exceeds max_travel of its radius; then the
+    first disc outside the domain.
+    """
+    g = scene.guards
+    dt = state.dt
+    free = scene.free
+    predicted = state.velocity + np.where(free[:, None], loads.force * scene.inv_mass[:, None]
+                                          + scene.gravity[None, :], 0.0) * dt
+    values = np.column_stack([loads.force, loads.moment, predicted, state.position])
+    bad = np.flatnonzero(~np.all(np.isfinite(values), axis=1))
+    at = f"step {state.step} (t = {state.time:.6g} s)"
+    if bad.size:
+        raise SimulationError("non-finite", state.step, int(bad[0]),
+                              f"{at}: the force, velocity or position of disc {int(bad[0])} is not finite")
+    if contacts.count:
+        partner_radius = np.where(contacts.j >= 0, scene.radius[np.where(contacts.j >= 0, contacts.j, 0)], np.inf)
+        smaller = np.minimum(scene.radius[contacts.i], partner_radius)
+        deep = np.flatnonzero(contacts.overlap > g.max_overlap * smaller)
+        if deep.size:
+            k = int(deep[0])
+            raise SimulationError("overlap", state.step, int(contacts.i[k]),
+                                  f"{at}: overlap of {contacts.overlap[k] / smaller[k]:.3f} of the smaller radius "
+                                  f"(guards.maxOverlap = {g.max_overlap}); dt = {dt:.3e} s")
+    travel = np.hypot(predicted[:, 0], predicted[:, 1]) * dt / scene.radius
+    far = np.flatnonzero(travel > g.max_travel)
+    if far.size:
+        raise SimulationError("travel", state.step, int(far[0]),
+                              f"{at}: disc {int(far[0])} would move {travel[far[0]]:.3f} of its radius in one step")
+    if g.domain is not None:
+        x0, y0, x1, y1 = g.domain
+        x, y = state.position[:, 0], state.position[:, 1]
+        out = np.flatnonzero((x < x0) | (x > x1) | (y < y0) | (y > y1))
+        if out.size:
+            raise SimulationError("domain", state.step, int(out[0]),
+                                  f"{at}: disc {int(out[0])} left the domain {list(g.domain)}")
+
+
 def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepResult]:
     """Advance one step from t to t + dt. `no_pull=False` (tests only) lets unbonded contacts pull."""
     dt = state.dt
@@ -252,6 +294,7 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
     contacts = find_contacts(scene, state.position, state.wall_from, state.wall_to)
     forces = contact_forces(scene, state, contacts, no_pull=no_pull)
     loads = sum_loads(scene, state, forces)
+    check_guards(scene, state, contacts, loads)
     # 3. local damping
     damping_force, damping_moment = local_damping(scene, state, loads)
     # 4. integrate (velocities now, positions after the ledger has read x(t))

@@ -4,14 +4,16 @@ For each free disc p: k_tran = sum over its contacts (K_n + K_s), k_rot = sum ov
 (K_s = 0 with tangential "none"). A free disc with no contact counts one contact: the largest (K_n + K_s) and,
 separately, the largest K_s R_p^2 among a contact with a like disc (its own material) and a contact with each
 wall's material. dt_crit = min over free discs of min(sqrt(m/k_tran), sqrt(I/k_rot)), a term with zero
-stiffness left out; +inf without a free disc.
+stiffness left out; +inf without a free disc. With viscous damping the result is multiplied by
+sqrt(1 + beta^2) - beta, beta the largest damping ratio of any material pair (physics.md's stability bound of the
+damped oscillator; docs/model-decisions.md).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .contacts import Contacts, sum_per_disc
-from .laws import series_stiffness
+from .laws import damping_ratio_from_restitution, series_stiffness
 from .state import Scene
 
 
@@ -53,4 +55,13 @@ def critical_time_step(scene: Scene, contacts: Contacts) -> float:
     k_tran, k_rot = k_tran[free], k_rot[free]
     translation = np.where(k_tran > 0, np.sqrt(mass / np.where(k_tran > 0, k_tran, 1.0)), np.inf)
     rotation = np.where(k_rot > 0, np.sqrt(inertia / np.where(k_rot > 0, k_rot, 1.0)), np.inf)
-    return float(np.min(np.minimum(translation, rotation)))
+    return float(np.min(np.minimum(translation, rotation))) * damping_factor(scene)
+
+
+def damping_factor(scene: Scene) -> float:
+    """sqrt(1 + beta^2) - beta for the largest pair damping ratio, beta(min(e_a, e_b)); 1 without damping."""
+    if scene.damping != "viscous":
+        return 1.0
+    e = scene.materials.restitution
+    beta = float(np.max(damping_ratio_from_restitution(np.minimum.outer(e, e))))
+    return float(np.sqrt(1.0 + beta * beta) - beta)

@@ -57,7 +57,8 @@ def trace_document(scene: Scene, result: RunResult) -> dict:
         "radius": _list(scene.radius),
         "driven": [int(k) for k in np.flatnonzero(scene.driven)],
         "samples": [sample_to_trace(scene, s) for s in result.samples],
-        "summary": {"steps": result.steps, "time": finite_or_none(result.time), "stoppedBy": result.stopped_by},
+        "summary": {"steps": result.steps, "time": finite_or_none(result.time), "stoppedBy": result.stopped_by,
+                    **({"error": result.error} if result.error is not None else {})},
     }
 
 

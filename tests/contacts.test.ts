@@ -29,6 +29,8 @@ function cloud(count: number, ratio: number, seed: number, skin: number, withWal
       { from: [size * 0.3, size * 0.7], to: [size * 0.7, size * 0.2], material: 'g', spin: 2 },
     ] : [],
     neighbor: { skin },
+    // Deep random overlaps on purpose: the guards would stop this cloud at once.
+    guards: { maxOverlap: 100, maxTravel: 100, warnTravel: 100 },
     timeStep: { mode: 'auto', fraction: 0.5, every: 1 },
   };
 }

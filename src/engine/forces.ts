@@ -28,6 +28,8 @@ export interface ModelFlags {
   /** Lets unbonded contacts pull (no clip at F_n = 0). Not a scene option: only tests that measure the unclipped
    * spring-dashpot of physics.md's restitution check use it. */
   pull: boolean;
+  /** The overlap guard: an overlap above this fraction of the smaller radius is reported (guards.maxOverlap). */
+  overlapLimit: number;
 }
 
 /** Sums of one step's contact pass; reset by the caller. */
@@ -39,9 +41,16 @@ export interface ContactTotals {
   dashpotWork: number;
   slipWork: number;
   strainEnergy: number;
+  /** The first contact whose overlap broke the guard: disc, partner (a disc, or -1 - wall), overlap (m). */
+  overlapDisc: number;
+  overlapPartner: number;
+  overlapDepth: number;
 }
 
 export function resetTotals(t: ContactTotals): void {
+  t.overlapDisc = -1;
+  t.overlapPartner = -1;
+  t.overlapDepth = 0;
   t.contacts = 0;
   t.forceMagnitude = 0;
   t.dashpotWork = 0;
@@ -68,7 +77,9 @@ export function discDiscForces(
   const hasShear = flags.shear;
   const viscous = flags.viscous;
   const pull = flags.pull;
+  const overlapLimit = flags.overlapLimit;
   let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
 
   for (let i = 0; i < count; i++) {
     const xi = posX[i], yi = posY[i], ri = radius[i];
@@ -98,6 +109,7 @@ export function discDiscForces(
       let nx = 1, ny = 0;
       if (d > 0) { nx = dx / d; ny = dy / d; }
       const delta = sum - d;
+      if (delta > overlapLimit * (ri < rj ? ri : rj) && badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
       const ai = ri - 0.5 * delta;
       const aj = rj - 0.5 * delta;
       const dvx = velX[j] - vxi;
@@ -154,6 +166,11 @@ export function discDiscForces(
   totals.dashpotWork += dashpotWork;
   totals.slipWork += slipWork;
   totals.strainEnergy += strainEnergy;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
 }
 
 export function discWallForces(
@@ -178,7 +195,9 @@ export function discWallForces(
   const pull = flags.pull;
   const { startX, startY, endX, endY, pivotX, pivotY, velX: wallVX, velY: wallVY, spin, material: wallMaterial } = walls;
   const wallFX = walls.forceX, wallFY = walls.forceY, wallMoment = walls.moment;
+  const overlapLimit = flags.overlapLimit;
   let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
 
   for (let i = 0; i < count; i++) {
     const begin = rowStart[i], end = rowStart[i + 1];
@@ -213,6 +232,7 @@ export function discWallForces(
       if (d > 0) { nx = dx / d; ny = dy / d; }
       else { const l = Math.sqrt(length2); nx = -ey / l; ny = ex / l; }
       const delta = ri - d;
+      if (delta > overlapLimit * ri && badDisc < 0) { badDisc = i; badPartner = -1 - w; badDepth = delta; }
       const ai = ri - 0.5 * delta;
       const cx = xi + ai * nx, cy = yi + ai * ny;
       const ws = spin[w];
@@ -264,4 +284,9 @@ export function discWallForces(
   totals.dashpotWork += dashpotWork;
   totals.slipWork += slipWork;
   totals.strainEnergy += strainEnergy;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
 }

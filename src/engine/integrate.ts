@@ -88,3 +88,79 @@ export function integratePositions(discs: DiscState, dt: number): void {
     angle[i] += angVel[i] * dt;
   }
 }
+
+/** What `preflight` found: the first disc that stops the step, and the first that deserves a warning. */
+export interface PreflightReport {
+  /** The first disc (in id order) with a non-finite force, moment, predicted velocity or position, or -1. */
+  nonFiniteDisc: number;
+  /** The first disc that would move more than maxTravel of its radius, and that distance over its radius. */
+  travelDisc: number;
+  travel: number;
+  /** The first disc outside the domain, or -1. */
+  domainDisc: number;
+  /** A disc moving more than the warning fraction of its radius this step, or -1. */
+  warnDisc: number;
+  warnTravel: number;
+}
+
+/**
+ * The step's guards before anything moves (docs/model-decisions.md "Guards"): a force or
+ * moment that is not finite, a disc that would move more than `maxTravel` of its radius (it could pass through a
+ * wall or another disc), a disc outside the domain. The predicted velocity leaves out local damping, which only
+ * lowers it. Cost: one pass over the discs.
+ */
+export function preflight(
+  discs: DiscState,
+  gx: number,
+  gy: number,
+  dt: number,
+  maxTravel: number,
+  warnTravel: number,
+  domain: readonly number[] | null,
+  report: PreflightReport,
+): void {
+  const { posX, posY, velX, velY, radius, invMass, forceX, forceY, torque, motion, count } = discs;
+  report.nonFiniteDisc = -1;
+  report.travelDisc = -1;
+  report.travel = 0;
+  report.domainDisc = -1;
+  report.warnDisc = -1;
+  report.warnTravel = 0;
+  const stop2 = maxTravel * maxTravel;
+  const warn2 = warnTravel * warnTravel;
+  const dt2 = dt * dt;
+  const hasDomain = domain !== null;
+  const x0 = hasDomain ? domain[0] : 0, y0 = hasDomain ? domain[1] : 0;
+  const x1 = hasDomain ? domain[2] : 0, y1 = hasDomain ? domain[3] : 0;
+  for (let i = 0; i < count; i++) {
+    const fx = forceX[i], fy = forceY[i], mz = torque[i];
+    let vx = velX[i], vy = velY[i];
+    if (motion[i] === MOTION_FREE) {
+      vx += (fx * invMass[i] + gx) * dt;
+      vy += (fy * invMass[i] + gy) * dt;
+    }
+    const x = posX[i], y = posY[i];
+    // a - a is 0 for every finite a and NaN for NaN and +-Infinity: one test covers forces, velocities, positions.
+    if ((fx - fx) + (fy - fy) + (mz - mz) + (vx - vx) + (vy - vy) + (x - x) + (y - y) !== 0) {
+      report.nonFiniteDisc = i;
+      return;
+    }
+    const r = radius[i];
+    const travel2 = (vx * vx + vy * vy) * dt2;
+    const r2 = r * r;
+    if (travel2 > warn2 * r2) {
+      if (travel2 > stop2 * r2) {
+        if (report.travelDisc < 0) {
+          report.travelDisc = i;
+          report.travel = Math.sqrt(travel2) / r;
+        }
+      } else if (report.warnDisc < 0) {
+        report.warnDisc = i;
+        report.warnTravel = Math.sqrt(travel2) / r;
+      }
+    }
+    if (hasDomain) {
+      if ((x < x0 || x > x1 || y < y0 || y > y1) && report.domainDisc < 0) report.domainDisc = i;
+    }
+  }
+}

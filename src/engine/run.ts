@@ -4,6 +4,7 @@
  */
 import type { Scene } from '../scenes/schema.ts';
 import { Simulation, type Sample, type SampleRequest } from './simulation.ts';
+import { SimulationError } from './errors.ts';
 
 export interface Trace {
   format: 'dem2d-trace';
@@ -15,7 +16,8 @@ export interface Trace {
   radius: Float64Array;
   driven: Int32Array;
   samples: Sample[];
-  summary: { steps: number; time: number; stoppedBy: 'steps' | 'equilibrium' };
+  /** stoppedBy "guard": a guard stopped the run (`error` says why); the samples up to it are kept. */
+  summary: { steps: number; time: number; stoppedBy: 'steps' | 'equilibrium' | 'guard'; error?: string };
 }
 
 export interface RunOptions {
@@ -40,16 +42,23 @@ export function runSimulation(simulation: Simulation, options: RunOptions = {}):
   const maxSteps = equilibrium ? run.maxSteps : run.steps;
   const threshold = equilibrium ? run.ratio : 0;
   const samples: Sample[] = [];
-  let stoppedBy: 'steps' | 'equilibrium' = 'steps';
-  for (let n = 0; n < maxSteps; n++) {
-    const last = n === maxSteps - 1;
-    const wantSample = n % every === 0 || last;
-    const sample = simulation.step(request, wantSample, threshold);
-    if (sample) samples.push(sample);
-    if (equilibrium && simulation.ratio !== null && simulation.ratio < threshold) {
-      stoppedBy = 'equilibrium';
-      break;
+  let stoppedBy: 'steps' | 'equilibrium' | 'guard' = 'steps';
+  let error: string | undefined;
+  try {
+    for (let n = 0; n < maxSteps; n++) {
+      const last = n === maxSteps - 1;
+      const wantSample = n % every === 0 || last;
+      const sample = simulation.step(request, wantSample, threshold);
+      if (sample) samples.push(sample);
+      if (equilibrium && simulation.ratio !== null && simulation.ratio < threshold) {
+        stoppedBy = 'equilibrium';
+        break;
+      }
     }
+  } catch (e) {
+    if (!(e instanceof SimulationError)) throw e;
+    stoppedBy = 'guard';
+    error = e.message;
   }
   return {
     format: 'dem2d-trace',
@@ -61,6 +70,6 @@ export function runSimulation(simulation: Simulation, options: RunOptions = {}):
     radius: Float64Array.from(simulation.discs.radius),
     driven: simulation.drivenIds,
     samples,
-    summary: { steps: simulation.stepIndex, time: simulation.time, stoppedBy },
+    summary: { steps: simulation.stepIndex, time: simulation.time, stoppedBy, ...(error === undefined ? {} : { error }) },
   };
 }

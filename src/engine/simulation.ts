@@ -10,7 +10,8 @@ import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { NeighborSearch } from './contacts.ts';
 import { DiscState } from './discs.ts';
 import { discDiscForces, discWallForces, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
-import { integrateVelocities, integratePositions, type MotionTotals, resetMotionTotals } from './integrate.ts';
+import { integrateVelocities, integratePositions, preflight, type MotionTotals, type PreflightReport, resetMotionTotals } from './integrate.ts';
+import { SimulationError } from './errors.ts';
 import { MaterialTable } from './materials.ts';
 import { CriticalStep } from './timestep.ts';
 import { WallState } from './walls.ts';
@@ -53,6 +54,24 @@ export interface SampleRequest {
   walls: boolean;
 }
 
+/** An overlap at t = 0: disc, partner (a disc, or -1 - wall index), depth over the smaller radius. */
+export interface InitialOverlap {
+  disc: number;
+  partner: number;
+  fraction: number;
+}
+
+export interface InitialOverlaps {
+  count: number;
+  /** The deepest 20, deepest first. */
+  deepest: InitialOverlap[];
+}
+
+function describeOverlaps(o: InitialOverlaps): string {
+  const list = o.deepest.slice(0, 5).map((x) => `disc ${x.disc} and ${x.partner >= 0 ? `disc ${x.partner}` : `wall ${-1 - x.partner}`} by ${x.fraction.toPrecision(3)}`);
+  return `${o.count} overlap${o.count > 1 ? 's' : ''} at t = 0 (deepest, as a fraction of the smaller radius: ${list.join('; ')}${o.count > 5 ? '; ...' : ''})`;
+}
+
 /** What `setParameters` may change while a scene runs. */
 export interface ParameterChange {
   materials?: Record<string, Partial<Material>>;
@@ -80,6 +99,8 @@ export class Simulation {
   localDamping: number;
   readonly ledgerOn: boolean;
   readonly warnings: string[] = [];
+  /** Overlaps at t = 0, listed on load (guards.initialOverlap: "error" refuses the scene instead). */
+  readonly initialOverlaps: InitialOverlaps;
   drivenIds: Int32Array;
 
   time = 0;
@@ -94,7 +115,12 @@ export class Simulation {
   private readonly materialNames: string[];
   private fraction: number;
   private readonly initialMotion: Uint8Array;
-  private readonly contactTotals: ContactTotals = { contacts: 0, forceMagnitude: 0, dashpotWork: 0, slipWork: 0, strainEnergy: 0 };
+  private readonly contactTotals: ContactTotals = {
+    contacts: 0, forceMagnitude: 0, dashpotWork: 0, slipWork: 0, strainEnergy: 0, overlapDisc: -1, overlapPartner: -1, overlapDepth: 0,
+  };
+  private readonly preflightReport: PreflightReport = { nonFiniteDisc: -1, travelDisc: -1, travel: 0, domainDisc: -1, warnDisc: -1, warnTravel: 0 };
+  private warnedTravel = false;
+  private readonly domain: readonly number[] | null;
   private readonly motionTotals: MotionTotals = { kinetic: 0, gravitational: 0, localDampingWork: 0, drivenWork: 0, unbalanced: 0 };
   private readonly oldVelX: Float64Array;
   private readonly oldVelY: Float64Array;
@@ -116,13 +142,19 @@ export class Simulation {
     this.discs = new DiscState(built.discs, this.materials.density, scene.massModel, scene.thickness);
     this.walls = new WallState(scene.walls, built.wallMaterial);
     const model = scene.contactModel;
-    this.flags = { shear: model.tangential === 'coulomb', viscous: model.damping === 'viscous', pull: options.allowPull ?? false };
+    this.flags = {
+      shear: model.tangential === 'coulomb',
+      viscous: model.damping === 'viscous',
+      pull: options.allowPull ?? false,
+      overlapLimit: scene.guards.maxOverlap,
+    };
     this.localDamping = model.localDamping;
     this.gravityX = scene.gravity[0];
     this.gravityY = scene.gravity[1];
     this.ledgerOn = options.ledger ?? scene.record.energy;
+    this.domain = scene.guards.domain ?? null;
     this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, this.flags.shear);
-    this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags.shear);
+    this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags.shear, this.flags.viscous);
     const n = this.discs.count;
     this.oldVelX = new Float64Array(n);
     this.oldVelY = new Float64Array(n);
@@ -134,6 +166,11 @@ export class Simulation {
 
     this.neighbors.rebuild();
     this.markInitialContacts();
+    this.initialOverlaps = this.findInitialOverlaps();
+    if (scene.guards.initialOverlap === 'error' && this.initialOverlaps.count > 0) {
+      throw SceneError.at('particles', `${describeOverlaps(this.initialOverlaps)}; set guards.initialOverlap to "allow" to run anyway`);
+    }
+    if (this.initialOverlaps.count > 0) this.warnings.push(describeOverlaps(this.initialOverlaps));
     this.dtCritical = this.estimateCritical();
     const step = scene.timeStep;
     this.fraction = step.mode === 'auto' ? step.fraction : 1;
@@ -148,6 +185,80 @@ export class Simulation {
         this.warnings.push(message);
       }
     }
+  }
+
+  /**
+   * The guards between the force pass and the first write of the step: throws a SimulationError, with the
+   * state of this step's start kept, on a non-finite force, a too-deep overlap, a too-long step or a disc outside
+   * the domain; records a warning (once) for a step longer than guards.warnTravel of a radius.
+   */
+  private checkGuards(): void {
+    const t = this.contactTotals;
+    const g = this.scene.guards;
+    const report = this.preflightReport;
+    preflight(this.discs, this.gravityX, this.gravityY, this.dt, g.maxTravel, g.warnTravel, this.domain, report);
+    if (report.nonFiniteDisc < 0 && t.overlapDisc < 0 && report.travelDisc < 0 && report.domainDisc < 0 && (report.warnDisc < 0 || this.warnedTravel)) return;
+    // Messages are built only when a guard speaks (formatting numbers every step would cost 40 % at 1,000 discs).
+    const at = `step ${this.stepIndex} (t = ${this.time.toPrecision(6)} s)`;
+    const stepAdvice = `dt = ${this.dt.toExponential(3)} s, critical ${this.dtCritical.toExponential(3)} s (physics.md eq. 65)`;
+    if (report.nonFiniteDisc >= 0) {
+      throw new SimulationError('non-finite', this.stepIndex, report.nonFiniteDisc,
+        `${at}: the force, velocity or position of disc ${report.nonFiniteDisc} is not finite; the run stopped and the state of this step is kept.`);
+    }
+    if (t.overlapDisc >= 0) {
+      const i = t.overlapDisc, j = t.overlapPartner;
+      const partner = j >= 0 ? `disc ${j}` : `wall ${-1 - j}`;
+      const r = j >= 0 ? Math.min(this.discs.radius[i], this.discs.radius[j]) : this.discs.radius[i];
+      throw new SimulationError('overlap', this.stepIndex, i,
+        `${at}: disc ${i} and ${partner} overlap by ${(t.overlapDepth / r).toFixed(3)} of the smaller radius (guards.maxOverlap = ${g.maxOverlap}). ` +
+        `The contacts are too soft for these speeds, or the motion is unstable: ${stepAdvice}. Lower timeStep.fraction, stiffen the materials or slow the discs.`, j);
+    }
+    if (report.travelDisc >= 0) {
+      throw new SimulationError('travel', this.stepIndex, report.travelDisc,
+        `${at}: disc ${report.travelDisc} would move ${report.travel.toFixed(3)} of its radius in one step (guards.maxTravel = ${g.maxTravel}), ` +
+        `enough to pass through a wall or another disc: ${stepAdvice}. Lower the time step or the speeds.`);
+    }
+    if (report.domainDisc >= 0) {
+      const d = this.discs;
+      const i = report.domainDisc;
+      throw new SimulationError('domain', this.stepIndex, i,
+        `${at}: disc ${i} left the domain [${g.domain!.join(', ')}] at (${d.posX[i]}, ${d.posY[i]}) m.`);
+    }
+    if (report.warnDisc >= 0 && !this.warnedTravel) {
+      this.warnedTravel = true;
+      this.warnings.push(`${at}: disc ${report.warnDisc} moves ${report.warnTravel.toFixed(3)} of its radius in one step (more than guards.warnTravel = ${g.warnTravel}): contacts are poorly resolved; ${stepAdvice}.`);
+    }
+  }
+
+  /** Overlaps at t = 0 deeper than 1e-9 of the smaller radius (round-off of a packing is not an overlap). */
+  private findInitialOverlaps(): InitialOverlaps {
+    const { posX, posY, radius, count } = this.discs;
+    const found: InitialOverlap[] = [];
+    let total = 0;
+    const dp = this.neighbors.discPairs;
+    for (let i = 0; i < count; i++) {
+      for (let k = dp.rowStart[i]; k < dp.rowStart[i + 1]; k++) {
+        if (!dp.active[k]) continue;
+        const j = dp.partner[k];
+        const depth = radius[i] + radius[j] - Math.hypot(posX[j] - posX[i], posY[j] - posY[i]);
+        const fraction = depth / Math.min(radius[i], radius[j]);
+        if (fraction > 1e-9) { total++; found.push({ disc: i, partner: j, fraction }); }
+      }
+    }
+    const wp = this.neighbors.wallPairs;
+    const w = this.walls;
+    for (let i = 0; i < count; i++) {
+      for (let k = wp.rowStart[i]; k < wp.rowStart[i + 1]; k++) {
+        if (!wp.active[k]) continue;
+        const q = wp.partner[k];
+        const ax = w.startX[q], ay = w.startY[q], ex = w.endX[q] - ax, ey = w.endY[q] - ay;
+        const u = Math.min(1, Math.max(0, ((posX[i] - ax) * ex + (posY[i] - ay) * ey) / (ex * ex + ey * ey)));
+        const fraction = (radius[i] - Math.hypot(ax + u * ex - posX[i], ay + u * ey - posY[i])) / radius[i];
+        if (fraction > 1e-9) { total++; found.push({ disc: i, partner: -1 - q, fraction }); }
+      }
+    }
+    found.sort((a, b) => b.fraction - a.fraction);
+    return { count: total, deepest: found.slice(0, 20) };
   }
 
   /** Contacts of the initial positions (geometry only), for the first dt_crit. */
@@ -209,6 +320,7 @@ export class Simulation {
     discDiscForces(discs, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, totals);
     if (walls.count > 0) discWallForces(discs, walls, this.neighbors.wallPairs, this.materials, this.flags, dt, ledger, totals);
     this.lastContacts = totals.contacts;
+    this.checkGuards();
 
     // 3-4. Local damping and velocities to t + dt/2.
     if (keepOld) {
@@ -300,7 +412,7 @@ export class Simulation {
     }
     if (issues.length > 0) throw new SceneError(issues);
     const table = new MaterialTable(next);
-    const critical = new CriticalStep(this.discs, this.walls, table, this.flags.shear);
+    const critical = new CriticalStep(this.discs, this.walls, table, this.flags.shear, this.flags.viscous);
     const dtCritical = critical.estimate(this.discs, this.neighbors.discPairs, this.neighbors.wallPairs, this.walls);
     if (this.scene.timeStep.mode === 'fixed' && this.dt > dtCritical) {
       throw SceneError.at('materials', `with these stiffnesses the critical time step is ${dtCritical} s, below the scene's fixed dt ${this.dt} s`);

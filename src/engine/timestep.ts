@@ -4,6 +4,9 @@
  * (K_n + K_s), k_rot = sum of K_s R_p^2 (K_s = 0 without a shear law). A free disc with no contact counts one: the
  * stiffest it could form with a disc of its own material and radius or with any wall's material (else free fall
  * gives an infinite step and the first impact explodes). Fixed and prescribed discs do not integrate: skipped.
+ * With viscous damping the estimate is multiplied by sqrt(1 + beta^2) - beta for the largest beta of any material
+ * pair (physics.md: a damped 1-DOF oscillator under central differences with the dashpot at t - dt/2 is stable
+ * for omega dt < 2 (sqrt(1 + beta^2) - beta)); the factor is 1 without damping.
  */
 import type { DiscState } from './discs.ts';
 import type { MaterialTable } from './materials.ts';
@@ -17,8 +20,13 @@ export class CriticalStep {
   /** Per material: the stiffest single contact's K_n + K_s and K_s (like disc, or any wall material). */
   private readonly loneTran: Float64Array;
   private readonly loneShear: Float64Array;
+  /** sqrt(1 + beta^2) - beta for the largest damping ratio of the scene (1 without viscous damping). */
+  readonly dampingFactor: number;
 
-  constructor(discs: DiscState, walls: WallState, private readonly table: MaterialTable, private readonly shear: boolean) {
+  constructor(discs: DiscState, walls: WallState, private readonly table: MaterialTable, private readonly shear: boolean, viscous: boolean) {
+    let beta = 0;
+    if (viscous) for (const b of table.pairDampingRatio) beta = Math.max(beta, b);
+    this.dampingFactor = Math.sqrt(1 + beta * beta) - beta;
     this.kTran = new Float64Array(discs.count);
     this.kShear = new Float64Array(discs.count);
     const m = table.count;
@@ -82,6 +90,6 @@ export class CriticalStep {
         if (tr < dt) dt = tr;
       }
     }
-    return dt;
+    return dt * this.dampingFactor;
   }
 }

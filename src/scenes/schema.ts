@@ -119,6 +119,15 @@ export const sceneSchema = z
     particles: z.array(particleGroupSchema).min(1).max(10_000),
     walls: z.array(wallSchema).max(MAX_WALLS).default([]),
     neighbor: z.strictObject({ skin: nonNegative('m, Verlet skin; 0 rebuilds every step').default(0) }).default({ skin: 0 }),
+    guards: z
+      .strictObject({
+        maxOverlap: z.number().gt(0).lte(100).default(0.5).describe('stop when an overlap exceeds this fraction of the smaller radius'),
+        maxTravel: z.number().gt(0).lte(100).default(0.5).describe('stop when a disc would move more than this fraction of its radius in one step'),
+        warnTravel: z.number().gt(0).lte(100).default(0.1).describe('warn (once) when a disc moves more than this fraction of its radius in one step'),
+        initialOverlap: z.enum(['allow', 'error']).default('allow').describe('refuse a scene whose discs overlap at t = 0'),
+        domain: z.tuple([finite(), finite(), finite(), finite()]).optional().describe('[xmin, ymin, xmax, ymax] in m: a disc leaving it stops the run'),
+      })
+      .default({ maxOverlap: 0.5, maxTravel: 0.5, warnTravel: 0.1, initialOverlap: 'allow' }),
     timeStep: z.discriminatedUnion('mode', [autoStep, fixedStep]).default({ mode: 'auto', fraction: 0.8, every: 10 }),
     run: z.union([stepsRun, equilibriumRun]).default({ steps: 1000 }),
     record: z
@@ -157,6 +166,13 @@ export const sceneSchema = z
     });
     if (count > MAX_PARTICLES) {
       ctx.addIssue({ code: 'custom', path: ['particles'], message: `${count} particles: more than the cap of ${MAX_PARTICLES}` });
+    }
+    const domain = scene.guards.domain;
+    if (domain && (domain[2] <= domain[0] || domain[3] <= domain[1])) {
+      ctx.addIssue({ code: 'custom', path: ['guards', 'domain'], message: 'xmax must exceed xmin and ymax ymin' });
+    }
+    if (scene.guards.warnTravel > scene.guards.maxTravel) {
+      ctx.addIssue({ code: 'custom', path: ['guards', 'warnTravel'], message: 'must not exceed maxTravel' });
     }
     scene.walls.forEach((wall, w) => {
       check(wall.material, ['walls', w, 'material']);

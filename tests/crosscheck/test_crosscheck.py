@@ -106,9 +106,11 @@ def test_pile_agrees_step_by_step_then_in_statistics(tmp_path: Path) -> None:
         last = trace["samples"][-1]
         r = np.asarray(trace["radius"])
         y = np.asarray(last["y"])
+        late = trace["samples"][3 * len(trace["samples"]) // 4:]
         return {
             "kinetic": last["energy"]["kinetic"],
-            "floor": -last["wallForces"][0][1],
+            # the floor's load averaged over the last quarter of the run (an instant's value rattles)
+            "floor": float(np.mean([-s["wallForces"][0][1] for s in late])),
             # packing fraction of the bed below its 90th-percentile top, within the box width
             "packing": float(np.pi * np.sum(r[y < np.quantile(y, 0.9)] ** 2) / (0.2 * np.quantile(y, 0.9))),
             "dissipated": last["energy"]["dashpot"] + last["energy"]["slip"],
@@ -118,25 +120,46 @@ def test_pile_agrees_step_by_step_then_in_statistics(tmp_path: Path) -> None:
     print("pile statistics", a, b)
     r = np.asarray(ts["radius"])
     weight = float(np.sum(2650 * np.pi * r**2) * 9.81)
-    # After 6,000 steps the pile has landed: both floors carry most of the weight (the side walls the rest), within
-    # 5 % of each other; the packing fractions agree within 0.02; the dissipated energies within 5 %.
+    # After 6,000 steps the pile has landed: both floors carry most of the weight (the side walls the rest), on
+    # average over the last quarter within 5 % of the weight of each other; the packing fractions agree within
+    # 0.02; the dissipated energies within 5 %.
     assert abs(a["floor"] - b["floor"]) < 0.05 * weight
     assert abs(a["packing"] - b["packing"]) < 0.02
     assert abs(a["dissipated"] - b["dissipated"]) < 0.05 * max(a["dissipated"], b["dissipated"])
     # kinetic energy has decayed by orders of magnitude in both, from ~20 J released
     assert a["kinetic"] < 1e-2 and b["kinetic"] < 1e-2
 
-    def decay(trace: dict) -> tuple[float, float, float]:
+    def decay(trace: dict) -> tuple[float, float, list[float]]:
         ke = np.array([s["energy"]["kinetic"] for s in trace["samples"]])
         time = np.array([s["time"] for s in trace["samples"]])
         peak = int(np.argmax(ke))
-        below = peak + int(np.nonzero(ke[peak:] < 0.01 * ke[peak])[0][0])
-        late = np.log10(ke[len(ke) // 2:])
-        return ke[peak], time[below], float(np.mean(late))
+        below = peak + int(np.nonzero(ke[peak:] < 0.1 * ke[peak])[0][0])
+        windows = [float(np.mean(w)) for w in np.array_split(np.log10(ke[peak:]), 4)]
+        return ke[peak], time[below], windows
 
-    (peak_a, t_a, late_a), (peak_b, t_b, late_b) = decay(ts), decay(py)
-    # The kinetic energy decay: the same peak (the impact of the first discs, before chaos: 1e-6), the same time
-    # to fall to 1 % of it (within 5 %), and the same late level on average (within half a decade).
+    (peak_a, t_a, win_a), (peak_b, t_b, win_b) = decay(ts), decay(py)
+    # The kinetic energy decay: the same peak (the first impacts, before chaos: 1e-6), the same time to fall to
+    # 10 % of it (within 2 %), and the same level in each quarter of the decay after the peak, on average over the
+    # quarter, within half a decade (the late rattling of a chaotic pile is not reproducible step by step).
     assert abs(peak_a - peak_b) < 1e-6 * peak_a
-    assert abs(t_a - t_b) < 0.05 * t_a
-    assert abs(late_a - late_b) < 0.5
+    assert abs(t_a - t_b) < 0.02 * t_a
+    for a_w, b_w in zip(win_a, win_b):
+        assert abs(a_w - b_w) < 0.5
+
+
+def test_a_guard_stops_both_engines_at_the_same_step(tmp_path: Path) -> None:
+    scene = SCENES / "guard-stop.json"
+    ts_out, py_out = tmp_path / "ts.json", tmp_path / "py.json"
+    ts_run = subprocess.run([str(TSX), str(ROOT / "src" / "cli" / "sim.ts"), str(scene), "--out", str(ts_out)],
+                            cwd=ROOT, capture_output=True, text=True)
+    py_run = subprocess.run([sys.executable, "-m", "reference.sim", str(scene), "--out", str(py_out)],
+                            cwd=ROOT, capture_output=True, text=True)
+    # exit code 3: stopped by a guard, the trace up to the stop written
+    assert ts_run.returncode == 3 and py_run.returncode == 3, (ts_run.stderr, py_run.stderr)
+    ts, py = json.loads(ts_out.read_text()), json.loads(py_out.read_text())
+    assert ts["summary"]["stoppedBy"] == py["summary"]["stoppedBy"] == "guard"
+    assert ts["summary"]["steps"] == py["summary"]["steps"] > 0
+    assert "maxOverlap" in ts["summary"]["error"] and "maxOverlap" in py["summary"]["error"]
+    worst = compare(ts, py)
+    for key in FIELDS:
+        assert worst[key] <= 1e-10, f"guard-stop: {key} differs by {worst[key]:.3e}"

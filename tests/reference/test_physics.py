@@ -103,7 +103,8 @@ def test_restitution_with_viscous_damping(no_pull):
     expected = math.exp(-beta * (math.pi - 2 * math.asin(beta)) / math.sqrt(1 - beta ** 2)) if no_pull else e
     scene = _drop_on_wall(e, fraction)
     omega_dt = math.sqrt(scene.materials.normal_stiffness[0] / 2 / scene.mass[0]) * fraction * scene.dt_critical0
-    assert abs(omega_dt - fraction) < 1e-12
+    # dt_crit = sqrt(m / K_n) times the damping factor sqrt(1 + beta^2) - beta (the damped stability bound)
+    assert abs(omega_dt - fraction * (math.sqrt(1 + beta * beta) - beta)) < 1e-12
     result = run_scene(scene, steps=int(20 / fraction), every=10 ** 9, no_pull=no_pull)
     assert result.last.contact_count == 0
     tolerance = 2 * beta * omega_dt

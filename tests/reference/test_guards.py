@@ -1,0 +1,91 @@
+"""The reference's step guards and initial-overlap policy (docs/model-decisions.md "Guards"): a guard stops the
+run before anything moves, names the disc, and the run keeps its samples."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from reference.run import run_scene
+from reference.scene import SceneError, load_scene
+from reference.state import SimulationError
+from reference.step import initial_state, step
+
+from ref_helpers import make_scene
+
+FLOOR = {"from": [-1, 0], "to": [1, 0], "material": "glass"}
+
+
+def test_non_finite_velocity_is_caught_naming_the_disc():
+    # Three discs apart (a NaN velocity in a contact would make the partner's force NaN too: 0 * NaN = NaN).
+    scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
+        {"x": 0.1 * k, "y": 0, "radius": 0.01} for k in range(3)]}]))
+    state = initial_state(scene)
+    velocity = state.velocity.copy()
+    velocity[1, 0] = np.nan
+    from dataclasses import replace
+    with pytest.raises(SimulationError) as stop:
+        step(scene, replace(state, velocity=velocity))
+    assert stop.value.kind == "non-finite" and stop.value.disc == 1
+
+
+def test_deep_overlap_stops_the_run_and_keeps_the_samples():
+    # 5 m/s into a floor, K = 5e5 N/m, m = 0.785 kg: peak overlap 5 sqrt(m/K) = 0.0063 m = 0.63 R > 0.5 R.
+    scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
+        {"x": 0, "y": 0.01, "radius": 0.01, "vy": -5}]}], walls=[FLOOR],
+        timeStep={"mode": "auto", "fraction": 0.05}, run={"steps": 5000}, record={"every": 10}))
+    result = run_scene(scene)
+    assert result.stopped_by == "guard"
+    assert "guards.maxOverlap = 0.5" in result.error
+    assert result.samples and result.samples[-1].step < result.steps + 1
+
+
+def test_a_step_longer_than_max_travel_stops_at_once():
+    # 60 m/s with dt = 1e-4 s moves 0.006 m = 0.6 R per step (> 0.5).
+    scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
+        {"x": 0, "y": 0.5, "radius": 0.01, "vx": 60}]}], timeStep={"mode": "fixed", "dt": 1e-4}))
+    with pytest.raises(SimulationError) as stop:
+        step(scene, initial_state(scene))
+    assert stop.value.kind == "travel" and stop.value.step == 0
+
+
+def test_leaving_the_domain_stops_at_the_first_step_outside():
+    scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
+        {"x": 0, "y": 0.5, "radius": 0.01, "vx": 1}]}], guards={"domain": [-1, -1, 1, 1]},
+        timeStep={"mode": "fixed", "dt": 1e-4}, run={"steps": 20000}))
+    result = run_scene(scene)
+    assert result.stopped_by == "guard" and "left the domain" in result.error
+    assert 1 < result.final_state.position[0, 0] <= 1 + 1e-4 + 1e-12
+
+
+def test_initial_overlaps_are_listed_or_refused():
+    discs = [{"x": 0, "y": 0, "radius": 0.01}, {"x": 0.015, "y": 0, "radius": 0.01},
+             {"x": 0.2, "y": 0, "radius": 0.01}, {"x": 0.22, "y": 0, "radius": 0.01}]  # the last two only touch
+    scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": discs}]))
+    assert any(w.startswith("1 overlap at t = 0") for w in scene.warnings)
+    with pytest.raises(SceneError, match=r"particles.*1 overlap at t = 0.*disc 0 and disc 1 by 0\.5"):
+        load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": discs}],
+                              guards={"initialOverlap": "error"}))
+
+
+@pytest.mark.parametrize("guards, field", [
+    ({"maxOverlap": 0}, "guards.maxOverlap"),
+    ({"maxTravel": -1}, "guards.maxTravel"),
+    ({"warnTravel": 0.6}, "guards.warnTravel"),
+    ({"initialOverlap": "relax"}, "guards.initialOverlap"),
+    ({"domain": [1, 0, 0, 1]}, "guards.domain"),
+    ({"colour": 1}, "guards"),
+])
+def test_bad_guards_name_the_field(guards, field):
+    with pytest.raises(SceneError, match=field.replace(".", r"\.")):
+        load_scene(make_scene(guards=guards))
+
+
+def test_damping_factor_in_the_critical_step():
+    # e = 0.5: beta = 0.21545, factor sqrt(1 + beta^2) - beta = 0.80749; lone disc, K_n = 5e5 (like disc).
+    glass = {"density": 2500, "normalStiffness": 1e6, "shearStiffness": 5e5, "friction": 0.5, "restitution": 0.5}
+    scene = load_scene(make_scene(materials={"glass": glass}, contactModel={"damping": "viscous"}))
+    beta = -math.log(0.5) / math.sqrt(math.log(0.5) ** 2 + math.pi ** 2)
+    expected = math.sqrt(2500 * math.pi * 1e-4 / 5e5) * (math.sqrt(1 + beta * beta) - beta)
+    assert abs(scene.dt_critical0 - expected) < 1e-13 * expected
