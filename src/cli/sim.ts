@@ -54,13 +54,14 @@ export function main(argv: string[]): void {
     throw error;
   }
   for (const w of simulation.warnings) process.stderr.write(`warning: ${w}\n`);
+  const loadWarnings = simulation.warnings.length;
   const trace = runSimulation(simulation, { steps, every });
   const s = simulation;
   const e = s.energy;
   const lines = [
     `scene      ${s.scene.name}: ${s.discs.count} discs, ${s.walls.count} walls`,
     `steps      ${trace.summary.steps} (stopped by ${trace.summary.stoppedBy}), t = ${s.time.toPrecision(6)} s`,
-    `dt         ${s.dt.toExponential(4)} s, dt_crit ${s.dtCritical.toExponential(4)} s`,
+    `dt         ${s.dt.toExponential(4)} s, dt_crit ${s.dtCritical.toExponential(4)} s, ${(1 / s.dt).toPrecision(4)} steps per simulated second`,
     `contacts   ${s.lastContacts}`,
     `ratio      ${s.ratio === null ? 'undefined (no contacts)' : s.ratio.toExponential(3)}`,
   ];
@@ -77,6 +78,12 @@ export function main(argv: string[]): void {
   process.stdout.write(lines.join('\n') + '\n');
   if (out) writeFileSync(out, traceToJson(trace));
   if (csv) writeFileSync(csv, traceToCsv(trace));
+  for (const w of s.warnings.slice(loadWarnings)) process.stderr.write(`warning: ${w}\n`);
+  if (trace.summary.error) {
+    // The trace up to the stop is written; the exit code tells a script the run did not finish.
+    process.stderr.write(`stopped: ${trace.summary.error}\n`);
+    process.exitCode = 3;
+  }
 }
 
 main(process.argv.slice(2));
