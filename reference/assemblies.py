@@ -17,12 +17,18 @@ class PlacementError(ValueError):
     """A disc found no place; the scene loader turns it into a SceneError naming the group."""
 
 
+MAX_PLACEMENT_ATTEMPTS = 100_000_000  # for the whole scene: a hostile file is refused, not left to hang
+
+
 def random_placement(placed_x: np.ndarray, placed_y: np.ndarray, placed_r: np.ndarray, count: int, seed: int,
-                     box: list[float], rmin: float, rmax: float, max_attempts: int):
+                     box: list[float], rmin: float, rmax: float, max_attempts: int, attempts_before: int = 0):
     """Place `count` discs in box [xmin, ymin, xmax, ymax] avoiding the `placed` discs and each other.
 
-    Returns lists (x, y, r) of the new discs, m. Raises PlacementError when a disc finds no place.
+    Returns lists (x, y, r) of the new discs, m, and the scene's attempts so far (`attempts_before` plus this
+    group's). Raises PlacementError when a disc finds no place, or when the scene's attempts pass
+    MAX_PLACEMENT_ATTEMPTS.
     """
+    attempts = attempts_before
     xmin, ymin, xmax, ymax = box
     total = placed_x.size + count
     xs = np.empty(total)
@@ -35,6 +41,9 @@ def random_placement(placed_x: np.ndarray, placed_y: np.ndarray, placed_r: np.nd
         state, u = mulberry32_next(state)
         r = rmin + (rmax - rmin) * u
         for _ in range(max_attempts):
+            attempts += 1
+            if attempts > MAX_PLACEMENT_ATTEMPTS:
+                raise PlacementError(f"needs more than {MAX_PLACEMENT_ATTEMPTS} attempts in all (placed {k} of {count})")
             state, ux = mulberry32_next(state)
             state, uy = mulberry32_next(state)
             x = (xmin + r) + ((xmax - xmin) - 2 * r) * ux
@@ -49,7 +58,7 @@ def random_placement(placed_x: np.ndarray, placed_y: np.ndarray, placed_r: np.nd
         xs[known], ys[known], rs[known] = x, y, r
         known += 1
     start = placed_x.size
-    return xs[start:].tolist(), ys[start:].tolist(), rs[start:].tolist()
+    return xs[start:].tolist(), ys[start:].tolist(), rs[start:].tolist(), attempts
 
 
 def hexagonal_packing(origin: list[float], rows: int, columns: int, radius: float):

@@ -24,6 +24,9 @@ MAX_PARTICLES = 1_000_000
 MAX_WALLS = 10_000
 MAX_RUN_STEPS = 1_000_000_000
 MATERIAL_NAME = re.compile(r"[A-Za-z0-9_-]{1,64}")
+RESERVED_NAMES = ("__proto__", "constructor", "prototype")
+MAX_MAGNITUDE = 1e100
+MIN_POSITIVE = 1e-100
 
 
 class SceneError(ValueError):
@@ -66,6 +69,12 @@ def _number(value, path: str, *, gt=None, ge=None, lt=None, le=None) -> float:
         _fail(path, "must be a finite number")
     if not math.isfinite(number):
         _fail(path, "must be a finite number")
+    # Magnitudes within 1e100 and positive sizes at least 1e-100 (docs/scene-format.md): products and squares of
+    # valid numbers then stay finite and normal in float64.
+    if abs(number) > MAX_MAGNITUDE:
+        _fail(path, f"must be within +-{MAX_MAGNITUDE:g}")
+    if gt == 0 and 0 < number < MIN_POSITIVE:
+        _fail(path, f"must be >= {MIN_POSITIVE:g}")
     if gt is not None and not number > gt:
         _fail(path, f"must be > {gt}")
     if ge is not None and not number >= ge:
@@ -349,6 +358,8 @@ def validate_scene(raw: Any) -> dict:
     for name, material in materials_raw.items():
         if not MATERIAL_NAME.fullmatch(name):
             _fail(_join("materials", name), "name must be 1-64 characters of [A-Za-z0-9_-]")
+        if name in RESERVED_NAMES:
+            _fail(_join("materials", name), "a reserved name (__proto__, constructor, prototype)")
         materials[name] = _material(material, _join("materials", name))
     spec["materials"] = materials
 
@@ -420,6 +431,7 @@ def _initial_overlaps(scene: Scene, contacts) -> tuple[int, list[tuple[int, str,
 def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
     """All discs in id order: groups in order, discs in group order."""
     out = {key: [] for key in ("x", "y", "radius", "angle", "vx", "vy", "spin", "material", "driven")}
+    attempts = 0  # random placement attempts of the whole scene (MAX_PLACEMENT_ATTEMPTS)
 
     def add(x, y, radius, material, angle=0.0, vx=0.0, vy=0.0, spin=0.0, motion="free"):
         if motion == "fixed":
@@ -442,10 +454,10 @@ def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
             if box[2] - box[0] < 2 * rmax or box[3] - box[1] < 2 * rmax:
                 _fail(_join(path, "box"), f"narrower than 2 rmax = {2 * rmax} (the largest disc does not fit)")
             try:
-                xs, ys, rs = random_placement(
+                xs, ys, rs, attempts = random_placement(
                     np.array(out["x"], dtype=np.float64), np.array(out["y"], dtype=np.float64),
                     np.array(out["radius"], dtype=np.float64), group["count"], group["seed"], box, rmin, rmax,
-                    group["maxAttempts"])
+                    group["maxAttempts"], attempts)
             except PlacementError as error:
                 _fail(path, f"random placement failed: {error}")
         else:
@@ -540,21 +552,36 @@ def build_scene(spec: dict) -> Scene:
     return replace(scene, dt_critical0=dt_critical, warnings=tuple(warnings))
 
 
+MAX_SCENE_BYTES = 128 * 1024 * 1024  # as the TypeScript loader
+
+
 def parse_scene_text(text: str) -> Any:
+    if len(text) > MAX_SCENE_BYTES:
+        raise SceneError(f"(scene): {len(text)} characters, more than the cap of {MAX_SCENE_BYTES}")
     try:
         return json.loads(text)
     except json.JSONDecodeError as error:
         raise SceneError(f"(scene): invalid JSON: {error}") from None
+    except RecursionError:
+        raise SceneError("(scene): invalid JSON: nested too deeply") from None
 
 
-def load_scene(source: str | Path | dict) -> Scene:
-    """Load a scene from a file path or an already parsed dict; raises SceneError when it is invalid."""
-    if isinstance(source, dict):
-        raw = source
-    else:
+def load_scene(source: str | Path | Any) -> Scene:
+    """Load a scene from a file path (str or Path) or an already parsed JSON value; raises SceneError when it is
+    invalid (including unreadable, oversize or non-UTF-8 files)."""
+    if isinstance(source, (str, Path)):
+        path = Path(source)
         try:
-            text = Path(source).read_text(encoding="utf-8")
+            if path.stat().st_size > MAX_SCENE_BYTES:
+                raise SceneError(f"(scene): {path} is larger than the cap of {MAX_SCENE_BYTES} bytes")
+            data = path.read_bytes()
         except OSError as error:
             raise SceneError(f"(scene): cannot read {source}: {error.strerror}") from None
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as error:
+            raise SceneError(f"(scene): not UTF-8 text: {error.reason} at byte {error.start}") from None
         raw = parse_scene_text(text)
+    else:
+        raw = source
     return build_scene(validate_scene(raw))

@@ -19,7 +19,7 @@ function run(cmd, args, opts = {}) {
 
 function ensureVenv() {
   const probe = existsSync(venvPython)
-    ? spawnSync(venvPython, ['-c', 'import numpy, pytest, jsonschema'], { cwd: root })
+    ? spawnSync(venvPython, ['-c', 'import numpy, pytest, jsonschema, hypothesis'], { cwd: root })
     : { status: 1 };
   if (probe.status === 0) return;
   const python = process.env.PYTHON ?? 'python3';

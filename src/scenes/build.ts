@@ -92,6 +92,12 @@ function largestRadius(scene: Scene): number {
   return rmax;
 }
 
+/**
+ * The whole scene's random placement may try at most this many positions (all groups together): a hostile file
+ * (a million discs in a box that fits ten, with a million attempts each) is refused in seconds instead of hanging.
+ */
+export const MAX_PLACEMENT_ATTEMPTS = 1e8;
+
 export function buildScene(scene: Scene): BuiltScene {
   const materialNames = Object.keys(scene.materials);
   const materials = materialNames.map((name) => scene.materials[name]);
@@ -112,6 +118,7 @@ export function buildScene(scene: Scene): BuiltScene {
   const needsGrid = scene.particles.some((g) => g.kind === 'random');
   const grid = needsGrid ? new PlacementGrid(2 * largestRadius(scene), discs) : null;
   let id = 0;
+  let attempts = 0;
   const put = (x: number, y: number, r: number, material: number, vx: number, vy: number, spin: number) => {
     discs.x[id] = x;
     discs.y[id] = y;
@@ -143,6 +150,9 @@ export function buildScene(scene: Scene): BuiltScene {
         const r = rmin + (rmax - rmin) * rng.next();
         let placed = false;
         for (let attempt = 0; attempt < group.maxAttempts && !placed; attempt++) {
+          if (++attempts > MAX_PLACEMENT_ATTEMPTS) {
+            throw SceneError.at(`particles.${g}`, `random placement needs more than ${MAX_PLACEMENT_ATTEMPTS} attempts in all (placed ${k} of ${group.count} discs of this group): enlarge the box or lower the count`);
+          }
           const x = xmin + r + (xmax - xmin - 2 * r) * rng.next();
           const y = ymin + r + (ymax - ymin - 2 * r) * rng.next();
           if (grid!.isFree(x, y, r)) {

@@ -10,18 +10,28 @@ export const SCENE_VERSION = 1;
 export const MAX_PARTICLES = 1_000_000;
 export const MAX_WALLS = 10_000;
 
-const finite = () => z.number();
-const positive = (unit: string) => z.number().gt(0).describe(unit);
-const nonNegative = (unit: string) => z.number().gte(0).describe(unit);
+/**
+ * Magnitudes are bounded by 1e100 (and positive sizes below by 1e-100) in any unit system: products and squares
+ * of such numbers stay finite and normal in float64, so no valid scene can overflow into Infinity or NaN.
+ */
+export const MAX_MAGNITUDE = 1e100;
+export const MIN_POSITIVE = 1e-100;
+const finite = () => z.number().gte(-MAX_MAGNITUDE).lte(MAX_MAGNITUDE);
+const positive = (unit: string) => z.number().gt(0).gte(MIN_POSITIVE).lte(MAX_MAGNITUDE).describe(unit);
+const nonNegative = (unit: string) => z.number().gte(0).lte(MAX_MAGNITUDE).describe(unit);
 const vec2 = z.tuple([finite(), finite()]);
-const name = z.string().regex(/^[A-Za-z0-9_-]{1,64}$/, 'a name is 1-64 characters of A-Z a-z 0-9 _ -');
+const RESERVED_NAMES = new Set(['__proto__', 'constructor', 'prototype']);
+const name = z
+  .string()
+  .regex(/^[A-Za-z0-9_-]{1,64}$/, 'a name is 1-64 characters of A-Z a-z 0-9 _ -')
+  .refine((n) => !RESERVED_NAMES.has(n), 'a reserved name (__proto__, constructor, prototype)');
 
 export const materialSchema = z.strictObject({
   density: positive('kg/m^3'),
   normalStiffness: positive('N/m; per body, combined in series'),
   shearStiffness: positive('N/m; per body, combined in series'),
   friction: nonNegative('Coulomb coefficient mu (-); a contact takes the smaller of its two bodies'),
-  restitution: z.number().gt(0).lte(1).default(1).describe('e in (0, 1]; a contact takes the smaller'),
+  restitution: z.number().gt(0).gte(MIN_POSITIVE).lte(1).default(1).describe('e in (0, 1]; a contact takes the smaller'),
 });
 
 export const contactModelSchema = z.strictObject({
@@ -90,7 +100,7 @@ export const wallSchema = z.strictObject({
 
 const autoStep = z.strictObject({
   mode: z.literal('auto'),
-  fraction: z.number().gt(0).lte(1).default(0.8).describe('dt = fraction * dt_crit'),
+  fraction: z.number().gt(0).gte(MIN_POSITIVE).lte(1).default(0.8).describe('dt = fraction * dt_crit'),
   every: z.number().int().gte(1).lte(1_000_000).default(10).describe('steps between estimates of dt_crit'),
 });
 const fixedStep = z.strictObject({
@@ -102,7 +112,7 @@ const fixedStep = z.strictObject({
 const stepsRun = z.strictObject({ steps: z.number().int().gte(1).lte(1e9) });
 const equilibriumRun = z.strictObject({
   untilEquilibrium: z.literal(true),
-  ratio: z.number().gt(0).lt(1).default(1e-5),
+  ratio: z.number().gt(0).gte(MIN_POSITIVE).lt(1).default(1e-5),
   maxSteps: z.number().int().gte(1).lte(1e9),
 });
 
@@ -121,9 +131,9 @@ export const sceneSchema = z
     neighbor: z.strictObject({ skin: nonNegative('m, Verlet skin; 0 rebuilds every step').default(0) }).default({ skin: 0 }),
     guards: z
       .strictObject({
-        maxOverlap: z.number().gt(0).lte(100).default(0.5).describe('stop when an overlap exceeds this fraction of the smaller radius'),
-        maxTravel: z.number().gt(0).lte(100).default(0.5).describe('stop when a disc would move more than this fraction of its radius in one step'),
-        warnTravel: z.number().gt(0).lte(100).default(0.1).describe('warn (once) when a disc moves more than this fraction of its radius in one step'),
+        maxOverlap: z.number().gt(0).gte(MIN_POSITIVE).lte(100).default(0.5).describe('stop when an overlap exceeds this fraction of the smaller radius'),
+        maxTravel: z.number().gt(0).gte(MIN_POSITIVE).lte(100).default(0.5).describe('stop when a disc would move more than this fraction of its radius in one step'),
+        warnTravel: z.number().gt(0).gte(MIN_POSITIVE).lte(100).default(0.1).describe('warn (once) when a disc moves more than this fraction of its radius in one step'),
         initialOverlap: z.enum(['allow', 'error']).default('allow').describe('refuse a scene whose discs overlap at t = 0'),
         domain: z.tuple([finite(), finite(), finite(), finite()]).optional().describe('[xmin, ymin, xmax, ymax] in m: a disc leaving it stops the run'),
       })

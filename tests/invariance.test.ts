@@ -1,0 +1,100 @@
+// Invariance (issue 6, items 9 and 11): a rotated, translated or renumbered scene gives the rotated, translated
+// or renumbered result; a long elastic run keeps its energy bounded and its momentum, also 10^6 radii from the
+// origin.
+import { describe, expect, it } from 'vitest';
+import { discGas } from '../src/scenes/library.ts';
+import type { SceneInput } from '../src/scenes/schema.ts';
+import type { Simulation } from '../src/engine/simulation.ts';
+import { simulate } from './support/run.ts';
+
+interface Disc { x: number; y: number; radius: number; vx: number; vy: number; spin: number }
+
+function gas(transform: (d: Disc) => Disc, order?: number[]): SceneInput {
+  const scene = discGas({ count: 100, tangential: 'coulomb', friction: 0.3, restitution: 0.7, damping: 'viscous' });
+  scene.gravity = [0, -2]; // a body force too, so the rotation must carry it
+  const group = scene.particles[0];
+  if (group.kind !== 'list') throw new Error('list');
+  let discs = group.discs.map((d) => transform(d as Disc));
+  if (order) discs = order.map((k) => discs[k]);
+  group.discs = discs;
+  return scene;
+}
+
+function run(scene: SceneInput, steps: number): Simulation {
+  const sim = simulate(scene);
+  for (let n = 0; n < steps; n++) sim.step();
+  return sim;
+}
+
+describe('invariance', () => {
+  it('a quarter turn gives the quarter-turned state, bit for bit', () => {
+    // (x, y) -> (-y, x) is exact in floating point, and every expression of the contact law maps onto itself
+    // with its terms commuted (IEEE addition and multiplication commute exactly).
+    const a = run(gas((d) => d), 2000);
+    const scene = gas((d) => ({ ...d, x: -d.y, y: d.x, vx: -d.vy, vy: d.vx }));
+    scene.gravity = [2, 0];
+    const b = run(scene, 2000);
+    expect(a.lastContacts).toBeGreaterThan(0);
+    expect(b.discs.posX).toEqual(a.discs.posY.map((v) => -v));
+    expect(b.discs.posY).toEqual(a.discs.posX);
+    expect(b.discs.angVel).toEqual(a.discs.angVel);
+  });
+
+  it('a translation by (3.7, -1.3) m gives the translated state to round-off of the coordinates', () => {
+    const a = run(gas((d) => d), 1000);
+    const b = run(gas((d) => ({ ...d, x: d.x + 3.7, y: d.y - 1.3 })), 1000);
+    // Positions near 4 m carry an ulp of 4.4e-16 m; 1,000 steps with a few collisions each amplify it mildly.
+    for (let i = 0; i < 100; i++) {
+      expect(Math.abs(b.discs.posX[i] - 3.7 - a.discs.posX[i])).toBeLessThan(1e-9);
+      expect(Math.abs(b.discs.posY[i] + 1.3 - a.discs.posY[i])).toBeLessThan(1e-9);
+    }
+  });
+
+  it('renumbering the discs gives the renumbered state to round-off (sums in another order)', () => {
+    const order = Array.from({ length: 100 }, (_, k) => (k * 37) % 100); // a permutation (37 and 100 coprime)
+    const a = run(gas((d) => d), 1000);
+    const b = run(gas((d) => d, order), 1000);
+    for (let k = 0; k < 100; k++) {
+      const i = order[k]; // disc k of b is disc i of a
+      expect(Math.abs(b.discs.posX[k] - a.discs.posX[i])).toBeLessThan(1e-9);
+      expect(Math.abs(b.discs.velY[k] - a.discs.velY[i])).toBeLessThan(1e-6);
+    }
+  });
+});
+
+describe('long runs', () => {
+  function longRun(shift: number) {
+    // 100 elastic frictionless discs, 10^6 steps (150 s of simulated time, ~2 collisions per disc per second).
+    const scene = discGas({ count: 100, tangential: 'none', fraction: 0.2, skin: 0.001 });
+    const group = scene.particles[0];
+    if (group.kind !== 'list') throw new Error('list');
+    for (const d of group.discs) { d.x += shift; d.y += shift; }
+    const sim = simulate(scene);
+    const momentum = () => { let p = 0; for (let i = 0; i < 100; i++) p += sim.discs.mass[i] * sim.discs.velX[i]; return p; };
+    const p0 = momentum();
+    let e0 = NaN, lo = Infinity, hi = -Infinity;
+    for (let n = 0; n < 1_000_000; n++) {
+      sim.step();
+      const e = sim.energy!;
+      const total = e.kinetic + e.strain;
+      if (n === 0) e0 = total;
+      if (total < lo) lo = total;
+      if (total > hi) hi = total;
+    }
+    return { band: [(e0 - lo) / e0, (hi - e0) / e0], dp: Math.abs(momentum() - p0) };
+  }
+
+  it('an elastic gas over 10^6 steps: energy within 1 %, momentum to round-off; the same 10^6 radii away', () => {
+    const near = longRun(0);
+    const far = longRun(1e4); // radius 0.01 m: 10^6 radii from the origin
+    // Central differences keep a shadow energy: measured band -0.45 % / +0.08 %, no drift.
+    for (const r of [near, far]) {
+      expect(r.band[0]).toBeLessThan(0.01);
+      expect(r.band[1]).toBeLessThan(0.01);
+      expect(r.dp).toBeLessThan(1e-13); // momentum scale ~20 kg m/s
+    }
+    // Far from the origin the coordinates lose 20 bits, contacts none: the band is the same to 1e-4.
+    expect(Math.abs(far.band[0] - near.band[0])).toBeLessThan(1e-4);
+    expect(Math.abs(far.band[1] - near.band[1])).toBeLessThan(1e-4);
+  }, 120_000);
+});
