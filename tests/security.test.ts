@@ -1,0 +1,37 @@
+// No code evaluation anywhere in what ships (issue 6, "Security of the page"): no eval, no new Function, no
+// string timers, no innerHTML fed with data. A scan of the sources, so that a new one fails the suite.
+import { readdirSync, readFileSync, statSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+
+const root = new URL('..', import.meta.url).pathname;
+
+function sources(dir: string): string[] {
+  return readdirSync(join(root, dir)).flatMap((name) => {
+    const path = join(dir, name);
+    if (statSync(join(root, path)).isDirectory()) return sources(path);
+    return /\.(ts|js|mjs|html)$/.test(name) ? [path] : [];
+  });
+}
+
+const FORBIDDEN: [RegExp, string][] = [
+  [/\beval\s*\(/, 'eval('],
+  [/\bnew\s+Function\s*\(/, 'new Function('],
+  [/\bFunction\s*\(\s*['"`]/, 'Function("...")'],
+  [/\bset(?:Timeout|Interval)\s*\(\s*['"`]/, 'a string timer'],
+  [/\.innerHTML\s*=(?!=)/, 'innerHTML ='],
+  [/\bdocument\.write\s*\(/, 'document.write('],
+];
+
+describe('no code evaluation in the shipped sources', () => {
+  const files = [...sources('src'), ...sources('worker'), 'index.html'];
+
+  it('scans a real set of files', () => {
+    expect(files.length).toBeGreaterThan(20);
+  });
+
+  it.each(FORBIDDEN)('none uses %s', (pattern) => {
+    const offenders = files.filter((f) => pattern.test(readFileSync(join(root, f), 'utf8')));
+    expect(offenders).toEqual([]);
+  });
+});
