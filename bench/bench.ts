@@ -95,3 +95,44 @@ for (const count of sizes) {
     `${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${(sim.lastContacts / count).toFixed(2).padEnd(15)} ${String(sim.neighbors.stats.builds - builds0).padEnd(8)} ${seconds.toFixed(2).padEnd(8)} ${(rate / 1e6).toFixed(2)} M`,
   );
 }
+
+/**
+ * Polydispersity (issue 6): a loose bimodal assembly, 99 % of the discs of radius r and 1 % of radius ratio r
+ * (the big ones placed first), packing fraction 0.3, at rest in a box (no gravity), candidates rebuilt every step
+ * (skin 0): the broad phase is what is measured. With one grid sized to the big discs, every cell would hold
+ * hundreds of small ones; near-linear cost means constant nanoseconds per particle-step as N grows.
+ */
+function polydisperse(count: number, ratio: number): SceneInput {
+  const r = 0.001;
+  const big = Math.max(1, Math.round(count / 100));
+  const area = Math.PI * r * r * (count - big + big * ratio * ratio);
+  const side = Math.sqrt(area / 0.3);
+  return {
+    version: 1, name: `poly-${ratio}-${count}`, gravity: [0, 0],
+    materials: { sand: { density: 2650, normalStiffness: 1e5, shearStiffness: 5e4, friction: 0.5, restitution: 0.5 } },
+    contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous' },
+    particles: [
+      { kind: 'random', material: 'sand', count: big, seed: 5, box: [0, 0, side, side], radius: [ratio * r, ratio * r], maxAttempts: 100000 },
+      { kind: 'random', material: 'sand', count: count - big, seed: 6, box: [0, 0, side, side], radius: [r, r], maxAttempts: 100000 },
+    ],
+    walls: [{ from: [0, 0], to: [side, 0], material: 'sand' }, { from: [0, 2 * side], to: [0, 0], material: 'sand' }, { from: [side, 0], to: [side, 2 * side], material: 'sand' }],
+    timeStep: { mode: 'auto', fraction: 0.2 },
+    record: { every: 1_000_000, particles: false, energy: false, walls: false },
+  };
+}
+
+if (!args.includes('--no-poly')) {
+  console.log('\npolydisperse assemblies, candidates rebuilt every step (skin 0): cost per particle-step against N');
+  console.log('ratio  discs     steps   ns/particle-step');
+  for (const ratio of [10, 50]) {
+    for (const count of [2000, 8000, 32000]) {
+      const sim = new Simulation(parseScene(polydisperse(count, ratio)), { ledger: false });
+      for (let n = 0; n < 20; n++) sim.step();
+      const steps = Math.max(20, Math.round(2e6 / count));
+      const t0 = performance.now();
+      for (let n = 0; n < steps; n++) sim.step();
+      const ns = ((performance.now() - t0) * 1e6) / (steps * count);
+      console.log(`1:${String(ratio).padEnd(4)} ${String(count).padEnd(9)} ${String(steps).padEnd(7)} ${ns.toFixed(0)}`);
+    }
+  }
+}

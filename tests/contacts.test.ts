@@ -71,12 +71,21 @@ function engineContacts(sim: Simulation): { discs: Set<string>; walls: Set<strin
 }
 
 describe('cell list and Verlet list against brute force', () => {
+  it('radii over a factor 50 fall into separate size classes, each with its own grid', () => {
+    const sim = simulate(cloud(300, 50, 3, 0, false));
+    const levels = (sim.neighbors as unknown as { levels: { count: number }[] }).levels;
+    expect(levels.length).toBeGreaterThanOrEqual(5); // log2(50) = 5.6
+    expect(levels.reduce((n, l) => n + l.count, 0)).toBe(300);
+  });
+
   it.each([
     [1, 0],
     [3, 0],
     [10, 0],
     [10, 0.001],
     [1, 0.0005],
+    [50, 0],
+    [50, 0.002],
   ])('size ratio 1:%s, skin %s m: identical contact sets at every step', (ratio, skin) => {
     const sim = simulate(cloud(300, ratio, 11 + ratio, skin, true));
     let checked = 0;

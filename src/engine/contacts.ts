@@ -1,8 +1,9 @@
 /**
  * Contact detection and the contact store (physics.md "Contact detection", seed 2.2).
  *
- * Broad phase: a uniform cell grid, cell size >= the largest contact range 2 R_max + skin, discs binned by a
- * counting sort into flat arrays. From it a Verlet list of candidate pairs is built: every disc pair (i < j)
+ * Broad phase: a cell grid per size class (a hierarchical grid; with radii within a factor 2, one class: the
+ * plain cell list), cell size >= the class's largest contact range 2 R_max + skin, discs binned by a counting
+ * sort into flat arrays. From it a Verlet list of candidate pairs is built: every disc pair (i < j)
  * closer than R_i + R_j + skin, and every disc-wall pair closer than R_i + skin. With skin 0 it is rebuilt every
  * step; with skin s > 0 only when a disc or a wall end has moved more than s/2 since the build (no pair can then
  * close a gap of more than s, so no contact is ever missed).
@@ -83,6 +84,109 @@ function carryHistory(from: PairList, to: PairList, discCount: number): void {
   }
 }
 
+/**
+ * Size classes for a hierarchical grid (issue 6: polydispersity 1:50 must not make small discs slow): class k
+ * holds the discs with R_max/2^(k+1) < R <= R_max/2^k, at most 8 classes (the last takes all smaller discs).
+ * Each class has its own grid with cells sized to its own largest disc, so a cell of small discs holds a few
+ * small discs, not hundreds; a disc looks for partners of every class in the cells its reach covers. With radii
+ * within a factor 2 there is one class: the plain cell list.
+ */
+function sizeClasses(radius: Float64Array): { level: Int32Array; counts: number[]; largest: number[] } {
+  let rmax = 0;
+  for (let i = 0; i < radius.length; i++) if (radius[i] > rmax) rmax = radius[i];
+  const level = new Int32Array(radius.length);
+  let classes = 1;
+  for (let i = 0; i < radius.length; i++) {
+    let k = rmax > 0 ? Math.floor(Math.log2(rmax / radius[i])) : 0;
+    if (k > 7) k = 7;
+    if (k < 0) k = 0;
+    level[i] = k;
+    if (k + 1 > classes) classes = k + 1;
+  }
+  const counts = new Array<number>(classes).fill(0);
+  const largest = new Array<number>(classes).fill(0);
+  for (let i = 0; i < radius.length; i++) {
+    counts[level[i]]++;
+    if (radius[i] > largest[level[i]]) largest[level[i]] = radius[i];
+  }
+  return { level, counts, largest };
+}
+
+/** The cell grid of one size class: its discs binned by a counting sort over their bounding box. */
+class CellGrid {
+  /** Disc ids of this class, ascending, and how many. */
+  readonly members: Int32Array;
+  count = 0;
+  size = 1;
+  originX = 0;
+  originY = 0;
+  nx = 1;
+  ny = 1;
+  readonly cellStart: Int32Array;
+  readonly cellItems: Int32Array;
+  private readonly cellOf: Int32Array;
+  /** At most ~2 cells per disc: a far-flung disc coarsens the grid instead of exploding its memory. */
+  private readonly maxCells: number;
+
+  constructor(capacity: number, readonly largestRadius: number) {
+    this.members = new Int32Array(capacity);
+    this.maxCells = 2 * capacity + 64;
+    this.cellStart = new Int32Array(this.maxCells + 1);
+    this.cellItems = new Int32Array(capacity);
+    this.cellOf = new Int32Array(capacity);
+  }
+
+  bin(posX: Float64Array, posY: Float64Array, skin: number): void {
+    const n = this.count;
+    const members = this.members;
+    let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity;
+    for (let k = 0; k < n; k++) {
+      const x = posX[members[k]], y = posY[members[k]];
+      if (x < minX) minX = x;
+      if (x > maxX) maxX = x;
+      if (y < minY) minY = y;
+      if (y > maxY) maxY = y;
+    }
+    if (n === 0) { minX = minY = 0; maxX = maxY = 0; }
+    let size = 2 * this.largestRadius + skin;
+    const width = maxX - minX;
+    const height = maxY - minY;
+    let nx = Math.floor(width / size) + 1;
+    let ny = Math.floor(height / size) + 1;
+    while (nx * ny > this.maxCells) {
+      size *= Math.sqrt((nx * ny) / this.maxCells) * 1.01;
+      nx = Math.floor(width / size) + 1;
+      ny = Math.floor(height / size) + 1;
+    }
+    this.size = size;
+    this.originX = minX;
+    this.originY = minY;
+    this.nx = nx;
+    this.ny = ny;
+    const cells = nx * ny;
+    const start = this.cellStart;
+    start.fill(0, 0, cells + 1);
+    const cellOf = this.cellOf;
+    const inv = 1 / size;
+    for (let k = 0; k < n; k++) {
+      const i = members[k];
+      let cx = Math.floor((posX[i] - minX) * inv);
+      let cy = Math.floor((posY[i] - minY) * inv);
+      if (cx >= nx) cx = nx - 1;
+      if (cy >= ny) cy = ny - 1;
+      const c = cx + cy * nx;
+      cellOf[k] = c;
+      start[c + 1]++;
+    }
+    for (let c = 0; c < cells; c++) start[c + 1] += start[c];
+    // Members are ascending, so each cell's items stay sorted by disc id.
+    const items = this.cellItems;
+    for (let k = 0; k < n; k++) items[start[cellOf[k]]++] = members[k];
+    for (let c = cells; c > 0; c--) start[c] = start[c - 1];
+    start[0] = 0;
+  }
+}
+
 /** Stats of the neighbour search, for the benchmark and the hard-case tests. */
 export interface NeighborStats {
   builds: number;
@@ -98,16 +202,10 @@ export class NeighborSearch {
   readonly skin: number;
   readonly stats: NeighborStats = { builds: 0, reuses: 0 };
 
-  // Cell grid (counting sort).
-  private cellSize = 1;
-  private originX = 0;
-  private originY = 0;
-  private cellsX = 1;
-  private cellsY = 1;
-  private readonly maxCells: number;
-  private cellStart: Int32Array;
-  private cellItems: Int32Array;
-  private discCell: Int32Array;
+  /** One cell grid per size class (a hierarchical grid): see `CellGrid`. */
+  private readonly levels: CellGrid[];
+  /** Size class of each disc. */
+  private readonly discLevel: Int32Array;
 
   // Positions at the last build, for the half-skin rule.
   private readonly refX: Float64Array;
@@ -128,11 +226,9 @@ export class NeighborSearch {
     this.spareWallPairs = this.wallPairs.sibling(this.wallPairs.capacity);
     this.wallTmpDisc = new Int32Array(this.wallPairs.capacity);
     this.wallTmpWall = new Int32Array(this.wallPairs.capacity);
-    // Cap the grid at ~2 cells per disc: a far-flung disc then coarsens the grid instead of exploding memory.
-    this.maxCells = 2 * n + 64;
-    this.cellStart = new Int32Array(this.maxCells + 1);
-    this.cellItems = new Int32Array(n);
-    this.discCell = new Int32Array(n);
+    const split = sizeClasses(discs.radius);
+    this.discLevel = split.level;
+    this.levels = split.counts.map((count, k) => new CellGrid(count, split.largest[k]));
     this.refX = new Float64Array(n);
     this.refY = new Float64Array(n);
     this.wallRef = new Float64Array(4 * walls.count);
@@ -196,56 +292,15 @@ export class NeighborSearch {
     this.stats.builds++;
   }
 
-  /** Counting sort of the discs into cells of size >= 2 R_max + skin spanning the discs' bounding box. */
+  /** Counting sort of each size class's discs into its own grid. */
   private binDiscs(): void {
-    const { posX, posY, count } = this.discs;
-    let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity;
-    for (let i = 0; i < count; i++) {
-      const x = posX[i], y = posY[i];
-      if (x < minX) minX = x;
-      if (x > maxX) maxX = x;
-      if (y < minY) minY = y;
-      if (y > maxY) maxY = y;
+    for (const grid of this.levels) grid.count = 0;
+    const level = this.discLevel;
+    for (let i = 0; i < this.discs.count; i++) {
+      const grid = this.levels[level[i]];
+      grid.members[grid.count++] = i;
     }
-    if (count === 0) { minX = minY = 0; maxX = maxY = 0; }
-    let size = 2 * this.discs.largestRadius + this.skin;
-    const width = maxX - minX;
-    const height = maxY - minY;
-    let nx = Math.floor(width / size) + 1;
-    let ny = Math.floor(height / size) + 1;
-    while (nx * ny > this.maxCells) {
-      size *= Math.sqrt((nx * ny) / this.maxCells) * 1.01;
-      nx = Math.floor(width / size) + 1;
-      ny = Math.floor(height / size) + 1;
-    }
-    this.cellSize = size;
-    this.originX = minX;
-    this.originY = minY;
-    this.cellsX = nx;
-    this.cellsY = ny;
-    const cells = nx * ny;
-    const start = this.cellStart;
-    start.fill(0, 0, cells + 1);
-    const discCell = this.discCell;
-    const inv = 1 / size;
-    for (let i = 0; i < count; i++) {
-      let cx = Math.floor((posX[i] - minX) * inv);
-      let cy = Math.floor((posY[i] - minY) * inv);
-      if (cx >= nx) cx = nx - 1;
-      if (cy >= ny) cy = ny - 1;
-      const c = cx + cy * nx;
-      discCell[i] = c;
-      start[c + 1]++;
-    }
-    for (let c = 0; c < cells; c++) start[c + 1] += start[c];
-    // Place in ascending disc order: each cell's items stay sorted by index.
-    const items = this.cellItems;
-    for (let i = 0; i < count; i++) {
-      const c = discCell[i];
-      items[start[c]++] = i;
-    }
-    for (let c = cells; c > 0; c--) start[c] = start[c - 1];
-    start[0] = 0;
+    for (const grid of this.levels) grid.bin(this.discs.posX, this.discs.posY, this.skin);
   }
 
   /** Fills the spare disc-pair list; false when it ran out of capacity (nothing else changed). */
@@ -255,36 +310,45 @@ export class NeighborSearch {
     const rowStart = list.rowStart;
     const partner = list.partner;
     const capacity = list.capacity;
-    const start = this.cellStart;
-    const items = this.cellItems;
-    const nx = this.cellsX;
-    const ny = this.cellsY;
     const skin = this.skin;
-    const discCell = this.discCell;
+    const levels = this.levels;
+    const levelCount = levels.length;
     let slots = 0;
     rowStart[0] = 0;
     for (let i = 0; i < count; i++) {
       const rowBegin = slots;
       const xi = posX[i], yi = posY[i], ri = radius[i] + skin;
       const drivenI = motion[i] !== MOTION_FREE;
-      const c = discCell[i];
-      const cx = c % nx;
-      const cy = (c - cx) / nx;
-      const x0 = cx > 0 ? cx - 1 : 0, x1 = cx < nx - 1 ? cx + 1 : nx - 1;
-      const y0 = cy > 0 ? cy - 1 : 0, y1 = cy < ny - 1 ? cy + 1 : ny - 1;
-      for (let gy = y0; gy <= y1; gy++) {
-        for (let gx = x0; gx <= x1; gx++) {
-          const cell = gx + gy * nx;
-          for (let s = start[cell], e = start[cell + 1]; s < e; s++) {
-            const j = items[s];
-            if (j <= i) continue;
-            if (drivenI && motion[j] !== MOTION_FREE) continue;
-            const dx = posX[j] - xi;
-            const dy = posY[j] - yi;
-            const range = ri + radius[j];
-            if (dx * dx + dy * dy <= range * range) {
-              if (slots < capacity) partner[slots] = j;
-              slots++;
+      for (let l = 0; l < levelCount; l++) {
+        const grid = levels[l];
+        if (grid.count === 0) continue;
+        // Cells of this class that can hold a partner: centre within R_i + R_class_max + skin of x_i.
+        const reach = ri + grid.largestRadius;
+        const inv = 1 / grid.size;
+        const nx = grid.nx, ny = grid.ny;
+        let x0 = Math.floor((xi - reach - grid.originX) * inv), x1 = Math.floor((xi + reach - grid.originX) * inv);
+        let y0 = Math.floor((yi - reach - grid.originY) * inv), y1 = Math.floor((yi + reach - grid.originY) * inv);
+        if (x1 < 0 || y1 < 0 || x0 >= nx || y0 >= ny) continue;
+        if (x0 < 0) x0 = 0;
+        if (y0 < 0) y0 = 0;
+        if (x1 >= nx) x1 = nx - 1;
+        if (y1 >= ny) y1 = ny - 1;
+        const start = grid.cellStart;
+        const items = grid.cellItems;
+        for (let gy = y0; gy <= y1; gy++) {
+          for (let gx = x0; gx <= x1; gx++) {
+            const cell = gx + gy * nx;
+            for (let s = start[cell], e = start[cell + 1]; s < e; s++) {
+              const j = items[s];
+              if (j <= i) continue;
+              if (drivenI && motion[j] !== MOTION_FREE) continue;
+              const dx = posX[j] - xi;
+              const dy = posY[j] - yi;
+              const range = ri + radius[j];
+              if (dx * dx + dy * dy <= range * range) {
+                if (slots < capacity) partner[slots] = j;
+                slots++;
+              }
             }
           }
         }
@@ -313,14 +377,9 @@ export class NeighborSearch {
   /** Disc-wall candidates: each wall's cells (its box grown by R_max + skin), then a stable sort by disc. */
   private buildWallPairs(): boolean {
     const list = this.spareWallPairs;
-    const { posX, posY, radius, motion, count, largestRadius } = this.discs;
+    const { posX, posY, radius, motion, count } = this.discs;
     const w = this.walls;
     const skin = this.skin;
-    const reach = largestRadius + skin;
-    const inv = 1 / this.cellSize;
-    const nx = this.cellsX, ny = this.cellsY;
-    const start = this.cellStart;
-    const items = this.cellItems;
     const tmpDisc = this.wallTmpDisc;
     const tmpWall = this.wallTmpWall;
     const capacity = Math.min(list.capacity, tmpDisc.length);
@@ -329,29 +388,37 @@ export class NeighborSearch {
       const ax = w.startX[k], ay = w.startY[k], bx = w.endX[k], by = w.endY[k];
       const ex = bx - ax, ey = by - ay;
       const length2 = ex * ex + ey * ey;
-      const lox = Math.min(ax, bx) - reach, hix = Math.max(ax, bx) + reach;
-      const loy = Math.min(ay, by) - reach, hiy = Math.max(ay, by) + reach;
-      let gx0 = Math.floor((lox - this.originX) * inv), gx1 = Math.floor((hix - this.originX) * inv);
-      let gy0 = Math.floor((loy - this.originY) * inv), gy1 = Math.floor((hiy - this.originY) * inv);
-      if (gx1 < 0 || gy1 < 0 || gx0 >= nx || gy0 >= ny) continue;
-      if (gx0 < 0) gx0 = 0;
-      if (gy0 < 0) gy0 = 0;
-      if (gx1 >= nx) gx1 = nx - 1;
-      if (gy1 >= ny) gy1 = ny - 1;
-      for (let gy = gy0; gy <= gy1; gy++) {
-        for (let gx = gx0; gx <= gx1; gx++) {
-          const cell = gx + gy * nx;
-          for (let s = start[cell], e = start[cell + 1]; s < e; s++) {
-            const i = items[s];
-            if (motion[i] !== MOTION_FREE) continue;
-            const px = posX[i] - ax, py = posY[i] - ay;
-            let u = (px * ex + py * ey) / length2;
-            if (u < 0) u = 0; else if (u > 1) u = 1;
-            const dx = px - u * ex, dy = py - u * ey;
-            const range = radius[i] + skin;
-            if (dx * dx + dy * dy <= range * range) {
-              if (emitted < capacity) { tmpDisc[emitted] = i; tmpWall[emitted] = k; }
-              emitted++;
+      for (const grid of this.levels) {
+        if (grid.count === 0) continue;
+        const reach = grid.largestRadius + skin;
+        const inv = 1 / grid.size;
+        const nx = grid.nx, ny = grid.ny;
+        const lox = Math.min(ax, bx) - reach, hix = Math.max(ax, bx) + reach;
+        const loy = Math.min(ay, by) - reach, hiy = Math.max(ay, by) + reach;
+        let gx0 = Math.floor((lox - grid.originX) * inv), gx1 = Math.floor((hix - grid.originX) * inv);
+        let gy0 = Math.floor((loy - grid.originY) * inv), gy1 = Math.floor((hiy - grid.originY) * inv);
+        if (gx1 < 0 || gy1 < 0 || gx0 >= nx || gy0 >= ny) continue;
+        if (gx0 < 0) gx0 = 0;
+        if (gy0 < 0) gy0 = 0;
+        if (gx1 >= nx) gx1 = nx - 1;
+        if (gy1 >= ny) gy1 = ny - 1;
+        const start = grid.cellStart;
+        const items = grid.cellItems;
+        for (let gy = gy0; gy <= gy1; gy++) {
+          for (let gx = gx0; gx <= gx1; gx++) {
+            const cell = gx + gy * nx;
+            for (let s = start[cell], e = start[cell + 1]; s < e; s++) {
+              const i = items[s];
+              if (motion[i] !== MOTION_FREE) continue;
+              const px = posX[i] - ax, py = posY[i] - ay;
+              let u = (px * ex + py * ey) / length2;
+              if (u < 0) u = 0; else if (u > 1) u = 1;
+              const dx = px - u * ex, dy = py - u * ey;
+              const range = radius[i] + skin;
+              if (dx * dx + dy * dy <= range * range) {
+                if (emitted < capacity) { tmpDisc[emitted] = i; tmpWall[emitted] = k; }
+                emitted++;
+              }
             }
           }
         }
