@@ -27,6 +27,7 @@ MATERIAL_NAME = re.compile(r"[A-Za-z0-9_-]{1,64}")
 RESERVED_NAMES = ("__proto__", "constructor", "prototype")
 MAX_MAGNITUDE = 1e100
 MIN_POSITIVE = 1e-100
+MIN_WALL_LENGTH = 1e-40  # its squared length stays a normal float64
 
 
 class SceneError(ValueError):
@@ -268,8 +269,8 @@ def _wall(value, path: str, materials: dict) -> dict:
     _object(value, path, ("from", "to", "material"), ("velocity", "spin", "pivot"))
     start = _numbers(value["from"], _join(path, "from"), 2)
     end = _numbers(value["to"], _join(path, "to"), 2)
-    if start == end:
-        _fail(path, "zero-length wall: from and to must be distinct points")
+    if start == end or math.hypot(end[0] - start[0], end[1] - start[1]) < MIN_WALL_LENGTH:
+        _fail(path, f"zero-length wall: from and to must be distinct points at least {MIN_WALL_LENGTH:g} m apart")
     wall = {
         "from": start, "to": end,
         "material": _material_ref(value["material"], _join(path, "material"), materials),
@@ -379,6 +380,12 @@ def validate_scene(raw: Any) -> dict:
     if len(walls) > MAX_WALLS:
         _fail("walls", f"at most {MAX_WALLS} walls in a scene (got {len(walls)})")
     spec["walls"] = [_wall(w, f"walls[{k}]", materials) for k, w in enumerate(walls)]
+    seen: dict[tuple, int] = {}
+    for k, w in enumerate(spec["walls"]):
+        ends = tuple(sorted([tuple(w["from"]), tuple(w["to"])]))
+        if ends in seen:
+            _fail(f"walls[{k}]", f"the same segment as walls[{seen[ends]}]")
+        seen[ends] = k
 
     neighbor = _object(raw.get("neighbor", {}), "neighbor", (), ("skin",))
     spec["neighbor"] = {"skin": _number(neighbor.get("skin", 0), "neighbor.skin", ge=0)}

@@ -40,6 +40,8 @@ describe('bad scene files: a clear error naming the field', () => {
     ['unknown material', (s) => { s.particles[0].material = 'steel'; }, 'particles.0.material', /unknown material "steel"/],
     ['local damping >= 1', (s) => { s.contactModel.localDamping = 1; }, 'contactModel.localDamping', /<1/],
     ['zero-length wall', (s) => { s.walls = [{ from: [0, 0], to: [0, 0], material: 'glass' }]; }, 'walls.0.to', /distinct/],
+    ['degenerate wall (1e-200 m)', (s) => { s.walls = [{ from: [0, 0], to: [1e-200, 0], material: 'glass' }]; }, 'walls.0.to', /at least 1e-40 m apart/],
+    ['duplicate wall', (s) => { s.walls = [{ from: [0, 0], to: [1, 0], material: 'glass' }, { from: [1, 0], to: [0, 0], material: 'glass' }]; }, 'walls.1', /the same segment as walls\.0/],
     ['wrong type', (s) => { s.gravity = 'down'; }, 'gravity', /expected/i],
   ];
   it.each(cases)('%s', (_label, mutate, path, message) => {

@@ -15,6 +15,7 @@ export const MAX_WALLS = 10_000;
  * of such numbers stay finite and normal in float64, so no valid scene can overflow into Infinity or NaN.
  */
 export const MAX_MAGNITUDE = 1e100;
+export const MIN_WALL_LENGTH = 1e-40;
 export const MIN_POSITIVE = 1e-100;
 const finite = () => z.number().gte(-MAX_MAGNITUDE).lte(MAX_MAGNITUDE);
 const positive = (unit: string) => z.number().gt(0).gte(MIN_POSITIVE).lte(MAX_MAGNITUDE).describe(unit);
@@ -184,11 +185,18 @@ export const sceneSchema = z
     if (scene.guards.warnTravel > scene.guards.maxTravel) {
       ctx.addIssue({ code: 'custom', path: ['guards', 'warnTravel'], message: 'must not exceed maxTravel' });
     }
+    const seen = new Map<string, number>();
     scene.walls.forEach((wall, w) => {
       check(wall.material, ['walls', w, 'material']);
-      if (wall.from[0] === wall.to[0] && wall.from[1] === wall.to[1]) {
-        ctx.addIssue({ code: 'custom', path: ['walls', w, 'to'], message: 'a wall needs two distinct end points' });
+      // At least MIN_WALL_LENGTH long, so that its squared length is a normal float64 (no 0/0 in contacts).
+      if (Math.hypot(wall.to[0] - wall.from[0], wall.to[1] - wall.from[1]) < MIN_WALL_LENGTH) {
+        ctx.addIssue({ code: 'custom', path: ['walls', w, 'to'], message: `a wall needs two distinct end points at least ${MIN_WALL_LENGTH} m apart` });
       }
+      // The same segment twice (either direction) would double every contact with it.
+      const ends = [wall.from.join(','), wall.to.join(',')].sort().join(';');
+      const twin = seen.get(ends);
+      if (twin !== undefined) ctx.addIssue({ code: 'custom', path: ['walls', w], message: `the same segment as walls.${twin}` });
+      else seen.set(ends, w);
     });
   });
 

@@ -89,3 +89,12 @@ def test_damping_factor_in_the_critical_step():
     beta = -math.log(0.5) / math.sqrt(math.log(0.5) ** 2 + math.pi ** 2)
     expected = math.sqrt(2500 * math.pi * 1e-4 / 5e5) * (math.sqrt(1 + beta * beta) - beta)
     assert abs(scene.dt_critical0 - expected) < 1e-13 * expected
+
+
+@pytest.mark.parametrize("walls, message", [
+    ([{"from": [0, 0], "to": [1e-200, 0], "material": "glass"}], r"walls\[0\].*at least 1e-40 m apart"),
+    ([FLOOR, {"from": FLOOR["to"], "to": FLOOR["from"], "material": "glass"}], r"walls\[1\].*same segment as walls\[0\]"),
+])
+def test_degenerate_and_duplicate_walls_are_refused(walls, message):
+    with pytest.raises(SceneError, match=message):
+        load_scene(make_scene(walls=walls))
