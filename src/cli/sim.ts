@@ -1,15 +1,23 @@
 /**
- * Headless runs: `npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE]`.
+ * Headless runs: `npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE] [--history FILE] [--vtk DIR]`.
  * Runs the scene in Node, prints a summary (steps, dt and dt_crit, contacts, unbalanced ratio, energy ledger and
  * its residual, wall forces) and writes the trace. A bad scene exits with code 2 and the error on stderr.
+ * `--history` and `--vtk` write the page's exports (src/io/) from the run's samples: the plotted histories as CSV,
+ * and a VTK series (a .vtp of discs, of contacts and of walls per sample, tied by dem2d.pvd) for ParaView.
  */
-import { readFileSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { collectContacts } from '../engine/frame.ts';
+import { historyCsv } from '../io/csv.ts';
+import { snapshotFromSample } from '../io/from-engine.ts';
+import type { FrameSnapshot } from '../io/snapshot.ts';
+import { vtkSeries } from '../io/vtk.ts';
 import { parseSceneText, SceneError } from '../scenes/load.ts';
 import { Simulation } from '../engine/simulation.ts';
 import { runSimulation } from '../engine/run.ts';
 import { traceToCsv, traceToJson } from '../engine/trace.ts';
 
-const USAGE = 'usage: npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE]';
+const USAGE = 'usage: npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE] [--history FILE] [--vtk DIR]';
 
 function fail(message: string, code = 2): never {
   process.stderr.write(`${message}\n`);
@@ -28,12 +36,16 @@ export function main(argv: string[]): void {
   let every: number | undefined;
   let out: string | undefined;
   let csv: string | undefined;
+  let history: string | undefined;
+  let vtk: string | undefined;
   for (let k = 0; k < argv.length; k++) {
     const a = argv[k];
     if (a === '--steps') steps = positiveInteger(a, argv[++k]);
     else if (a === '--every') every = positiveInteger(a, argv[++k]);
     else if (a === '--out') out = argv[++k] ?? fail(`--out needs a file\n${USAGE}`);
     else if (a === '--csv') csv = argv[++k] ?? fail(`--csv needs a file\n${USAGE}`);
+    else if (a === '--history') history = argv[++k] ?? fail(`--history needs a file\n${USAGE}`);
+    else if (a === '--vtk') vtk = argv[++k] ?? fail(`--vtk needs a directory\n${USAGE}`);
     else if (a === '--help' || a === '-h') { process.stdout.write(`${USAGE}\n`); return; }
     else if (a.startsWith('--')) fail(`unknown option ${a}\n${USAGE}`);
     else if (file === undefined) file = a;
@@ -55,6 +67,25 @@ export function main(argv: string[]): void {
   }
   for (const w of simulation.warnings) process.stderr.write(`warning: ${w}\n`);
   const loadWarnings = simulation.warnings.length;
+  if (vtk && !simulation.scene.record.particles) fail(`--vtk needs the particle state in the samples; the scene has record.particles false`);
+  const snapshots: FrameSnapshot[] = [];
+  if (vtk) {
+    // The contacts are not part of a trace sample: collect them right after each step that returned a sample
+    // (its forces are the sample's), by wrapping this instance's step; runSimulation stays the one run loop.
+    const sim = simulation;
+    const step = sim.step.bind(sim);
+    const radius = Float64Array.from(sim.discs.radius);
+    const material = Float64Array.from(sim.discs.material);
+    sim.step = (...args: Parameters<Simulation['step']>) => {
+      const sample = step(...args);
+      if (sample) {
+        const ends = new Float64Array(4 * sim.walls.count);
+        sim.walls.copyEndpoints(ends);
+        snapshots.push(snapshotFromSample(sample, radius, collectContacts(sim), ends, sim.walls.count, material));
+      }
+      return sample;
+    };
+  }
   const trace = runSimulation(simulation, { steps, every });
   const s = simulation;
   const e = s.energy;
@@ -83,6 +114,16 @@ export function main(argv: string[]): void {
     // The trace up to the stop is written; the exit code tells a script the run did not finish.
     process.stderr.write(`stopped: ${trace.summary.error}\n`);
     process.exitCode = 3;
+  }
+  if (history) {
+    writeFileSync(history, historyCsv(trace.samples.map((sample) => ({
+      step: sample.step, time: sample.time, dt: sample.dt, dtCritical: sample.dtCritical, contacts: sample.contacts,
+      ratio: sample.ratio, energy: sample.energy ?? null, wallForces: (sample.wallForces ?? []).flat(),
+    })), trace.wallCount));
+  }
+  if (vtk) {
+    mkdirSync(vtk, { recursive: true });
+    for (const f of vtkSeries(snapshots)) writeFileSync(join(vtk, f.name), f.text);
   }
 }
 

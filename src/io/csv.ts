@@ -1,0 +1,63 @@
+/**
+ * CSV writers (pure functions returning strings), shared by the page and the CLI: one frame's particle states,
+ * and the histories the page plots (energy ledger, unbalanced force ratio, wall forces) one row per sample.
+ * Empty cells stand for undefined values (no ratio without contacts, no ledger when it is off); non-finite
+ * numbers are written empty too, so a reader never meets NaN.
+ */
+import type { EnergyLedger } from '../engine/simulation.ts';
+import type { DiscSnapshot } from './snapshot.ts';
+
+function cell(v: number | null | undefined): string {
+  return v === null || v === undefined || !Number.isFinite(v) ? '' : String(v);
+}
+
+/** One row per disc. The first nine columns are the trace CSV's (`npm run sim -- --csv`); then radius, material, stress. */
+export const PARTICLE_COLUMNS = ['step', 'time', 'id', 'x', 'y', 'angle', 'vx', 'vy', 'spin', 'radius', 'material', 'mean_stress'];
+
+export function particlesCsv(step: number, time: number, d: DiscSnapshot, materialNames: string[] = []): string {
+  const rows = [PARTICLE_COLUMNS.join(',')];
+  for (let i = 0; i < d.count; i++) {
+    const m = d.material ? d.material[i] : undefined;
+    const material = m === undefined ? '' : csvText(materialNames[m] ?? String(m));
+    rows.push(`${step},${cell(time)},${i},${cell(d.x[i])},${cell(d.y[i])},${cell(d.angle[i])},${cell(d.vx[i])},${cell(d.vy[i])},${cell(d.spin[i])},${cell(d.radius[i])},${material},${d.stress ? cell(d.stress[i]) : ''}`);
+  }
+  return rows.join('\n') + '\n';
+}
+
+/** A text cell: quoted when it holds a comma, a quote or a line break. */
+export function csvText(s: string): string {
+  return /[",\n\r]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+}
+
+/** One sample of the plotted histories. */
+export interface HistoryRow {
+  step: number;
+  /** s */
+  time: number;
+  dt: number;
+  dtCritical: number;
+  contacts: number;
+  ratio: number | null;
+  energy: EnergyLedger | null;
+  /** N: fx0, fy0, fx1, fy1, ... (force of the discs on each wall) */
+  wallForces: ArrayLike<number>;
+}
+
+export const ENERGY_KEYS = ['kinetic', 'gravitational', 'strain', 'dashpot', 'slip', 'localDamping', 'boundaryWork', 'residual'] as const;
+
+export function historyHeader(wallCount: number): string[] {
+  const columns = ['step', 'time', 'dt', 'dt_critical', 'contacts', 'ratio', ...ENERGY_KEYS.map((k) => `energy_${k}`)];
+  for (let k = 0; k < wallCount; k++) columns.push(`wall${k}_fx`, `wall${k}_fy`);
+  return columns;
+}
+
+export function historyCsv(rows: HistoryRow[], wallCount: number): string {
+  const lines = [historyHeader(wallCount).join(',')];
+  for (const r of rows) {
+    const cells = [String(r.step), cell(r.time), cell(r.dt), cell(r.dtCritical), String(r.contacts), cell(r.ratio)];
+    for (const k of ENERGY_KEYS) cells.push(cell(r.energy ? r.energy[k] : null));
+    for (let k = 0; k < 2 * wallCount; k++) cells.push(cell(r.wallForces[k]));
+    lines.push(cells.join(','));
+  }
+  return lines.join('\n') + '\n';
+}
