@@ -32,7 +32,23 @@ function ensureVenv() {
   }
 }
 
+/**
+ * The page tests (tests/page) drive Debian's Chromium through playwright-core, which downloads no browser. Where
+ * /usr/bin/chromium is missing (a fresh CI container runs as root on Debian), install it with apt-get.
+ */
+function ensureChromium() {
+  if (existsSync('/usr/bin/chromium')) return;
+  const root = typeof process.getuid === 'function' && process.getuid() === 0;
+  const sudo = root ? [] : ['sudo'];
+  const apt = (args) => (root ? run('apt-get', args) : run('sudo', ['apt-get', ...args]));
+  console.log(`/usr/bin/chromium is missing: installing Debian's chromium for the page tests${sudo.length ? ' (with sudo)' : ''}`);
+  if (apt(['update']) !== 0 || apt(['install', '-y', '--no-install-recommends', 'chromium']) !== 0 || !existsSync('/usr/bin/chromium')) {
+    throw new Error('could not install chromium (apt-get install -y chromium); the page tests need /usr/bin/chromium');
+  }
+}
+
 ensureVenv();
+if (!pythonOnly) ensureChromium();
 let failed = 0;
 if (!pythonOnly) {
   if (run('npx', ['tsc', '--noEmit']) !== 0) { console.error('typecheck failed'); failed++; }

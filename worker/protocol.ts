@@ -1,43 +1,107 @@
 /**
- * The one source of the messages between the page and the engine's worker (a discriminated union on `type`).
- * Frame buffers travel as transferables and come back to be refilled (no allocation per frame once warm).
+ * The one source of the messages between the page and the engine's worker: two discriminated unions on `type`.
+ * Frame buffers travel as transferables and come back to be refilled: the page keeps the frame it is showing and
+ * hands the one before back with each `next` (two sets in circulation, no allocation per frame once warm). The
+ * worker sends a frame only after a `next`, so frames go out at the display's rate while it steps in between.
  */
+import { CONTACT_STRIDE, DISC_STRIDE, WALL_STRIDE } from '../src/engine/frame.ts';
+import type { EnergyLedger } from '../src/engine/simulation.ts';
+import type { Material } from '../src/scenes/schema.ts';
+
+export { CONTACT_STRIDE, DISC_STRIDE, WALL_STRIDE };
+
+export interface FrameBuffers {
+  /** Discs, stride DISC_STRIDE (12): x, y (m), radius (m), angle (rad), vx, vy (m/s), spin (rad/s), material
+   *  (index into `ready.materials`), motion (0 free, 1 fixed, 2 prescribed or dragged), mean stress (Pa,
+   *  compression positive), contact force fx, fy (N). */
+  discs: Float32Array;
+  /** Contacts, stride CONTACT_STRIDE (7): x1, y1, x2, y2 (m; centre to centre, or centre to the point on the
+   *  wall), F_n (N, compression positive, negative = tension), F_s (N), flags (bit 0 disc-wall, bit 1 sliding). */
+  contacts: Float32Array;
+  /** Walls, stride WALL_STRIDE (4): x1, y1, x2, y2 (m). */
+  walls: Float32Array;
+  /*
+   * Bonds: the slot for the parallel bonds of a later issue (the engine has none yet). When they exist they get a
+   * buffer here, `bonds: Float32Array`, stride 7: x1, y1, x2, y2 (m), state (0 intact, 1 broken this frame),
+   * F_n (N, tension negative), moment (N m); the view draws intact bonds under the force chains.
+   */
+}
+
+/** The parameters the page changes live (a subset of Simulation.setParameters'). */
+export interface LiveParameters {
+  materials: Record<string, Material>;
+  gravity: [number, number];
+  localDamping: number;
+  /** dt / dt_crit in auto mode; null for a fixed time step. */
+  fraction: number | null;
+}
+
+export interface ParameterChange {
+  materials?: Record<string, Partial<Material>>;
+  gravity?: [number, number];
+  localDamping?: number;
+  fraction?: number;
+}
+
+/** How fast simulated time runs: as fast as the worker can, real time, or slow motion at 1/10 or 1/100 of it
+ *  (all capped by what the worker can do). */
+export type Speed = 'fast' | 'realtime' | 'slow' | 'slower';
 
 /** Page -> worker. */
 export type ToWorker =
-  | { type: 'init'; sceneText: string }
+  /** Load a scene (a file's text, a preset, a shared link's payload). On failure the running scene is kept. */
+  | { type: 'init'; sceneText: string; source: string }
   | { type: 'play' }
   | { type: 'pause' }
+  /** Advance `count` steps (1 to 100,000) while paused, then send a frame. */
   | { type: 'step'; count: number }
   | { type: 'reset' }
-  /** Hands drawn buffers back for reuse. */
-  | { type: 'return'; buffers: FrameBuffers };
-
-/** Worker -> page. */
-export type FromWorker =
-  | { type: 'ready'; name: string; description: string; discCount: number; wallCount: number; bounds: [number, number, number, number] }
-  | { type: 'frame'; buffers: FrameBuffers; discCount: number; contactCount: number; stats: FrameStats }
-  | { type: 'error'; message: string; issues: { path: string; message: string }[] };
-
-export interface FrameBuffers {
-  /** Discs, stride 4: x (m), y (m), radius (m), angle (rad). */
-  discs: Float32Array;
-  /** Contacts, stride 5: x1, y1, x2, y2 (m; centre to centre, or centre to the wall's contact point), F_n (N). */
-  contacts: Float32Array;
-  /** Walls, stride 4: x1, y1, x2, y2 (m). */
-  walls: Float32Array;
-}
+  | { type: 'speed'; speed: Speed }
+  | { type: 'setParams'; change: ParameterChange }
+  /** Drag: take hold of disc `index`, move it toward `target` (m), let go. */
+  | { type: 'grab'; index: number; target: [number, number] }
+  | { type: 'drag'; target: [number, number] }
+  | { type: 'release' }
+  /** The page is ready for the next frame; `buffers` are an old frame's, for reuse. */
+  | { type: 'next'; buffers: FrameBuffers | null }
+  /** Ask for the running scene as a scene file with the current parameters (for save and share). */
+  | { type: 'sceneText'; purpose: 'save' | 'share' };
 
 export interface FrameStats {
   time: number;
   step: number;
+  /** s */
   dt: number;
   dtCritical: number;
   contacts: number;
-  kinetic: number | null;
+  /** Mean unbalanced force over mean contact force; null when undefined (no contacts). */
   ratio: number | null;
-  /** Largest normal force in the frame (N), for the force-chain scale. */
+  energy: EnergyLedger | null;
+  /** Force of the discs on each wall, N: fx0, fy0, fx1, fy1, ... */
+  wallForces: number[];
   maxNormalForce: number;
+  maxSpeed: number;
+  maxSpin: number;
+  maxStress: number;
+  maxForce: number;
   stepsPerSecond: number;
   playing: boolean;
+  /** The disc being dragged, or -1. */
+  dragged: number;
 }
+
+/** Worker -> page. */
+export type FromWorker =
+  | {
+    type: 'ready'; source: string; name: string; description: string; discCount: number; wallCount: number;
+    /** Model rectangle x0, y0, x1, y1 (m) of the discs and walls at load. */
+    bounds: [number, number, number, number];
+    materials: string[]; parameters: LiveParameters; timeStepMode: 'auto' | 'fixed'; warnings: string[];
+  }
+  | { type: 'frame'; buffers: FrameBuffers; discCount: number; contactCount: number; wallCount: number; stats: FrameStats }
+  | { type: 'params'; parameters: LiveParameters; dt: number; dtCritical: number }
+  | { type: 'sceneText'; purpose: 'save' | 'share'; name: string; text: string }
+  /** A warning the engine raised while running (e.g. a step long against a radius); shown, the run goes on. */
+  | { type: 'warning'; message: string }
+  /** `kind`: what failed (a scene that did not load, a refused parameter, a step that threw). */
+  | { type: 'error'; kind: 'scene' | 'params' | 'step'; message: string; issues: { path: string; message: string }[] };

@@ -1,0 +1,137 @@
+/**
+ * Live plots (uPlot): the energy ledger, the unbalanced force ratio (log scale) and the force on each wall,
+ * against simulation time, from the History rows. Redrawn a few times a second, not per frame; a frozen plot
+ * keeps its picture while the history goes on recording. Pure presentation of the worker's numbers: the only
+ * arithmetic is the change of gravitational energy since the first row and the magnitude of a wall's force.
+ */
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+import type { HistoryRow } from '../io/csv.ts';
+import { OKABE_ITO } from './colors.ts';
+import { format, type Strings } from './i18n/index.ts';
+
+const MAX_WALL_SERIES = 8;
+
+interface PlotSpec {
+  series: string[];
+  log: boolean;
+  columns: (rows: HistoryRow[]) => (number | null)[][];
+}
+
+function energySpec(s: Strings): PlotSpec {
+  return {
+    series: [s.seriesKinetic, s.seriesGravitational, s.seriesStrain, s.seriesDashpot, s.seriesSlip, s.seriesLocal, s.seriesBoundary, s.seriesResidual],
+    log: false,
+    columns: (rows) => {
+      const g0 = rows.find((r) => r.energy)?.energy?.gravitational ?? 0;
+      const pick = (f: (e: NonNullable<HistoryRow['energy']>) => number) => rows.map((r) => (r.energy ? f(r.energy) : null));
+      return [
+        pick((e) => e.kinetic), pick((e) => e.gravitational - g0), pick((e) => e.strain), pick((e) => e.dashpot),
+        pick((e) => e.slip), pick((e) => e.localDamping), pick((e) => e.boundaryWork), pick((e) => e.residual),
+      ];
+    },
+  };
+}
+
+function ratioSpec(s: Strings): PlotSpec {
+  return { series: [s.seriesRatio], log: true, columns: (rows) => [rows.map((r) => (r.ratio !== null && r.ratio > 0 ? r.ratio : null))] };
+}
+
+function wallSpec(s: Strings, wallCount: number): PlotSpec {
+  const n = Math.min(wallCount, MAX_WALL_SERIES);
+  return {
+    series: Array.from({ length: n }, (_, k) => format(s.seriesWall, { k })),
+    log: false,
+    columns: (rows) => Array.from({ length: n }, (_, k) => rows.map((r) => Math.hypot(r.wallForces[2 * k] ?? 0, r.wallForces[2 * k + 1] ?? 0))),
+  };
+}
+
+class Plot {
+  private chart: uPlot | null = null;
+  constructor(private readonly host: HTMLElement, private spec: PlotSpec, private timeLabel: string, private lineWidth: number) {}
+
+  private build(width: number): void {
+    this.chart?.destroy();
+    this.host.replaceChildren();
+    const opts: uPlot.Options = {
+      width, height: 170,
+      scales: { x: { time: false }, y: this.spec.log ? { distr: 3 } : {} },
+      legend: { live: false },
+      cursor: { drag: { x: true, y: false } },
+      series: [
+        { label: this.timeLabel },
+        ...this.spec.series.map((label, k) => ({ label, stroke: OKABE_ITO[(k + (this.spec.log ? 4 : 0)) % OKABE_ITO.length], width: this.lineWidth, spanGaps: false })),
+      ],
+      axes: [
+        { label: this.timeLabel, size: 40 },
+        { size: 60, values: (_u: uPlot, splits: number[]) => splits.map((v) => (v === null ? '' : this.spec.log || (v !== 0 && (Math.abs(v) < 1e-2 || Math.abs(v) >= 1e5)) ? v.toExponential(0) : String(Number(v.toPrecision(4))))) },
+      ],
+    };
+    this.chart = new uPlot(opts, [[], ...this.spec.series.map(() => [])] as uPlot.AlignedData, this.host);
+  }
+
+  reconfigure(spec: PlotSpec, timeLabel: string, lineWidth: number, width: number): void {
+    this.spec = spec;
+    this.timeLabel = timeLabel;
+    this.lineWidth = lineWidth;
+    this.build(width);
+  }
+
+  update(rows: HistoryRow[]): void {
+    if (!this.chart) return;
+    const data = [rows.map((r) => r.time), ...this.spec.columns(rows)] as uPlot.AlignedData;
+    this.chart.setData(data);
+  }
+
+  resize(width: number): void {
+    this.chart?.setSize({ width, height: 170 });
+  }
+}
+
+export class Plots {
+  frozen = false;
+  private readonly energy: Plot;
+  private readonly ratio: Plot;
+  private readonly walls: Plot;
+  private wallCount = 0;
+  private strings: Strings;
+  private lineWidth = 1.5;
+
+  constructor(private readonly hosts: { energy: HTMLElement; ratio: HTMLElement; walls: HTMLElement }, strings: Strings, private readonly widthOf: () => number) {
+    this.strings = strings;
+    this.energy = new Plot(hosts.energy, energySpec(strings), strings.plotTime, this.lineWidth);
+    this.ratio = new Plot(hosts.ratio, ratioSpec(strings), strings.plotTime, this.lineWidth);
+    this.walls = new Plot(hosts.walls, wallSpec(strings, 0), strings.plotTime, this.lineWidth);
+    this.rebuild();
+  }
+
+  /** Rebuilds the three charts: a new language, a new wall count, projector line widths. */
+  configure(strings: Strings, wallCount: number, projector: boolean): void {
+    this.strings = strings;
+    this.wallCount = wallCount;
+    this.lineWidth = projector ? 3 : 1.5;
+    this.rebuild();
+  }
+
+  private rebuild(): void {
+    const w = this.widthOf();
+    const s = this.strings;
+    this.energy.reconfigure(energySpec(s), s.plotTime, this.lineWidth, w);
+    this.ratio.reconfigure(ratioSpec(s), s.plotTime, this.lineWidth, w);
+    this.walls.reconfigure(wallSpec(s, this.wallCount), s.plotTime, this.lineWidth, w);
+  }
+
+  update(rows: HistoryRow[], force = false): void {
+    if (this.frozen && !force) return;
+    this.energy.update(rows);
+    this.ratio.update(rows);
+    if (this.wallCount > 0) this.walls.update(rows);
+  }
+
+  resize(): void {
+    const w = this.widthOf();
+    this.energy.resize(w);
+    this.ratio.resize(w);
+    this.walls.resize(w);
+  }
+}

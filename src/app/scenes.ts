@@ -1,0 +1,10 @@
+/** The preset scenes of the picker: files in public/scenes/ (fetched from the page's own origin) and their labels. */
+import type { StringKey } from './i18n/index.ts';
+
+export const PRESETS: { file: string; label: StringKey }[] = [
+  { file: 'pile.json', label: 'scenePile' },
+  { file: 'hex-load.json', label: 'sceneHexLoad' },
+  { file: 'slope.json', label: 'sceneSlope' },
+  { file: 'cradle.json', label: 'sceneCradle' },
+  { file: 'two-discs.json', label: 'sceneTwoDiscs' },
+];

@@ -1,0 +1,51 @@
+/**
+ * The one model-to-pixel transform: model in metres with y up, canvas in device pixels with y down.
+ * x_px = offsetX + x scale, y_px = offsetY - y scale.
+ */
+
+export interface Transform {
+  /** device pixels per metre */
+  scale: number;
+  offsetX: number;
+  offsetY: number;
+}
+
+export type Bounds = [number, number, number, number];
+
+/**
+ * Fits the model rectangle [x0, y0, x1, y1] (m) into a width x height pixel canvas, centred, with a margin;
+ * `top` pixels at the top are left free (the legend's band).
+ */
+export function fitTransform(bounds: Bounds, width: number, height: number, margin = 0.05, top = 0): Transform {
+  const [x0, y0, x1, y1] = bounds;
+  const w = Math.max(x1 - x0, 1e-9);
+  const h = Math.max(y1 - y0, 1e-9);
+  const free = Math.max(height - top, 1);
+  const scale = Math.max(Math.min(width / (w * (1 + 2 * margin)), free / (h * (1 + 2 * margin))), 1e-9);
+  return { scale, offsetX: width / 2 - ((x0 + x1) / 2) * scale, offsetY: top + free / 2 + ((y0 + y1) / 2) * scale };
+}
+
+export function toPixels(t: Transform, x: number, y: number): [number, number] {
+  return [t.offsetX + x * t.scale, t.offsetY - y * t.scale];
+}
+
+export function toModel(t: Transform, px: number, py: number): [number, number] {
+  return [(px - t.offsetX) / t.scale, (t.offsetY - py) / t.scale];
+}
+
+/**
+ * The view rectangle of a scene: its bounds at load, widened to a minimum aspect so a thin row (Newton's cradle)
+ * still leaves room above and below, and padded where there are no walls to keep discs in sight.
+ */
+export function viewBounds(bounds: Bounds, hasWalls: boolean): Bounds {
+  let [x0, y0, x1, y1] = bounds;
+  if (!hasWalls) {
+    const pad = 0.25 * Math.max(x1 - x0, y1 - y0);
+    x0 -= pad; x1 += pad; y0 -= pad; y1 += pad;
+  }
+  const w = x1 - x0, h = y1 - y0;
+  const minH = 0.35 * w, minW = 0.35 * h;
+  if (h < minH) { const c = (y0 + y1) / 2; y0 = c - minH / 2; y1 = c + minH / 2; }
+  if (w < minW) { const c = (x0 + x1) / 2; x0 = c - minW / 2; x1 = c + minW / 2; }
+  return [x0, y0, x1, y1];
+}

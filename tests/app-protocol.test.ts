@@ -1,0 +1,209 @@
+// The worker's protocol, driven through EngineHost (worker/host.ts) with a fake post, scheduler and clock:
+// frames only after `next`, back-pressure, transferables, play / pause / step / reset, live parameters, a bad
+// scene that leaves the running one alone, a step that throws, dragging, and saving with the parameters.
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { EngineHost, sceneWithParameters } from '../worker/host.ts';
+import { CONTACT_STRIDE, DISC_STRIDE, type FromWorker, type FrameBuffers } from '../worker/protocol.ts';
+import { parseSceneText } from '../src/scenes/load.ts';
+import { Simulation } from '../src/engine/simulation.ts';
+
+const sceneText = (f: string) => readFileSync(new URL(`../public/scenes/${f}`, import.meta.url), 'utf8');
+
+function harness() {
+  const posts: { message: FromWorker; transfer: Transferable[] }[] = [];
+  let pending = 0;
+  let clock = 0;
+  const host = new EngineHost((message, transfer = []) => posts.push({ message, transfer }), () => { pending++; }, () => (clock += 0.5));
+  const of = <T extends FromWorker['type']>(type: T) => posts.filter((p) => p.message.type === type).map((p) => p.message as Extract<FromWorker, { type: T }>);
+  const runSlices = (n: number) => { for (let k = 0; k < n && pending > 0; k++) { pending--; host.slice(); } };
+  return { host, posts, of, runSlices, pendingSlices: () => pending };
+}
+
+describe('EngineHost', () => {
+  it('loads a scene: ready, then a frame only once the page asks (next), with transferable buffers', () => {
+    const { host, of, posts } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'preset:two-discs.json' });
+    const ready = of('ready')[0];
+    expect(ready).toMatchObject({ name: 'two-discs', discCount: 2, wallCount: 0, materials: ['glass'], timeStepMode: 'auto' });
+    expect(of('frame')).toHaveLength(0);
+    host.handle({ type: 'next', buffers: null });
+    const frames = posts.filter((p) => p.message.type === 'frame');
+    expect(frames).toHaveLength(1);
+    const frame = frames[0].message as Extract<FromWorker, { type: 'frame' }>;
+    expect(frames[0].transfer).toEqual([frame.buffers.discs.buffer, frame.buffers.contacts.buffer, frame.buffers.walls.buffer]);
+    expect(frame.buffers.discs[0]).toBeCloseTo(-0.0105, 6);
+    expect(frame.buffers.discs[2]).toBeCloseTo(0.01, 6);
+    expect(frame.buffers.discs[DISC_STRIDE + 4]).toBeCloseTo(-1, 6); // vx of disc 1
+    // no second frame without a second next, however much it steps
+    host.handle({ type: 'step', count: 10 });
+    expect(of('frame')).toHaveLength(1);
+    host.handle({ type: 'next', buffers: frame.buffers });
+    expect(of('frame')).toHaveLength(2);
+    expect(of('frame')[1].stats.step).toBe(10);
+    expect(of('frame')[1].buffers).toBe(frame.buffers); // the handed-back buffers are reused
+  });
+
+  it('play steps in slices and frames advance; pause stops; step advances exactly; reset goes back to 0', () => {
+    const { host, of, runSlices, pendingSlices } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('pile.json'), source: 'p' });
+    host.handle({ type: 'next', buffers: null });
+    host.handle({ type: 'speed', speed: 'fast' });
+    host.handle({ type: 'play' });
+    for (let k = 0; k < 3; k++) { runSlices(1); host.handle({ type: 'next', buffers: null }); }
+    const steps = of('frame').map((f) => f.stats.step);
+    expect(steps[steps.length - 1]).toBeGreaterThan(steps[1]);
+    expect(of('frame').at(-1)!.stats.playing).toBe(true);
+    host.handle({ type: 'pause' });
+    runSlices(5);
+    const paused = of('frame').at(-1)!.stats;
+    expect(paused.playing).toBe(false);
+    expect(pendingSlices()).toBe(0);
+    host.handle({ type: 'next', buffers: null });
+    host.handle({ type: 'step', count: 1 });
+    expect(of('frame').at(-1)!.stats.step).toBe(paused.step + 1);
+    host.handle({ type: 'next', buffers: null });
+    host.handle({ type: 'reset' });
+    expect(of('ready')).toHaveLength(2);
+    expect(of('frame').at(-1)!.stats.step).toBe(0);
+  });
+
+  it('real time: simulated time follows the wall clock; slow motion runs at a tenth of it', () => {
+    for (const [speed, rate] of [['realtime', 1], ['slow', 0.1]] as const) {
+      const posts: FromWorker[] = [];
+      let clock = 0;
+      const queue: (() => void)[] = [];
+      const host = new EngineHost((m) => posts.push(m), () => queue.push(() => host.slice()), () => clock, (ms) => queue.push(() => { clock += ms; host.slice(); }));
+      host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'p' });
+      host.handle({ type: 'speed', speed });
+      host.handle({ type: 'play' });
+      // each slice costs 0.01 ms of wall clock per step taken (the fake clock advances on every read)
+      for (let k = 0; k < 2000 && queue.length > 0; k++) { clock += 0.01; queue.shift()!(); }
+      const sim = (host as unknown as { simulation: Simulation }).simulation;
+      expect(sim.time).toBeGreaterThan(0);
+      expect(sim.time).toBeLessThanOrEqual((rate * clock) / 1000 + 2 * sim.dt);
+      expect(sim.time).toBeGreaterThan(0.5 * (rate * clock) / 1000);
+    }
+  });
+
+  it('the last step before a frame computes the unbalanced force ratio', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('hex-load.json'), source: 'p' });
+    host.handle({ type: 'step', count: 50 });
+    host.handle({ type: 'next', buffers: null });
+    const s = of('frame').at(-1)!;
+    expect(s.stats.ratio).not.toBeNull();
+    expect(s.contactCount).toBeGreaterThan(100);
+    expect(s.buffers.contacts[4]).toBeGreaterThan(0); // F_n of the first contact
+    expect(s.stats.wallForces).toHaveLength(6);
+  });
+
+  it('a bad scene posts an error naming the field and keeps the running scene', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'a' });
+    host.handle({ type: 'step', count: 5 });
+    const bad = JSON.parse(sceneText('two-discs.json'));
+    bad.materials.glass.density = -1;
+    host.handle({ type: 'init', sceneText: JSON.stringify(bad), source: 'b' });
+    const error = of('error')[0];
+    expect(error.kind).toBe('scene');
+    expect(error.issues.map((i) => i.path)).toContain('materials.glass.density');
+    host.handle({ type: 'init', sceneText: '{ not json', source: 'c' });
+    expect(of('error')[1].message).toMatch(/not valid JSON/);
+    expect(of('ready')).toHaveLength(1);
+    host.handle({ type: 'next', buffers: null });
+    expect(of('frame').at(-1)!.stats.step).toBe(5);
+  });
+
+  it('parameters apply live and answer with the values in force; a bad one is refused and changes nothing', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('pile.json'), source: 'p' });
+    const before = of('ready')[0];
+    host.handle({ type: 'setParams', change: { fraction: 0.25, materials: { sand: { friction: 0.1 } } } });
+    const p = of('params').at(-1)!;
+    expect(p.parameters.fraction).toBe(0.25);
+    expect(p.parameters.materials.sand.friction).toBe(0.1);
+    expect(p.dt).toBeCloseTo(0.25 * p.dtCritical, 15);
+    host.handle({ type: 'setParams', change: { materials: { sand: { restitution: 2 } } } });
+    expect(of('error').at(-1)).toMatchObject({ kind: 'params' });
+    expect(of('error').at(-1)!.issues[0].path).toBe('materials.sand.restitution');
+    expect(of('params').at(-1)!.parameters.materials.sand.restitution).toBe(before.parameters.materials.sand.restitution);
+    // reset keeps the page's parameters
+    host.handle({ type: 'reset' });
+    expect(of('ready').at(-1)!.parameters.fraction).toBe(0.25);
+  });
+
+  it('a step that throws pauses, posts the message and keeps the state', () => {
+    const { host, of, runSlices } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'p' });
+    host.handle({ type: 'step', count: 3 });
+    const sim = (host as unknown as { simulation: Simulation }).simulation;
+    const x = sim.discs.posX[0];
+    const original = sim.step.bind(sim);
+    sim.step = () => { throw new Error('the simulation blew up'); };
+    host.handle({ type: 'play' });
+    runSlices(1);
+    expect(of('error').at(-1)).toMatchObject({ kind: 'step', message: 'the simulation blew up' });
+    host.handle({ type: 'next', buffers: null });
+    const f = of('frame').at(-1)!;
+    expect(f.stats.playing).toBe(false);
+    expect(f.stats.step).toBe(3);
+    expect(sim.discs.posX[0]).toBe(x);
+    sim.step = original;
+  });
+
+  it('a run whose positions stop being finite is stopped with a plain message', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'p' });
+    const sim = (host as unknown as { simulation: Simulation }).simulation;
+    sim.discs.posX[1] = NaN;
+    host.handle({ type: 'step', count: 1 });
+    expect(of('error').at(-1)!.message).toMatch(/disc 1|not finite/);
+  });
+
+  it('dragging drives the disc toward the pointer and lets it go', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'p' });
+    const sim = (host as unknown as { simulation: Simulation }).simulation;
+    host.handle({ type: 'grab', index: 0, target: [-0.0105, 0.05] });
+    expect(sim.discs.motion[0]).toBe(2);
+    host.handle({ type: 'step', count: 200 });
+    expect(sim.discs.posY[0]).toBeGreaterThan(0.001);
+    host.handle({ type: 'next', buffers: null });
+    expect(of('frame').at(-1)!.stats.dragged).toBe(0);
+    host.handle({ type: 'release' });
+    expect(sim.discs.motion[0]).toBe(0);
+    host.handle({ type: 'grab', index: 99, target: [0, 0] }); // no such disc: ignored
+    expect(sim.discs.motion.every((m) => m === 0)).toBe(true);
+  });
+
+  it('save writes the scene with the live parameters, and it loads again', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('pile.json'), source: 'p' });
+    host.handle({ type: 'setParams', change: { gravity: [0, -3], localDamping: 0.4 } });
+    host.handle({ type: 'sceneText', purpose: 'share' });
+    const reply = of('sceneText')[0];
+    expect(reply.purpose).toBe('share');
+    const again = new Simulation(parseSceneText(reply.text));
+    expect(again.parameters().gravity).toEqual([0, -3]);
+    expect(again.parameters().localDamping).toBe(0.4);
+    expect(again.discs.count).toBe(600);
+  });
+
+  it('frame buffers hold contacts with the documented stride', () => {
+    const sim = new Simulation(parseSceneText(sceneText('hex-load.json')));
+    for (let k = 0; k < 20; k++) sim.step();
+    expect(JSON.parse(sceneWithParameters(sim)).name).toBe('hexagonal packing under load');
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('hex-load.json'), source: 'p' });
+    host.handle({ type: 'step', count: 20 });
+    host.handle({ type: 'next', buffers: null });
+    const f = of('frame').at(-1)!;
+    const b: FrameBuffers = f.buffers;
+    expect(b.contacts.length).toBeGreaterThanOrEqual(CONTACT_STRIDE * f.contactCount);
+    let walls = 0;
+    for (let k = 0; k < f.contactCount; k++) if (b.contacts[CONTACT_STRIDE * k + 6] % 2 === 1) walls++;
+    expect(walls).toBeGreaterThan(10); // the bottom row sits on the floor
+    expect(f.stats.maxStress).toBeGreaterThan(0);
+  });
+});

@@ -1,0 +1,214 @@
+// The page's pure parts: the model-to-pixel transform, colour maps and themes, legend scales, the history
+// buffer, the languages' string tables, and the share-link fragment with its size cap.
+import { describe, expect, it } from 'vitest';
+import { fitTransform, toModel, toPixels, viewBounds } from '../src/app/transform.ts';
+import { colourTable, contrastRatio, materialColour, OKABE_ITO, PROJECTOR, sampleMap, SCREEN, tableIndex } from '../src/app/colors.ts';
+import { niceCeil, nextScaleMax, ticks } from '../src/app/scale.ts';
+import { History } from '../src/app/history.ts';
+import { applyStrings, format, formatNumber, LANGUAGES } from '../src/app/i18n/index.ts';
+import { en } from '../src/app/i18n/en.ts';
+import { decodeFragment, encodeFragment, fromBase64Url, MAX_FRAGMENT_CHARS, ShareError, toBase64Url } from '../src/app/share.ts';
+import { chainWidth, colourRange, discColour } from '../src/app/view.ts';
+import { DISC_STRIDE } from '../worker/protocol.ts';
+import { readFileSync } from 'node:fs';
+
+describe('transform (model in metres, y up; pixels y down)', () => {
+  it('maps the bounds inside the canvas, centred, y flipped, and inverts exactly', () => {
+    const t = fitTransform([0, 0, 2, 1], 400, 400, 0);
+    expect(t.scale).toBe(200);
+    expect(toPixels(t, 0, 0)).toEqual([0, 300]);
+    expect(toPixels(t, 2, 1)).toEqual([400, 100]);
+    const [x, y] = toModel(t, ...toPixels(t, 0.37, 0.81));
+    expect(x).toBeCloseTo(0.37, 12);
+    expect(y).toBeCloseTo(0.81, 12);
+  });
+  it('leaves the legend band at the top free', () => {
+    const t = fitTransform([0, 0, 1, 1], 100, 200, 0, 60);
+    const [, top] = toPixels(t, 0, 1);
+    expect(top).toBeGreaterThanOrEqual(60);
+    expect(toPixels(t, 0, 0)[1]).toBeLessThanOrEqual(200);
+  });
+  it('widens a thin row and pads a wall-less scene', () => {
+    const b = viewBounds([0, 0, 1, 0.02], true);
+    expect(b[3] - b[1]).toBeCloseTo(0.35, 12);
+    const p = viewBounds([0, 0, 1, 1], false);
+    expect(p[0]).toBeLessThan(0);
+    expect(p[2]).toBeGreaterThan(1);
+  });
+});
+
+describe('colour maps and themes', () => {
+  it('viridis runs from dark purple to yellow, clamps outside [0, 1], gives the low end for NaN', () => {
+    expect(sampleMap('viridis', 0)).toEqual([68, 1, 84]);
+    expect(sampleMap('viridis', 1)).toEqual([253, 231, 37]);
+    expect(sampleMap('viridis', 2)).toEqual([253, 231, 37]);
+    expect(sampleMap('viridis', NaN)).toEqual([68, 1, 84]);
+  });
+  it('the diverging map is white-ish at its middle and its ends differ in hue', () => {
+    const mid = sampleMap('diverging', 0.5);
+    expect(Math.min(...mid)).toBeGreaterThan(240);
+    const lo = sampleMap('diverging', 0), hi = sampleMap('diverging', 1);
+    expect(lo[2]).toBeGreaterThan(lo[0]);
+    expect(hi[0]).toBeGreaterThan(hi[2]);
+  });
+  it('viridis lightness rises monotonically (a sequential map)', () => {
+    const table = Array.from({ length: 32 }, (_, k) => sampleMap('viridis', k / 31));
+    const light = table.map((c) => 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]);
+    for (let k = 1; k < light.length; k++) expect(light[k]).toBeGreaterThanOrEqual(light[k - 1] - 1);
+  });
+  it('table index clamps and handles a zero scale', () => {
+    expect(tableIndex(5, 0, 10, 256)).toBe(128);
+    expect(tableIndex(-1, 0, 10, 256)).toBe(0);
+    expect(tableIndex(99, 0, 10, 256)).toBe(255);
+    expect(tableIndex(1, 0, 0, 256)).toBe(0);
+    expect(colourTable('heat', 8)).toHaveLength(8);
+  });
+  it('materials cycle through the Okabe-Ito palette', () => {
+    expect(materialColour(0)).toBe(OKABE_ITO[0]);
+    expect(materialColour(OKABE_ITO.length + 1)).toBe(OKABE_ITO[1]);
+  });
+  it('projector mode: chains against the field at WCAG AA contrast (>= 4.5), higher than the screen theme', () => {
+    expect(contrastRatio(PROJECTOR.compression, PROJECTOR.background)).toBeGreaterThanOrEqual(4.5);
+    expect(contrastRatio(PROJECTOR.tension, PROJECTOR.background)).toBeGreaterThanOrEqual(4.5);
+    expect(contrastRatio(PROJECTOR.text, PROJECTOR.background)).toBe(21);
+    expect(contrastRatio(SCREEN.text, SCREEN.background)).toBeGreaterThanOrEqual(4.5);
+    expect(PROJECTOR.weight).toBeGreaterThan(SCREEN.weight);
+  });
+  it('a disc is coloured from its frame fields', () => {
+    const frame = { discs: new Float32Array(2 * DISC_STRIDE), contacts: new Float32Array(0), walls: new Float32Array(0) };
+    frame.discs[7] = 1; // material 1
+    frame.discs[DISC_STRIDE + 4] = 3; frame.discs[DISC_STRIDE + 5] = 4; // speed 5
+    expect(discColour(frame, 0, 'material', 0)).toBe(OKABE_ITO[1]);
+    expect(discColour(frame, 1, 'speed', 5)).toBe('rgb(253, 231, 37)');
+    expect(discColour(frame, 0, 'speed', 5)).toBe('rgb(68, 1, 84)');
+    expect(colourRange('spin', 2)).toEqual([-2, 2]);
+  });
+  it('force-chain width is in proportion to |F_n| above a hairline', () => {
+    expect(chainWidth(100, 100, 10, 1)).toBe(10);
+    expect(chainWidth(50, 100, 10, 1)).toBe(5);
+    expect(chainWidth(-50, 100, 10, 1)).toBe(5);
+    expect(chainWidth(0.001, 100, 10, 2)).toBeCloseTo(1.2);
+    expect(chainWidth(5, 0, 10, 1)).toBe(0);
+  });
+});
+
+describe('legend scales', () => {
+  it('nice ceilings are 1, 2, 2.5, 5 x 10^k', () => {
+    expect(niceCeil(0.37)).toBe(0.5);
+    expect(niceCeil(1)).toBe(1);
+    expect(niceCeil(1.01)).toBe(2);
+    expect(niceCeil(2.2)).toBe(2.5);
+    expect(niceCeil(730)).toBe(1000);
+    expect(niceCeil(0)).toBe(0);
+    expect(niceCeil(NaN)).toBe(0);
+  });
+  it('the scale grows at once, holds within a factor 4, shrinks below it', () => {
+    let s = nextScaleMax(0, 37);
+    expect(s).toBe(50);
+    s = nextScaleMax(s, 20);
+    expect(s).toBe(50);
+    s = nextScaleMax(s, 60);
+    expect(s).toBe(100);
+    s = nextScaleMax(s, 10);
+    expect(s).toBe(10);
+    expect(nextScaleMax(10, 0)).toBe(10);
+  });
+  it('ticks fall on a nice step and include 0 of a symmetric range', () => {
+    expect(ticks(0, 1, 4)).toEqual([0, 0.25, 0.5, 0.75, 1]);
+    expect(ticks(-2, 2, 4)).toEqual([-2, -1, 0, 1, 2]);
+    expect(ticks(0, 50, 3)).toEqual([0, 20, 40]);
+  });
+});
+
+describe('history of the plots', () => {
+  const row = (step: number) => ({ step, time: step * 0.1, dt: 0.1, dtCritical: 0.2, contacts: 0, ratio: null, energy: null, wallForces: [] });
+  it('keeps the whole run in bounded memory, halving the resolution when full', () => {
+    const h = new History(8);
+    for (let k = 0; k < 100; k++) h.push(row(k));
+    expect(h.rows.length).toBeLessThanOrEqual(8);
+    expect(h.rows[0].step).toBe(0);
+    expect(h.rows[h.rows.length - 1].step).toBeGreaterThan(80);
+    for (let k = 1; k < h.rows.length; k++) expect(h.rows[k].step).toBeGreaterThan(h.rows[k - 1].step);
+  });
+  it('skips a repeated step and starts over on clear', () => {
+    const h = new History(8);
+    h.push(row(3));
+    h.push(row(3));
+    expect(h.rows).toHaveLength(1);
+    h.clear();
+    h.push(row(0));
+    expect(h.rows).toEqual([row(0)]);
+  });
+});
+
+describe('languages', () => {
+  it('Hungarian has every English key, none empty, and the same placeholders', () => {
+    const keys = Object.keys(en);
+    expect(Object.keys(LANGUAGES.hu).sort()).toEqual(keys.slice().sort());
+    for (const k of keys) {
+      const a = (en as Record<string, string>)[k], b = (LANGUAGES.hu as Record<string, string>)[k];
+      expect(b.length, k).toBeGreaterThan(0);
+      expect((b.match(/\{\w+\}/g) ?? []).sort(), k).toEqual((a.match(/\{\w+\}/g) ?? []).sort());
+    }
+  });
+  it('every data-i18n key in index.html exists', () => {
+    const html = readFileSync(new URL('../index.html', import.meta.url), 'utf8');
+    const used = [...html.matchAll(/data-i18n(?:-title|-aria)?="(\w+)"/g)].map((m) => m[1]);
+    expect(used.length).toBeGreaterThan(30);
+    for (const k of used) expect(en, k).toHaveProperty(k);
+  });
+  it('formats placeholders and numbers the language way, and fills elements by text only', () => {
+    expect(format('{n} of {max}', { n: 3, max: 5 })).toBe('3 of 5');
+    expect(format('{missing}')).toBe('{missing}');
+    expect(formatNumber(0.5, 'hu')).toBe('0,5');
+    expect(formatNumber(0.5, 'en')).toBe('0.5');
+    expect(formatNumber(7.2061e-5, 'en')).toBe('7.206e-5');
+    expect(formatNumber(Infinity, 'en')).toBe('–');
+    const el = { textContent: '' as string | null, attrs: { 'data-i18n': 'play' } as Record<string, string>, getAttribute(n: string) { return this.attrs[n] ?? null; }, setAttribute(n: string, v: string) { this.attrs[n] = v; } };
+    applyStrings({ querySelectorAll: (sel: string) => (sel === '[data-i18n]' ? [el] : []) }, LANGUAGES.hu);
+    expect(el.textContent).toBe('Indítás');
+  });
+});
+
+describe('share link fragment', () => {
+  const scene = readFileSync(new URL('../public/scenes/pile.json', import.meta.url), 'utf8');
+  it('round-trips a scene, compressed, in URL-safe characters', async () => {
+    const fragment = await encodeFragment(scene);
+    expect(fragment.startsWith('#scene=z')).toBe(true);
+    expect(fragment).toMatch(/^#scene=z[A-Za-z0-9_-]+$/);
+    expect(fragment.length).toBeLessThan(scene.length);
+    expect(await decodeFragment(fragment)).toBe(scene);
+  });
+  it('round-trips non-ASCII text (a Hungarian description)', async () => {
+    const text = JSON.stringify({ name: 'árvíztűrő tükörfúrógép' });
+    expect(await decodeFragment(await encodeFragment(text))).toBe(text);
+  });
+  it('refuses to make a link above the cap, naming its size', async () => {
+    const big = JSON.stringify({ noise: Array.from({ length: 20000 }, (_, k) => Math.sin(k * 12.9898) * 43758.5453) });
+    const error = await encodeFragment(big).catch((e: unknown) => e);
+    expect(error).toBeInstanceOf(ShareError);
+    expect((error as ShareError).code).toBe('tooLong');
+    expect((error as ShareError).size).toBeGreaterThan(MAX_FRAGMENT_CHARS);
+  });
+  it('a hash without a scene is null; a damaged or oversized one is a ShareError', async () => {
+    expect(await decodeFragment('')).toBeNull();
+    expect(await decodeFragment('#other=1')).toBeNull();
+    await expect(decodeFragment('#scene=z$$$')).rejects.toBeInstanceOf(ShareError);
+    await expect(decodeFragment('#scene=zAAAA')).rejects.toBeInstanceOf(ShareError);
+    await expect(decodeFragment('#scene=q' + toBase64Url(new Uint8Array([1])))).rejects.toThrow(/unknown link format/);
+    await expect(decodeFragment('#scene=j' + 'A'.repeat(MAX_FRAGMENT_CHARS))).rejects.toMatchObject({ code: 'tooLong' });
+    await expect(decodeFragment('#scene=j' + toBase64Url(new Uint8Array([0xff, 0xfe])))).rejects.toThrow(/UTF-8/);
+  });
+  it('stops inflating a small link that expands beyond the scene cap (a zip bomb)', async () => {
+    const bomb = new Uint8Array(5_000_000).fill(32);
+    const stream = new Blob([bomb]).stream().pipeThrough(new CompressionStream('deflate'));
+    const deflated = new Uint8Array(await new Response(stream).arrayBuffer());
+    const fragment = '#scene=z' + toBase64Url(deflated);
+    expect(fragment.length).toBeLessThan(MAX_FRAGMENT_CHARS);
+    await expect(decodeFragment(fragment)).rejects.toMatchObject({ code: 'tooLong' });
+  });
+  it('base64url round-trips every byte value', () => {
+    const bytes = Uint8Array.from({ length: 256 }, (_, k) => k);
+    expect(Array.from(fromBase64Url(toBase64Url(bytes)))).toEqual(Array.from(bytes));
+  });
+});

@@ -1,0 +1,224 @@
+// The page in real headless Chromium (Debian's /usr/bin/chromium via playwright-core), against the built page
+// served on 127.0.0.1: it loads without console errors under its CSP, the worker runs, the transport and a
+// parameter do what they say, force chains reach the canvas's pixels, a bad file is reported while the running
+// scene goes on, a share link reproduces the scene, and the exports download.
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Browser, Page } from 'playwright-core';
+import { buildAndServe, launch, type Site } from './serve.ts';
+
+let site: Site;
+let browser: Browser;
+let closeBrowser: () => Promise<void>;
+
+beforeAll(async () => {
+  site = await buildAndServe();
+  ({ browser, close: closeBrowser } = await launch());
+}, 90_000);
+
+afterAll(async () => {
+  await closeBrowser?.();
+  await site?.close();
+});
+
+interface Opened { page: Page; problems: string[]; requests: string[] }
+
+async function open(url = site.url): Promise<Opened> {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
+  const problems: string[] = [];
+  const requests: string[] = [];
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`${m.type()}: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  page.on('request', (r) => requests.push(r.url()));
+  await page.goto(url);
+  await page.waitForFunction(() => Number(document.getElementById('view')?.dataset.step ?? -1) >= 0 && document.querySelector('#scene-picker option') !== null);
+  return { page, problems, requests };
+}
+
+const stepOf = (page: Page) => page.evaluate(() => Number(document.getElementById('view')!.dataset.step));
+const stat = (page: Page, key: string) => page.evaluate((k) => document.querySelector(`[data-stat="${k}"]`)!.textContent ?? '', key);
+
+async function waitForStep(page: Page, above: number): Promise<number> {
+  await page.waitForFunction((n) => Number(document.getElementById('view')!.dataset.step) > n, above, { timeout: 15_000 });
+  return stepOf(page);
+}
+
+/** Canvas pixels in the force chains' red (the screen theme's compression colour, rgb(255, 64, 48), and its
+ *  anti-aliased edges); the discs under chains are drawn pale and dark, so none of them counts. */
+function countChainRed(page: Page): Promise<number> {
+  return page.evaluate(() => {
+    const c = document.getElementById('view') as HTMLCanvasElement;
+    const data = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < data.length; i += 4) if (data[i] > 170 && data[i + 1] < 120 && data[i + 2] < 110) n++;
+    return n;
+  });
+}
+
+describe('the page in Chromium', () => {
+  it('the built page has a CSP without unsafe-eval or inline scripts', () => {
+    const html = readFileSync(join(site.dir, 'index.html'), 'utf8');
+    const csp = html.match(/http-equiv="Content-Security-Policy" content="([^"]+)"/)?.[1] ?? '';
+    expect(csp).toContain("script-src 'self'");
+    expect(csp).not.toContain('unsafe-eval');
+    expect(csp.match(/script-src[^;]*/)![0]).not.toContain('unsafe-inline');
+    expect(html).not.toMatch(/<script(?![^>]*\bsrc=)[^>]*>/);
+  });
+
+  it('loads with no console error; the worker runs; play, pause, step and reset do what they say', async () => {
+    const { page, problems, requests } = await open();
+    expect(await page.textContent('#scene-picker option:checked')).toMatch(/pile/i);
+    expect(await stepOf(page)).toBe(0);
+    await page.click('#play');
+    const s1 = await waitForStep(page, 0);
+    const s2 = await waitForStep(page, s1);
+    expect(s2).toBeGreaterThan(s1);
+    await page.click('#play'); // pause
+    await page.waitForFunction(() => document.getElementById('play')!.getAttribute('aria-pressed') === 'false');
+    await page.waitForTimeout(150);
+    const paused = await stepOf(page);
+    await page.waitForTimeout(300);
+    expect(await stepOf(page)).toBe(paused);
+    await page.click('#step');
+    expect(await waitForStep(page, paused)).toBe(paused + 1);
+    await page.click('#reset');
+    await page.waitForFunction(() => document.getElementById('view')!.dataset.step === '0');
+    expect(await stat(page, 'statTime')).toBe('0 s');
+    expect(problems).toEqual([]);
+    // only the page's own origin was asked for anything
+    expect(requests.filter((u) => !u.startsWith(site.url) && !u.startsWith('data:') && !u.startsWith('blob:'))).toEqual([]);
+    await page.close();
+  });
+
+  it('a parameter change applies live: the time-step fraction sets dt / dt_crit; a stiff change warns plainly', async () => {
+    const { page, problems } = await open();
+    await page.locator('#p-fraction').fill('0.25');
+    await page.waitForFunction(() => document.querySelector('[data-stat="statDtRatio"]')!.textContent === '0.25');
+    expect(await page.textContent('#o-fraction')).toBe('0.25');
+    await page.locator('#p-fraction').fill('0.95');
+    await page.waitForFunction(() => document.getElementById('stability')!.className === 'caution');
+    expect(await page.textContent('#stability')).toMatch(/0\.95 of the critical time step/);
+    await page.locator('#p-friction').fill('0.1');
+    await page.waitForFunction(() => document.getElementById('o-friction')!.textContent === '0.1');
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('force chains are drawn: chain-coloured pixels appear, and go when chains are switched off', async () => {
+    const { page, problems } = await open();
+    await page.selectOption('#speed', 'fast');
+    await page.click('#play');
+    // the pile has landed and most grains touch (about 1,090 contacts once settled)
+    await page.waitForFunction(() => Number(document.querySelector('[data-stat="statContacts"]')!.textContent) > 1000, undefined, { timeout: 20_000 });
+    await page.click('#play');
+    await page.waitForTimeout(200);
+    const withChains = await countChainRed(page);
+    expect(withChains).toBeGreaterThan(1000);
+    await page.uncheck('#show-chains');
+    await page.waitForTimeout(100);
+    const without = await countChainRed(page);
+    expect(without).toBeLessThan(withChains / 20);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('a bad scene file shows the error, naming the field, and the running scene goes on', async () => {
+    const { page } = await open();
+    await page.click('#play');
+    const before = await waitForStep(page, 0);
+    const bad = JSON.parse(readFileSync(new URL('../../public/scenes/two-discs.json', import.meta.url), 'utf8'));
+    bad.materials.glass.restitution = 3;
+    await page.setInputFiles('#open-file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
+    await page.waitForSelector('#error:not([hidden])');
+    const text = await page.textContent('#error');
+    expect(text).toContain('materials.glass.restitution');
+    expect(text).toMatch(/not loaded/);
+    expect(await waitForStep(page, before)).toBeGreaterThan(before);
+    expect(await stat(page, 'statDiscs')).toBe('600');
+    expect(await page.textContent('#scene-picker option:checked')).toMatch(/pile/i);
+    // user text is shown as text: markup in a file name or message is not parsed
+    const evil = { ...bad, materials: { glass: { ...bad.materials.glass, restitution: 0.5 } }, name: '<img src=x onerror=alert(1)>' };
+    evil.particles[0].material = '<b>bold</b>';
+    await page.setInputFiles('#open-file', { name: 'evil.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(evil)) });
+    await page.waitForFunction(() => document.getElementById('error')!.textContent!.includes('<b>bold</b>'));
+    expect(await page.locator('#error b').count()).toBe(0);
+    await page.close();
+  });
+
+  it('a share link reproduces the scene with its parameters; a damaged link is reported', async () => {
+    const first = await open();
+    await first.page.selectOption('#scene-picker', 'preset:hex-load.json');
+    await first.page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '154');
+    await first.page.locator('#p-gy').fill('-3');
+    await first.page.waitForFunction(() => document.getElementById('o-gy')!.textContent === '-3 m/s²');
+    await first.page.click('#share');
+    await first.page.waitForSelector('#share-row:not([hidden])');
+    const link = await first.page.inputValue('#share-link');
+    expect(link.startsWith(site.url)).toBe(true);
+    expect(link).toMatch(/#scene=z[A-Za-z0-9_-]+$/);
+    await first.page.close();
+    const second = await open(link);
+    await second.page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '154');
+    expect(await second.page.textContent('#o-gy')).toBe('-3 m/s²');
+    expect(await second.page.textContent('#scene-picker option:checked')).toMatch(/hexagonal packing under load/);
+    expect(await second.page.textContent('#scene-description')).toMatch(/hexagonal packing/);
+    expect(second.problems).toEqual([]);
+    await second.page.close();
+    const third = await open(`${site.url}#scene=zNOTDEFLATE`);
+    await third.page.waitForSelector('#error:not([hidden])');
+    expect(await third.page.textContent('#error')).toMatch(/link/);
+    await third.page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '600'); // the default scene instead
+    await third.page.close();
+  });
+
+  it('exports: VTK series as a ZIP, histories and particles as CSV, the view as PNG; Hungarian switches every label', async () => {
+    const { page, problems } = await open();
+    await page.click('#step');
+    await waitForStep(page, 0);
+    const grab = async (button: string) => {
+      const [download] = await Promise.all([page.waitForEvent('download'), page.click(button)]);
+      const path = await download.path();
+      return { name: download.suggestedFilename(), bytes: readFileSync(path!) };
+    };
+    const zip = await grab('#export-vtk');
+    expect(zip.name).toBe('pile-vtk.zip');
+    expect(zip.bytes.readUInt32LE(0)).toBe(0x04034b50);
+    expect(zip.bytes.includes(Buffer.from('dem2d.pvd'))).toBe(true);
+    expect(zip.bytes.includes(Buffer.from('<VTKFile type="PolyData"'))).toBe(true);
+    const history = await grab('#export-history');
+    expect(history.bytes.toString().split('\n')[0]).toMatch(/^step,time,dt,dt_critical,contacts,ratio,energy_kinetic/);
+    const particles = await grab('#export-particles');
+    expect(particles.bytes.toString().trim().split('\n')).toHaveLength(601);
+    const png = await grab('#export-png');
+    expect(png.bytes.subarray(1, 4).toString()).toBe('PNG');
+    await page.selectOption('#language', 'hu');
+    expect(await page.textContent('#play')).toBe('Indítás');
+    expect(await page.getAttribute('html', 'lang')).toBe('hu');
+    expect(await page.textContent('#scene-picker option:checked')).toBe('Halom képződése a gravitáció hatására');
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
+  it('a disc can be dragged with the pointer', async () => {
+    const { page } = await open();
+    await page.selectOption('#scene-picker', 'preset:slope.json');
+    await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '2');
+    const box = (await page.locator('#view').boundingBox())!;
+    const positions = await page.evaluate(() => (window as unknown as { dem2d?: { discOnScreen(i: number): [number, number] | null } }).dem2d?.discOnScreen(0) ?? null);
+    expect(positions).not.toBeNull();
+    const [x, y] = positions!;
+    await page.mouse.move(box.x + x, box.y + y);
+    await page.mouse.down();
+    await page.waitForFunction(() => document.getElementById('view')!.dataset.dragged === '0');
+    await page.evaluate(() => document.getElementById('play')!.click()); // not page.click: the mouse is held down
+    await page.mouse.move(box.x + x + 60, box.y + y - 80, { steps: 5 });
+    await page.waitForTimeout(400);
+    const [x2, y2] = (await page.evaluate(() => (window as unknown as { dem2d: { discOnScreen(i: number): [number, number] } }).dem2d.discOnScreen(0)));
+    expect(y2).toBeLessThan(y - 30); // moved up on screen toward the pointer
+    expect(x2).toBeGreaterThan(x + 20);
+    await page.mouse.up();
+    await page.waitForFunction(() => document.getElementById('view')!.dataset.dragged === '-1');
+    await page.close();
+  });
+});

@@ -1,0 +1,300 @@
+/**
+ * The engine host: owns the simulation, answers the page's messages (worker/protocol.ts) and steps in slices.
+ * It is written against two injected functions, `post` (postMessage with transfers) and `schedule` (run the next
+ * slice soon), so the same code runs in the Web Worker (engine.worker.ts binds them) and in vitest.
+ *
+ * Stepping: while playing it steps in slices of at most SLICE_MS, yielding between slices so commands are
+ * answered within one slice. Simulated time is paced against the wall clock (SPEED_RATES: real time, slow motion
+ * at 1/10 or 1/100, or as fast as it can); a worker that is ahead waits with `later`, one that cannot keep up
+ * simply runs flat out. A frame goes out only when the page has asked for one (`next`), i.e. at the display's
+ * rate; the last step before a frame is `step(null, true)` so the unbalanced force ratio is fresh.
+ *
+ * A step that throws, or a state that is no longer finite, pauses the run, posts an error and keeps the state.
+ */
+import { parseSceneText, SceneError } from '../src/scenes/load.ts';
+import { Simulation } from '../src/engine/simulation.ts';
+import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
+import type { FrameBuffers, FromWorker, LiveParameters, ParameterChange, Speed, ToWorker } from './protocol.ts';
+
+export const SLICE_MS = 10;
+/** Simulated seconds per wall-clock second of each speed. */
+export const SPEED_RATES: Record<Speed, number> = { fast: Infinity, realtime: 1, slow: 0.1, slower: 0.01 };
+/** Falling behind by more than this (wall s) restarts the pacing, so a slow stretch is not made up in a burst. */
+const MAX_LAG = 0.25;
+/** Drag: the disc is driven toward the pointer with velocity (target - x) / DRAG_RELAX, capped at DRAG_MAX_SPEED. */
+export const DRAG_RELAX = 0.05;
+export const DRAG_MAX_SPEED = 2;
+export const MAX_STEP_COUNT = 100000;
+
+export type Post = (message: FromWorker, transfer?: Transferable[]) => void;
+export type Clock = () => number;
+
+export class EngineHost {
+  private simulation: Simulation | null = null;
+  private sceneText = '';
+  private source = '';
+  private playing = false;
+  private speed: Speed = 'realtime';
+  private paceWall = 0;
+  private paceSim = 0;
+  private pageWantsFrame = false;
+  private dirty = false;
+  private spare: FrameBuffers[] = [];
+  private grab: { index: number; target: [number, number] } | null = null;
+  private scheduled = false;
+  private rate = 0;
+  private warningsSeen = 0;
+
+  /**
+   * `post`: postMessage with transfers. `schedule`: run `slice` as soon as possible (after pending messages).
+   * `later`: run `slice` after ms milliseconds (waiting while ahead of the wall clock). `now`: a clock in ms.
+   */
+  constructor(
+    private readonly post: Post,
+    private readonly schedule: () => void,
+    private readonly now: Clock = () => performance.now(),
+    private readonly later: (ms: number) => void = () => schedule(),
+  ) {}
+
+  private resetPace(): void {
+    this.paceWall = this.now();
+    this.paceSim = this.simulation ? this.simulation.time : 0;
+  }
+
+  handle(message: ToWorker): void {
+    switch (message.type) {
+      case 'init': this.load(message.sceneText, message.source, null); break;
+      case 'reset':
+        // Back to the start of the scene, keeping the parameters set on the page.
+        if (this.simulation) this.load(this.sceneText, this.source, this.simulation.parameters());
+        break;
+      case 'play': this.playing = true; this.dirty = true; this.resetPace(); this.kick(); break;
+      case 'pause': this.playing = false; this.dirty = true; this.maybeSendFrame(); break;
+      case 'speed': if (message.speed in SPEED_RATES) { this.speed = message.speed; this.resetPace(); } break;
+      case 'step': this.stepCount(message.count); break;
+      case 'setParams': this.setParameters(message.change); break;
+      case 'grab': this.startDrag(message.index, message.target); break;
+      case 'drag': if (this.grab) this.grab.target = message.target; break;
+      case 'release': this.endDrag(); break;
+      case 'next':
+        if (message.buffers) this.spare.push(message.buffers);
+        if (this.spare.length > 2) this.spare.shift();
+        this.pageWantsFrame = true;
+        if (this.playing) this.kick();
+        else this.maybeSendFrame();
+        break;
+      case 'sceneText': this.sendSceneText(message.purpose); break;
+    }
+  }
+
+  /** One slice of stepping; the binding calls it when `schedule` or `later` fires. */
+  slice(): void {
+    this.scheduled = false;
+    const sim = this.simulation;
+    if (!sim || !this.playing) return;
+    const rate = SPEED_RATES[this.speed];
+    const start = this.now();
+    let target = Infinity;
+    if (Number.isFinite(rate)) {
+      target = this.paceSim + (rate * (start - this.paceWall)) / 1000;
+      if (target - sim.time > rate * MAX_LAG) { this.paceWall = start; this.paceSim = sim.time; target = sim.time; }
+      if (sim.time >= target) {
+        // Ahead of the wall clock: show what there is, and wait until simulated time is due again.
+        this.maybeSendFrame();
+        this.scheduled = true;
+        this.later(Math.min(50, Math.max(1, ((sim.time - target) / rate) * 1000)));
+        return;
+      }
+    }
+    let steps = 0;
+    this.applyDrag();
+    try {
+      for (;;) {
+        const last = this.now() - start >= SLICE_MS || sim.time + sim.dt >= target;
+        if (last) { sim.step(null, this.pageWantsFrame); steps++; break; }
+        sim.step();
+        steps++;
+      }
+      this.checkFinite(sim);
+    } catch (error) {
+      this.fail(error);
+    }
+    const elapsed = (this.now() - start) / 1000;
+    if (elapsed > 0) this.rate = this.rate === 0 ? steps / elapsed : 0.8 * this.rate + 0.2 * (steps / elapsed);
+    this.dirty = true;
+    this.maybeSendFrame();
+    this.kick();
+  }
+
+  private kick(): void {
+    if (!this.scheduled && this.playing && this.simulation) {
+      this.scheduled = true;
+      this.schedule();
+    }
+  }
+
+  private load(text: string, source: string, keep: LiveParameters | null): void {
+    let next: Simulation;
+    try {
+      next = new Simulation(parseSceneText(text));
+      if (keep) next.setParameters({ materials: keep.materials, gravity: keep.gravity, localDamping: keep.localDamping, ...(keep.fraction !== null ? { fraction: keep.fraction } : {}) });
+    } catch (error) {
+      // The running simulation (if any) is kept: a bad file never costs the state.
+      this.post({ type: 'error', kind: 'scene', message: error instanceof Error ? error.message : String(error), issues: error instanceof SceneError ? error.issues : [] });
+      return;
+    }
+    this.simulation = next;
+    this.sceneText = text;
+    this.source = source;
+    this.grab = null;
+    this.rate = 0;
+    this.resetPace();
+    this.warningsSeen = next.warnings.length;
+    const d = next.discs;
+    let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+    for (let i = 0; i < d.count; i++) {
+      x0 = Math.min(x0, d.posX[i] - d.radius[i]); x1 = Math.max(x1, d.posX[i] + d.radius[i]);
+      y0 = Math.min(y0, d.posY[i] - d.radius[i]); y1 = Math.max(y1, d.posY[i] + d.radius[i]);
+    }
+    const w = next.walls;
+    for (let k = 0; k < w.count; k++) {
+      x0 = Math.min(x0, w.startX[k], w.endX[k]); x1 = Math.max(x1, w.startX[k], w.endX[k]);
+      y0 = Math.min(y0, w.startY[k], w.endY[k]); y1 = Math.max(y1, w.startY[k], w.endY[k]);
+    }
+    this.post({
+      type: 'ready', source, name: next.scene.name, description: next.scene.description, discCount: d.count, wallCount: w.count,
+      bounds: [x0, y0, x1, y1], materials: Object.keys(next.scene.materials), parameters: next.parameters(),
+      timeStepMode: next.scene.timeStep.mode, warnings: [...next.warnings],
+    });
+    this.dirty = true;
+    this.maybeSendFrame();
+    this.kick();
+  }
+
+  private stepCount(count: number): void {
+    const sim = this.simulation;
+    if (!sim) return;
+    const n = Math.max(1, Math.min(Math.floor(Number.isFinite(count) ? count : 1), MAX_STEP_COUNT));
+    this.applyDrag();
+    try {
+      for (let k = 0; k < n - 1; k++) sim.step();
+      sim.step(null, true);
+      this.checkFinite(sim);
+    } catch (error) {
+      this.fail(error);
+    }
+    this.dirty = true;
+    this.maybeSendFrame();
+  }
+
+  private setParameters(change: ParameterChange): void {
+    const sim = this.simulation;
+    if (!sim) return;
+    try {
+      sim.setParameters(change);
+    } catch (error) {
+      this.post({ type: 'error', kind: 'params', message: error instanceof Error ? error.message : String(error), issues: error instanceof SceneError ? error.issues : [] });
+    }
+    // Always answer with the values in force, so the page's controls show what the engine uses.
+    this.post({ type: 'params', parameters: sim.parameters(), dt: sim.dt, dtCritical: sim.dtCritical });
+    this.dirty = true;
+    this.maybeSendFrame();
+  }
+
+  private startDrag(index: number, target: [number, number]): void {
+    const sim = this.simulation;
+    if (!sim || !Number.isInteger(index) || index < 0 || index >= sim.discs.count) return;
+    if (sim.discs.motion[index] !== 0) return; // fixed and prescribed discs are not draggable
+    if (this.grab) this.endDrag();
+    this.grab = { index, target };
+    this.applyDrag();
+    this.dirty = true;
+    this.maybeSendFrame();
+  }
+
+  private endDrag(): void {
+    const sim = this.simulation;
+    if (sim && this.grab) sim.drive(this.grab.index, null);
+    this.grab = null;
+    this.dirty = true;
+    this.maybeSendFrame();
+  }
+
+  private applyDrag(): void {
+    const sim = this.simulation;
+    const g = this.grab;
+    if (!sim || !g) return;
+    let vx = (g.target[0] - sim.discs.posX[g.index]) / DRAG_RELAX;
+    let vy = (g.target[1] - sim.discs.posY[g.index]) / DRAG_RELAX;
+    const speed = Math.hypot(vx, vy);
+    if (!Number.isFinite(speed)) return;
+    if (speed > DRAG_MAX_SPEED) { vx *= DRAG_MAX_SPEED / speed; vy *= DRAG_MAX_SPEED / speed; }
+    sim.drive(g.index, [vx, vy]);
+  }
+
+  /** A blown-up run (non-finite positions or time step) stops with a plain message instead of drawing nothing. */
+  private checkFinite(sim: Simulation): void {
+    if (!Number.isFinite(sim.dt)) throw new Error('the time step is no longer finite');
+    const { posX, posY, count } = sim.discs;
+    for (let i = 0; i < count; i++) {
+      if (!Number.isFinite(posX[i]) || !Number.isFinite(posY[i])) throw new Error(`disc ${i} has left the numbers (its position is not finite)`);
+    }
+  }
+
+  private fail(error: unknown): void {
+    this.playing = false;
+    const message = error instanceof Error ? error.message : String(error);
+    this.post({ type: 'error', kind: 'step', message, issues: [] });
+  }
+
+  private maybeSendFrame(): void {
+    const sim = this.simulation;
+    if (!sim) return;
+    while (this.warningsSeen < sim.warnings.length) this.post({ type: 'warning', message: sim.warnings[this.warningsSeen++] });
+    if (!this.pageWantsFrame || !this.dirty) return;
+    const need = frameCapacity(sim);
+    let buffers: FrameBuffers | undefined;
+    while (this.spare.length > 0) {
+      const b = this.spare.pop()!;
+      if (b.discs.length >= need.discs && b.contacts.length >= need.contacts && b.walls.length >= need.walls) { buffers = b; break; }
+    }
+    if (!buffers) {
+      // Headroom so a growing contact count does not reallocate every frame.
+      buffers = { discs: new Float32Array(need.discs), contacts: new Float32Array(Math.ceil(need.contacts * 1.5)), walls: new Float32Array(need.walls) };
+    }
+    const filled = fillFrame(sim, buffers);
+    const e = sim.energy;
+    const w = sim.walls;
+    const wallForces: number[] = [];
+    for (let k = 0; k < w.count; k++) wallForces.push(w.forceX[k], w.forceY[k]);
+    this.post({
+      type: 'frame', buffers, discCount: sim.discs.count, contactCount: filled.contacts, wallCount: w.count,
+      stats: {
+        time: sim.time, step: sim.stepIndex, dt: sim.dt, dtCritical: sim.dtCritical, contacts: sim.lastContacts,
+        ratio: sim.ratio, energy: e ? { ...e } : null, wallForces,
+        maxNormalForce: filled.maxNormalForce, maxSpeed: filled.maxSpeed, maxSpin: filled.maxSpin, maxStress: filled.maxStress,
+        maxForce: filled.maxForce, stepsPerSecond: this.playing ? this.rate : 0, playing: this.playing,
+        dragged: this.grab ? this.grab.index : -1,
+      },
+    }, [buffers.discs.buffer, buffers.contacts.buffer, buffers.walls.buffer]);
+    this.pageWantsFrame = false;
+    this.dirty = false;
+  }
+
+  private sendSceneText(purpose: 'save' | 'share'): void {
+    const sim = this.simulation;
+    if (!sim) return;
+    this.post({ type: 'sceneText', purpose, name: sim.scene.name, text: sceneWithParameters(sim) });
+  }
+}
+
+/** The running scene as a scene file, with the page's parameter changes written in (the state is not saved). */
+export function sceneWithParameters(sim: Simulation): string {
+  const p = sim.parameters();
+  const scene = structuredClone(sim.scene) as Record<string, unknown> & typeof sim.scene;
+  scene.materials = p.materials;
+  scene.gravity = p.gravity;
+  scene.contactModel = { ...scene.contactModel, localDamping: p.localDamping };
+  if (scene.timeStep.mode === 'auto' && p.fraction !== null) scene.timeStep = { ...scene.timeStep, fraction: p.fraction };
+  return JSON.stringify(scene, null, 2);
+}
