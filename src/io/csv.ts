@@ -4,7 +4,7 @@
  * Empty cells stand for undefined values (no ratio without contacts, no ledger when it is off); non-finite
  * numbers are written empty too, so a reader never meets NaN.
  */
-import type { EnergyLedger } from '../engine/simulation.ts';
+import type { EnergyLedger, Sample } from '../engine/simulation.ts';
 import type { DiscSnapshot } from './snapshot.ts';
 
 function cell(v: number | null | undefined): string {
@@ -29,15 +29,8 @@ export function csvText(s: string): string {
   return /[",\n\r]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
 }
 
-/** One sample of the plotted histories. */
-export interface HistoryRow {
-  step: number;
-  /** s */
-  time: number;
-  dt: number;
-  dtCritical: number;
-  contacts: number;
-  ratio: number | null;
+/** One sample of the plotted histories: a trace sample's scalars, its ledger and its wall forces. */
+export interface HistoryRow extends Pick<Sample, 'step' | 'time' | 'dt' | 'dtCritical' | 'contacts' | 'ratio'> {
   energy: EnergyLedger | null;
   /** N: fx0, fy0, fx1, fy1, ... (force of the discs on each wall) */
   wallForces: ArrayLike<number>;

@@ -26,22 +26,29 @@ export interface ImpactOptions {
   damping?: 'none' | 'viscous';
 }
 
+/** What the impact scenes share: one GLASS material with the asked restitution and friction, the laws, the run. */
+function impactScene(name: string, description: string, o: ImpactOptions): Omit<SceneInput, 'particles'> {
+  const e = o.restitution ?? 1;
+  return {
+    version: 1,
+    name,
+    description,
+    gravity: [0, 0],
+    materials: { glass: { ...GLASS, restitution: e, friction: o.friction ?? GLASS.friction } },
+    contactModel: { normal: 'linear', tangential: o.tangential ?? 'none', damping: o.damping ?? (e < 1 ? 'viscous' : 'none') },
+    timeStep: { mode: 'auto', fraction: o.fraction ?? 0.1, every: 1 },
+    run: { steps: o.steps ?? 2000 },
+    record: { every: o.every ?? 1, particles: true, energy: true, walls: true },
+  };
+}
+
 /** Two equal discs touching at t = 0 (zero overlap), closing head-on at `speed` each. */
 export function headOnPair(o: ImpactOptions = {}): SceneInput {
   const r = o.radius ?? 0.01;
   const v = o.speed ?? 1;
-  const e = o.restitution ?? 1;
   return {
-    version: 1,
-    name: 'head-on-pair',
-    description: 'Two equal discs collide head-on; they touch at t = 0.',
-    gravity: [0, 0],
-    materials: { glass: { ...GLASS, restitution: e, friction: o.friction ?? GLASS.friction } },
-    contactModel: { normal: 'linear', tangential: o.tangential ?? 'none', damping: o.damping ?? (e < 1 ? 'viscous' : 'none') },
+    ...impactScene('head-on-pair', 'Two equal discs collide head-on; they touch at t = 0.', o),
     particles: [{ kind: 'list', material: 'glass', discs: [{ x: -r, y: 0, radius: r, vx: v }, { x: r, y: 0, radius: r, vx: -v }] }],
-    timeStep: { mode: 'auto', fraction: o.fraction ?? 0.1, every: 1 },
-    run: { steps: o.steps ?? 2000 },
-    record: { every: o.every ?? 1, particles: true, energy: true, walls: true },
   };
 }
 
@@ -54,19 +61,10 @@ export interface WallImpactOptions extends ImpactOptions {
 /** A disc touching a floor (y = 0) at t = 0, moving down at `speed` and along it at `tangentialSpeed`. */
 export function discOnFloor(o: WallImpactOptions = {}): SceneInput {
   const r = o.radius ?? 0.01;
-  const e = o.restitution ?? 1;
   return {
-    version: 1,
-    name: 'disc-on-floor',
-    description: 'A disc hits a fixed floor; it touches the floor at t = 0.',
-    gravity: [0, 0],
-    materials: { glass: { ...GLASS, restitution: e, friction: o.friction ?? GLASS.friction } },
-    contactModel: { normal: 'linear', tangential: o.tangential ?? 'none', damping: o.damping ?? (e < 1 ? 'viscous' : 'none') },
+    ...impactScene('disc-on-floor', 'A disc hits a fixed floor; it touches the floor at t = 0.', o),
     particles: [{ kind: 'list', material: 'glass', discs: [{ x: 0, y: r, radius: r, vx: o.tangentialSpeed ?? 0, vy: -(o.speed ?? 1), spin: o.spin ?? 0 }] }],
     walls: [{ from: [-1, 0], to: [1, 0], material: 'glass' }],
-    timeStep: { mode: 'auto', fraction: o.fraction ?? 0.1, every: 1 },
-    run: { steps: o.steps ?? 2000 },
-    record: { every: o.every ?? 1, particles: true, energy: true, walls: true },
   };
 }
 
