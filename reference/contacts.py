@@ -11,7 +11,7 @@ whose cells are wider than the largest contact range; both give exactly the same
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -188,6 +188,13 @@ def find_contacts(scene, position: np.ndarray, wall_from: np.ndarray, wall_to: n
     """Stage 2's contact list of docs/model-decisions.md at these positions and wall geometry."""
     pairs = find_disc_pairs(position, scene.radius, scene.driven)
     walls = find_disc_wall_contacts(position, scene.radius, wall_from, wall_to, scene.driven)
+    if scene.removed is not None:
+        # Removed discs (guards.outside "remove") are in no contact; filtering keeps the contact order.
+        keep = ~(scene.removed[pairs.i] | scene.removed[pairs.j])
+        pairs = DiscPairContacts(i=pairs.i[keep], j=pairs.j[keep], normal=pairs.normal[keep],
+                                 overlap=pairs.overlap[keep], point=pairs.point[keep])
+        keep = ~scene.removed[walls.i]
+        walls = replace(walls, **{f.name: getattr(walls, f.name)[keep] for f in fields(walls)})
     materials = scene.materials
     material_i = np.concatenate([scene.disc_material[pairs.i], scene.disc_material[walls.i]])
     material_j = np.concatenate([scene.disc_material[pairs.j], scene.wall_material[walls.w]])

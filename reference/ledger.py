@@ -30,6 +30,7 @@ class Ledger:
     slip: float
     local_damping: float
     boundary_work: float
+    removed: float
     residual: float
 
     def as_trace(self) -> dict:
@@ -41,6 +42,7 @@ class Ledger:
             "slip": self.slip,
             "localDamping": self.local_damping,
             "boundaryWork": self.boundary_work,
+            "removed": self.removed,
             "residual": self.residual,
         }
 
@@ -84,10 +86,10 @@ def take_ledger(scene: Scene, totals: LedgerTotals, kinetic: float, gravitationa
     if totals.initial_energy is None:
         totals = replace(totals, initial_energy=energy)
     residual = (energy - totals.initial_energy - totals.boundary_work + totals.dashpot + totals.slip
-                + totals.local_damping)
+                + totals.local_damping + totals.removed)
     ledger = Ledger(kinetic=kinetic, gravitational=gravitational, strain=strain, dashpot=totals.dashpot,
                     slip=totals.slip, local_damping=totals.local_damping, boundary_work=totals.boundary_work,
-                    residual=residual)
+                    removed=totals.removed, residual=residual)
     return ledger, totals
 
 

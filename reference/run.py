@@ -16,6 +16,7 @@ class RunResult:
     time: float  # t after the last step, s
     stopped_by: str  # "steps" | "equilibrium" | "guard"
     error: str | None = None  # why a guard stopped the run (its samples up to then are kept)
+    removals: tuple[tuple[int, int, float], ...] = ()  # discs taken out of the run: (disc, step, time)
 
 
 def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
@@ -51,4 +52,4 @@ def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
         if last:
             break
     return RunResult(samples=samples, last=result, final_state=state, steps=state.step, time=state.time,
-                     stopped_by=stopped_by, error=error)
+                     stopped_by=stopped_by, error=error, removals=state.removals)

@@ -397,12 +397,13 @@ def validate_scene(raw: Any) -> dict:
 
 
 def _guards(value, path: str) -> dict:
-    g = _object(value, path, (), ("maxOverlap", "maxTravel", "warnTravel", "initialOverlap", "domain"))
+    g = _object(value, path, (), ("maxOverlap", "maxTravel", "warnTravel", "initialOverlap", "domain", "outside"))
     out = {
         "maxOverlap": _number(g.get("maxOverlap", 0.5), _join(path, "maxOverlap"), gt=0, le=100),
         "maxTravel": _number(g.get("maxTravel", 0.5), _join(path, "maxTravel"), gt=0, le=100),
         "warnTravel": _number(g.get("warnTravel", 0.1), _join(path, "warnTravel"), gt=0, le=100),
         "initialOverlap": _choice(g.get("initialOverlap", "allow"), _join(path, "initialOverlap"), ("allow", "error")),
+        "outside": _choice(g.get("outside", "error"), _join(path, "outside"), ("error", "remove")),
         "domain": None,
     }
     if out["warnTravel"] > out["maxTravel"]:
@@ -537,7 +538,7 @@ def build_scene(spec: dict) -> Scene:
         dt_critical0=float("inf"),
         guards=GuardSettings(max_overlap=spec["guards"]["maxOverlap"], max_travel=spec["guards"]["maxTravel"],
                              warn_travel=spec["guards"]["warnTravel"], initial_overlap=spec["guards"]["initialOverlap"],
-                             domain=spec["guards"]["domain"]),
+                             domain=spec["guards"]["domain"], outside=spec["guards"]["outside"]),
     )
     contacts0 = find_contacts(scene, scene.position0, scene.wall_from0, scene.wall_to0)
     dt_critical = critical_time_step(scene, contacts0)

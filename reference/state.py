@@ -58,6 +58,7 @@ class GuardSettings:
     warn_travel: float = 0.1
     initial_overlap: str = "allow"  # "allow" | "error"
     domain: tuple[float, float, float, float] | None = None
+    outside: str = "error"  # "error" | "remove": a disc outside the domain stops the run, or leaves it
 
 
 class SimulationError(RuntimeError):
@@ -111,6 +112,7 @@ class Scene:
     dt_critical0: float  # critical time step of the initial positions (s; inf without a free disc)
     warnings: tuple[str, ...] = ()
     guards: GuardSettings = GuardSettings()
+    removed: np.ndarray | None = None  # (N,) bool, set only on a step's effective scene: discs out of the run
 
     @property
     def particle_count(self) -> int:
@@ -149,6 +151,7 @@ class LedgerTotals:
     slip: float = 0.0
     local_damping: float = 0.0
     boundary_work: float = 0.0
+    removed: float = 0.0  # E_k + E_g the removed discs took out of the run
     initial_energy: float | None = None  # E_k + E_g + E_s of the step-0 ledger, once taken
 
 
@@ -167,3 +170,5 @@ class State:
     wall_pivot: np.ndarray  # (W, 2) at t
     history: ContactHistory
     ledger: LedgerTotals
+    removed: np.ndarray | None = None  # (N,) bool: taken out of the run (guards.outside "remove"); None: none
+    removals: tuple[tuple[int, int, float], ...] = ()  # (disc, step, time) in order of removal

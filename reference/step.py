@@ -259,7 +259,8 @@ def check_guards(scene: Scene, state: State, contacts: Contacts, loads: Loads) -
     predicted = state.velocity + np.where(free[:, None], loads.force * scene.inv_mass[:, None]
                                           + scene.gravity[None, :], 0.0) * dt
     values = np.column_stack([loads.force, loads.moment, predicted, state.position])
-    bad = np.flatnonzero(~np.all(np.isfinite(values), axis=1))
+    active = ~scene.removed if scene.removed is not None else np.ones(scene.particle_count, dtype=bool)
+    bad = np.flatnonzero(~np.all(np.isfinite(values), axis=1) & active)
     at = f"step {state.step} (t = {state.time:.6g} s)"
     if bad.size:
         raise SimulationError("non-finite", state.step, int(bad[0]),
@@ -274,21 +275,57 @@ def check_guards(scene: Scene, state: State, contacts: Contacts, loads: Loads) -
                                   f"{at}: overlap of {contacts.overlap[k] / smaller[k]:.3f} of the smaller radius "
                                   f"(guards.maxOverlap = {g.max_overlap}); dt = {dt:.3e} s")
     travel = np.hypot(predicted[:, 0], predicted[:, 1]) * dt / scene.radius
-    far = np.flatnonzero(travel > g.max_travel)
+    far = np.flatnonzero((travel > g.max_travel) & active)
     if far.size:
         raise SimulationError("travel", state.step, int(far[0]),
                               f"{at}: disc {int(far[0])} would move {travel[far[0]]:.3f} of its radius in one step")
     if g.domain is not None:
         x0, y0, x1, y1 = g.domain
         x, y = state.position[:, 0], state.position[:, 1]
-        out = np.flatnonzero((x < x0) | (x > x1) | (y < y0) | (y > y1))
+        out = np.flatnonzero(((x < x0) | (x > x1) | (y < y0) | (y > y1)) & active)
         if out.size:
             raise SimulationError("domain", state.step, int(out[0]),
                                   f"{at}: disc {int(out[0])} left the domain {list(g.domain)}")
 
 
+def remove_outside(scene: Scene, state: State) -> State:
+    """guards.outside "remove": at the start of a step every disc outside the domain leaves the run for good (in no
+    contact, never moves); its kinetic energy (velocity at t - dt/2) and gravitational energy are booked as removed."""
+    g = scene.guards
+    if g.domain is None or g.outside != "remove":
+        return state
+    removed = state.removed if state.removed is not None else np.zeros(scene.particle_count, dtype=bool)
+    x0, y0, x1, y1 = g.domain
+    x, y = state.position[:, 0], state.position[:, 1]
+    out = ~removed & ((x < x0) | (x > x1) | (y < y0) | (y > y1))
+    if not out.any():
+        return state
+    leaving = np.flatnonzero(out & scene.free)
+    v, w = state.velocity[leaving], state.spin[leaving]
+    m, inertia = scene.mass[leaving], scene.inertia[leaving]
+    energy = float(np.sum(0.5 * m * (v[:, 0] ** 2 + v[:, 1] ** 2) + 0.5 * inertia * w * w
+                          - m * (scene.gravity[0] * state.position[leaving, 0] + scene.gravity[1] * state.position[leaving, 1])))
+    velocity, spin = state.velocity.copy(), state.spin.copy()
+    velocity[out] = 0.0
+    spin[out] = 0.0
+    removals = state.removals + tuple((int(i), state.step, state.time) for i in np.flatnonzero(out))
+    return replace(state, velocity=velocity, spin=spin, removed=removed | out, removals=removals,
+                   ledger=replace(state.ledger, removed=state.ledger.removed + energy))
+
+
+def effective_scene(scene: Scene, state: State) -> Scene:
+    """The scene as this step sees it: removed discs count as driven (never integrated, no energy) and in no
+    contact."""
+    if state.removed is None or not state.removed.any():
+        return scene
+    return replace(scene, driven=scene.driven | state.removed, removed=state.removed)
+
+
 def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepResult]:
     """Advance one step from t to t + dt. `no_pull=False` (tests only) lets unbonded contacts pull."""
+    original = scene
+    state = remove_outside(scene, state)
+    scene = effective_scene(scene, state)
     dt = state.dt
     # 1-2. contacts and forces at t
     contacts = find_contacts(scene, state.position, state.wall_from, state.wall_to)
@@ -312,7 +349,7 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
     )
     totals = book_work(totals, step_work(scene, forces, damping_force, damping_moment, mean_velocity,
                                          mean_spin, dt))
-    driven_ids = np.flatnonzero(scene.driven)
+    driven_ids = np.flatnonzero(original.driven & ~state.removed if state.removed is not None else original.driven)
     result = StepResult(
         step=state.step, time=state.time, dt=dt, dt_critical=state.dt_critical,
         position=state.position, angle=state.angle, velocity=mean_velocity, spin=mean_spin,
@@ -331,7 +368,8 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
         dt_next = settings.fraction * dt_critical
     new_state = State(step=state.step + 1, time=time, dt=dt_next, dt_critical=dt_critical, position=position,
                       angle=angle, velocity=velocity, spin=spin, wall_from=wall_from, wall_to=wall_to,
-                      wall_pivot=wall_pivot, history=new_history(scene, forces), ledger=totals)
+                      wall_pivot=wall_pivot, history=new_history(scene, forces), ledger=totals,
+                      removed=state.removed, removals=state.removals)
     return new_state, result
 
 

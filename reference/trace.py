@@ -58,7 +58,8 @@ def trace_document(scene: Scene, result: RunResult) -> dict:
         "driven": [int(k) for k in np.flatnonzero(scene.driven)],
         "samples": [sample_to_trace(scene, s) for s in result.samples],
         "summary": {"steps": result.steps, "time": finite_or_none(result.time), "stoppedBy": result.stopped_by,
-                    **({"error": result.error} if result.error is not None else {})},
+                    **({"error": result.error} if result.error is not None else {}),
+                    "removed": [{"id": i, "step": n, "time": t} for i, n, t in result.removals]},
     }
 
 

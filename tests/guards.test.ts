@@ -148,6 +148,39 @@ describe('step guards stop the run with the state kept', () => {
   });
 });
 
+describe('discs leaving the domain with guards.outside "remove"', () => {
+  it('are taken out of the run and counted; the others go on; the ledger books the energy they took', () => {
+    // A pile in an open box whose right wall is missing: discs roll off the floor's edge and fall out of the domain.
+    const scene = pileInBox({ count: 120, restitution: 0.5, fraction: 0.2 });
+    scene.walls = scene.walls!.slice(0, 2); // floor and left wall only
+    scene.guards = { domain: [-0.05, -0.05, 0.25, 1], outside: 'remove' };
+    scene.run = { steps: 30_000 };
+    scene.record = { every: 1000 };
+    const sim = simulate(scene);
+    const trace = runSimulation(sim);
+    expect(trace.summary.stoppedBy).toBe('steps');
+    expect(trace.summary.removed.length).toBeGreaterThan(5);
+    expect(sim.removed.length).toBe(trace.summary.removed.length);
+    const gone = new Set(sim.removed.map((r) => r.id));
+    for (const id of gone) {
+      expect(sim.discs.motion[id]).toBe(3);
+      expect(sim.discs.posY[id] < -0.05 || sim.discs.posX[id] > 0.25 || sim.discs.posX[id] < -0.05).toBe(true);
+    }
+    // no pair with a removed disc is in contact
+    const dp = sim.neighbors.discPairs;
+    for (let i = 0; i < sim.discs.count; i++) {
+      for (let k = dp.rowStart[i]; k < dp.rowStart[i + 1]; k++) {
+        if (dp.active[k]) expect(gone.has(i) || gone.has(dp.partner[k])).toBe(false);
+      }
+    }
+    // removed discs leave with their energy (falling: large kinetic, negative potential); the ledger still closes
+    // to its O(dt) residual: 1.3 % of the energy moved at f = 0.2 without removal (conservation.test.ts)
+    const e = sim.energy!;
+    expect(e.removed).not.toBe(0);
+    expect(Math.abs(e.residual)).toBeLessThan(0.02 * (e.dashpot + e.slip + Math.abs(e.removed)));
+  });
+});
+
 describe('initial overlaps', () => {
   const overlapping = (policy: 'allow' | 'error'): SceneInput => ({
     version: 1, name: 'overlap', gravity: [0, 0],

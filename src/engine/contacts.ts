@@ -16,7 +16,7 @@
  */
 import type { DiscState } from './discs.ts';
 import type { WallState } from './walls.ts';
-import { MOTION_FREE } from '../scenes/build.ts';
+import { MOTION_FREE, MOTION_REMOVED } from '../scenes/build.ts';
 
 /** Candidate pairs of one kind (disc-disc or disc-wall), CSR by disc, with per-slot contact data. */
 export class PairList {
@@ -296,7 +296,9 @@ export class NeighborSearch {
   private binDiscs(): void {
     for (const grid of this.levels) grid.count = 0;
     const level = this.discLevel;
+    const motion = this.discs.motion;
     for (let i = 0; i < this.discs.count; i++) {
+      if (motion[i] === MOTION_REMOVED) continue; // out of the run: in no grid, so in no pair
       const grid = this.levels[level[i]];
       grid.members[grid.count++] = i;
     }
@@ -317,6 +319,7 @@ export class NeighborSearch {
     rowStart[0] = 0;
     for (let i = 0; i < count; i++) {
       const rowBegin = slots;
+      if (motion[i] === MOTION_REMOVED) { rowStart[i + 1] = slots; continue; }
       const xi = posX[i], yi = posY[i], ri = radius[i] + skin;
       const drivenI = motion[i] !== MOTION_FREE;
       for (let l = 0; l < levelCount; l++) {

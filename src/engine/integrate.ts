@@ -7,7 +7,7 @@
  */
 import { localDampingForce } from '../laws/local-damping.ts';
 import type { DiscState } from './discs.ts';
-import { MOTION_FREE } from '../scenes/build.ts';
+import { MOTION_FREE, MOTION_REMOVED } from '../scenes/build.ts';
 
 export interface MotionTotals {
   /** Kinetic and gravitational energy at t of the free discs (J). */
@@ -133,6 +133,7 @@ export function preflight(
   const x0 = hasDomain ? domain[0] : 0, y0 = hasDomain ? domain[1] : 0;
   const x1 = hasDomain ? domain[2] : 0, y1 = hasDomain ? domain[3] : 0;
   for (let i = 0; i < count; i++) {
+    if (motion[i] === MOTION_REMOVED) continue;
     const fx = forceX[i], fy = forceY[i], mz = torque[i];
     let vx = velX[i], vy = velY[i];
     if (motion[i] === MOTION_FREE) {

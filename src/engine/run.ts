@@ -17,7 +17,14 @@ export interface Trace {
   driven: Int32Array;
   samples: Sample[];
   /** stoppedBy "guard": a guard stopped the run (`error` says why); the samples up to it are kept. */
-  summary: { steps: number; time: number; stoppedBy: 'steps' | 'equilibrium' | 'guard'; error?: string };
+  summary: {
+    steps: number;
+    time: number;
+    stoppedBy: 'steps' | 'equilibrium' | 'guard';
+    error?: string;
+    /** Discs taken out of the run (guards.outside "remove"): id, step, time. */
+    removed: { id: number; step: number; time: number }[];
+  };
 }
 
 export interface RunOptions {
@@ -70,6 +77,6 @@ export function runSimulation(simulation: Simulation, options: RunOptions = {}):
     radius: Float64Array.from(simulation.discs.radius),
     driven: simulation.drivenIds,
     samples,
-    summary: { steps: simulation.stepIndex, time: simulation.time, stoppedBy, ...(error === undefined ? {} : { error }) },
+    summary: { steps: simulation.stepIndex, time: simulation.time, stoppedBy, ...(error === undefined ? {} : { error }), removed: [...simulation.removed] },
   };
 }

@@ -4,7 +4,7 @@
  * positions -> walls -> next time step. Pure engine: no DOM, no timers, no clock; runs unchanged in the worker,
  * in vitest and in the Node CLI.
  */
-import { buildScene, MOTION_FIXED, MOTION_PRESCRIBED } from '../scenes/build.ts';
+import { buildScene, MOTION_FIXED, MOTION_PRESCRIBED, MOTION_REMOVED } from '../scenes/build.ts';
 import { SceneError } from '../scenes/load.ts';
 import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { NeighborSearch } from './contacts.ts';
@@ -25,7 +25,9 @@ export interface EnergyLedger {
   slip: number;
   localDamping: number;
   boundaryWork: number;
-  /** (E_k + E_g + E_s) - (the same at step 0) - boundaryWork + dissipated: an O(dt) error measure. */
+  /** Kinetic and gravitational energy the removed discs took out of the run (guards.outside "remove"). */
+  removed: number;
+  /** (E_k + E_g + E_s) - (the same at step 0) - boundaryWork + dissipated + removed: an O(dt) error measure. */
   residual: number;
 }
 
@@ -70,6 +72,15 @@ export interface InitialOverlaps {
 function describeOverlaps(o: InitialOverlaps): string {
   const list = o.deepest.slice(0, 5).map((x) => `disc ${x.disc} and ${x.partner >= 0 ? `disc ${x.partner}` : `wall ${-1 - x.partner}`} by ${x.fraction.toPrecision(3)}`);
   return `${o.count} overlap${o.count > 1 ? 's' : ''} at t = 0 (deepest, as a fraction of the smaller radius: ${list.join('; ')}${o.count > 5 ? '; ...' : ''})`;
+}
+
+const MOTION_FREE_ID = 0;
+
+/** Ids of the fixed and prescribed discs (removed ones are neither). */
+function drivenOf(motion: Uint8Array): Int32Array {
+  const ids: number[] = [];
+  for (let i = 0; i < motion.length; i++) if (motion[i] === MOTION_FIXED || motion[i] === MOTION_PRESCRIBED) ids.push(i);
+  return Int32Array.from(ids);
 }
 
 /** What `setParameters` may change while a scene runs. */
@@ -121,6 +132,7 @@ export class Simulation {
   private readonly preflightReport: PreflightReport = { nonFiniteDisc: -1, travelDisc: -1, travel: 0, domainDisc: -1, warnDisc: -1, warnTravel: 0 };
   private warnedTravel = false;
   private readonly domain: readonly number[] | null;
+  private readonly removeOutside: boolean;
   private readonly motionTotals: MotionTotals = { kinetic: 0, gravitational: 0, localDampingWork: 0, drivenWork: 0, unbalanced: 0 };
   private readonly oldVelX: Float64Array;
   private readonly oldVelY: Float64Array;
@@ -129,6 +141,9 @@ export class Simulation {
   private slipTotal = 0;
   private localTotal = 0;
   private boundaryTotal = 0;
+  private removedEnergy = 0;
+  /** Discs taken out of the run (guards.outside "remove"), in order: id, step and time of removal. */
+  readonly removed: { id: number; step: number; time: number }[] = [];
   private initialEnergy: number | null = null;
   private lastLedger: EnergyLedger | null = null;
   lastContacts = 0;
@@ -153,15 +168,14 @@ export class Simulation {
     this.gravityY = scene.gravity[1];
     this.ledgerOn = options.ledger ?? scene.record.energy;
     this.domain = scene.guards.domain ?? null;
+    this.removeOutside = this.domain !== null && scene.guards.outside === 'remove';
     this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, this.flags.shear);
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags.shear, this.flags.viscous);
     const n = this.discs.count;
     this.oldVelX = new Float64Array(n);
     this.oldVelY = new Float64Array(n);
     this.oldAngVel = new Float64Array(n);
-    const ids: number[] = [];
-    for (let i = 0; i < n; i++) if (this.discs.motion[i] !== 0) ids.push(i);
-    this.drivenIds = Int32Array.from(ids);
+    this.drivenIds = drivenOf(this.discs.motion);
     this.initialMotion = Uint8Array.from(this.discs.motion);
 
     this.neighbors.rebuild();
@@ -261,6 +275,36 @@ export class Simulation {
     return { count: total, deepest: found.slice(0, 20) };
   }
 
+  /**
+   * Takes every disc outside the domain out of the run, at the start of a step (positions at t): it is in no
+   * contact from now on and never moves; its kinetic (at t - dt/2) and gravitational energy are booked as removed.
+   */
+  private removeDiscsOutside(): void {
+    const d = this.discs;
+    const [x0, y0, x1, y1] = this.domain!;
+    let any = false;
+    for (let i = 0; i < d.count; i++) {
+      if (d.motion[i] === MOTION_REMOVED) continue;
+      const x = d.posX[i], y = d.posY[i];
+      if (x >= x0 && x <= x1 && y >= y0 && y <= y1) continue;
+      if (d.motion[i] === MOTION_FREE_ID && this.ledgerOn) {
+        const v2 = d.velX[i] * d.velX[i] + d.velY[i] * d.velY[i];
+        this.removedEnergy += 0.5 * d.mass[i] * v2 + 0.5 * d.inertia[i] * d.angVel[i] * d.angVel[i]
+          - d.mass[i] * (this.gravityX * x + this.gravityY * y);
+      }
+      d.setMotion(i, MOTION_REMOVED);
+      d.velX[i] = 0;
+      d.velY[i] = 0;
+      d.angVel[i] = 0;
+      this.removed.push({ id: i, step: this.stepIndex, time: this.time });
+      any = true;
+    }
+    if (any) {
+      this.drivenIds = drivenOf(d.motion);
+      this.neighbors.invalidate();
+    }
+  }
+
   /** Contacts of the initial positions (geometry only), for the first dt_crit. */
   private markInitialContacts(): void {
     // A zero-length pass of the force loop would book forces; the geometric test is all that is needed here.
@@ -304,6 +348,9 @@ export class Simulation {
     const ledger = this.ledgerOn;
     const wantRatio = sampleNow || stopRatio > 0;
     const keepOld = request !== null && (sampleNow || stopRatio > 0);
+
+    // 0. Discs outside the domain leave the run (guards.outside "remove").
+    if (this.removeOutside) this.removeDiscsOutside();
 
     // 1. Candidates.
     this.neighbors.update();
@@ -357,7 +404,8 @@ export class Simulation {
         slip: this.slipTotal,
         localDamping: this.localTotal,
         boundaryWork: this.boundaryTotal,
-        residual: stored - this.initialEnergy - this.boundaryTotal + this.dashpotTotal + this.slipTotal + this.localTotal,
+        removed: this.removedEnergy,
+        residual: stored - this.initialEnergy - this.boundaryTotal + this.dashpotTotal + this.slipTotal + this.localTotal + this.removedEnergy,
       };
       this.dashpotTotal += totals.dashpotWork;
       this.slipTotal += totals.slipWork;
@@ -445,6 +493,7 @@ export class Simulation {
     if (!Number.isInteger(i) || i < 0 || i >= this.discs.count) throw new RangeError(`no disc ${i}`);
     const d = this.discs;
     if (velocity !== null && !(Number.isFinite(velocity[0]) && Number.isFinite(velocity[1]))) throw new RangeError('the velocity must be finite');
+    if (d.motion[i] === MOTION_REMOVED) throw new RangeError(`disc ${i} has left the run`);
     const wasFree = d.motion[i] === 0;
     if (velocity === null) {
       if (this.initialMotion[i] !== 0 || wasFree) return;
@@ -456,9 +505,7 @@ export class Simulation {
       d.velY[i] = velocity[1];
       d.angVel[i] = 0;
     }
-    const ids: number[] = [];
-    for (let k = 0; k < d.count; k++) if (d.motion[k] !== 0) ids.push(k);
-    this.drivenIds = Int32Array.from(ids);
+    this.drivenIds = drivenOf(d.motion);
     this.neighbors.invalidate();
   }
 

@@ -10,6 +10,8 @@ import type { Material, Scene } from './schema.ts';
 export const MOTION_FREE = 0;
 export const MOTION_FIXED = 1;
 export const MOTION_PRESCRIBED = 2;
+/** Taken out of the run (it left the domain under guards.outside "remove"): in no contact, never moves. */
+export const MOTION_REMOVED = 3;
 
 export interface DiscSpec {
   count: number;

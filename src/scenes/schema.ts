@@ -137,8 +137,9 @@ export const sceneSchema = z
         warnTravel: z.number().gt(0).gte(MIN_POSITIVE).lte(100).default(0.1).describe('warn (once) when a disc moves more than this fraction of its radius in one step'),
         initialOverlap: z.enum(['allow', 'error']).default('allow').describe('refuse a scene whose discs overlap at t = 0'),
         domain: z.tuple([finite(), finite(), finite(), finite()]).optional().describe('[xmin, ymin, xmax, ymax] in m: a disc leaving it stops the run'),
+        outside: z.enum(['error', 'remove']).default('error').describe('a disc outside the domain stops the run (error) or is taken out of it and counted (remove)'),
       })
-      .default({ maxOverlap: 0.5, maxTravel: 0.5, warnTravel: 0.1, initialOverlap: 'allow' }),
+      .default({ maxOverlap: 0.5, maxTravel: 0.5, warnTravel: 0.1, initialOverlap: 'allow', outside: 'error' }),
     timeStep: z.discriminatedUnion('mode', [autoStep, fixedStep]).default({ mode: 'auto', fraction: 0.8, every: 10 }),
     run: z.union([stepsRun, equilibriumRun]).default({ steps: 1000 }),
     record: z

@@ -21,7 +21,7 @@ SCENES = Path(__file__).resolve().parent / "scenes"
 TSX = ROOT / "node_modules" / ".bin" / "tsx"
 
 FIELDS = ("x", "y", "angle", "vx", "vy", "spin")
-ENERGY = ("kinetic", "gravitational", "strain", "dashpot", "slip", "localDamping", "boundaryWork", "residual")
+ENERGY = ("kinetic", "gravitational", "strain", "dashpot", "slip", "localDamping", "boundaryWork", "removed", "residual")
 
 
 def run_typescript(scene: Path, out: Path, steps: int | None = None) -> dict:
@@ -68,12 +68,17 @@ def compare(ts: dict, py: dict, upto: int | None = None) -> dict[str, float]:
     for key in ENERGY:
         worst["energy." + key] = relative_difference([a["energy"][key] for a, _ in pairs], [b["energy"][key] for _, b in pairs])
     for key in ("wallForces", "drivenForces"):
-        if pairs and pairs[0][0][key]:
-            worst[key] = relative_difference([a[key] for a, _ in pairs], [b[key] for _, b in pairs])
+        # per sample the lists may differ in length over a run (a driven disc that leaves it): flatten each
+        for a, b in pairs:
+            assert len(a[key]) == len(b[key]), f"step {a['step']}: {key} lists differ in length"
+        flat_a = [v for a, _ in pairs for row in a[key] for v in row]
+        flat_b = [v for _, b in pairs for row in b[key] for v in row]
+        if flat_a:
+            worst[key] = relative_difference(flat_a, flat_b)
     return worst
 
 
-FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster"]
+FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster", "remove-outside"]
 
 
 @pytest.mark.parametrize("name", FEW_BODY)
@@ -81,7 +86,9 @@ def test_few_body_scenes_agree_to_round_off(name: str, tmp_path: Path) -> None:
     scene = SCENES / f"{name}.json"
     ts = run_typescript(scene, tmp_path / "ts.json")
     py = run_numpy(scene, tmp_path / "py.json")
-    assert ts["summary"]["steps"] == py["summary"]["steps"] == 1000
+    assert ts["summary"]["steps"] == py["summary"]["steps"]
+    assert [r["id"] for r in ts["summary"]["removed"]] == [r["id"] for r in py["summary"]["removed"]]
+    assert [r["step"] for r in ts["summary"]["removed"]] == [r["step"] for r in py["summary"]["removed"]]
     worst = compare(ts, py)
     print(name, json.dumps({k: f"{v:.2e}" for k, v in worst.items()}))
     # The energy residual is itself a small difference of large terms: compare it on the scale of the energies.

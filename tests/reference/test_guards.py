@@ -98,3 +98,20 @@ def test_damping_factor_in_the_critical_step():
 def test_degenerate_and_duplicate_walls_are_refused(walls, message):
     with pytest.raises(SceneError, match=message):
         load_scene(make_scene(walls=walls))
+
+
+def test_outside_remove_takes_discs_out_and_books_their_energy():
+    # A disc moving at 1 m/s from x = 0.5 leaves the domain [-1, 1] after 0.5 s (5,000 steps of 1e-4 s): removed
+    # at the first step outside, with its kinetic energy 1/2 m v^2 = 0.3927 J (no gravity) booked as removed.
+    scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
+        {"x": 0.5, "y": 0, "radius": 0.01, "vx": 1}, {"x": 0, "y": 0, "radius": 0.01}]}],
+        guards={"domain": [-1, -1, 1, 1], "outside": "remove"}, timeStep={"mode": "fixed", "dt": 1e-4},
+        run={"steps": 6000}, record={"every": 1000}))
+    result = run_scene(scene)
+    assert result.stopped_by == "steps"
+    (disc, step_removed, _), = result.removals
+    assert disc == 0 and 5000 <= step_removed <= 5002
+    m = 2500 * math.pi * 1e-4
+    assert abs(result.last.ledger.removed - 0.5 * m) < 1e-12
+    assert abs(result.last.ledger.residual) < 1e-12
+    assert result.final_state.position[0, 0] == pytest.approx(1.0, abs=2e-4)
