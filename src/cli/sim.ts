@@ -13,7 +13,7 @@ import { snapshotFromSample } from '../io/from-engine.ts';
 import type { FrameSnapshot } from '../io/snapshot.ts';
 import { vtkSeries } from '../io/vtk.ts';
 import { parseSceneText, SceneError } from '../scenes/load.ts';
-import { Simulation } from '../engine/simulation.ts';
+import { Simulation, type Sample } from '../engine/simulation.ts';
 import { runSimulation } from '../engine/run.ts';
 import { traceToCsv, traceToJson } from '../engine/trace.ts';
 
@@ -69,24 +69,17 @@ export function main(argv: string[]): void {
   const loadWarnings = simulation.warnings.length;
   if (vtk && !simulation.scene.record.particles) fail(`--vtk needs the particle state in the samples; the scene has record.particles false`);
   const snapshots: FrameSnapshot[] = [];
-  if (vtk) {
-    // The contacts are not part of a trace sample: collect them right after each step that returned a sample
-    // (its forces are the sample's), by wrapping this instance's step; runSimulation stays the one run loop.
-    const sim = simulation;
-    const step = sim.step.bind(sim);
-    const radius = Float64Array.from(sim.discs.radius);
-    const material = Float64Array.from(sim.discs.material);
-    sim.step = (...args: Parameters<Simulation['step']>) => {
-      const sample = step(...args);
-      if (sample) {
-        const ends = new Float64Array(4 * sim.walls.count);
-        sim.walls.copyEndpoints(ends);
-        snapshots.push(snapshotFromSample(sample, radius, collectContacts(sim), ends, sim.walls.count, material));
-      }
-      return sample;
-    };
-  }
-  const trace = runSimulation(simulation, { steps, every });
+  const radius = Float64Array.from(simulation.discs.radius);
+  const material = Float64Array.from(simulation.discs.material);
+  // The contacts are not part of a trace sample: take them right after each sampled step (its forces).
+  const onSample = vtk
+    ? (sample: Sample, sim: Simulation) => {
+      const ends = new Float64Array(4 * sim.walls.count);
+      sim.walls.copyEndpoints(ends);
+      snapshots.push(snapshotFromSample(sample, radius, collectContacts(sim), ends, sim.walls.count, material));
+    }
+    : undefined;
+  const trace = runSimulation(simulation, { steps, every, onSample });
   const s = simulation;
   const e = s.energy;
   const lines = [

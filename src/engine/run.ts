@@ -32,6 +32,8 @@ export interface RunOptions {
   steps?: number;
   /** Overrides record.every. */
   every?: number;
+  /** Called with each sample right after its step (the contact store then holds that step's forces). */
+  onSample?: (sample: Sample, simulation: Simulation) => void;
 }
 
 export function runScene(scene: Scene, options: RunOptions = {}): { simulation: Simulation; trace: Trace } {
@@ -56,7 +58,10 @@ export function runSimulation(simulation: Simulation, options: RunOptions = {}):
       const last = n === maxSteps - 1;
       const wantSample = n % every === 0 || last;
       const sample = simulation.step(request, wantSample, threshold);
-      if (sample) samples.push(sample);
+      if (sample) {
+        samples.push(sample);
+        options.onSample?.(sample, simulation);
+      }
       if (equilibrium && simulation.ratio !== null && simulation.ratio < threshold) {
         stoppedBy = 'equilibrium';
         break;
