@@ -80,10 +80,14 @@ function measurementScene(bed: SettledBed, skin: number): SceneInput {
 }
 
 console.log('engine speed on a dense settled frictional bed (Node, one core), dt = 0.2 dt_crit');
-console.log('discs      steps   contacts/disc   builds   wall s   particle-steps/s');
+console.log('discs      steps   contacts/disc   builds   wall s   particle-steps/s   bytes/disc');
+const perStep: [number, number][] = [];
 for (const count of sizes) {
   const bed = settle(count);
-  const sim = new Simulation(parseScene(measurementScene(bed, skinFraction)), { ledger: false });
+  const scene = parseScene(measurementScene(bed, skinFraction));
+  const before = process.memoryUsage().arrayBuffers;
+  const sim = new Simulation(scene, { ledger: false });
+  const bytesPerDisc = (process.memoryUsage().arrayBuffers - before) / count;
   const steps = stepsOverride ? Number(stepsOverride) : Math.max(200, Math.round(2e7 / count));
   for (let n = 0; n < Math.min(200, steps); n++) sim.step(); // warm-up (JIT)
   const builds0 = sim.neighbors.stats.builds;
@@ -91,9 +95,17 @@ for (const count of sizes) {
   for (let n = 0; n < steps; n++) sim.step();
   const seconds = (performance.now() - t0) / 1000;
   const rate = (count * steps) / seconds;
+  perStep.push([count, seconds / steps]);
   console.log(
-    `${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${(sim.lastContacts / count).toFixed(2).padEnd(15)} ${String(sim.neighbors.stats.builds - builds0).padEnd(8)} ${seconds.toFixed(2).padEnd(8)} ${(rate / 1e6).toFixed(2)} M`,
+    `${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${(sim.lastContacts / count).toFixed(2).padEnd(15)} ${String(sim.neighbors.stats.builds - builds0).padEnd(8)} ${seconds.toFixed(2).padEnd(8)} ${((rate / 1e6).toFixed(2) + ' M').padEnd(18)} ${bytesPerDisc.toFixed(0)}`,
   );
+}
+if (perStep.length >= 2) {
+  // Least-squares slope of log(time per step) against log(N): issue 5's bar is at most 1.1.
+  const xs = perStep.map(([n]) => Math.log(n)), ys = perStep.map(([, t]) => Math.log(t));
+  const mx = xs.reduce((a, b) => a + b, 0) / xs.length, my = ys.reduce((a, b) => a + b, 0) / ys.length;
+  const slope = xs.reduce((a, x, k) => a + (x - mx) * (ys[k] - my), 0) / xs.reduce((a, x) => a + (x - mx) ** 2, 0);
+  console.log(`time per step grows as N^${slope.toFixed(3)} from ${perStep[0][0]} to ${perStep[perStep.length - 1][0]} discs`);
 }
 
 /**
