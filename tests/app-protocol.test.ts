@@ -4,6 +4,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { EngineHost, sceneWithParameters } from '../worker/host.ts';
+import { stateHash } from './support/run.ts';
 import { CONTACT_STRIDE, DISC_STRIDE, type FromWorker, type FrameBuffers } from '../worker/protocol.ts';
 import { parseSceneText } from '../src/scenes/load.ts';
 import { Simulation } from '../src/engine/simulation.ts';
@@ -54,6 +55,7 @@ describe('EngineHost', () => {
     const steps = of('frame').map((f) => f.stats.step);
     expect(steps[steps.length - 1]).toBeGreaterThan(steps[1]);
     expect(of('frame').at(-1)!.stats.playing).toBe(true);
+    host.handle({ type: 'next', buffers: null }); // the page drew that frame and asks for the next
     host.handle({ type: 'pause' });
     runSlices(5);
     const paused = of('frame').at(-1)!.stats;
@@ -205,5 +207,14 @@ describe('EngineHost', () => {
     for (let k = 0; k < f.contactCount; k++) if (b.contacts[CONTACT_STRIDE * k + 6] % 2 === 1) walls++;
     expect(walls).toBeGreaterThan(10); // the bottom row sits on the floor
     expect(f.stats.maxStress).toBeGreaterThan(0);
+  });
+  it('hash answers with the step and the state hash of tests/support/run.ts (for the Chromium determinism test)', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('pile.json'), source: 'p' });
+    host.handle({ type: 'step', count: 40 });
+    host.handle({ type: 'hash' });
+    const sim = new Simulation(parseSceneText(sceneText('pile.json')));
+    for (let k = 0; k < 40; k++) sim.step();
+    expect(of('hash')).toEqual([{ type: 'hash', step: 40, hash: stateHash(sim) }]);
   });
 });

@@ -8,7 +8,7 @@ import { History } from '../src/app/history.ts';
 import { applyStrings, format, formatNumber, LANGUAGES } from '../src/app/i18n/index.ts';
 import { en } from '../src/app/i18n/en.ts';
 import { decodeFragment, encodeFragment, fromBase64Url, MAX_FRAGMENT_CHARS, ShareError, toBase64Url } from '../src/app/share.ts';
-import { chainWidth, colourRange, discColour } from '../src/app/view.ts';
+import { CHAIN_BUCKETS, chainBucket, chainWidth, colourRange, discColour, drawFrame, SPLAT_RADIUS } from '../src/app/view.ts';
 import { DISC_STRIDE } from '../worker/protocol.ts';
 import { readFileSync } from 'node:fs';
 
@@ -89,6 +89,34 @@ describe('colour maps and themes', () => {
     expect(chainWidth(-50, 100, 10, 1)).toBe(5);
     expect(chainWidth(0.001, 100, 10, 2)).toBeCloseTo(1.2);
     expect(chainWidth(5, 0, 10, 1)).toBe(0);
+    // drawn in width buckets: the bucket's middle is within half a bucket of the width
+    expect(chainBucket(0.001, 100)).toBe(0);
+    expect(chainBucket(-50, 100)).toBe(CHAIN_BUCKETS / 2);
+    expect(chainBucket(100, 100)).toBe(CHAIN_BUCKETS - 1);
+  });
+  it('many small discs are splatted into pixels: the disc colour at alpha over the field, the field elsewhere', () => {
+    const n = 600;
+    const frame = { discs: new Float32Array(n * DISC_STRIDE), contacts: new Float32Array(0), walls: new Float32Array(0) };
+    for (let i = 0; i < n; i++) { frame.discs[DISC_STRIDE * i] = 10 * (i % 30) + 5; frame.discs[DISC_STRIDE * i + 1] = 10 * Math.floor(i / 30) + 5; frame.discs[DISC_STRIDE * i + 2] = 2; }
+    const width = 300, height = 200;
+    let put: ImageData | null = null;
+    const ctx = new Proxy({ canvas: { width, height } } as Record<string | symbol, unknown>, {
+      get(target, key) {
+        if (key in target) return target[key];
+        if (key === 'createImageData') return (w: number, h: number) => ({ width: w, height: h, data: new Uint8ClampedArray(4 * w * h) });
+        if (key === 'putImageData') return (image: ImageData) => { put = image; };
+        return () => undefined;
+      },
+      set(target, key, value) { target[key] = value; return true; },
+    }) as unknown as CanvasRenderingContext2D;
+    expect(SPLAT_RADIUS).toBeGreaterThan(2); // discs of radius 2 px are splatted
+    drawFrame(ctx, { scale: 1, offsetX: 0, offsetY: height }, frame, { discs: n, contacts: 0, walls: 0 }, { colourBy: 'material', chains: true, velocity: false, force: false, theme: SCREEN, dpr: 1 }, { colour: 0, chain: 0, velocity: 0, force: 0 });
+    expect(put).not.toBeNull();
+    const pixel = (x: number, y: number) => Array.from(put!.data.subarray(4 * (y * width + x), 4 * (y * width + x) + 4));
+    const a = SCREEN.discAlphaUnderChains, bg = SCREEN.background, sand = [0xe6, 0x9f, 0x00];
+    // disc 0's centre: (5, 5) in the model, pixel row 195
+    expect(pixel(5, 195)).toEqual([0, 1, 2].map((k) => Math.round(bg[k] + (sand[k] - bg[k]) * a)).concat(255));
+    expect(pixel(0, 190)).toEqual([...bg, 255]);
   });
 });
 

@@ -7,7 +7,8 @@
  * answered within one slice. Simulated time is paced against the wall clock (SPEED_RATES: real time, slow motion
  * at 1/10 or 1/100, or as fast as it can); a worker that is ahead waits with `later`, one that cannot keep up
  * simply runs flat out. A frame goes out only when the page has asked for one (`next`), i.e. at the display's
- * rate; the last step before a frame is `step(null, true)` so the unbalanced force ratio is fresh.
+ * rate: at once if a slice has run since the last frame, else at the end of the next slice. The last step of a
+ * slice (and of a `step` command) is `step(null, true)`, so the unbalanced force ratio in a frame is fresh.
  *
  * A step that throws, or a state that is no longer finite, pauses the run, posts an error and keeps the state.
  */
@@ -80,10 +81,11 @@ export class EngineHost {
         if (message.buffers) this.spare.push(message.buffers);
         if (this.spare.length > 2) this.spare.shift();
         this.pageWantsFrame = true;
+        this.maybeSendFrame();
         if (this.playing) this.kick();
-        else this.maybeSendFrame();
         break;
       case 'sceneText': this.sendSceneText(message.purpose); break;
+      case 'hash': if (this.simulation) this.post({ type: 'hash', step: this.simulation.stepIndex, hash: stateHash(this.simulation) }); break;
     }
   }
 
@@ -111,7 +113,9 @@ export class EngineHost {
     try {
       for (;;) {
         const last = this.now() - start >= SLICE_MS || sim.time + sim.dt >= target;
-        if (last) { sim.step(null, this.pageWantsFrame); steps++; break; }
+        // Every slice ends on a step that computes the ratio (a few flops a disc), so a `next` that arrives
+        // during a slice is answered as soon as the slice ends, with a fresh ratio, not a slice later.
+        if (last) { sim.step(null, true); steps++; break; }
         sim.step();
         steps++;
       }
@@ -297,4 +301,16 @@ export function sceneWithParameters(sim: Simulation): string {
   scene.contactModel = { ...scene.contactModel, localDamping: p.localDamping };
   if (scene.timeStep.mode === 'auto' && p.fraction !== null) scene.timeStep = { ...scene.timeStep, fraction: p.fraction };
   return JSON.stringify(scene, null, 2);
+}
+
+/** FNV-1a (32 bits, hex) over the bytes of posX, posY, velX, velY, angle and angVel: the `hash` answer, for the
+ *  determinism test; the same as stateHash of tests/support/run.ts, which tests/app-protocol.test.ts checks. */
+export function stateHash(sim: Simulation): string {
+  const d = sim.discs;
+  let h = 0x811c9dc5;
+  for (const field of [d.posX, d.posY, d.velX, d.velY, d.angle, d.angVel]) {
+    const bytes = new Uint8Array(field.buffer, field.byteOffset, field.byteLength);
+    for (let k = 0; k < bytes.length; k++) h = Math.imul(h ^ bytes[k], 0x01000193);
+  }
+  return (h >>> 0).toString(16);
 }

@@ -65,7 +65,9 @@ export type ToWorker =
   /** The page is ready for the next frame; `buffers` are an old frame's, for reuse. */
   | { type: 'next'; buffers: FrameBuffers | null }
   /** Ask for the running scene as a scene file with the current parameters (for save and share). */
-  | { type: 'sceneText'; purpose: 'save' | 'share' };
+  | { type: 'sceneText'; purpose: 'save' | 'share' }
+  /** Ask for a hash of the state (the determinism test, Chromium against Node; the page never sends it). */
+  | { type: 'hash' };
 
 export interface FrameStats {
   time: number;
@@ -101,6 +103,9 @@ export type FromWorker =
   | { type: 'frame'; buffers: FrameBuffers; discCount: number; contactCount: number; wallCount: number; stats: FrameStats }
   | { type: 'params'; parameters: LiveParameters; dt: number; dtCritical: number }
   | { type: 'sceneText'; purpose: 'save' | 'share'; name: string; text: string }
+  /** The answer to `hash`: FNV-1a (32 bits, hex) over the bytes of the Float64Arrays posX, posY, velX, velY,
+   *  angle and angVel, in that order, after `step` steps; equal hashes mean bit-identical states. */
+  | { type: 'hash'; step: number; hash: string }
   /** A warning the engine raised while running (e.g. a step long against a radius); shown, the run goes on. */
   | { type: 'warning'; message: string }
   /** `kind`: what failed (a scene that did not load, a refused parameter, a step that threw). */

@@ -59,6 +59,10 @@ let handBack: FrameBuffers | null = null;
 let drawPending = false;
 let playing = false;
 let framesSeen = 0;
+/** Frames drawn by requestAnimationFrame since the page opened (read by the page benchmark through the hook). */
+let framesDrawn = 0;
+/** Milliseconds spent in those draws (the same hook). */
+let drawMilliseconds = 0;
 let lastPlotUpdate = 0;
 const scales: Scales = { colour: 0, chain: 0, velocity: 0, force: 0 };
 const history = new History(4000);
@@ -219,14 +223,18 @@ function updateScales(s: FrameStats): void {
 
 function onAnimationFrame(now: number): void {
   drawPending = false;
+  // Ready for the next frame before drawing this one, so the worker fills it while the page draws (it arrives
+  // in time for the next display frame); the one before the frame on screen goes back for reuse.
+  send({ type: 'next', buffers: handBack });
+  handBack = null;
+  const start = performance.now();
   draw();
+  drawMilliseconds += performance.now() - start;
+  framesDrawn++;
   if (now - lastPlotUpdate > 250) {
     lastPlotUpdate = now;
     plots.update(history.rows);
   }
-  // Ready for the next frame; the one before the frame on screen goes back for reuse.
-  send({ type: 'next', buffers: handBack });
-  handBack = null;
 }
 
 // ---------------------------------------------------------------- worker messages
@@ -615,8 +623,15 @@ function applyLanguage(next: Language): void {
 languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.value)) applyLanguage(languageSelect.value); });
 
 // ---------------------------------------------------------------- inspection hook
-// Read-only, for the page tests and the curious (devtools): where disc i is drawn, in CSS pixels of the canvas.
+// Read-only, for the page tests, the page benchmark and the curious (devtools): where disc i is drawn, in CSS
+// pixels of the canvas, and how many animation frames have been drawn.
 (window as unknown as { dem2d: unknown }).dem2d = Object.freeze({
+  framesDrawn(): number {
+    return framesDrawn;
+  },
+  drawMilliseconds(): number {
+    return drawMilliseconds;
+  },
   discOnScreen(i: number): [number, number] | null {
     if (!held || !(i >= 0 && i < held.discCount)) return null;
     const d = held.buffers.discs;

@@ -5,7 +5,7 @@
  * transform and the legend scales the caller keeps; it computes no physics.
  */
 import { CONTACT_STRIDE, DISC_STRIDE, WALL_STRIDE, type FrameBuffers } from '../../worker/protocol.ts';
-import { colourTable, materialColour, rgb, tableIndex, type ColourMap, type Theme } from './colors.ts';
+import { colourTable, materialColour, OKABE_ITO, rgb, sampleMap, tableIndex, type ColourMap, type Rgb, type Theme } from './colors.ts';
 import { ticks } from './scale.ts';
 import type { Transform } from './transform.ts';
 
@@ -66,19 +66,148 @@ export function colourRange(colourBy: ColourBy, max: number): [number, number] {
   return colourBy === 'spin' ? [-max, max] : [0, max];
 }
 
+/** The colour bucket of disc i: its material index (0 to 7, the palette's) or its index into the colour map's
+ *  table (0 to TABLE_SIZE - 1). Discs of one bucket are drawn with one fill style. */
+export function discColourKey(frame: FrameBuffers, i: number, colourBy: ColourBy, scaleMax: number): number {
+  const d = frame.discs, o = DISC_STRIDE * i;
+  if (colourBy === 'material') {
+    const m = d[o + 7];
+    return ((m % OKABE_ITO.length) + OKABE_ITO.length) % OKABE_ITO.length;
+  }
+  const value = colourBy === 'speed' ? Math.hypot(d[o + 4], d[o + 5]) : colourBy === 'spin' ? d[o + 6] : d[o + 9];
+  return colourBy === 'spin' ? tableIndex(value, -scaleMax, scaleMax, TABLE_SIZE) : tableIndex(value, 0, scaleMax, TABLE_SIZE);
+}
+
+/** The fill style of a colour bucket. */
+function keyColour(colourBy: ColourBy, key: number): string {
+  return colourBy === 'material' ? OKABE_ITO[key] : table(mapFor(colourBy)!)[key];
+}
+
 /** The colour of one disc (index i of the frame) under the options. */
 export function discColour(frame: FrameBuffers, i: number, colourBy: ColourBy, scaleMax: number): string {
-  const d = frame.discs, o = DISC_STRIDE * i;
-  if (colourBy === 'material') return materialColour(d[o + 7]);
-  const value = colourBy === 'speed' ? Math.hypot(d[o + 4], d[o + 5]) : colourBy === 'spin' ? d[o + 6] : d[o + 9];
-  const [lo, hi] = colourRange(colourBy, scaleMax);
-  return table(mapFor(colourBy)!)[tableIndex(value, lo, hi, TABLE_SIZE)];
+  return keyColour(colourBy, discColourKey(frame, i, colourBy, scaleMax));
 }
 
 /** Line width in device pixels of a force chain of normal force f (N). */
 export function chainWidth(f: number, scaleMax: number, widest: number, dpr: number): number {
   if (!(scaleMax > 0)) return 0;
   return Math.max(0.6 * dpr, (Math.abs(f) / scaleMax) * widest);
+}
+
+/** Force chains are drawn in CHAIN_BUCKETS widths per colour, one stroke each: chain k's width is that of its
+ *  bucket's middle, within widest / (2 CHAIN_BUCKETS) of chainWidth (under a third of a pixel at the widest). */
+export const CHAIN_BUCKETS = 16;
+
+/** The width bucket (0 to CHAIN_BUCKETS - 1) of a chain of normal force f (N). */
+export function chainBucket(f: number, scaleMax: number): number {
+  const b = Math.floor((Math.abs(f) / scaleMax) * CHAIN_BUCKETS);
+  return b < 0 ? 0 : b > CHAIN_BUCKETS - 1 ? CHAIN_BUCKETS - 1 : b;
+}
+
+/** Below this width (device pixels) a chain is drawn with butt caps: a round cap is invisible on a thin line and
+ *  costs a software rasteriser more than the line (headless Chromium drew the 10,000-disc pile at half the rate). */
+const ROUND_CAP_WIDTH = 2.5;
+
+/** Outlines per stroked path: a few calls for many discs, not one path of thousands of circles (a software
+ *  rasteriser is slower on one huge path). */
+const DISCS_PER_PATH = 64;
+
+/**
+ * Discs under SPLAT_RADIUS device pixels are drawn in JS into one ImageData, put on the canvas in one call, rather
+ * than as one canvas path each: a software rasteriser (Chromium without a GPU) spent about 2 us on each tiny
+ * anti-aliased circle, 20 ms for 10,000, more than a display frame. The splat keeps the look: the same colours
+ * and alpha, the edge anti-aliased by the pixel centre's distance to the rim (coverage 0.5 - (distance - r),
+ * clamped to [0, 1]). Larger discs, few by necessity, are drawn as paths on top.
+ */
+export const SPLAT_RADIUS = 4;
+
+/** Packed 0xAABBGGRR pixels (ImageData's byte order on little-endian machines, i.e. all that run the page). */
+const RGB_TABLES = new Map<string, Uint32Array>();
+function packedColours(colourBy: ColourBy): Uint32Array {
+  let t = RGB_TABLES.get(colourBy);
+  if (!t) {
+    const map = mapFor(colourBy);
+    const n = map ? TABLE_SIZE : OKABE_ITO.length;
+    t = new Uint32Array(n);
+    for (let k = 0; k < n; k++) {
+      const c = map ? sampleMap(map, k / (TABLE_SIZE - 1)) : hexRgb(OKABE_ITO[k]);
+      t[k] = (255 << 24 | c[2] << 16 | c[1] << 8 | c[0]) >>> 0;
+    }
+    RGB_TABLES.set(colourBy, t);
+  }
+  return t;
+}
+
+function hexRgb(hex: string): Rgb {
+  const v = parseInt(hex.slice(1), 16);
+  return [(v >> 16) & 255, (v >> 8) & 255, v & 255];
+}
+
+let splatImage: ImageData | null = null;
+let splatPixels = new Uint32Array(0);
+
+/** Background and the discs below SPLAT_RADIUS (keys in discKeys), into the canvas's pixels. */
+function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array, n: number, colours: Uint32Array, background: Rgb, alpha: number): void {
+  const { width, height } = ctx.canvas;
+  if (!splatImage || splatImage.width !== width || splatImage.height !== height) {
+    splatImage = ctx.createImageData(width, height);
+    splatPixels = new Uint32Array(splatImage.data.buffer);
+  }
+  const px32 = splatPixels;
+  px32.fill((255 << 24 | background[2] << 16 | background[1] << 8 | background[0]) >>> 0);
+  for (let i = 0; i < n; i++) {
+    const o = DISC_STRIDE * i;
+    const r = Math.max(d[o + 2] * t.scale, 0.5);
+    if (r >= SPLAT_RADIUS) continue;
+    const cx = t.offsetX + d[o] * t.scale, cy = t.offsetY - d[o + 1] * t.scale;
+    const x0 = Math.max(0, Math.floor(cx - r - 0.5)), x1 = Math.min(width - 1, Math.ceil(cx + r + 0.5));
+    const y0 = Math.max(0, Math.floor(cy - r - 0.5)), y1 = Math.min(height - 1, Math.ceil(cy + r + 0.5));
+    if (x0 > x1 || y0 > y1) continue;
+    const c = colours[discKeys[i]];
+    const sr = c & 255, sg = (c >>> 8) & 255, sb = (c >>> 16) & 255;
+    for (let y = y0; y <= y1; y++) {
+      const dy = y + 0.5 - cy;
+      const row = y * width;
+      for (let x = x0; x <= x1; x++) {
+        const dx = x + 0.5 - cx;
+        let cover = r + 0.5 - Math.sqrt(dx * dx + dy * dy);
+        if (cover <= 0) continue;
+        if (cover > 1) cover = 1;
+        const a = cover * alpha;
+        const q = px32[row + x];
+        const qr = q & 255, qg = (q >>> 8) & 255, qb = (q >>> 16) & 255;
+        px32[row + x] = (255 << 24 | ((qb + (sb - qb) * a + 0.5) | 0) << 16 | ((qg + (sg - qg) * a + 0.5) | 0) << 8 | ((qr + (sr - qr) * a + 0.5) | 0)) >>> 0;
+      }
+    }
+  }
+  ctx.putImageData(splatImage, 0, 0);
+}
+
+// Scratch arrays, grown when a frame outgrows them and reused: drawing a frame allocates nothing once warm.
+let discKeys = new Uint16Array(0);
+let discOrder = new Int32Array(0);
+let chainOrder = new Int32Array(0);
+let chainKeys = new Uint8Array(0);
+const discBucketStart = new Int32Array(TABLE_SIZE + 1);
+const chainBucketStart = new Int32Array(2 * CHAIN_BUCKETS + 2);
+
+function grow(n: number): void {
+  if (discKeys.length < n) { const c = Math.ceil(n * 1.25); discKeys = new Uint16Array(c); discOrder = new Int32Array(c); }
+}
+
+function growChains(n: number): void {
+  if (chainOrder.length < n) { const c = Math.ceil(n * 1.25); chainOrder = new Int32Array(c); chainKeys = new Uint8Array(c); }
+}
+
+/** Counting sort of keys[0..n) (values below buckets) into order; start[b]..start[b+1] is bucket b's range. */
+function sortByKey(keys: Uint16Array | Uint8Array, n: number, buckets: number, start: Int32Array, order: Int32Array): void {
+  start.fill(0, 0, buckets + 1);
+  for (let i = 0; i < n; i++) start[keys[i] + 1]++;
+  for (let b = 0; b < buckets; b++) start[b + 1] += start[b];
+  // start[b] serves as bucket b's cursor and ends at bucket b + 1's start; shifted back by one bucket after.
+  for (let i = 0; i < n; i++) order[start[keys[i]]++] = i;
+  for (let b = buckets; b > 0; b--) start[b] = start[b - 1];
+  start[0] = 0;
 }
 
 function arrow(ctx: CanvasRenderingContext2D, x: number, y: number, dx: number, dy: number, head: number): void {
@@ -115,55 +244,101 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   const meanR = meanRadiusPx(frame, counts.discs, t);
   const outline = Math.max(0.5, Math.min(1.5, meanR / 8)) * dpr * th.weight;
 
-  // Discs: fill by the chosen quantity; a radius line shows the rotation.
-  ctx.lineWidth = outline;
-  ctx.strokeStyle = th.discOutline;
-  // Under force chains the discs are drawn paler, so the chains read at a glance while the colours stay legible.
+  // Discs: fill by the chosen quantity (small ones splatted, the rest one fill style per colour bucket); under force
+  // chains the discs are drawn paler, so the chains read at a glance while the colours stay legible.
+  const n = counts.discs;
+  grow(n);
+  const colourBuckets = options.colourBy === 'material' ? OKABE_ITO.length : TABLE_SIZE;
+  let small = 0;
+  for (let i = 0; i < n; i++) {
+    discKeys[i] = discColourKey(frame, i, options.colourBy, scales.colour);
+    if (d[D * i + 2] * t.scale < SPLAT_RADIUS) small++;
+  }
   const fillAlpha = options.chains ? th.discAlphaUnderChains : 1;
-  for (let i = 0; i < counts.discs; i++) {
-    const o = D * i;
-    const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = d[o + 2] * t.scale;
-    if (px + r < 0 || px - r > width || py + r < 0 || py - r > height) continue;
-    ctx.fillStyle = discColour(frame, i, options.colourBy, scales.colour);
-    ctx.beginPath();
-    ctx.arc(px, py, Math.max(r, 0.5), 0, 2 * Math.PI);
-    ctx.globalAlpha = fillAlpha;
-    ctx.fill();
-    ctx.globalAlpha = 1;
-    if (r > 2 * dpr) {
-      const a = d[o + 3];
-      ctx.moveTo(px, py);
-      ctx.lineTo(px + r * Math.cos(a), py - r * Math.sin(a));
-      ctx.stroke();
-    }
-    if (d[o + 8] !== 0 || i === dragged) {
-      // Fixed, prescribed and dragged discs get a ring in the wall colour.
-      ctx.save();
-      ctx.strokeStyle = th.wall;
-      ctx.lineWidth = 2 * outline;
+  // Splatting pays once there are many small discs (it writes every pixel of the canvas once).
+  const splat = small > 500;
+  if (splat) splatDiscs(ctx, t, d, n, packedColours(options.colourBy), th.background, fillAlpha);
+  sortByKey(discKeys, n, colourBuckets, discBucketStart, discOrder);
+  ctx.globalAlpha = fillAlpha;
+  for (let b = 0; b < colourBuckets; b++) {
+    const first = discBucketStart[b], last = discBucketStart[b + 1];
+    if (first === last) continue;
+    ctx.fillStyle = keyColour(options.colourBy, b);
+    for (let k = first; k < last; k++) {
+      const o = D * discOrder[k];
+      const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = Math.max(d[o + 2] * t.scale, 0.5);
+      if ((splat && r < SPLAT_RADIUS) || px + r < 0 || px - r > width || py + r < 0 || py - r > height) continue;
+      // One small path per disc: a rasteriser draws a lone circle on its fast path, and a path of many circles
+      // slower (software Skia: 10,000 small circles took 1.3 to 1.9 times as long in paths of 64).
       ctx.beginPath();
-      ctx.arc(px, py, Math.max(r - outline, 0.5), 0, 2 * Math.PI);
-      ctx.stroke();
-      ctx.restore();
+      ctx.arc(px, py, r, 0, 2 * Math.PI);
+      ctx.fill();
     }
   }
+  ctx.globalAlpha = 1;
 
-  // Force chains: centre to centre, width in proportion to |F_n|; compression and tension in their colours.
+  // Outlines and a radius line that shows the rotation, on discs wide enough to show them (over 2 CSS pixels).
+  ctx.lineWidth = outline;
+  ctx.strokeStyle = th.discOutline;
+  {
+    ctx.beginPath();
+    let inPath = 0;
+    for (let i = 0; i < n; i++) {
+      const o = D * i;
+      const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = d[o + 2] * t.scale;
+      if (r <= 2 * dpr || px + r < 0 || px - r > width || py + r < 0 || py - r > height) continue;
+      const a = d[o + 3];
+      ctx.moveTo(px + r, py);
+      ctx.arc(px, py, r, 0, 2 * Math.PI);
+      ctx.moveTo(px, py);
+      ctx.lineTo(px + r * Math.cos(a), py - r * Math.sin(a));
+      if (++inPath === DISCS_PER_PATH) { ctx.stroke(); ctx.beginPath(); inPath = 0; }
+    }
+    if (inPath > 0) ctx.stroke();
+  }
+
+  // Fixed, prescribed and dragged discs get a ring in the wall colour.
+  ctx.strokeStyle = th.wall;
+  ctx.lineWidth = 2 * outline;
+  ctx.beginPath();
+  for (let i = 0; i < n; i++) {
+    const o = D * i;
+    if (d[o + 8] === 0 && i !== dragged) continue;
+    const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = Math.max(d[o + 2] * t.scale - outline, 0.5);
+    ctx.moveTo(px + r, py);
+    ctx.arc(px, py, r, 0, 2 * Math.PI);
+  }
+  ctx.stroke();
+
+  // Force chains: centre to centre, width in proportion to |F_n| (in CHAIN_BUCKETS widths, one stroke each);
+  // compression and tension in their colours.
   if (options.chains && scales.chain > 0) {
     const c = frame.contacts;
     const C = CONTACT_STRIDE;
+    const m = counts.contacts;
     const widest = Math.min(Math.max(1.2 * meanR, 2 * dpr), 10 * dpr) * Math.sqrt(th.weight);
     const compression = rgb(th.compression), tension = rgb(th.tension);
-    ctx.lineCap = 'round';
-    for (let k = 0; k < counts.contacts; k++) {
-      const o = C * k;
-      const f = c[o + 4];
-      if (f === 0) continue;
-      ctx.strokeStyle = f > 0 ? compression : tension;
-      ctx.lineWidth = chainWidth(f, scales.chain, widest, dpr);
+    growChains(m);
+    // Key: colour (0 compression, 1 tension) * CHAIN_BUCKETS + width bucket; zero forces go to a bucket not drawn.
+    const none = 2 * CHAIN_BUCKETS;
+    for (let k = 0; k < m; k++) {
+      const f = c[C * k + 4];
+      chainKeys[k] = f === 0 || !Number.isFinite(f) ? none : (f > 0 ? 0 : CHAIN_BUCKETS) + chainBucket(f, scales.chain);
+    }
+    sortByKey(chainKeys, m, none + 1, chainBucketStart, chainOrder);
+    for (let b = 0; b < none; b++) {
+      const first = chainBucketStart[b], last = chainBucketStart[b + 1];
+      if (first === last) continue;
+      const w = Math.max(0.6 * dpr, (((b % CHAIN_BUCKETS) + 0.5) / CHAIN_BUCKETS) * widest);
+      ctx.strokeStyle = b < CHAIN_BUCKETS ? compression : tension;
+      ctx.lineWidth = w;
+      ctx.lineCap = w < ROUND_CAP_WIDTH * dpr ? 'butt' : 'round';
       ctx.beginPath();
-      ctx.moveTo(t.offsetX + c[o] * t.scale, t.offsetY - c[o + 1] * t.scale);
-      ctx.lineTo(t.offsetX + c[o + 2] * t.scale, t.offsetY - c[o + 3] * t.scale);
+      for (let k = first; k < last; k++) {
+        const o = C * chainOrder[k];
+        ctx.moveTo(t.offsetX + c[o] * t.scale, t.offsetY - c[o + 1] * t.scale);
+        ctx.lineTo(t.offsetX + c[o + 2] * t.scale, t.offsetY - c[o + 3] * t.scale);
+      }
       ctx.stroke();
     }
     ctx.lineCap = 'butt';

@@ -1,12 +1,16 @@
 // The page in real headless Chromium (Debian's /usr/bin/chromium via playwright-core), against the built page
 // served on 127.0.0.1: it loads without console errors under its CSP, the worker runs, the transport and a
 // parameter do what they say, force chains reach the canvas's pixels, a bad file is reported while the running
-// scene goes on, a share link reproduces the scene, and the exports download.
-import { readFileSync } from 'node:fs';
+// scene goes on, a share link reproduces the scene, the exports download, and the worker's run is bit-identical
+// to Node's.
+import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { buildAndServe, launch, type Site } from './serve.ts';
+import { parseSceneText } from '../../src/scenes/load.ts';
+import { Simulation } from '../../src/engine/simulation.ts';
+import { stateHash } from '../support/run.ts';
 
 let site: Site;
 let browser: Browser;
@@ -219,6 +223,34 @@ describe('the page in Chromium', () => {
     expect(x2).toBeGreaterThan(x + 20);
     await page.mouse.up();
     await page.waitForFunction(() => document.getElementById('view')!.dataset.dragged === '-1');
+    await page.close();
+  });
+
+  it('determinism: the pile after 2,000 steps in Chromium\'s worker has the state hash of the same run in Node', async () => {
+    const { page, problems } = await open();
+    const text = readFileSync(new URL('../../public/scenes/pile.json', import.meta.url), 'utf8');
+    const bundle = readdirSync(join(site.dir, 'assets')).find((f) => /^engine\.worker-.*\.js$/.test(f));
+    expect(bundle).toBeDefined();
+    // The built worker, driven with the protocol's own messages: load, step exactly 2,000 steps, ask for the hash.
+    const browserRun = await page.evaluate(async ({ url, sceneText, steps }) => {
+      const worker = new Worker(url, { type: 'module' });
+      const reply = (type: string) => new Promise<{ type: string; step?: number; hash?: string; message?: string }>((resolve) => {
+        worker.addEventListener('message', (e) => { if (e.data.type === type || e.data.type === 'error') resolve(e.data); });
+      });
+      const ready = reply('ready');
+      worker.postMessage({ type: 'init', sceneText, source: 'test' });
+      await ready;
+      const answer = reply('hash');
+      worker.postMessage({ type: 'step', count: steps });
+      worker.postMessage({ type: 'hash' });
+      const result = await answer;
+      worker.terminate();
+      return result;
+    }, { url: `${site.url}assets/${bundle}`, sceneText: text, steps: 2000 });
+    const sim = new Simulation(parseSceneText(text));
+    for (let k = 0; k < 2000; k++) sim.step();
+    expect(browserRun).toEqual({ type: 'hash', step: 2000, hash: stateHash(sim) });
+    expect(problems).toEqual([]);
     await page.close();
   });
 });
