@@ -109,7 +109,9 @@ export function discDiscForces(
       let nx = 1, ny = 0;
       if (d > 0) { nx = dx / d; ny = dy / d; }
       const delta = sum - d;
-      if (delta > overlapLimit * (ri < rj ? ri : rj) && badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      if (delta > overlapLimit * (ri < rj ? ri : rj)) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
       const ai = ri - 0.5 * delta;
       const aj = rj - 0.5 * delta;
       const dvx = velX[j] - vxi;
@@ -232,7 +234,9 @@ export function discWallForces(
       if (d > 0) { nx = dx / d; ny = dy / d; }
       else { const l = Math.sqrt(length2); nx = -ey / l; ny = ex / l; }
       const delta = ri - d;
-      if (delta > overlapLimit * ri && badDisc < 0) { badDisc = i; badPartner = -1 - w; badDepth = delta; }
+      if (delta > overlapLimit * ri) {
+        if (badDisc < 0) { badDisc = i; badPartner = -1 - w; badDepth = delta; }
+      }
       const ai = ri - 0.5 * delta;
       const cx = xi + ai * nx, cy = yi + ai * ny;
       const ws = spin[w];

@@ -133,16 +133,19 @@ export function preflight(
   const x0 = hasDomain ? domain[0] : 0, y0 = hasDomain ? domain[1] : 0;
   const x1 = hasDomain ? domain[2] : 0, y1 = hasDomain ? domain[3] : 0;
   for (let i = 0; i < count; i++) {
-    if (motion[i] === MOTION_REMOVED) continue;
+    const m = motion[i];
+    if (m === MOTION_REMOVED) continue;
     const fx = forceX[i], fy = forceY[i], mz = torque[i];
     let vx = velX[i], vy = velY[i];
-    if (motion[i] === MOTION_FREE) {
+    if (m === MOTION_FREE) {
       vx += (fx * invMass[i] + gx) * dt;
       vy += (fy * invMass[i] + gy) * dt;
     }
     const x = posX[i], y = posY[i];
-    // a - a is 0 for every finite a and NaN for NaN and +-Infinity: one test covers forces, velocities, positions.
-    if ((fx - fx) + (fy - fy) + (mz - mz) + (vx - vx) + (vy - vy) + (x - x) + (y - y) !== 0) {
+    // a - a is 0 for every finite a and NaN for NaN and +-Infinity; one sum covers all seven values (a sum of
+    // finite values that overflows is told apart by testing them one by one, only then).
+    const sum = fx + fy + mz + vx + vy + x + y;
+    if (sum - sum !== 0 && (fx - fx) + (fy - fy) + (mz - mz) + (vx - vx) + (vy - vy) + (x - x) + (y - y) !== 0) {
       report.nonFiniteDisc = i;
       return;
     }
