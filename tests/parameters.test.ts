@@ -32,8 +32,8 @@ describe('setParameters', () => {
     const before = sim.dtCritical;
     const p = sim.parameters();
     sim.setParameters({ materials: {
-      sand: { normalStiffness: 4 * p.materials.sand.normalStiffness, shearStiffness: 4 * p.materials.sand.shearStiffness },
-      steel: { normalStiffness: 4 * p.materials.steel.normalStiffness, shearStiffness: 4 * p.materials.steel.shearStiffness },
+      sand: { normalStiffness: 4 * p.materials.sand.normalStiffness!, shearStiffness: 4 * p.materials.sand.shearStiffness! },
+      steel: { normalStiffness: 4 * p.materials.steel.normalStiffness!, shearStiffness: 4 * p.materials.steel.shearStiffness! },
     } });
     // every stiffness x4: every sqrt(m/k) / 2
     expect(sim.dtCritical).toBeCloseTo(before / 2, 15);

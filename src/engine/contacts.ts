@@ -32,14 +32,19 @@ export class PairList {
   shearForce: Float64Array;
   /** 1 when the pair was in contact at the last step. */
   active: Uint8Array;
+  /** Overlap (m) of the last step, kept only for the Hertz law (its critical time step reads it); else length 0. */
+  overlap: Float64Array;
   /** 1 when the contact slid at the last step. */
   sliding: Uint8Array;
   slotCount = 0;
   capacity: number;
   readonly hasShear: boolean;
+  readonly keepOverlap: boolean;
 
-  constructor(discCount: number, capacity: number, hasShear: boolean) {
+  constructor(discCount: number, capacity: number, hasShear: boolean, keepOverlap = false) {
     this.hasShear = hasShear;
+    this.keepOverlap = keepOverlap;
+    this.overlap = new Float64Array(keepOverlap ? capacity : 0);
     this.capacity = capacity;
     this.rowStart = new Int32Array(discCount + 1);
     this.partner = new Int32Array(capacity);
@@ -52,7 +57,7 @@ export class PairList {
 
   /** An empty list with the same shape and a capacity of at least `capacity`, for double buffering. */
   sibling(capacity: number): PairList {
-    return new PairList(this.rowStart.length - 1, Math.max(capacity, 16), this.hasShear);
+    return new PairList(this.rowStart.length - 1, Math.max(capacity, 16), this.hasShear, this.keepOverlap);
   }
 }
 
@@ -217,12 +222,12 @@ export class NeighborSearch {
   private wallTmpDisc: Int32Array;
   private wallTmpWall: Int32Array;
 
-  constructor(private readonly discs: DiscState, private readonly walls: WallState, skin: number, hasShear: boolean) {
+  constructor(private readonly discs: DiscState, private readonly walls: WallState, skin: number, hasShear: boolean, keepOverlap = false) {
     const n = discs.count;
     this.skin = skin;
-    this.discPairs = new PairList(n, Math.max(16, 4 * n), hasShear);
+    this.discPairs = new PairList(n, Math.max(16, 4 * n), hasShear, keepOverlap);
     this.spareDiscPairs = this.discPairs.sibling(this.discPairs.capacity);
-    this.wallPairs = new PairList(n, Math.max(16, walls.count > 0 ? n : 0), hasShear);
+    this.wallPairs = new PairList(n, Math.max(16, walls.count > 0 ? n : 0), hasShear, keepOverlap);
     this.spareWallPairs = this.wallPairs.sibling(this.wallPairs.capacity);
     this.wallTmpDisc = new Int32Array(this.wallPairs.capacity);
     this.wallTmpWall = new Int32Array(this.wallPairs.capacity);

@@ -14,7 +14,8 @@
  * particle-steps/s at 1,000 discs, 8.7 -> 6.6 M at 10,000), since V8 does not inline a body that size.
  */
 import { coulombCap, shearTrial } from '../laws/tangential-coulomb.ts';
-import { linearNormalForce } from '../laws/normal-linear.ts';
+import { clippedNormalForce } from '../laws/normal-linear.ts';
+import { hertzRadius } from '../laws/hertz-mindlin.ts';
 import { dashpotCoefficient } from '../laws/damping-viscous.ts';
 import type { DiscState } from './discs.ts';
 import type { MaterialTable } from './materials.ts';
@@ -30,6 +31,8 @@ export interface ModelFlags {
   pull: boolean;
   /** The overlap guard: an overlap above this fraction of the smaller radius is reported (guards.maxOverlap). */
   overlapLimit: number;
+  /** The Hertz-Mindlin law instead of the linear one (contactModel.normal "hertz"). */
+  hertz: boolean;
 }
 
 /** Sums of one step's contact pass; reset by the caller. */
@@ -77,6 +80,10 @@ export function discDiscForces(
   const hasShear = flags.shear;
   const viscous = flags.viscous;
   const pull = flags.pull;
+  const hertz = flags.hertz;
+  const hertzTable = table.pairHertz;
+  const mindlinTable = table.pairMindlin;
+  const overlap = pairs.overlap;
   const overlapLimit = flags.overlapLimit;
   let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
   let badDisc = -1, badPartner = -1, badDepth = 0;
@@ -119,25 +126,39 @@ export function discDiscForces(
       const vn = dvx * nx + dvy * ny;
       const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
       const p = rowMaterial + material[j];
-      const kn = kTable[p];
+      // The normal law: elastic force, the stiffness its dashpot and cap use, the shear stiffness.
+      let elasticNormal: number, dampStiffness: number, ks = 0;
+      if (hertz) {
+        const rStar = hertzRadius(ri, rj);
+        const a = hertzTable[p] * Math.sqrt(2 * rStar);
+        const root = Math.sqrt(delta);
+        elasticNormal = a * delta * root;
+        dampStiffness = 1.5 * a * root;
+        if (hasShear) ks = mindlinTable[p] * Math.cbrt(rStar * elasticNormal);
+        overlap[k] = delta;
+      } else {
+        const kn = kTable[p];
+        elasticNormal = kn * delta;
+        dampStiffness = kn;
+        if (hasShear) ks = ksTable[p];
+      }
       let cn = 0;
       let effectiveMass = 0;
       if (viscous) {
         effectiveMass = 1 / (invMass[i] + invMass[j]);
-        cn = dashpotCoefficient(betaTable[p], kn, effectiveMass);
+        cn = dashpotCoefficient(betaTable[p], dampStiffness, effectiveMass);
       }
-      const fn = pull ? kn * delta - cn * vn : linearNormalForce(kn, delta, cn, vn);
+      const fn = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
       let fs = 0;
       if (hasShear) {
-        const ks = ksTable[p];
         const trial = shearTrial(shear[k], ks, vs * dt);
-        const elastic = coulombCap(trial, muTable[p] * kn * delta);
+        const elastic = coulombCap(trial, hertz ? muTable[p] * elasticNormal : muTable[p] * kTable[p] * delta);
         shear[k] = elastic;
         const slides = elastic !== trial;
         sliding[k] = slides ? 1 : 0;
         fs = elastic;
         if (!slides && viscous) fs = elastic - dashpotCoefficient(betaTable[p], ks, effectiveMass) * vs;
-        if (ledger) {
+        if (ledger && ks > 0) {
           strainEnergy += (elastic * elastic) / (2 * ks);
           dashpotWork += (elastic - fs) * vs * dt;
           if (slides) slipWork += (Math.abs(elastic) * Math.abs(trial - elastic)) / ks;
@@ -154,8 +175,9 @@ export function discDiscForces(
       forceY[j] += fy;
       torque[j] -= aj * fs;
       if (ledger) {
-        strainEnergy += 0.5 * kn * delta * delta;
-        dashpotWork += (kn * delta - fn) * vn * dt;
+        // strain: the integral of the elastic force, 1/2 K_n delta^2 (linear) or 2/5 F_el delta (Hertz)
+        strainEnergy += hertz ? 0.4 * elasticNormal * delta : 0.5 * elasticNormal * delta;
+        dashpotWork += (elasticNormal - fn) * vn * dt;
       }
       forceMagnitude += Math.sqrt(fx * fx + fy * fy);
     }
@@ -195,6 +217,10 @@ export function discWallForces(
   const hasShear = flags.shear;
   const viscous = flags.viscous;
   const pull = flags.pull;
+  const hertz = flags.hertz;
+  const hertzTable = table.pairHertz;
+  const mindlinTable = table.pairMindlin;
+  const overlap = pairs.overlap;
   const { startX, startY, endX, endY, pivotX, pivotY, velX: wallVX, velY: wallVY, spin, material: wallMaterial } = walls;
   const wallFX = walls.forceX, wallFY = walls.forceY, wallMoment = walls.moment;
   const overlapLimit = flags.overlapLimit;
@@ -246,21 +272,34 @@ export function discWallForces(
       const vn = dvx * nx + dvy * ny;
       const vs = -dvx * ny + dvy * nx - angVel[i] * ai;
       const p = rowMaterial + wallMaterial[w];
-      const kn = kTable[p];
+      let elasticNormal: number, dampStiffness: number, ks = 0;
+      if (hertz) {
+        const rStar = 2 * ri; // a wall is a disc of infinite radius: 2 R_i R_w / (R_i + R_w) -> 2 R_i
+        const a = hertzTable[p] * Math.sqrt(2 * rStar);
+        const root = Math.sqrt(delta);
+        elasticNormal = a * delta * root;
+        dampStiffness = 1.5 * a * root;
+        if (hasShear) ks = mindlinTable[p] * Math.cbrt(rStar * elasticNormal);
+        overlap[k] = delta;
+      } else {
+        const kn = kTable[p];
+        elasticNormal = kn * delta;
+        dampStiffness = kn;
+        if (hasShear) ks = ksTable[p];
+      }
       let cn = 0;
-      if (viscous) cn = dashpotCoefficient(betaTable[p], kn, mass[i]);
-      const fn = pull ? kn * delta - cn * vn : linearNormalForce(kn, delta, cn, vn);
+      if (viscous) cn = dashpotCoefficient(betaTable[p], dampStiffness, mass[i]);
+      const fn = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
       let fs = 0;
       if (hasShear) {
-        const ks = ksTable[p];
         const trial = shearTrial(shear[k], ks, vs * dt);
-        const elastic = coulombCap(trial, muTable[p] * kn * delta);
+        const elastic = coulombCap(trial, hertz ? muTable[p] * elasticNormal : muTable[p] * kTable[p] * delta);
         shear[k] = elastic;
         const slides = elastic !== trial;
         sliding[k] = slides ? 1 : 0;
         fs = elastic;
         if (!slides && viscous) fs = elastic - dashpotCoefficient(betaTable[p], ks, mass[i]) * vs;
-        if (ledger) {
+        if (ledger && ks > 0) {
           strainEnergy += (elastic * elastic) / (2 * ks);
           dashpotWork += (elastic - fs) * vs * dt;
           if (slides) slipWork += (Math.abs(elastic) * Math.abs(trial - elastic)) / ks;
@@ -277,8 +316,8 @@ export function discWallForces(
       wallFY[w] += fy;
       wallMoment[w] += rx * fy - ry * fx;
       if (ledger) {
-        strainEnergy += 0.5 * kn * delta * delta;
-        dashpotWork += (kn * delta - fn) * vn * dt;
+        strainEnergy += hertz ? 0.4 * elasticNormal * delta : 0.5 * elasticNormal * delta;
+        dashpotWork += (elasticNormal - fn) * vn * dt;
       }
       forceMagnitude += Math.sqrt(fx * fx + fy * fy);
     }

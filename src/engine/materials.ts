@@ -5,6 +5,7 @@
  */
 import { dampingRatioFromRestitution } from '../laws/damping-viscous.ts';
 import { seriesStiffness } from '../laws/normal-linear.ts';
+import { hertzCoefficient, mindlinCoefficient } from '../laws/hertz-mindlin.ts';
 import type { Material } from '../scenes/schema.ts';
 
 export class MaterialTable {
@@ -14,6 +15,10 @@ export class MaterialTable {
   readonly pairShearStiffness: Float64Array;
   readonly pairFriction: Float64Array;
   readonly pairDampingRatio: Float64Array;
+  /** Hertz-Mindlin (with G and nu the means of the pair's): 2 G / (3 (1 - nu)), so that A = it * sqrt(2 R*),
+   *  and 2 (3 G^2 (1 - nu))^(1/3) / (2 - nu), so that K_s = it * (R* F_el)^(1/3). NaN for the linear law. */
+  readonly pairHertz: Float64Array;
+  readonly pairMindlin: Float64Array;
 
   constructor(materials: readonly Material[]) {
     const m = materials.length;
@@ -23,13 +28,20 @@ export class MaterialTable {
     this.pairShearStiffness = new Float64Array(m * m);
     this.pairFriction = new Float64Array(m * m);
     this.pairDampingRatio = new Float64Array(m * m);
+    this.pairHertz = new Float64Array(m * m);
+    this.pairMindlin = new Float64Array(m * m);
     for (let a = 0; a < m; a++) {
       for (let b = 0; b < m; b++) {
         const k = a * m + b;
         const A = materials[a];
         const B = materials[b];
-        this.pairNormalStiffness[k] = seriesStiffness(A.normalStiffness, B.normalStiffness);
-        this.pairShearStiffness[k] = seriesStiffness(A.shearStiffness, B.shearStiffness);
+        // A law's constants are validated present for the scene's law; the other law's may be absent (NaN).
+        this.pairNormalStiffness[k] = seriesStiffness(A.normalStiffness ?? NaN, B.normalStiffness ?? NaN);
+        this.pairShearStiffness[k] = seriesStiffness(A.shearStiffness ?? NaN, B.shearStiffness ?? NaN);
+        const g = ((A.shearModulus ?? NaN) + (B.shearModulus ?? NaN)) / 2;
+        const nu = ((A.poissonRatio ?? NaN) + (B.poissonRatio ?? NaN)) / 2;
+        this.pairHertz[k] = hertzCoefficient(g, nu);
+        this.pairMindlin[k] = mindlinCoefficient(g, nu);
         this.pairFriction[k] = Math.min(A.friction, B.friction);
         this.pairDampingRatio[k] = dampingRatioFromRestitution(Math.min(A.restitution, B.restitution));
       }

@@ -162,6 +162,7 @@ export class Simulation {
       viscous: model.damping === 'viscous',
       pull: options.allowPull ?? false,
       overlapLimit: scene.guards.maxOverlap,
+      hertz: model.normal === 'hertz',
     };
     this.localDamping = model.localDamping;
     this.gravityX = scene.gravity[0];
@@ -169,8 +170,8 @@ export class Simulation {
     this.ledgerOn = options.ledger ?? scene.record.energy;
     this.domain = scene.guards.domain ?? null;
     this.removeOutside = this.domain !== null && scene.guards.outside === 'remove';
-    this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, this.flags.shear);
-    this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags.shear, this.flags.viscous);
+    this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, this.flags.shear, this.flags.hertz);
+    this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags);
     const n = this.discs.count;
     this.oldVelX = new Float64Array(n);
     this.oldVelY = new Float64Array(n);
@@ -307,14 +308,18 @@ export class Simulation {
 
   /** Contacts of the initial positions (geometry only), for the first dt_crit. */
   private markInitialContacts(): void {
-    // A zero-length pass of the force loop would book forces; the geometric test is all that is needed here.
+    // The geometric test only (the force pass would book forces); the overlaps too where the Hertz law's
+    // critical time step needs them.
     const { posX, posY, radius, count } = this.discs;
     const dp = this.neighbors.discPairs;
+    const keep = dp.keepOverlap;
     for (let i = 0; i < count; i++) {
       for (let k = dp.rowStart[i]; k < dp.rowStart[i + 1]; k++) {
         const j = dp.partner[k];
         const dx = posX[j] - posX[i], dy = posY[j] - posY[i], s = radius[i] + radius[j];
-        dp.active[k] = dx * dx + dy * dy <= s * s ? 1 : 0;
+        const d2 = dx * dx + dy * dy;
+        dp.active[k] = d2 <= s * s ? 1 : 0;
+        if (keep) dp.overlap[k] = dp.active[k] ? s - Math.sqrt(d2) : 0;
       }
     }
     const wp = this.neighbors.wallPairs;
@@ -327,7 +332,9 @@ export class Simulation {
         let u = (px * ex + py * ey) / (ex * ex + ey * ey);
         if (u < 0) u = 0; else if (u > 1) u = 1;
         const dx = ax + u * ex - posX[i], dy = ay + u * ey - posY[i];
-        wp.active[k] = dx * dx + dy * dy <= radius[i] * radius[i] ? 1 : 0;
+        const d2 = dx * dx + dy * dy;
+        wp.active[k] = d2 <= radius[i] * radius[i] ? 1 : 0;
+        if (wp.keepOverlap) wp.overlap[k] = wp.active[k] ? radius[i] - Math.sqrt(d2) : 0;
       }
     }
   }
@@ -460,7 +467,7 @@ export class Simulation {
     }
     if (issues.length > 0) throw new SceneError(issues);
     const table = new MaterialTable(next);
-    const critical = new CriticalStep(this.discs, this.walls, table, this.flags.shear, this.flags.viscous);
+    const critical = new CriticalStep(this.discs, this.walls, table, this.flags);
     const dtCritical = critical.estimate(this.discs, this.neighbors.discPairs, this.neighbors.wallPairs, this.walls);
     if (this.scene.timeStep.mode === 'fixed' && this.dt > dtCritical) {
       throw SceneError.at('materials', `with these stiffnesses the critical time step is ${dtCritical} s, below the scene's fixed dt ${this.dt} s`);

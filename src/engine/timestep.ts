@@ -12,7 +12,12 @@ import type { DiscState } from './discs.ts';
 import type { MaterialTable } from './materials.ts';
 import type { PairList } from './contacts.ts';
 import type { WallState } from './walls.ts';
+import type { ModelFlags } from './forces.ts';
 import { MOTION_FREE } from '../scenes/build.ts';
+import { hertzRadius } from '../laws/hertz-mindlin.ts';
+
+/** The Hertz law's reference overlap for a disc with no contact, as a fraction of its radius. */
+export const HERTZ_REFERENCE_OVERLAP = 0.01;
 
 export class CriticalStep {
   private readonly kTran: Float64Array;
@@ -23,9 +28,17 @@ export class CriticalStep {
   /** sqrt(1 + beta^2) - beta for the largest damping ratio of the scene (1 without viscous damping). */
   readonly dampingFactor: number;
 
-  constructor(discs: DiscState, walls: WallState, private readonly table: MaterialTable, private readonly shear: boolean, viscous: boolean) {
+  private readonly shear: boolean;
+  private readonly hertz: boolean;
+  private readonly wallMaterials: number[];
+
+  constructor(discs: DiscState, walls: WallState, private readonly table: MaterialTable, flags: ModelFlags) {
+    this.shear = flags.shear;
+    this.hertz = flags.hertz;
+    const shear = flags.shear;
+    this.wallMaterials = [...new Set(Array.from(walls.material))];
     let beta = 0;
-    if (viscous) for (const b of table.pairDampingRatio) beta = Math.max(beta, b);
+    if (flags.viscous) for (const b of table.pairDampingRatio) beta = Math.max(beta, b);
     this.dampingFactor = Math.sqrt(1 + beta * beta) - beta;
     this.kTran = new Float64Array(discs.count);
     this.kShear = new Float64Array(discs.count);
@@ -43,8 +56,22 @@ export class CriticalStep {
     }
   }
 
+  /**
+   * Hertz-Mindlin stiffnesses (N/m) of a contact of effective radius rStar at overlap delta for material pair p:
+   * writes the tangent normal K_t and the shear K_s (0 without a shear law) into `hertzOut`.
+   */
+  private hertzStiffness(p: number, rStar: number, delta: number): void {
+    const a = this.table.pairHertz[p] * Math.sqrt(2 * rStar);
+    const root = Math.sqrt(delta);
+    this.hertzOut[0] = 1.5 * a * root;
+    this.hertzOut[1] = this.shear ? this.table.pairMindlin[p] * Math.cbrt(rStar * a * delta * root) : 0;
+  }
+
+  private readonly hertzOut = new Float64Array(2);
+
   /** dt_crit (s) from the pairs marked active; +Infinity when no disc is free. */
   estimate(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState): number {
+    if (this.hertz) return this.estimateHertz(discs, discPairs, wallPairs, walls);
     const { kTran, kShear, table, shear } = this;
     const m = table.count;
     const kn = table.pairNormalStiffness;
@@ -89,6 +116,57 @@ export class CriticalStep {
         const tr = Math.sqrt(discs.inertia[i] / (rot * r * r));
         if (tr < dt) dt = tr;
       }
+    }
+    return dt * this.dampingFactor;
+  }
+
+  /** The same for the Hertz law: K_t + K_s at each contact's overlap; a lone disc at 1 % of its radius. */
+  private estimateHertz(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState): number {
+    const { kTran, kShear, table, hertzOut } = this;
+    const m = table.count;
+    const { material, radius } = discs;
+    kTran.fill(0);
+    kShear.fill(0);
+    const n = discs.count;
+    for (let i = 0; i < n; i++) {
+      const row = material[i] * m;
+      for (let k = discPairs.rowStart[i], e = discPairs.rowStart[i + 1]; k < e; k++) {
+        if (discPairs.active[k] === 0) continue;
+        const j = discPairs.partner[k];
+        this.hertzStiffness(row + material[j], hertzRadius(radius[i], radius[j]), discPairs.overlap[k]);
+        kTran[i] += hertzOut[0] + hertzOut[1];
+        kTran[j] += hertzOut[0] + hertzOut[1];
+        kShear[i] += hertzOut[1];
+        kShear[j] += hertzOut[1];
+      }
+      for (let k = wallPairs.rowStart[i], e = wallPairs.rowStart[i + 1]; k < e; k++) {
+        if (wallPairs.active[k] === 0) continue;
+        this.hertzStiffness(row + walls.material[wallPairs.partner[k]], 2 * radius[i], wallPairs.overlap[k]);
+        kTran[i] += hertzOut[0] + hertzOut[1];
+        kShear[i] += hertzOut[1];
+      }
+    }
+    let dt = Infinity;
+    for (let i = 0; i < n; i++) {
+      if (discs.motion[i] !== MOTION_FREE) continue;
+      const r = radius[i];
+      let tran = kTran[i];
+      let rot = kShear[i];
+      if (tran === 0) {
+        // One contact at the reference overlap: the stiffest of a like disc (R* = R) and each wall (R* = 2 R).
+        const a = material[i];
+        const reference = HERTZ_REFERENCE_OVERLAP * r;
+        this.hertzStiffness(a * m + a, r, reference);
+        tran = hertzOut[0] + hertzOut[1];
+        rot = hertzOut[1];
+        for (const w of this.wallMaterials) {
+          this.hertzStiffness(a * m + w, 2 * r, reference);
+          tran = Math.max(tran, hertzOut[0] + hertzOut[1]);
+          rot = Math.max(rot, hertzOut[1]);
+        }
+      }
+      if (tran > 0) dt = Math.min(dt, Math.sqrt(discs.mass[i] / tran));
+      if (rot > 0) dt = Math.min(dt, Math.sqrt(discs.inertia[i] / (rot * r * r)));
     }
     return dt * this.dampingFactor;
   }

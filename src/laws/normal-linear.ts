@@ -4,7 +4,12 @@
  * c_n in N s/m (>= 0), v_n in m/s. History: none.
  */
 export function linearNormalForce(kn: number, delta: number, cn: number, vn: number): number {
-  const force = kn * delta - cn * vn;
+  return clippedNormalForce(kn * delta, cn, vn);
+}
+
+/** Any elastic normal force (N) with its dashpot, clipped at zero for an unbonded contact: max(F_el - c_n v_n, 0). */
+export function clippedNormalForce(elastic: number, cn: number, vn: number): number {
+  const force = elastic - cn * vn;
   return force > 0 ? force : 0;
 }
 

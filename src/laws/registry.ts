@@ -24,6 +24,15 @@ export const SUB_MODELS: readonly SubModel[] = [
     parameters: [{ name: 'normalStiffness', unit: 'N/m', range: '> 0' }],
     historySize: 0,
   },
+  {
+    role: 'normal', name: 'hertz', kernel: 'src/laws/hertz-mindlin.ts',
+    equation: 'F_n = max(A delta^(3/2) - c_n v_n, 0), A = 2 G sqrt(2 R*)/(3 (1 - nu)); K_s = 2 (3 G^2 (1-nu) R*)^(1/3)/(2-nu) F_el^(1/3)  (physics.md eq. 12-15)',
+    parameters: [
+      { name: 'shearModulus', unit: 'Pa', range: '> 0' },
+      { name: 'poissonRatio', unit: '-', range: '[0, 0.5)' },
+    ],
+    historySize: 0,
+  },
   { role: 'tangential', name: 'none', kernel: '', equation: 'F_s = 0', parameters: [], historySize: 0 },
   {
     role: 'tangential', name: 'coulomb', kernel: 'src/laws/tangential-coulomb.ts',

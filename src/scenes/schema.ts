@@ -29,14 +29,16 @@ const name = z
 
 export const materialSchema = z.strictObject({
   density: positive('kg/m^3'),
-  normalStiffness: positive('N/m; per body, combined in series'),
-  shearStiffness: positive('N/m; per body, combined in series'),
+  normalStiffness: positive('N/m; per body, combined in series (linear law; required there)').optional(),
+  shearStiffness: positive('N/m; per body, combined in series (linear law; required there)').optional(),
   friction: nonNegative('Coulomb coefficient mu (-); a contact takes the smaller of its two bodies'),
   restitution: z.number().gt(0).gte(MIN_POSITIVE).lte(1).default(1).describe('e in (0, 1]; a contact takes the smaller'),
+  shearModulus: positive('Pa; G of the Hertz-Mindlin law (required there)').optional(),
+  poissonRatio: z.number().gte(0).lt(0.5).optional().describe('nu in [0, 0.5) of the Hertz-Mindlin law (required there)'),
 });
 
 export const contactModelSchema = z.strictObject({
-  normal: z.literal('linear').default('linear'),
+  normal: z.enum(['linear', 'hertz']).default('linear'),
   tangential: z.enum(['none', 'coulomb']).default('none'),
   damping: z.enum(['none', 'viscous']).default('none'),
   localDamping: z.number().gte(0).lt(1).default(0).describe('alpha of local damping, [0, 1)'),
@@ -153,6 +155,15 @@ export const sceneSchema = z
   })
   .superRefine((scene, ctx) => {
     const known = new Set(Object.keys(scene.materials));
+    // Each law needs its own material constants (and only those).
+    const needs = scene.contactModel.normal === 'hertz' ? (['shearModulus', 'poissonRatio'] as const) : (['normalStiffness', 'shearStiffness'] as const);
+    for (const [materialName, material] of Object.entries(scene.materials)) {
+      for (const key of needs) {
+        if (material[key] === undefined) {
+          ctx.addIssue({ code: 'custom', path: ['materials', materialName, key], message: `required by contactModel.normal "${scene.contactModel.normal}"` });
+        }
+      }
+    }
     const check = (material: string | undefined, path: (string | number)[]) => {
       if (material !== undefined && !known.has(material)) {
         ctx.addIssue({ code: 'custom', path, message: `unknown material "${material}"` });
