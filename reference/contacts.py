@@ -15,7 +15,8 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from .laws import effective_mass, series_stiffness
+from .laws import (effective_mass, hertz_coefficient, hertz_effective_radius, hertz_normal, hertz_wall_radius,
+                   mean, mindlin_shear_stiffness, series_stiffness)
 
 BRUTE_FORCE_LIMIT = 600  # discs; above this the cell grid finds the candidates
 
@@ -158,8 +159,11 @@ class Contacts:
     """Every contact at t, in contact order: disc pairs by (i, j), then disc-wall contacts by (disc, wall).
 
     Entries [0, pair_count) are disc pairs (j a disc, w = -1); the rest are wall contacts (j = -1, w a wall).
-    Material parameters (docs/model-decisions.md): K_n, K_s in series, mu and e the smaller of the two bodies',
-    effective mass 1/(1/m_i + 1/m_j) with 1/m = 0 for walls and driven discs; K_s = 0 with tangential "none".
+    Material parameters (docs/model-decisions.md): mu and e the smaller of the two bodies', effective mass
+    1/(1/m_i + 1/m_j) with 1/m = 0 for walls and driven discs; K_s = 0 with tangential "none".
+    Linear law: K_n, K_s the per-body stiffnesses in series, F_el = K_n delta.
+    Hertz-Mindlin: kn holds the tangent stiffness K_t = 3/2 A sqrt(delta) (what the dashpot and dt_crit use),
+    F_el = A delta^(3/2), ks the Mindlin K_s at this F_el (section "Hertz-Mindlin").
     """
 
     pair_count: int
@@ -169,8 +173,9 @@ class Contacts:
     normal: np.ndarray  # (C, 2)
     overlap: np.ndarray  # m
     point: np.ndarray  # (C, 2) m
-    kn: np.ndarray  # N/m
+    kn: np.ndarray  # N/m: K_n (linear) or the tangent K_t (hertz)
     ks: np.ndarray  # N/m
+    elastic: np.ndarray  # F_el, N: the elastic normal force (K_n delta, or A delta^(3/2))
     friction: np.ndarray  # mu
     restitution: np.ndarray  # e
     mass: np.ndarray  # kg, effective
@@ -198,11 +203,16 @@ def find_contacts(scene, position: np.ndarray, wall_from: np.ndarray, wall_to: n
     materials = scene.materials
     material_i = np.concatenate([scene.disc_material[pairs.i], scene.disc_material[walls.i]])
     material_j = np.concatenate([scene.disc_material[pairs.j], scene.wall_material[walls.w]])
-    kn = series_stiffness(materials.normal_stiffness[material_i], materials.normal_stiffness[material_j])
-    if scene.tangential == "coulomb":
-        ks = series_stiffness(materials.shear_stiffness[material_i], materials.shear_stiffness[material_j])
+    overlap = np.concatenate([pairs.overlap, walls.overlap])
+    if scene.normal == "hertz":
+        kn, ks, elastic = hertz_stiffness(scene, pairs, walls, material_i, material_j, overlap)
     else:
-        ks = np.zeros_like(kn)
+        kn = series_stiffness(materials.normal_stiffness[material_i], materials.normal_stiffness[material_j])
+        if scene.tangential == "coulomb":
+            ks = series_stiffness(materials.shear_stiffness[material_i], materials.shear_stiffness[material_j])
+        else:
+            ks = np.zeros_like(kn)
+        elastic = kn * overlap
     inv_mass_j = np.concatenate([scene.inv_mass[pairs.j], np.zeros(walls.i.shape[0])])
     i = np.concatenate([pairs.i, walls.i])
     return Contacts(
@@ -211,14 +221,31 @@ def find_contacts(scene, position: np.ndarray, wall_from: np.ndarray, wall_to: n
         j=np.concatenate([pairs.j, np.full(walls.i.shape[0], -1, np.int64)]),
         w=np.concatenate([np.full(pairs.i.shape[0], -1, np.int64), walls.w]),
         normal=np.concatenate([pairs.normal, walls.normal]),
-        overlap=np.concatenate([pairs.overlap, walls.overlap]),
+        overlap=overlap,
         point=np.concatenate([pairs.point, walls.point]),
         kn=kn,
         ks=ks,
+        elastic=elastic,
         friction=np.minimum(materials.friction[material_i], materials.friction[material_j]),
         restitution=np.minimum(materials.restitution[material_i], materials.restitution[material_j]),
         mass=effective_mass(scene.inv_mass[i], inv_mass_j),
     )
+
+
+def hertz_stiffness(scene, pairs: DiscPairContacts, walls: DiscWallContacts, material_i, material_j, overlap):
+    """Hertz-Mindlin per contact: (K_t, K_s, F_el). R* = 2 R_i R_j/(R_i + R_j), disc-wall 2 R_i; G and nu the
+    means of the two bodies' (a wall's material gives its own); K_s = 0 with tangential "none"."""
+    materials = scene.materials
+    radius_eff = np.concatenate([hertz_effective_radius(scene.radius[pairs.i], scene.radius[pairs.j]),
+                                 hertz_wall_radius(scene.radius[walls.i])])
+    shear_modulus = mean(materials.shear_modulus[material_i], materials.shear_modulus[material_j])
+    poisson = mean(materials.poisson_ratio[material_i], materials.poisson_ratio[material_j])
+    elastic, tangent = hertz_normal(hertz_coefficient(shear_modulus, poisson, radius_eff), overlap)
+    if scene.tangential == "coulomb":
+        ks = mindlin_shear_stiffness(shear_modulus, poisson, radius_eff, elastic)
+    else:
+        ks = np.zeros_like(tangent)
+    return tangent, ks, elastic
 
 
 def sum_per_disc(count: int, contacts: Contacts, value_i: np.ndarray, value_j: np.ndarray) -> np.ndarray:

@@ -14,6 +14,11 @@ def series_stiffness(k_i, k_j):
     return k_i * k_j / (k_i + k_j)
 
 
+def mean(a, b):
+    """(a + b) / 2: how Hertz-Mindlin combines the two bodies' G and nu."""
+    return (a + b) / 2.0
+
+
 def effective_mass(inv_mass_i, inv_mass_j):
     """m = 1 / (1/m_i + 1/m_j), with 1/m = 0 for a wall or a driven disc (docs/model-decisions.md)."""
     return 1.0 / (inv_mass_i + inv_mass_j)
@@ -35,16 +40,59 @@ def dashpot_coefficient(beta, stiffness, mass):
     return 2.0 * beta * np.sqrt(stiffness * mass)
 
 
+def normal_force(elastic, cn, vn, no_pull=True):
+    """F_n = F_el - c_n v_n, clipped at 0 when `no_pull` (unbonded contacts do not pull; seed eq. 17).
+
+    elastic: the elastic normal force F_el, N (K_n delta for the linear law, A delta^(3/2) for Hertz);
+    cn: N s/m; vn: m/s, > 0 opening. `no_pull=False` exists only for tests that measure the unclipped law.
+    """
+    fn = elastic - cn * vn
+    if no_pull:
+        fn = np.maximum(fn, 0.0)
+    return fn
+
+
 def normal_linear(kn, cn, delta, vn, no_pull=True):
     """F_n = K_n delta - c_n v_n, clipped at 0 when `no_pull` (unbonded contacts do not pull; seed eq. 17).
 
     kn: N/m; cn: N s/m; delta: overlap m (>= 0 in contact); vn: m/s, > 0 opening. Returns F_n in N.
     `no_pull=False` exists only for tests that measure the unclipped spring-dashpot.
     """
-    fn = kn * delta - cn * vn
-    if no_pull:
-        fn = np.maximum(fn, 0.0)
-    return fn
+    return normal_force(kn * delta, cn, vn, no_pull)
+
+
+# ---- Hertz-Mindlin (physics.md eq. 12-15; docs/model-decisions.md "Hertz-Mindlin"): the 3D sphere formulas
+# that PFC2D uses, applied to discs. G in Pa, nu in [0, 0.5), radii and overlaps in m.
+
+def hertz_effective_radius(r_i, r_j):
+    """R* = 2 R_i R_j / (R_i + R_j) of two discs (m); against a wall use `hertz_wall_radius`."""
+    return 2.0 * r_i * r_j / (r_i + r_j)
+
+
+def hertz_wall_radius(r_i):
+    """R* = 2 R_i of a disc against a wall (the limit R_j -> infinity of the pair formula)."""
+    return 2.0 * r_i
+
+
+def hertz_coefficient(shear_modulus, poisson, radius_eff):
+    """A = 2 G sqrt(2 R*) / (3 (1 - nu)) (N/m^(3/2)), so that F_el = A delta^(3/2); G, nu the contact's means."""
+    return 2.0 * shear_modulus * np.sqrt(2.0 * radius_eff) / (3.0 * (1.0 - poisson))
+
+
+def hertz_normal(coefficient, delta):
+    """Hertz normal law at overlap delta >= 0: (F_el, K_t).
+
+    secant k_n = A sqrt(delta); elastic force F_el = k_n delta = A delta^(3/2) (N);
+    tangent stiffness K_t = dF_el/d(delta) = 3/2 k_n (N/m), the one of small oscillations (dashpot, dt_crit).
+    """
+    secant = coefficient * np.sqrt(delta)
+    return secant * delta, 1.5 * secant
+
+
+def mindlin_shear_stiffness(shear_modulus, poisson, radius_eff, elastic):
+    """K_s = 2 (3 G^2 (1 - nu) R*)^(1/3) / (2 - nu) * F_el^(1/3) (N/m); 0 when F_el = 0."""
+    return (2.0 * np.cbrt(3.0 * shear_modulus * shear_modulus * (1.0 - poisson) * radius_eff) / (2.0 - poisson)
+            * np.cbrt(elastic))
 
 
 def tangential_coulomb(ks, cs, mu, kn, delta, vs, shear_old, dt):
@@ -57,8 +105,12 @@ def tangential_coulomb(ks, cs, mu, kn, delta, vs, shear_old, dt):
 
     Returns (stored F_s, applied shear, sliding mask, trial F_s*), all per contact, N.
     """
+    return tangential_coulomb_capped(ks, cs, mu * kn * delta, vs, shear_old, dt)
+
+
+def tangential_coulomb_capped(ks, cs, cap, vs, shear_old, dt):
+    """`tangential_coulomb` with the Coulomb cap C (N) given: mu K_n delta (linear) or mu F_el (Hertz-Mindlin)."""
     trial = shear_old - ks * vs * dt
-    cap = mu * kn * delta
     sliding = np.abs(trial) > cap
     stored = np.where(sliding, np.sign(trial) * cap, trial)
     applied = np.where(sliding, stored, stored - cs * vs)

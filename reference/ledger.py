@@ -4,8 +4,9 @@ Energies are J per unit of the disc model (per metre of thickness t for `disc`),
   kinetic       E_k = sum over free discs 1/2 m |vbar|^2 + 1/2 I wbar^2   (vbar, wbar: mean of the half steps)
   gravitational E_g = - sum over free discs m g . x
   strain        E_s = sum over contacts K_n delta^2/2 + F_s^2/(2 K_s)    (second term only with coulomb)
+                Hertz-Mindlin: 2/5 F_el delta + F_s^2/(2 K_s), the second term 0 where K_s = 0
 Work accumulated per step and contact (v_n, v_s at t - dt/2, forces as applied):
-  dashpot       D_dash += ((K_n delta - F_n) v_n + (F_s - F_s_applied) v_s) dt
+  dashpot       D_dash += ((F_el - F_n) v_n + (F_s - F_s_applied) v_s) dt   (F_el = K_n delta, or A delta^(3/2))
   slip          D_slip += |F_s| |F_s* - F_s| / K_s   while sliding
   local damping D_local += -sum (F_d . vbar + M_d wbar) dt
   boundary work W_b += sum over contacts with a wall or driven disc (-force on that body) . (its velocity at x_c) dt
@@ -72,10 +73,17 @@ def gravitational_energy(scene: Scene, position: np.ndarray) -> float:
     return float(-np.sum(scene.mass[free] * (g[0] * x[:, 0] + g[1] * x[:, 1])))
 
 
-def strain_energy(scene: Scene, kn, ks, overlap, shear) -> float:
-    energy = kn * overlap * overlap / 2.0
+def strain_energy(scene: Scene, kn, ks, overlap, shear, elastic=None) -> float:
+    """Per contact: linear K_n delta^2/2; Hertz-Mindlin 2/5 F_el delta (the integral of A delta^(3/2)); plus
+    F_s^2/(2 K_s) with coulomb (0 where K_s = 0, a Hertz contact at zero overlap). `elastic` (F_el) is needed
+    for Hertz only."""
+    if scene.normal == "hertz":
+        energy = 2.0 / 5.0 * elastic * overlap
+    else:
+        energy = kn * overlap * overlap / 2.0
     if scene.tangential == "coulomb":
-        energy = energy + shear * shear / (2.0 * ks)
+        stiff = ks > 0
+        energy = energy + np.where(stiff, shear * shear / (2.0 * np.where(stiff, ks, 1.0)), 0.0)
     return float(np.sum(energy))
 
 

@@ -159,19 +159,36 @@ def _first_non_finite(value, path: str) -> str | None:
 TOP_REQUIRED = ("version", "name", "materials", "particles")
 TOP_OPTIONAL = ("description", "massModel", "thickness", "gravity", "contactModel", "walls", "neighbor",
                 "guards", "timeStep", "run", "record")
-MATERIAL_REQUIRED = ("density", "normalStiffness", "shearStiffness", "friction")
+# Required material keys per normal law (docs/scene-format.md "Material"); the other law's keys are optional
+# (checked when given, not used).
+MATERIAL_REQUIRED = {
+    "linear": ("density", "normalStiffness", "shearStiffness", "friction"),
+    "hertz": ("density", "shearModulus", "poissonRatio", "friction"),
+}
+MATERIAL_KEYS = ("density", "normalStiffness", "shearStiffness", "friction", "restitution", "shearModulus",
+                 "poissonRatio")
 GENERATED_VELOCITY = ("vx", "vy", "spin")
 
 
-def _material(value, path: str) -> dict:
-    _object(value, path, MATERIAL_REQUIRED, ("restitution",))
-    return {
-        "density": _number(value["density"], _join(path, "density"), gt=0),
-        "normalStiffness": _number(value["normalStiffness"], _join(path, "normalStiffness"), gt=0),
-        "shearStiffness": _number(value["shearStiffness"], _join(path, "shearStiffness"), gt=0),
-        "friction": _number(value["friction"], _join(path, "friction"), ge=0),
-        "restitution": _restitution(value.get("restitution", 1), _join(path, "restitution")),
-    }
+def _material(value, path: str, normal: str) -> dict:
+    """A material for the scene's normal law ("linear" | "hertz"). The other law's keys are optional: checked when
+    given (same bounds), not used, and left out of the result when absent."""
+    required = MATERIAL_REQUIRED[normal]
+    _object(value, path, required, tuple(k for k in MATERIAL_KEYS if k not in required))
+    out = {"density": _number(value["density"], _join(path, "density"), gt=0)}
+    for key in ("normalStiffness", "shearStiffness"):
+        if key in value:
+            out[key] = _number(value[key], _join(path, key), gt=0)
+    out["friction"] = _number(value["friction"], _join(path, "friction"), ge=0)
+    out["restitution"] = _restitution(value.get("restitution", 1), _join(path, "restitution"))
+    if "shearModulus" in value:
+        out["shearModulus"] = _number(value["shearModulus"], _join(path, "shearModulus"), gt=0)
+    if "poissonRatio" in value:
+        nu = _number(value["poissonRatio"], _join(path, "poissonRatio"))
+        if not (0 <= nu < 0.5):
+            _fail(_join(path, "poissonRatio"), "must be in [0, 0.5)")
+        out["poissonRatio"] = nu
+    return out
 
 
 def _restitution(value, path: str) -> float:
@@ -194,7 +211,7 @@ def _contact_model(value, path: str) -> dict:
     if not (0 <= local < 1):
         _fail(_join(path, "localDamping"), "must be in [0, 1)")
     return {
-        "normal": _choice(value.get("normal", "linear"), _join(path, "normal"), ("linear",)),
+        "normal": _choice(value.get("normal", "linear"), _join(path, "normal"), ("linear", "hertz")),
         "tangential": _choice(value.get("tangential", "none"), _join(path, "tangential"), ("none", "coulomb")),
         "damping": _choice(value.get("damping", "none"), _join(path, "damping"), ("none", "viscous")),
         "localDamping": local,
@@ -350,6 +367,10 @@ def validate_scene(raw: Any) -> dict:
     spec["thickness"] = _number(raw.get("thickness", 1), "thickness", gt=0)
     spec["gravity"] = _numbers(raw.get("gravity", [0, -9.81]), "gravity", 2)
 
+    # the contact model first: it decides which material keys are required
+    spec["contactModel"] = _contact_model(raw.get("contactModel", {}), "contactModel")
+    normal = spec["contactModel"]["normal"]
+
     materials_raw = raw["materials"]
     if not isinstance(materials_raw, dict):
         _fail("materials", "must be an object of name -> material")
@@ -361,10 +382,8 @@ def validate_scene(raw: Any) -> dict:
             _fail(_join("materials", name), "name must be 1-64 characters of [A-Za-z0-9_-]")
         if name in RESERVED_NAMES:
             _fail(_join("materials", name), "a reserved name (__proto__, constructor, prototype)")
-        materials[name] = _material(material, _join("materials", name))
+        materials[name] = _material(material, _join("materials", name), normal)
     spec["materials"] = materials
-
-    spec["contactModel"] = _contact_model(raw.get("contactModel", {}), "contactModel")
 
     groups = _array(raw["particles"], "particles", min_items=1)
     total = 0
@@ -486,10 +505,12 @@ def build_scene(spec: dict) -> Scene:
     materials = Materials(
         names=names,
         density=np.array([table[n]["density"] for n in names], dtype=np.float64),
-        normal_stiffness=np.array([table[n]["normalStiffness"] for n in names], dtype=np.float64),
-        shear_stiffness=np.array([table[n]["shearStiffness"] for n in names], dtype=np.float64),
+        normal_stiffness=np.array([table[n].get("normalStiffness", np.nan) for n in names], dtype=np.float64),
+        shear_stiffness=np.array([table[n].get("shearStiffness", np.nan) for n in names], dtype=np.float64),
         friction=np.array([table[n]["friction"] for n in names], dtype=np.float64),
         restitution=np.array([table[n]["restitution"] for n in names], dtype=np.float64),
+        shear_modulus=np.array([table[n].get("shearModulus", np.nan) for n in names], dtype=np.float64),
+        poisson_ratio=np.array([table[n].get("poissonRatio", np.nan) for n in names], dtype=np.float64),
     )
     discs = _disc_list(spec, material_id)
     radius = np.array(discs["radius"], dtype=np.float64)
@@ -514,7 +535,7 @@ def build_scene(spec: dict) -> Scene:
     scene = Scene(
         name=spec["name"], description=spec["description"], mass_model=spec["massModel"],
         thickness=spec["thickness"], gravity=np.array(spec["gravity"], dtype=np.float64), materials=materials,
-        tangential=cm["tangential"], damping=cm["damping"], local_damping=cm["localDamping"],
+        normal=cm["normal"], tangential=cm["tangential"], damping=cm["damping"], local_damping=cm["localDamping"],
         skin=spec["neighbor"]["skin"],
         radius=radius, mass=mass, inertia=inertia,
         inv_mass=np.where(driven, 0.0, 1.0 / mass), inv_inertia=np.where(driven, 0.0, 1.0 / inertia),
@@ -585,6 +606,8 @@ def load_scene(source: str | Path | Any) -> Scene:
             data = path.read_bytes()
         except OSError as error:
             raise SceneError(f"(scene): cannot read {source}: {error.strerror}") from None
+        except ValueError as error:  # e.g. a NUL byte in the path
+            raise SceneError(f"(scene): not a usable file name: {error}") from None
         try:
             text = data.decode("utf-8")
         except UnicodeDecodeError as error:

@@ -19,10 +19,12 @@ class Materials:
 
     names: tuple[str, ...]
     density: np.ndarray  # kg/m^3, > 0
-    normal_stiffness: np.ndarray  # N/m, > 0 (per body; a contact combines two in series)
-    shear_stiffness: np.ndarray  # N/m, > 0
+    normal_stiffness: np.ndarray  # N/m, > 0 (per body; a contact combines two in series); linear law; NaN if absent
+    shear_stiffness: np.ndarray  # N/m, > 0; linear law; NaN if absent
     friction: np.ndarray  # mu >= 0
     restitution: np.ndarray  # e in (0, 1]
+    shear_modulus: np.ndarray  # G, Pa, > 0; Hertz-Mindlin; NaN if absent
+    poisson_ratio: np.ndarray  # nu in [0, 0.5); Hertz-Mindlin; NaN if absent
 
 
 @dataclass(frozen=True)
@@ -82,6 +84,7 @@ class Scene:
     thickness: float  # m (disc mass model only)
     gravity: np.ndarray  # (2,) m/s^2
     materials: Materials
+    normal: str  # "linear" | "hertz" (Hertz-Mindlin)
     tangential: str  # "none" | "coulomb"
     damping: str  # "none" | "viscous"
     local_damping: float  # alpha in [0, 1)

@@ -15,8 +15,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .contacts import Contacts, find_contacts, sum_per_disc
-from .laws import (damping_ratio_from_restitution, dashpot_coefficient, normal_linear, tangential_coulomb,
-                   tangential_none)
+from .laws import (damping_ratio_from_restitution, dashpot_coefficient, normal_force, normal_linear,
+                   tangential_coulomb, tangential_coulomb_capped, tangential_none)
 from .ledger import (Ledger, StepWork, book_work, gravitational_energy, kinetic_energy, strain_energy,
                      take_ledger, unbalanced_ratio)
 from .state import SimulationError, ContactHistory, LedgerTotals, Scene, State
@@ -113,6 +113,7 @@ def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool
     vn = relative[:, 0] * normal[:, 0] + relative[:, 1] * normal[:, 1]
     vs = relative[:, 0] * tangent[:, 0] + relative[:, 1] * tangent[:, 1]
 
+    # contacts.kn is K_n (linear) or the tangent K_t (hertz): c_n = 2 beta sqrt(K m) either way
     if scene.damping == "viscous":
         beta = damping_ratio_from_restitution(contacts.restitution)
         cn = dashpot_coefficient(beta, contacts.kn, contacts.mass)
@@ -121,7 +122,11 @@ def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool
         cn = np.zeros(contacts.count)
         cs = np.zeros(contacts.count)
 
-    fn = normal_linear(contacts.kn, cn, contacts.overlap, vn, no_pull=no_pull)
+    hertz = scene.normal == "hertz"
+    if hertz:
+        fn = normal_force(contacts.elastic, cn, vn, no_pull=no_pull)
+    else:
+        fn = normal_linear(contacts.kn, cn, contacts.overlap, vn, no_pull=no_pull)
     if scene.tangential == "coulomb":
         history = state.history
         old = np.concatenate([
@@ -130,8 +135,12 @@ def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool
             previous_shear(history.wall_i, history.wall_w, history.wall_shear, i[p:], wall,
                            max(scene.wall_count, 1)),
         ])
-        shear, applied, sliding, trial = tangential_coulomb(contacts.ks, cs, contacts.friction, contacts.kn,
-                                                            contacts.overlap, vs, old, state.dt)
+        if hertz:  # cap mu F_el
+            shear, applied, sliding, trial = tangential_coulomb_capped(
+                contacts.ks, cs, contacts.friction * contacts.elastic, vs, old, state.dt)
+        else:  # cap mu K_n delta
+            shear, applied, sliding, trial = tangential_coulomb(contacts.ks, cs, contacts.friction, contacts.kn,
+                                                                contacts.overlap, vs, old, state.dt)
     else:
         shear, applied, sliding, trial = tangential_none(contacts.count)
 
@@ -213,12 +222,14 @@ def step_work(scene: Scene, forces: ContactForces, damping_force, damping_moment
     """The work one step books into the ledger (see ledger.py for the formulas)."""
     contacts = forces.contacts
     p = contacts.pair_count
-    kn, delta = contacts.kn, contacts.overlap
+    # F_el = K_n delta (linear; the same floating-point product as K_n * delta) or A delta^(3/2) (hertz)
+    elastic = contacts.elastic
     vn, vs = forces.normal_velocity, forces.shear_velocity
-    dashpot = np.sum(((kn * delta - forces.normal_force) * vn + (forces.shear - forces.shear_applied) * vs) * dt)
+    dashpot = np.sum(((elastic - forces.normal_force) * vn + (forces.shear - forces.shear_applied) * vs) * dt)
     with np.errstate(divide="ignore", invalid="ignore"):
         slip_each = np.abs(forces.shear) * np.abs(forces.shear_trial - forces.shear) / contacts.ks
-    slip = np.sum(np.where(forces.sliding, slip_each, 0.0))
+    # K_s = 0 (a Hertz contact at zero overlap) caps F_s at 0: no slip energy is stored or lost there
+    slip = np.sum(np.where(forces.sliding & (contacts.ks > 0), slip_each, 0.0))
     free = scene.free
     local = -np.sum((damping_force[free, 0] * mean_velocity[free, 0] + damping_force[free, 1]
                      * mean_velocity[free, 1] + damping_moment[free] * mean_spin[free]) * dt)
@@ -345,7 +356,7 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
         scene, state.ledger,
         kinetic_energy(scene, mean_velocity, mean_spin),
         gravitational_energy(scene, state.position),
-        strain_energy(scene, contacts.kn, contacts.ks, contacts.overlap, forces.shear),
+        strain_energy(scene, contacts.kn, contacts.ks, contacts.overlap, forces.shear, contacts.elastic),
     )
     totals = book_work(totals, step_work(scene, forces, damping_force, damping_moment, mean_velocity,
                                          mean_spin, dt))

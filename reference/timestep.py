@@ -7,13 +7,19 @@ wall's material. dt_crit = min over free discs of min(sqrt(m/k_tran), sqrt(I/k_r
 stiffness left out; +inf without a free disc. With viscous damping the result is multiplied by
 sqrt(1 + beta^2) - beta, beta the largest damping ratio of any material pair (physics.md's stability bound of the
 damped oscillator; docs/model-decisions.md).
+
+Hertz-Mindlin (docs/model-decisions.md "Hertz-Mindlin"): a contact counts its tangent stiffness K_t and its Mindlin
+K_s at max(delta, 0.01 min(R_i, R_j)) (0.01 R_i against a wall). A free disc with no contact counts one at the reference
+overlap delta_ref = 0.01 R_p: the stiffest of a like disc (R* = R_p, its own G and nu) and of each wall material
+(R* = 2 R_p, G and nu the means of the disc's and the wall's).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .contacts import Contacts, sum_per_disc
-from .laws import damping_ratio_from_restitution, series_stiffness
+from .laws import (damping_ratio_from_restitution, hertz_coefficient, hertz_effective_radius, hertz_normal,
+                   hertz_wall_radius, mean, mindlin_shear_stiffness, series_stiffness)
 from .state import Scene
 
 
@@ -25,27 +31,22 @@ def critical_time_step(scene: Scene, contacts: Contacts) -> float:
         return float("inf")
     radius_sq = scene.radius ** 2
     j_disc = np.where(contacts.j >= 0, contacts.j, 0)
-    translational = contacts.kn + contacts.ks
+    if scene.normal == "hertz":
+        contact_kt, contact_ks = _hertz_contact_stiffness(scene, contacts)
+    else:
+        contact_kt, contact_ks = contacts.kn, contacts.ks
+    translational = contact_kt + contact_ks
     k_tran = sum_per_disc(count, contacts, translational, translational)
-    k_rot = sum_per_disc(count, contacts, contacts.ks * radius_sq[contacts.i], contacts.ks * radius_sq[j_disc])
+    k_rot = sum_per_disc(count, contacts, contact_ks * radius_sq[contacts.i], contact_ks * radius_sq[j_disc])
     ones = np.ones(contacts.count)
     contact_count = sum_per_disc(count, contacts, ones, ones)
 
     lonely = free & (contact_count == 0)
     if lonely.any():
-        materials = scene.materials
-        material = scene.disc_material[lonely]
-        kn_own = materials.normal_stiffness[material]
-        ks_own = materials.shear_stiffness[material]
-        coulomb = scene.tangential == "coulomb"
-        best_shear = series_stiffness(ks_own, ks_own) if coulomb else np.zeros(material.size)
-        best_tran = series_stiffness(kn_own, kn_own) + best_shear
-        for wall_material in np.unique(scene.wall_material):
-            kn_wall = series_stiffness(kn_own, materials.normal_stiffness[wall_material])
-            ks_wall = (series_stiffness(ks_own, materials.shear_stiffness[wall_material]) if coulomb
-                       else np.zeros(material.size))
-            best_tran = np.maximum(best_tran, kn_wall + ks_wall)
-            best_shear = np.maximum(best_shear, ks_wall)
+        if scene.normal == "hertz":
+            best_tran, best_shear = _lone_hertz_stiffness(scene, lonely)
+        else:
+            best_tran, best_shear = _lone_linear_stiffness(scene, lonely)
         k_tran = k_tran.copy()
         k_rot = k_rot.copy()
         k_tran[lonely] = best_tran
@@ -56,6 +57,72 @@ def critical_time_step(scene: Scene, contacts: Contacts) -> float:
     translation = np.where(k_tran > 0, np.sqrt(mass / np.where(k_tran > 0, k_tran, 1.0)), np.inf)
     rotation = np.where(k_rot > 0, np.sqrt(inertia / np.where(k_rot > 0, k_rot, 1.0)), np.inf)
     return float(np.min(np.minimum(translation, rotation))) * damping_factor(scene)
+
+
+HERTZ_REFERENCE_OVERLAP = 0.01  # delta_ref / R_p of a lone disc's one contact (Hertz-Mindlin)
+
+
+def _hertz_contact_stiffness(scene: Scene, contacts: Contacts) -> tuple[np.ndarray, np.ndarray]:
+    """(K_t, K_s) of each Hertz contact for the estimate, at max(delta, delta_ref), delta_ref = 0.01 min(R_i, R_j)
+    (0.01 R_i against a wall): a shallow contact never counts as no stiffness (docs/model-decisions.md)."""
+    p = contacts.pair_count
+    i = contacts.i
+    m = scene.materials
+    mat_i = scene.disc_material[i]
+    mat_j = np.concatenate([scene.disc_material[contacts.j[:p]], scene.wall_material[contacts.w[p:]]])
+    g = mean(m.shear_modulus[mat_i], m.shear_modulus[mat_j])
+    nu = mean(m.poisson_ratio[mat_i], m.poisson_ratio[mat_j])
+    r_i = scene.radius[i]
+    r_j = scene.radius[contacts.j[:p]]
+    radius_eff = np.concatenate([hertz_effective_radius(r_i[:p], r_j), hertz_wall_radius(r_i[p:])])
+    smaller = np.concatenate([np.minimum(r_i[:p], r_j), r_i[p:]])
+    delta = np.maximum(contacts.overlap, HERTZ_REFERENCE_OVERLAP * smaller)
+    return hertz_reference_stiffness(g, nu, radius_eff, delta, scene.tangential == "coulomb")
+
+
+def _lone_linear_stiffness(scene: Scene, lonely: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Largest K_n + K_s and largest K_s of the lonely discs' possible contacts (linear law)."""
+    materials = scene.materials
+    material = scene.disc_material[lonely]
+    kn_own = materials.normal_stiffness[material]
+    ks_own = materials.shear_stiffness[material]
+    coulomb = scene.tangential == "coulomb"
+    best_shear = series_stiffness(ks_own, ks_own) if coulomb else np.zeros(material.size)
+    best_tran = series_stiffness(kn_own, kn_own) + best_shear
+    for wall_material in np.unique(scene.wall_material):
+        kn_wall = series_stiffness(kn_own, materials.normal_stiffness[wall_material])
+        ks_wall = (series_stiffness(ks_own, materials.shear_stiffness[wall_material]) if coulomb
+                   else np.zeros(material.size))
+        best_tran = np.maximum(best_tran, kn_wall + ks_wall)
+        best_shear = np.maximum(best_shear, ks_wall)
+    return best_tran, best_shear
+
+
+def hertz_reference_stiffness(shear_modulus, poisson, radius_eff, delta, coulomb: bool):
+    """(K_t, K_s) of a Hertz-Mindlin contact at overlap delta (K_s = 0 without coulomb)."""
+    elastic, tangent = hertz_normal(hertz_coefficient(shear_modulus, poisson, radius_eff), delta)
+    shear = mindlin_shear_stiffness(shear_modulus, poisson, radius_eff, elastic) if coulomb else np.zeros_like(tangent)
+    return tangent, shear
+
+
+def _lone_hertz_stiffness(scene: Scene, lonely: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Largest K_t + K_s and largest K_s of the lonely discs' possible contacts at delta_ref = 0.01 R_p (Hertz)."""
+    materials = scene.materials
+    material = scene.disc_material[lonely]
+    radius = scene.radius[lonely]
+    delta = HERTZ_REFERENCE_OVERLAP * radius
+    coulomb = scene.tangential == "coulomb"
+    g_own, nu_own = materials.shear_modulus[material], materials.poisson_ratio[material]
+    # a like disc: R* = 2 R R / (R + R) = R_p, its own G and nu
+    kt, ks = hertz_reference_stiffness(g_own, nu_own, radius, delta, coulomb)
+    best_tran, best_shear = kt + ks, ks
+    for wall_material in np.unique(scene.wall_material):
+        kt, ks = hertz_reference_stiffness(mean(g_own, materials.shear_modulus[wall_material]),
+                                           mean(nu_own, materials.poisson_ratio[wall_material]),
+                                           2.0 * radius, delta, coulomb)
+        best_tran = np.maximum(best_tran, kt + ks)
+        best_shear = np.maximum(best_shear, ks)
+    return best_tran, best_shear
 
 
 def damping_factor(scene: Scene) -> float:

@@ -103,3 +103,20 @@ describe('the Hertz law in the critical time step and in the scene file', () => 
     expect(() => simulate(pair(0.1, 0))).not.toThrow();
   });
 });
+
+describe('a touching Hertz packing', () => {
+  it('gets a finite dt: each contact counts at least at 1 % of the smaller radius', () => {
+    // Three discs in a row, touching (zero overlap): the middle one has two contacts, each at delta_ref = 0.01 R,
+    // so dt_crit = sqrt(m / (2 K_t(delta_ref))) instead of +infinity.
+    const scene: SceneInput = {
+      version: 1, name: 'touching', gravity: [0, 0],
+      materials: { glass: MATERIAL },
+      contactModel: { normal: 'hertz', tangential: 'none' },
+      particles: [{ kind: 'square', material: 'glass', origin: [0, 0], rows: 1, columns: 3, radius: R }],
+    };
+    const sim = simulate(scene);
+    const mass = RHO * Math.PI * R * R;
+    const kt = 1.5 * hertzCoefficient(G, NU) * Math.sqrt(2 * R) * Math.sqrt(0.01 * R);
+    expect(sim.dtCritical).toBeCloseTo(Math.sqrt(mass / (2 * kt)), 15);
+  });
+});

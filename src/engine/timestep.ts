@@ -120,7 +120,8 @@ export class CriticalStep {
     return dt * this.dampingFactor;
   }
 
-  /** The same for the Hertz law: K_t + K_s at each contact's overlap; a lone disc at 1 % of its radius. */
+  /** The same for the Hertz law: K_t + K_s at each contact's overlap, at least 1 % of the smaller radius; a lone
+   *  disc counts one contact at 1 % of its radius. */
   private estimateHertz(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState): number {
     const { kTran, kShear, table, hertzOut } = this;
     const m = table.count;
@@ -133,7 +134,10 @@ export class CriticalStep {
       for (let k = discPairs.rowStart[i], e = discPairs.rowStart[i + 1]; k < e; k++) {
         if (discPairs.active[k] === 0) continue;
         const j = discPairs.partner[k];
-        this.hertzStiffness(row + material[j], hertzRadius(radius[i], radius[j]), discPairs.overlap[k]);
+        // At max(delta, 1 % of the smaller radius): a shallow contact never counts as no stiffness.
+        const floor = HERTZ_REFERENCE_OVERLAP * (radius[i] < radius[j] ? radius[i] : radius[j]);
+        const delta = discPairs.overlap[k];
+        this.hertzStiffness(row + material[j], hertzRadius(radius[i], radius[j]), delta > floor ? delta : floor);
         kTran[i] += hertzOut[0] + hertzOut[1];
         kTran[j] += hertzOut[0] + hertzOut[1];
         kShear[i] += hertzOut[1];
@@ -141,7 +145,9 @@ export class CriticalStep {
       }
       for (let k = wallPairs.rowStart[i], e = wallPairs.rowStart[i + 1]; k < e; k++) {
         if (wallPairs.active[k] === 0) continue;
-        this.hertzStiffness(row + walls.material[wallPairs.partner[k]], 2 * radius[i], wallPairs.overlap[k]);
+        const floor = HERTZ_REFERENCE_OVERLAP * radius[i];
+        const delta = wallPairs.overlap[k];
+        this.hertzStiffness(row + walls.material[wallPairs.partner[k]], 2 * radius[i], delta > floor ? delta : floor);
         kTran[i] += hertzOut[0] + hertzOut[1];
         kShear[i] += hertzOut[1];
       }
