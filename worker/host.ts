@@ -12,6 +12,7 @@
  *
  * A step that throws, or a state that is no longer finite, pauses the run, posts an error and keeps the state.
  */
+import { stateHash } from '../src/engine/hash.ts';
 import { parseSceneText, SceneError } from '../src/scenes/load.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
@@ -301,16 +302,4 @@ export function sceneWithParameters(sim: Simulation): string {
   scene.contactModel = { ...scene.contactModel, localDamping: p.localDamping };
   if (scene.timeStep.mode === 'auto' && p.fraction !== null) scene.timeStep = { ...scene.timeStep, fraction: p.fraction };
   return JSON.stringify(scene, null, 2);
-}
-
-/** FNV-1a (32 bits, hex) over the bytes of posX, posY, velX, velY, angle and angVel: the `hash` answer, for the
- *  determinism test; the same as stateHash of tests/support/run.ts, which tests/app-protocol.test.ts checks. */
-export function stateHash(sim: Simulation): string {
-  const d = sim.discs;
-  let h = 0x811c9dc5;
-  for (const field of [d.posX, d.posY, d.velX, d.velY, d.angle, d.angVel]) {
-    const bytes = new Uint8Array(field.buffer, field.byteOffset, field.byteLength);
-    for (let k = 0; k < bytes.length; k++) h = Math.imul(h ^ bytes[k], 0x01000193);
-  }
-  return (h >>> 0).toString(16);
 }

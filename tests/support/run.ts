@@ -25,13 +25,5 @@ export function runThroughImpact(sim: Simulation, maxSteps = 200_000): ImpactRec
   throw new Error('the impact did not end');
 }
 
-/** FNV-1a over the bytes of the state arrays: equal hashes mean bit-identical states. */
-export function stateHash(sim: Simulation): string {
-  const d = sim.discs;
-  let h = 0x811c9dc5;
-  for (const a of [d.posX, d.posY, d.velX, d.velY, d.angle, d.angVel]) {
-    const bytes = new Uint8Array(a.buffer, a.byteOffset, a.byteLength);
-    for (let k = 0; k < bytes.length; k++) h = Math.imul(h ^ bytes[k], 0x01000193);
-  }
-  return (h >>> 0).toString(16);
-}
+/** Equal hashes mean bit-identical states (src/engine/hash.ts). */
+export { stateHash } from '../../src/engine/hash.ts';
