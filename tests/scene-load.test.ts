@@ -95,7 +95,7 @@ describe('defaults and the JSON Schema', () => {
     });
     expect(scene.gravity).toEqual([0, -9.81]);
     expect(scene.massModel).toBe('disc');
-    expect(scene.contactModel).toEqual({ normal: 'linear', tangential: 'none', damping: 'none', localDamping: 0 });
+    expect(scene.contactModel).toEqual({ normal: 'linear', tangential: 'none', damping: 'none', localDamping: 0, rolling: 'none' });
     expect(scene.timeStep).toEqual({ mode: 'auto', fraction: 0.8, every: 10 });
     expect(scene.materials.m.restitution).toBe(1);
     expect(scene.neighbor.skin).toBe(0);

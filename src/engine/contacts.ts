@@ -34,16 +34,21 @@ export class PairList {
   active: Uint8Array;
   /** Overlap (m) of the last step, kept only for the Hertz law (its critical time step reads it); else length 0. */
   overlap: Float64Array;
+  /** Stored rolling moment M_r (N m), the rolling resistance's history; length 0 without that law. */
+  rolling: Float64Array;
   /** 1 when the contact slid at the last step. */
   sliding: Uint8Array;
   slotCount = 0;
   capacity: number;
   readonly hasShear: boolean;
   readonly keepOverlap: boolean;
+  readonly hasRolling: boolean;
 
-  constructor(discCount: number, capacity: number, hasShear: boolean, keepOverlap = false) {
+  constructor(discCount: number, capacity: number, hasShear: boolean, keepOverlap = false, hasRolling = false) {
     this.hasShear = hasShear;
     this.keepOverlap = keepOverlap;
+    this.hasRolling = hasRolling;
+    this.rolling = new Float64Array(hasRolling ? capacity : 0);
     this.overlap = new Float64Array(keepOverlap ? capacity : 0);
     this.capacity = capacity;
     this.rowStart = new Int32Array(discCount + 1);
@@ -57,7 +62,7 @@ export class PairList {
 
   /** An empty list with the same shape and a capacity of at least `capacity`, for double buffering. */
   sibling(capacity: number): PairList {
-    return new PairList(this.rowStart.length - 1, Math.max(capacity, 16), this.hasShear, this.keepOverlap);
+    return new PairList(this.rowStart.length - 1, Math.max(capacity, 16), this.hasShear, this.keepOverlap, this.hasRolling);
   }
 }
 
@@ -76,6 +81,7 @@ function carryHistory(from: PairList, to: PairList, discCount: number): void {
   const fromActive = from.active;
   const toActive = to.active;
   const shear = to.hasShear;
+  const rolling = to.hasRolling;
   for (let i = 0; i < discCount; i++) {
     let a = fromStart[i];
     const aEnd = fromStart[i + 1];
@@ -85,6 +91,7 @@ function carryHistory(from: PairList, to: PairList, discCount: number): void {
       const found = a < aEnd && fromPartner[a] === j;
       toActive[b] = found ? fromActive[a] : 0;
       if (shear) toShear[b] = found ? fromShear[a] : 0;
+      if (rolling) to.rolling[b] = found ? from.rolling[a] : 0;
     }
   }
 }
@@ -222,12 +229,12 @@ export class NeighborSearch {
   private wallTmpDisc: Int32Array;
   private wallTmpWall: Int32Array;
 
-  constructor(private readonly discs: DiscState, private readonly walls: WallState, skin: number, hasShear: boolean, keepOverlap = false) {
+  constructor(private readonly discs: DiscState, private readonly walls: WallState, skin: number, hasShear: boolean, keepOverlap = false, hasRolling = false) {
     const n = discs.count;
     this.skin = skin;
-    this.discPairs = new PairList(n, Math.max(16, 4 * n), hasShear, keepOverlap);
+    this.discPairs = new PairList(n, Math.max(16, 4 * n), hasShear, keepOverlap, hasRolling);
     this.spareDiscPairs = this.discPairs.sibling(this.discPairs.capacity);
-    this.wallPairs = new PairList(n, Math.max(16, walls.count > 0 ? n : 0), hasShear, keepOverlap);
+    this.wallPairs = new PairList(n, Math.max(16, walls.count > 0 ? n : 0), hasShear, keepOverlap, hasRolling);
     this.spareWallPairs = this.wallPairs.sibling(this.wallPairs.capacity);
     this.wallTmpDisc = new Int32Array(this.wallPairs.capacity);
     this.wallTmpWall = new Int32Array(this.wallPairs.capacity);

@@ -33,6 +33,8 @@ export interface ModelFlags {
   overlapLimit: number;
   /** The Hertz-Mindlin law instead of the linear one (contactModel.normal "hertz"). */
   hertz: boolean;
+  /** Rolling resistance (contactModel.rolling "linear"). */
+  rolling: boolean;
 }
 
 /** Sums of one step's contact pass; reset by the caller. */
@@ -84,6 +86,9 @@ export function discDiscForces(
   const hertzTable = table.pairHertz;
   const mindlinTable = table.pairMindlin;
   const overlap = pairs.overlap;
+  const hasRolling = flags.rolling;
+  const rollingMoment = pairs.rolling;
+  const rollingTable = table.pairRollingFriction;
   const overlapLimit = flags.overlapLimit;
   let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
   let badDisc = -1, badPartner = -1, badDepth = 0;
@@ -107,6 +112,7 @@ export function discDiscForces(
           shearForce[k] = 0;
           sliding[k] = 0;
           if (hasShear) shear[k] = 0;
+          if (hasRolling) rollingMoment[k] = 0;
         }
         continue;
       }
@@ -174,6 +180,20 @@ export function discDiscForces(
       forceX[j] += fx;
       forceY[j] += fy;
       torque[j] -= aj * fs;
+      if (hasRolling) {
+        // Rolling resistance (docs/model-decisions.md): M_r on j, -M_r on i, k_r = K_s Rbar^2, cap mu_r Rbar F_el.
+        const rbar = (ri * rj) / (ri + rj);
+        const kr = ks * rbar * rbar;
+        const trialM = rollingMoment[k] - kr * (angVel[j] - wi) * dt;
+        const moment = coulombCap(trialM, rollingTable[p] * rbar * elasticNormal);
+        rollingMoment[k] = moment;
+        torque[j] += moment;
+        mi -= moment;
+        if (ledger && kr > 0) {
+          strainEnergy += (moment * moment) / (2 * kr);
+          if (moment !== trialM) slipWork += (Math.abs(moment) * Math.abs(trialM - moment)) / kr;
+        }
+      }
       if (ledger) {
         // strain: the integral of the elastic force, 1/2 K_n delta^2 (linear) or 2/5 F_el delta (Hertz)
         strainEnergy += hertz ? 0.4 * elasticNormal * delta : 0.5 * elasticNormal * delta;
@@ -221,6 +241,9 @@ export function discWallForces(
   const hertzTable = table.pairHertz;
   const mindlinTable = table.pairMindlin;
   const overlap = pairs.overlap;
+  const hasRolling = flags.rolling;
+  const rollingMoment = pairs.rolling;
+  const rollingTable = table.pairRollingFriction;
   const { startX, startY, endX, endY, pivotX, pivotY, velX: wallVX, velY: wallVY, spin, material: wallMaterial } = walls;
   const wallFX = walls.forceX, wallFY = walls.forceY, wallMoment = walls.moment;
   const overlapLimit = flags.overlapLimit;
@@ -250,6 +273,7 @@ export function discWallForces(
           shearForce[k] = 0;
           sliding[k] = 0;
           if (hasShear) shear[k] = 0;
+          if (hasRolling) rollingMoment[k] = 0;
         }
         continue;
       }
@@ -315,6 +339,18 @@ export function discWallForces(
       wallFX[w] += fx;
       wallFY[w] += fy;
       wallMoment[w] += rx * fy - ry * fx;
+      if (hasRolling) {
+        const kr = ks * ri * ri; // Rbar = R_i against a wall
+        const trialM = rollingMoment[k] - kr * (ws - angVel[i]) * dt;
+        const moment = coulombCap(trialM, rollingTable[p] * ri * elasticNormal);
+        rollingMoment[k] = moment;
+        torque[i] -= moment;
+        wallMoment[w] += moment;
+        if (ledger && kr > 0) {
+          strainEnergy += (moment * moment) / (2 * kr);
+          if (moment !== trialM) slipWork += (Math.abs(moment) * Math.abs(trialM - moment)) / kr;
+        }
+      }
       if (ledger) {
         strainEnergy += hertz ? 0.4 * elasticNormal * delta : 0.5 * elasticNormal * delta;
         dashpotWork += (elasticNormal - fn) * vn * dt;

@@ -18,6 +18,8 @@ export class MaterialTable {
   /** Hertz-Mindlin (with G and nu the means of the pair's): 2 G / (3 (1 - nu)), so that A = it * sqrt(2 R*),
    *  and 2 (3 G^2 (1 - nu))^(1/3) / (2 - nu), so that K_s = it * (R* F_el)^(1/3). NaN for the linear law. */
   readonly pairHertz: Float64Array;
+  /** mu_r = min of the two bodies' rolling friction. */
+  readonly pairRollingFriction: Float64Array;
   readonly pairMindlin: Float64Array;
 
   constructor(materials: readonly Material[]) {
@@ -29,6 +31,7 @@ export class MaterialTable {
     this.pairFriction = new Float64Array(m * m);
     this.pairDampingRatio = new Float64Array(m * m);
     this.pairHertz = new Float64Array(m * m);
+    this.pairRollingFriction = new Float64Array(m * m);
     this.pairMindlin = new Float64Array(m * m);
     for (let a = 0; a < m; a++) {
       for (let b = 0; b < m; b++) {
@@ -43,6 +46,7 @@ export class MaterialTable {
         this.pairHertz[k] = hertzCoefficient(g, nu);
         this.pairMindlin[k] = mindlinCoefficient(g, nu);
         this.pairFriction[k] = Math.min(A.friction, B.friction);
+        this.pairRollingFriction[k] = Math.min(A.rollingFriction, B.rollingFriction);
         this.pairDampingRatio[k] = dampingRatioFromRestitution(Math.min(A.restitution, B.restitution));
       }
     }

@@ -163,6 +163,7 @@ export class Simulation {
       pull: options.allowPull ?? false,
       overlapLimit: scene.guards.maxOverlap,
       hertz: model.normal === 'hertz',
+      rolling: model.rolling === 'linear',
     };
     this.localDamping = model.localDamping;
     this.gravityX = scene.gravity[0];
@@ -170,7 +171,7 @@ export class Simulation {
     this.ledgerOn = options.ledger ?? scene.record.energy;
     this.domain = scene.guards.domain ?? null;
     this.removeOutside = this.domain !== null && scene.guards.outside === 'remove';
-    this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, this.flags.shear, this.flags.hertz);
+    this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, this.flags.shear, this.flags.hertz, this.flags.rolling);
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags);
     const n = this.discs.count;
     this.oldVelX = new Float64Array(n);

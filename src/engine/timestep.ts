@@ -22,6 +22,9 @@ export const HERTZ_REFERENCE_OVERLAP = 0.01;
 export class CriticalStep {
   private readonly kTran: Float64Array;
   private readonly kShear: Float64Array;
+  /** Per disc: sum of the rolling stiffnesses k_r = K_s Rbar^2 of its contacts (N m/rad), with rolling resistance. */
+  private readonly kRoll: Float64Array;
+  private readonly rolling: boolean;
   /** Per material: the stiffest single contact's K_n + K_s and K_s (like disc, or any wall material). */
   private readonly loneTran: Float64Array;
   private readonly loneShear: Float64Array;
@@ -35,6 +38,7 @@ export class CriticalStep {
   constructor(discs: DiscState, walls: WallState, private readonly table: MaterialTable, flags: ModelFlags) {
     this.shear = flags.shear;
     this.hertz = flags.hertz;
+    this.rolling = flags.rolling;
     const shear = flags.shear;
     this.wallMaterials = [...new Set(Array.from(walls.material))];
     let beta = 0;
@@ -42,17 +46,21 @@ export class CriticalStep {
     this.dampingFactor = Math.sqrt(1 + beta * beta) - beta;
     this.kTran = new Float64Array(discs.count);
     this.kShear = new Float64Array(discs.count);
+    this.kRoll = new Float64Array(discs.count);
     const m = table.count;
+    // A lone disc's k_rot = (K_s + K_s (Rbar/R)^2) R^2 with rolling resistance: Rbar = R/2 (like disc), R (wall).
+    const likeFactor = flags.rolling ? 1.25 : 1;
+    const wallFactor = flags.rolling ? 2 : 1;
     this.loneTran = new Float64Array(m);
     this.loneShear = new Float64Array(m);
     for (let a = 0; a < m; a++) {
       const partners = [a, ...Array.from(walls.material)];
-      for (const b of partners) {
+      partners.forEach((b, k) => {
         const kn = table.pairNormalStiffness[a * m + b];
         const ks = shear ? table.pairShearStiffness[a * m + b] : 0;
         this.loneTran[a] = Math.max(this.loneTran[a], kn + ks);
-        this.loneShear[a] = Math.max(this.loneShear[a], ks);
-      }
+        this.loneShear[a] = Math.max(this.loneShear[a], ks * (k === 0 ? likeFactor : wallFactor));
+      });
     }
   }
 
@@ -77,8 +85,11 @@ export class CriticalStep {
     const kn = table.pairNormalStiffness;
     const ks = table.pairShearStiffness;
     const material = discs.material;
+    const { kRoll, rolling } = this;
+    const radius = discs.radius;
     kTran.fill(0);
     kShear.fill(0);
+    kRoll.fill(0);
     const n = discs.count;
     for (let i = 0; i < n; i++) {
       const row = material[i] * m;
@@ -91,6 +102,11 @@ export class CriticalStep {
         kTran[j] += kn[p] + s;
         kShear[i] += s;
         kShear[j] += s;
+        if (rolling) {
+          const rbar = (radius[i] * radius[j]) / (radius[i] + radius[j]);
+          kRoll[i] += s * rbar * rbar;
+          kRoll[j] += s * rbar * rbar;
+        }
       }
       for (let k = wallPairs.rowStart[i], e = wallPairs.rowStart[i + 1]; k < e; k++) {
         if (wallPairs.active[k] === 0) continue;
@@ -98,6 +114,7 @@ export class CriticalStep {
         const s = shear ? ks[p] : 0;
         kTran[i] += kn[p] + s;
         kShear[i] += s;
+        if (rolling) kRoll[i] += s * radius[i] * radius[i];
       }
     }
     let dt = Infinity;
@@ -112,8 +129,9 @@ export class CriticalStep {
       const r = discs.radius[i];
       const t = Math.sqrt(discs.mass[i] / tran);
       if (t < dt) dt = t;
-      if (rot > 0) {
-        const tr = Math.sqrt(discs.inertia[i] / (rot * r * r));
+      const rotational = rot * r * r + (kTran[i] === 0 ? 0 : kRoll[i]);
+      if (rotational > 0) {
+        const tr = Math.sqrt(discs.inertia[i] / rotational);
         if (tr < dt) dt = tr;
       }
     }
@@ -123,11 +141,12 @@ export class CriticalStep {
   /** The same for the Hertz law: K_t + K_s at each contact's overlap, at least 1 % of the smaller radius; a lone
    *  disc counts one contact at 1 % of its radius. */
   private estimateHertz(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState): number {
-    const { kTran, kShear, table, hertzOut } = this;
+    const { kTran, kShear, kRoll, rolling, table, hertzOut } = this;
     const m = table.count;
     const { material, radius } = discs;
     kTran.fill(0);
     kShear.fill(0);
+    kRoll.fill(0);
     const n = discs.count;
     for (let i = 0; i < n; i++) {
       const row = material[i] * m;
@@ -142,6 +161,11 @@ export class CriticalStep {
         kTran[j] += hertzOut[0] + hertzOut[1];
         kShear[i] += hertzOut[1];
         kShear[j] += hertzOut[1];
+        if (rolling) {
+          const rbar = (radius[i] * radius[j]) / (radius[i] + radius[j]);
+          kRoll[i] += hertzOut[1] * rbar * rbar;
+          kRoll[j] += hertzOut[1] * rbar * rbar;
+        }
       }
       for (let k = wallPairs.rowStart[i], e = wallPairs.rowStart[i + 1]; k < e; k++) {
         if (wallPairs.active[k] === 0) continue;
@@ -150,6 +174,7 @@ export class CriticalStep {
         this.hertzStiffness(row + walls.material[wallPairs.partner[k]], 2 * radius[i], delta > floor ? delta : floor);
         kTran[i] += hertzOut[0] + hertzOut[1];
         kShear[i] += hertzOut[1];
+        if (rolling) kRoll[i] += hertzOut[1] * radius[i] * radius[i];
       }
     }
     let dt = Infinity;
@@ -157,22 +182,23 @@ export class CriticalStep {
       if (discs.motion[i] !== MOTION_FREE) continue;
       const r = radius[i];
       let tran = kTran[i];
-      let rot = kShear[i];
+      let rot = kShear[i] * r * r + kRoll[i];
       if (tran === 0) {
-        // One contact at the reference overlap: the stiffest of a like disc (R* = R) and each wall (R* = 2 R).
+        // One contact at the reference overlap: the stiffest of a like disc (R* = R, Rbar = R/2) and each wall
+        // (R* = 2 R, Rbar = R); with rolling resistance k_rot = K_s R^2 + K_s Rbar^2.
         const a = material[i];
         const reference = HERTZ_REFERENCE_OVERLAP * r;
         this.hertzStiffness(a * m + a, r, reference);
         tran = hertzOut[0] + hertzOut[1];
-        rot = hertzOut[1];
+        rot = hertzOut[1] * r * r * (rolling ? 1.25 : 1);
         for (const w of this.wallMaterials) {
           this.hertzStiffness(a * m + w, 2 * r, reference);
           tran = Math.max(tran, hertzOut[0] + hertzOut[1]);
-          rot = Math.max(rot, hertzOut[1]);
+          rot = Math.max(rot, hertzOut[1] * r * r * (rolling ? 2 : 1));
         }
       }
       if (tran > 0) dt = Math.min(dt, Math.sqrt(discs.mass[i] / tran));
-      if (rot > 0) dt = Math.min(dt, Math.sqrt(discs.inertia[i] / (rot * r * r)));
+      if (rot > 0) dt = Math.min(dt, Math.sqrt(discs.inertia[i] / rot));
     }
     return dt * this.dampingFactor;
   }

@@ -3,7 +3,7 @@
  * (its `contactModel`) and the engine computes only those: `tangential: none` keeps no shear history and skips
  * the shear arithmetic, `damping: none` skips the dashpots, `localDamping: 0` skips local damping.
  */
-export type Role = 'normal' | 'tangential' | 'damping' | 'local';
+export type Role = 'normal' | 'tangential' | 'damping' | 'local' | 'rolling';
 
 export interface SubModel {
   role: Role;
@@ -49,6 +49,13 @@ export const SUB_MODELS: readonly SubModel[] = [
     equation: 'c = 2 beta sqrt(K m), beta = -ln e/sqrt(ln^2 e + pi^2)  (physics.md eq. 19-24)',
     parameters: [{ name: 'restitution', unit: '-', range: '(0, 1]' }],
     historySize: 0,
+  },
+  { role: 'rolling', name: 'none', kernel: '', equation: 'M_r = 0', parameters: [], historySize: 0 },
+  {
+    role: 'rolling', name: 'linear', kernel: 'src/engine/forces.ts (rolling block) with src/laws/tangential-coulomb.ts coulombCap',
+    equation: 'M_r = clip(M_r_old - K_s Rbar^2 (w_j - w_i) dt, +-mu_r Rbar F_el)  (PFC rrlinear; docs/model-decisions.md)',
+    parameters: [{ name: 'rollingFriction', unit: '-', range: '>= 0' }],
+    historySize: 1,
   },
   { role: 'local', name: 'none', kernel: '', equation: 'F_d = 0 (alpha = 0)', parameters: [], historySize: 0 },
   {

@@ -33,6 +33,7 @@ export const materialSchema = z.strictObject({
   shearStiffness: positive('N/m; per body, combined in series (linear law; required there)').optional(),
   friction: nonNegative('Coulomb coefficient mu (-); a contact takes the smaller of its two bodies'),
   restitution: z.number().gt(0).gte(MIN_POSITIVE).lte(1).default(1).describe('e in (0, 1]; a contact takes the smaller'),
+  rollingFriction: nonNegative('mu_r of the rolling resistance (-); a contact takes the smaller').default(0),
   shearModulus: positive('Pa; G of the Hertz-Mindlin law (required there)').optional(),
   poissonRatio: z.number().gte(0).lt(0.5).optional().describe('nu in [0, 0.5) of the Hertz-Mindlin law (required there)'),
 });
@@ -42,6 +43,7 @@ export const contactModelSchema = z.strictObject({
   tangential: z.enum(['none', 'coulomb']).default('none'),
   damping: z.enum(['none', 'viscous']).default('none'),
   localDamping: z.number().gte(0).lt(1).default(0).describe('alpha of local damping, [0, 1)'),
+  rolling: z.enum(['none', 'linear']).default('none').describe('rolling resistance (PFC rrlinear); needs tangential coulomb'),
 });
 
 const discSchema = z.strictObject({
@@ -128,7 +130,7 @@ export const sceneSchema = z
     thickness: positive('m, of the disc mass model').default(1),
     gravity: vec2.default([0, -9.81]).describe('m/s^2'),
     materials: z.record(name, materialSchema).refine((m) => Object.keys(m).length > 0, 'at least one material'),
-    contactModel: contactModelSchema.default({ normal: 'linear', tangential: 'none', damping: 'none', localDamping: 0 }),
+    contactModel: contactModelSchema.default({ normal: 'linear', tangential: 'none', damping: 'none', localDamping: 0, rolling: 'none' }),
     particles: z.array(particleGroupSchema).min(1).max(10_000),
     walls: z.array(wallSchema).max(MAX_WALLS).default([]),
     neighbor: z.strictObject({ skin: nonNegative('m, Verlet skin; 0 rebuilds every step').default(0) }).default({ skin: 0 }),
@@ -155,6 +157,9 @@ export const sceneSchema = z
   })
   .superRefine((scene, ctx) => {
     const known = new Set(Object.keys(scene.materials));
+    if (scene.contactModel.rolling === 'linear' && scene.contactModel.tangential !== 'coulomb') {
+      ctx.addIssue({ code: 'custom', path: ['contactModel', 'rolling'], message: 'rolling resistance needs tangential "coulomb" (its stiffness is K_s Rbar^2)' });
+    }
     // Each law needs its own material constants (and only those).
     const needs = scene.contactModel.normal === 'hertz' ? (['shearModulus', 'poissonRatio'] as const) : (['normalStiffness', 'shearStiffness'] as const);
     for (const [materialName, material] of Object.entries(scene.materials)) {
