@@ -16,7 +16,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from .laws import (effective_mass, hertz_coefficient, hertz_effective_radius, hertz_normal, hertz_wall_radius,
-                   mean, mindlin_shear_stiffness, series_stiffness)
+                   mean, mindlin_shear_stiffness, rolling_radius, rolling_wall_radius, series_stiffness)
 
 BRUTE_FORCE_LIMIT = 600  # discs; above this the cell grid finds the candidates
 
@@ -259,3 +259,18 @@ def sum_per_disc(count: int, contacts: Contacts, value_i: np.ndarray, value_j: n
     value = np.concatenate([np.stack([value_i[:p], value_j[:p]], axis=1).reshape(-1), value_i[p:]])
     # bincount returns int64 for empty input: force float64, or a lone disc's stiffness is truncated later.
     return np.bincount(index, weights=value, minlength=count)[:count].astype(np.float64)
+
+
+def rolling_parameters(scene, contacts: Contacts) -> tuple[np.ndarray, np.ndarray]:
+    """(mu_r, Rbar) per contact for the rolling resistance: mu_r the smaller of the two bodies' rollingFriction (a
+    wall's material gives its own), Rbar = R_i R_j/(R_i + R_j) for disc pairs, R_i against a wall."""
+    p = contacts.pair_count
+    materials = scene.materials
+    mu_r = materials.rolling_friction
+    if mu_r is None:
+        mu_r = np.zeros(len(materials.names))
+    material_i = scene.disc_material[contacts.i]
+    material_j = np.concatenate([scene.disc_material[contacts.j[:p]], scene.wall_material[contacts.w[p:]]])
+    r_i = scene.radius[contacts.i]
+    rbar = np.concatenate([rolling_radius(r_i[:p], scene.radius[contacts.j[:p]]), rolling_wall_radius(r_i[p:])])
+    return np.minimum(mu_r[material_i], mu_r[material_j]), rbar

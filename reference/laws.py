@@ -121,3 +121,34 @@ def tangential_none(count):
     """No shear force and no history: `tangential: "none"`. Same outputs as `tangential_coulomb`."""
     zeros = np.zeros(count)
     return zeros, zeros.copy(), np.zeros(count, dtype=bool), zeros.copy()
+
+
+# ---- Rolling resistance (`contactModel.rolling: "linear"`, PFC's rrlinear; docs/model-decisions.md "Rolling
+# resistance"). A moment M_r (N m) per contact: it acts +M_r on body j and -M_r on body i.
+
+def rolling_radius(r_i, r_j):
+    """Rbar = R_i R_j / (R_i + R_j) of two discs (m); against a wall use `rolling_wall_radius`."""
+    return r_i * r_j / (r_i + r_j)
+
+
+def rolling_wall_radius(r_i):
+    """Rbar = R_i of a disc against a wall (the limit R_j -> infinity of the pair formula)."""
+    return r_i + 0.0
+
+
+def rolling_stiffness(ks, rbar):
+    """k_r = K_s Rbar^2 (N m / rad), K_s the contact's shear stiffness this step (series value or Mindlin's)."""
+    return ks * rbar * rbar
+
+
+def rolling_resistance(kr, cap, dtheta, moment_old):
+    """Incremental rolling moment with a cap, no dashpot.
+
+    trial M* = M_old - k_r dtheta, dtheta = (w_j - w_i) dt; cap = mu_r Rbar F_el (F_el the elastic normal force);
+    |M*| > cap: M = sign(M*) cap (rolling slip), else M = M*.
+    Returns (stored M, slipping mask, trial M*), per contact, N m.
+    """
+    trial = moment_old - kr * dtheta
+    slipping = np.abs(trial) > cap
+    moment = np.where(slipping, np.sign(trial) * cap, trial)
+    return moment, slipping, trial

@@ -8,6 +8,7 @@ Energies are J per unit of the disc model (per metre of thickness t for `disc`),
 Work accumulated per step and contact (v_n, v_s at t - dt/2, forces as applied):
   dashpot       D_dash += ((F_el - F_n) v_n + (F_s - F_s_applied) v_s) dt   (F_el = K_n delta, or A delta^(3/2))
   slip          D_slip += |F_s| |F_s* - F_s| / K_s   while sliding
+                (+ |M_r| |M_r* - M_r| / k_r while the rolling moment slips; and the strain gains M_r^2/(2 k_r))
   local damping D_local += -sum (F_d . vbar + M_d wbar) dt
   boundary work W_b += sum over contacts with a wall or driven disc (-force on that body) . (its velocity at x_c) dt
 residual = (E_k + E_g + E_s) - (same at step 0) - W_b + D_dash + D_slip + D_local; the accumulators hold the work
@@ -73,10 +74,12 @@ def gravitational_energy(scene: Scene, position: np.ndarray) -> float:
     return float(-np.sum(scene.mass[free] * (g[0] * x[:, 0] + g[1] * x[:, 1])))
 
 
-def strain_energy(scene: Scene, kn, ks, overlap, shear, elastic=None) -> float:
+def strain_energy(scene: Scene, kn, ks, overlap, shear, elastic=None, rolling_moment=None,
+                  rolling_stiffness=None) -> float:
     """Per contact: linear K_n delta^2/2; Hertz-Mindlin 2/5 F_el delta (the integral of A delta^(3/2)); plus
-    F_s^2/(2 K_s) with coulomb (0 where K_s = 0, a Hertz contact at zero overlap). `elastic` (F_el) is needed
-    for Hertz only."""
+    F_s^2/(2 K_s) with coulomb (0 where K_s = 0, a Hertz contact at zero overlap); plus M_r^2/(2 k_r) with rolling
+    resistance (0 where k_r = 0). `elastic` (F_el) is needed for Hertz only; the rolling arguments only with
+    rolling "linear"."""
     if scene.normal == "hertz":
         energy = 2.0 / 5.0 * elastic * overlap
     else:
@@ -84,6 +87,10 @@ def strain_energy(scene: Scene, kn, ks, overlap, shear, elastic=None) -> float:
     if scene.tangential == "coulomb":
         stiff = ks > 0
         energy = energy + np.where(stiff, shear * shear / (2.0 * np.where(stiff, ks, 1.0)), 0.0)
+    if rolling_moment is not None:
+        stiff = rolling_stiffness > 0
+        energy = energy + np.where(stiff, rolling_moment * rolling_moment
+                                   / (2.0 * np.where(stiff, rolling_stiffness, 1.0)), 0.0)
     return float(np.sum(energy))
 
 

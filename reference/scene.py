@@ -166,7 +166,7 @@ MATERIAL_REQUIRED = {
     "hertz": ("density", "shearModulus", "poissonRatio", "friction"),
 }
 MATERIAL_KEYS = ("density", "normalStiffness", "shearStiffness", "friction", "restitution", "shearModulus",
-                 "poissonRatio")
+                 "poissonRatio", "rollingFriction")
 GENERATED_VELOCITY = ("vx", "vy", "spin")
 
 
@@ -181,6 +181,7 @@ def _material(value, path: str, normal: str) -> dict:
             out[key] = _number(value[key], _join(path, key), gt=0)
     out["friction"] = _number(value["friction"], _join(path, "friction"), ge=0)
     out["restitution"] = _restitution(value.get("restitution", 1), _join(path, "restitution"))
+    out["rollingFriction"] = _number(value.get("rollingFriction", 0), _join(path, "rollingFriction"), ge=0)
     if "shearModulus" in value:
         out["shearModulus"] = _number(value["shearModulus"], _join(path, "shearModulus"), gt=0)
     if "poissonRatio" in value:
@@ -206,16 +207,21 @@ def _material_ref(value, path: str, materials: dict) -> str:
 
 
 def _contact_model(value, path: str) -> dict:
-    _object(value, path, (), ("normal", "tangential", "damping", "localDamping"))
+    _object(value, path, (), ("normal", "tangential", "damping", "localDamping", "rolling"))
     local = _number(value.get("localDamping", 0), _join(path, "localDamping"))
     if not (0 <= local < 1):
         _fail(_join(path, "localDamping"), "must be in [0, 1)")
-    return {
+    out = {
         "normal": _choice(value.get("normal", "linear"), _join(path, "normal"), ("linear", "hertz")),
         "tangential": _choice(value.get("tangential", "none"), _join(path, "tangential"), ("none", "coulomb")),
         "damping": _choice(value.get("damping", "none"), _join(path, "damping"), ("none", "viscous")),
         "localDamping": local,
+        "rolling": _choice(value.get("rolling", "none"), _join(path, "rolling"), ("none", "linear")),
     }
+    # rolling resistance takes its stiffness from the shear spring (docs/model-decisions.md "Rolling resistance")
+    if out["rolling"] == "linear" and out["tangential"] != "coulomb":
+        _fail(_join(path, "rolling"), '"linear" needs tangential: "coulomb" (its stiffness is K_s Rbar^2)')
+    return out
 
 
 def _group_velocity(group: dict, path: str) -> dict:
@@ -511,6 +517,7 @@ def build_scene(spec: dict) -> Scene:
         restitution=np.array([table[n]["restitution"] for n in names], dtype=np.float64),
         shear_modulus=np.array([table[n].get("shearModulus", np.nan) for n in names], dtype=np.float64),
         poisson_ratio=np.array([table[n].get("poissonRatio", np.nan) for n in names], dtype=np.float64),
+        rolling_friction=np.array([table[n].get("rollingFriction", 0.0) for n in names], dtype=np.float64),
     )
     discs = _disc_list(spec, material_id)
     radius = np.array(discs["radius"], dtype=np.float64)
@@ -536,6 +543,7 @@ def build_scene(spec: dict) -> Scene:
         name=spec["name"], description=spec["description"], mass_model=spec["massModel"],
         thickness=spec["thickness"], gravity=np.array(spec["gravity"], dtype=np.float64), materials=materials,
         normal=cm["normal"], tangential=cm["tangential"], damping=cm["damping"], local_damping=cm["localDamping"],
+        rolling=cm["rolling"],
         skin=spec["neighbor"]["skin"],
         radius=radius, mass=mass, inertia=inertia,
         inv_mass=np.where(driven, 0.0, 1.0 / mass), inv_inertia=np.where(driven, 0.0, 1.0 / inertia),

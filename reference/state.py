@@ -25,6 +25,7 @@ class Materials:
     restitution: np.ndarray  # e in (0, 1]
     shear_modulus: np.ndarray  # G, Pa, > 0; Hertz-Mindlin; NaN if absent
     poisson_ratio: np.ndarray  # nu in [0, 0.5); Hertz-Mindlin; NaN if absent
+    rolling_friction: np.ndarray | None = None  # mu_r >= 0 (rolling resistance; default 0); None: all 0
 
 
 @dataclass(frozen=True)
@@ -116,6 +117,7 @@ class Scene:
     warnings: tuple[str, ...] = ()
     guards: GuardSettings = GuardSettings()
     removed: np.ndarray | None = None  # (N,) bool, set only on a step's effective scene: discs out of the run
+    rolling: str = "none"  # "none" | "linear" (rolling resistance, PFC's rrlinear; needs tangential "coulomb")
 
     @property
     def particle_count(self) -> int:
@@ -132,7 +134,7 @@ class Scene:
 
 @dataclass(frozen=True)
 class ContactHistory:
-    """Stored elastic shear force of the contacts of the last step, keyed by ordered pair.
+    """Stored elastic shear force (and rolling moment) of the contacts of the last step, keyed by ordered pair.
 
     Disc-disc contacts by (i, j), i < j; disc-wall contacts by (disc, wall); both sorted lexicographically.
     With `tangential: "none"` the arrays stay empty (no history exists).
@@ -144,6 +146,9 @@ class ContactHistory:
     wall_i: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     wall_w: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     wall_shear: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    # stored rolling moment M_r (N m) of the same contacts, with `rolling: "linear"` (else empty)
+    pair_rolling: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    wall_rolling: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 @dataclass(frozen=True)

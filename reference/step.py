@@ -14,9 +14,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .contacts import Contacts, find_contacts, sum_per_disc
+from .contacts import Contacts, find_contacts, rolling_parameters, sum_per_disc
 from .laws import (damping_ratio_from_restitution, dashpot_coefficient, normal_force, normal_linear,
-                   tangential_coulomb, tangential_coulomb_capped, tangential_none)
+                   rolling_resistance, rolling_stiffness, tangential_coulomb, tangential_coulomb_capped,
+                   tangential_none)
 from .ledger import (Ledger, StepWork, book_work, gravitational_energy, kinetic_energy, strain_energy,
                      take_ledger, unbalanced_ratio)
 from .state import SimulationError, ContactHistory, LedgerTotals, Scene, State
@@ -38,6 +39,13 @@ class ContactForces:
     shear_applied: np.ndarray  # F_s - c_s v_s sticking, F_s sliding
     sliding: np.ndarray  # bool
     force: np.ndarray  # (C, 2) force on body j: F_n n + F_s_applied t
+    # rolling resistance (rolling "linear"; None otherwise): +M_r on body j, -M_r on body i
+    spin_i: np.ndarray | None = None  # w_i, rad/s
+    spin_j: np.ndarray | None = None  # w_j (a wall's spin)
+    rolling_stiffness: np.ndarray | None = None  # k_r = K_s Rbar^2, N m/rad
+    rolling_moment: np.ndarray | None = None  # stored M_r, N m
+    rolling_trial: np.ndarray | None = None  # M_r*
+    rolling_slipping: np.ndarray | None = None  # bool
 
 
 @dataclass(frozen=True)
@@ -145,9 +153,26 @@ def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool
         shear, applied, sliding, trial = tangential_none(contacts.count)
 
     force = fn[:, None] * normal + applied[:, None] * tangent
+    rolling = {}
+    if scene.rolling == "linear":  # docs/model-decisions.md "Rolling resistance"; needs coulomb (history exists)
+        history = state.history
+        old_moment = np.concatenate([
+            previous_shear(history.pair_i, history.pair_j, history.pair_rolling, i[:p], j_disc,
+                           max(scene.particle_count, 1)),
+            previous_shear(history.wall_i, history.wall_w, history.wall_rolling, i[p:], wall,
+                           max(scene.wall_count, 1)),
+        ])
+        mu_r, rbar = rolling_parameters(scene, contacts)
+        kr = rolling_stiffness(contacts.ks, rbar)
+        spin_i = spin[i]
+        spin_j = np.concatenate([spin[j_disc], scene.wall_spin[wall]])
+        moment, slipping, moment_trial = rolling_resistance(kr, mu_r * rbar * contacts.elastic,
+                                                            (spin_j - spin_i) * state.dt, old_moment)
+        rolling = dict(spin_i=spin_i, spin_j=spin_j, rolling_stiffness=kr, rolling_moment=moment,
+                       rolling_trial=moment_trial, rolling_slipping=slipping)
     return ContactForces(contacts=contacts, velocity_i=velocity_i, velocity_j=velocity_j, normal_velocity=vn,
                          shear_velocity=vs, normal_force=fn, shear=shear, shear_trial=trial,
-                         shear_applied=applied, sliding=sliding, force=force)
+                         shear_applied=applied, sliding=sliding, force=force, **rolling)
 
 
 def sum_loads(scene: Scene, state: State, forces: ContactForces) -> Loads:
@@ -161,7 +186,11 @@ def sum_loads(scene: Scene, state: State, forces: ContactForces) -> Loads:
     arm_j = contacts.point - state.position[j_disc]
     force = np.stack([sum_per_disc(count, contacts, -f[:, 0], f[:, 0]),
                       sum_per_disc(count, contacts, -f[:, 1], f[:, 1])], axis=1)
-    moment = sum_per_disc(count, contacts, cross(arm_i, -f), cross(arm_j, f))
+    torque_i, torque_j = cross(arm_i, -f), cross(arm_j, f)
+    if forces.rolling_moment is not None:  # the rolling moment: -M_r on i, +M_r on j (per contact, then summed)
+        torque_i = torque_i - forces.rolling_moment
+        torque_j = torque_j + forces.rolling_moment
+    moment = sum_per_disc(count, contacts, torque_i, torque_j)
     walls = scene.wall_count
     wall = contacts.w[p:]
     wall_force = np.stack([np.bincount(wall, weights=f[p:, 0], minlength=walls)[:walls],
@@ -229,7 +258,15 @@ def step_work(scene: Scene, forces: ContactForces, damping_force, damping_moment
     with np.errstate(divide="ignore", invalid="ignore"):
         slip_each = np.abs(forces.shear) * np.abs(forces.shear_trial - forces.shear) / contacts.ks
     # K_s = 0 (a Hertz contact at zero overlap) caps F_s at 0: no slip energy is stored or lost there
-    slip = np.sum(np.where(forces.sliding & (contacts.ks > 0), slip_each, 0.0))
+    slip_each = np.where(forces.sliding & (contacts.ks > 0), slip_each, 0.0)
+    rolling = forces.rolling_moment is not None
+    if rolling:  # rolling slip |M_r| |M_r* - M_r| / k_r (0 where k_r = 0)
+        kr = forces.rolling_stiffness
+        stiff = kr > 0
+        rolling_slip = (np.abs(forces.rolling_moment) * np.abs(forces.rolling_trial - forces.rolling_moment)
+                        / np.where(stiff, kr, 1.0))
+        slip_each = slip_each + np.where(forces.rolling_slipping & stiff, rolling_slip, 0.0)
+    slip = np.sum(slip_each)
     free = scene.free
     local = -np.sum((damping_force[free, 0] * mean_velocity[free, 0] + damping_force[free, 1]
                      * mean_velocity[free, 1] + damping_moment[free] * mean_spin[free]) * dt)
@@ -241,6 +278,9 @@ def step_work(scene: Scene, forces: ContactForces, damping_force, damping_moment
     j_driven = np.concatenate([driven[contacts.j[:p]], np.ones(contacts.count - p, dtype=bool)])
     dot_i = f[:, 0] * forces.velocity_i[:, 0] + f[:, 1] * forces.velocity_i[:, 1]  # (-(-f)) . v_i
     dot_j = -(f[:, 0] * forces.velocity_j[:, 0] + f[:, 1] * forces.velocity_j[:, 1])  # (-f) . v_j
+    if rolling:  # the moment on a driven body (-M_r on i, +M_r on j or the wall) times its spin
+        dot_i = dot_i + forces.rolling_moment * forces.spin_i  # (-(-M_r)) w_i
+        dot_j = dot_j - forces.rolling_moment * forces.spin_j  # (-M_r) w_j
     boundary = np.sum(np.where(i_driven, dot_i * dt, 0.0) + np.where(j_driven, dot_j * dt, 0.0))
     return StepWork(dashpot=float(dashpot), slip=float(slip), local_damping=float(local),
                     boundary_work=float(boundary))
@@ -252,8 +292,11 @@ def new_history(scene: Scene, forces: ContactForces) -> ContactHistory:
         return ContactHistory()
     contacts = forces.contacts
     p = contacts.pair_count
+    rolling = {}
+    if forces.rolling_moment is not None:
+        rolling = dict(pair_rolling=forces.rolling_moment[:p], wall_rolling=forces.rolling_moment[p:])
     return ContactHistory(pair_i=contacts.i[:p], pair_j=contacts.j[:p], pair_shear=forces.shear[:p],
-                          wall_i=contacts.i[p:], wall_w=contacts.w[p:], wall_shear=forces.shear[p:])
+                          wall_i=contacts.i[p:], wall_w=contacts.w[p:], wall_shear=forces.shear[p:], **rolling)
 
 
 def check_guards(scene: Scene, state: State, contacts: Contacts, loads: Loads) -> None:
@@ -356,7 +399,8 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
         scene, state.ledger,
         kinetic_energy(scene, mean_velocity, mean_spin),
         gravitational_energy(scene, state.position),
-        strain_energy(scene, contacts.kn, contacts.ks, contacts.overlap, forces.shear, contacts.elastic),
+        strain_energy(scene, contacts.kn, contacts.ks, contacts.overlap, forces.shear, contacts.elastic,
+                      forces.rolling_moment, forces.rolling_stiffness),
     )
     totals = book_work(totals, step_work(scene, forces, damping_force, damping_moment, mean_velocity,
                                          mean_spin, dt))

@@ -1,7 +1,8 @@
 """Critical time step (physics.md eq. 65; docs/model-decisions.md, "Critical time step").
 
 For each free disc p: k_tran = sum over its contacts (K_n + K_s), k_rot = sum over its contacts K_s R_p^2
-(K_s = 0 with tangential "none"). A free disc with no contact counts one contact: the largest (K_n + K_s) and,
+(K_s = 0 with tangential "none"), plus k_r = K_s Rbar^2 per contact with rolling resistance (rolling "linear";
+a lone disc's one contact then takes the largest K_s R_p^2 + k_r, Rbar = R_p/2 for a like disc, R_p for a wall). A free disc with no contact counts one contact: the largest (K_n + K_s) and,
 separately, the largest K_s R_p^2 among a contact with a like disc (its own material) and a contact with each
 wall's material. dt_crit = min over free discs of min(sqrt(m/k_tran), sqrt(I/k_rot)), a term with zero
 stiffness left out; +inf without a free disc. With viscous damping the result is multiplied by
@@ -17,9 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .contacts import Contacts, sum_per_disc
+from .contacts import Contacts, rolling_parameters, sum_per_disc
 from .laws import (damping_ratio_from_restitution, hertz_coefficient, hertz_effective_radius, hertz_normal,
-                   hertz_wall_radius, mean, mindlin_shear_stiffness, series_stiffness)
+                   hertz_wall_radius, mean, mindlin_shear_stiffness, rolling_stiffness, series_stiffness)
 from .state import Scene
 
 
@@ -37,20 +38,27 @@ def critical_time_step(scene: Scene, contacts: Contacts) -> float:
         contact_kt, contact_ks = contacts.kn, contacts.ks
     translational = contact_kt + contact_ks
     k_tran = sum_per_disc(count, contacts, translational, translational)
-    k_rot = sum_per_disc(count, contacts, contact_ks * radius_sq[contacts.i], contact_ks * radius_sq[j_disc])
+    rot_i, rot_j = contact_ks * radius_sq[contacts.i], contact_ks * radius_sq[j_disc]
+    rolling = scene.rolling == "linear"
+    if rolling:  # each contact's rolling stiffness k_r = K_s Rbar^2 joins k_rot of each of its discs
+        _, rbar = rolling_parameters(scene, contacts)
+        kr = rolling_stiffness(contact_ks, rbar)
+        rot_i, rot_j = rot_i + kr, rot_j + kr
+    k_rot = sum_per_disc(count, contacts, rot_i, rot_j)
     ones = np.ones(contacts.count)
     contact_count = sum_per_disc(count, contacts, ones, ones)
 
     lonely = free & (contact_count == 0)
     if lonely.any():
         if scene.normal == "hertz":
-            best_tran, best_shear = _lone_hertz_stiffness(scene, lonely)
+            best_tran, best_shear, best_rot = _lone_hertz_stiffness(scene, lonely)
         else:
-            best_tran, best_shear = _lone_linear_stiffness(scene, lonely)
+            best_tran, best_shear, best_rot = _lone_linear_stiffness(scene, lonely)
         k_tran = k_tran.copy()
         k_rot = k_rot.copy()
         k_tran[lonely] = best_tran
-        k_rot[lonely] = best_shear * radius_sq[lonely]
+        # rolling "none": the largest K_s R_p^2; rolling "linear": the largest K_s R_p^2 + k_r
+        k_rot[lonely] = best_rot if rolling else best_shear * radius_sq[lonely]
 
     mass, inertia = scene.mass[free], scene.inertia[free]
     k_tran, k_rot = k_tran[free], k_rot[free]
@@ -80,22 +88,31 @@ def _hertz_contact_stiffness(scene: Scene, contacts: Contacts) -> tuple[np.ndarr
     return hertz_reference_stiffness(g, nu, radius_eff, delta, scene.tangential == "coulomb")
 
 
-def _lone_linear_stiffness(scene: Scene, lonely: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Largest K_n + K_s and largest K_s of the lonely discs' possible contacts (linear law)."""
+def _lone_rotational(ks, radius, rbar):
+    """K_s R_p^2 + k_r, k_r = K_s Rbar^2: a lone disc's one contact in k_rot with rolling resistance."""
+    return ks * radius * radius + rolling_stiffness(ks, rbar)
+
+
+def _lone_linear_stiffness(scene: Scene, lonely: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Largest K_n + K_s, largest K_s and largest K_s R_p^2 + k_r (rolling: like disc Rbar = R_p/2, wall
+    Rbar = R_p) of the lonely discs' possible contacts (linear law)."""
     materials = scene.materials
     material = scene.disc_material[lonely]
+    radius = scene.radius[lonely]
     kn_own = materials.normal_stiffness[material]
     ks_own = materials.shear_stiffness[material]
     coulomb = scene.tangential == "coulomb"
     best_shear = series_stiffness(ks_own, ks_own) if coulomb else np.zeros(material.size)
     best_tran = series_stiffness(kn_own, kn_own) + best_shear
+    best_rot = _lone_rotational(best_shear, radius, radius / 2.0)
     for wall_material in np.unique(scene.wall_material):
         kn_wall = series_stiffness(kn_own, materials.normal_stiffness[wall_material])
         ks_wall = (series_stiffness(ks_own, materials.shear_stiffness[wall_material]) if coulomb
                    else np.zeros(material.size))
         best_tran = np.maximum(best_tran, kn_wall + ks_wall)
         best_shear = np.maximum(best_shear, ks_wall)
-    return best_tran, best_shear
+        best_rot = np.maximum(best_rot, _lone_rotational(ks_wall, radius, radius))
+    return best_tran, best_shear, best_rot
 
 
 def hertz_reference_stiffness(shear_modulus, poisson, radius_eff, delta, coulomb: bool):
@@ -105,8 +122,9 @@ def hertz_reference_stiffness(shear_modulus, poisson, radius_eff, delta, coulomb
     return tangent, shear
 
 
-def _lone_hertz_stiffness(scene: Scene, lonely: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Largest K_t + K_s and largest K_s of the lonely discs' possible contacts at delta_ref = 0.01 R_p (Hertz)."""
+def _lone_hertz_stiffness(scene: Scene, lonely: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Largest K_t + K_s, largest K_s and largest K_s R_p^2 + k_r (like disc Rbar = R_p/2, wall Rbar = R_p) of the
+    lonely discs' possible contacts at delta_ref = 0.01 R_p (Hertz)."""
     materials = scene.materials
     material = scene.disc_material[lonely]
     radius = scene.radius[lonely]
@@ -116,13 +134,15 @@ def _lone_hertz_stiffness(scene: Scene, lonely: np.ndarray) -> tuple[np.ndarray,
     # a like disc: R* = 2 R R / (R + R) = R_p, its own G and nu
     kt, ks = hertz_reference_stiffness(g_own, nu_own, radius, delta, coulomb)
     best_tran, best_shear = kt + ks, ks
+    best_rot = _lone_rotational(ks, radius, radius / 2.0)
     for wall_material in np.unique(scene.wall_material):
         kt, ks = hertz_reference_stiffness(mean(g_own, materials.shear_modulus[wall_material]),
                                            mean(nu_own, materials.poisson_ratio[wall_material]),
                                            2.0 * radius, delta, coulomb)
         best_tran = np.maximum(best_tran, kt + ks)
         best_shear = np.maximum(best_shear, ks)
-    return best_tran, best_shear
+        best_rot = np.maximum(best_rot, _lone_rotational(ks, radius, radius))
+    return best_tran, best_shear, best_rot
 
 
 def damping_factor(scene: Scene) -> float:

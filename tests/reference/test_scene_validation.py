@@ -32,7 +32,7 @@ BAD = [
     (with_([(("particles", 0, "vx"), 1)]), "particles[0].vx: unknown key"),  # list groups have no group vx
     (make_scene(particles=[dict(RANDOM, colour=1)]), "particles[0].colour: unknown key"),
     (make_scene(particles=[dict(HEX, seed=1)]), "particles[0].seed: unknown key"),
-    (make_scene(contactModel={"rolling": "none"}), "contactModel.rolling: unknown key"),
+    (make_scene(contactModel={"colour": "none"}), "contactModel.colour: unknown key"),  # (was "rolling", now a key)
     (make_scene(walls=[dict(WALL, mass=1)]), "walls[0].mass: unknown key"),
     (make_scene(neighbor={"skin": 0, "cell": 1}), "neighbor.cell: unknown key"),
     (make_scene(timeStep={"mode": "auto", "dt": 1e-6}), "timeStep.dt: unknown key"),
@@ -148,8 +148,9 @@ def test_defaults_are_applied():
     spec = validate_scene(make_scene(walls=[WALL], particles=[RANDOM]))
     assert spec["description"] == "" and spec["massModel"] == "disc" and spec["thickness"] == 1
     assert spec["contactModel"] == {"normal": "linear", "tangential": "none", "damping": "none",
-                                    "localDamping": 0}
+                                    "localDamping": 0, "rolling": "none"}
     assert spec["materials"]["glass"]["restitution"] == 1
+    assert spec["materials"]["glass"]["rollingFriction"] == 0
     assert spec["neighbor"] == {"skin": 0}
     assert spec["timeStep"] == {"mode": "auto", "fraction": 0.8, "every": 10}
     assert spec["run"] == {"steps": 1000}
