@@ -29,6 +29,7 @@ export const en = {
   scenePile: 'A pile forming under gravity',
   sceneHexLoad: 'Hexagonal packing under load',
   sceneSlope: 'Rolling and sliding down a slope',
+  sceneHeap: 'A heap that stands (rolling resistance)',
   sceneCradle: "Newton's cradle",
   sceneTwoDiscs: 'Two discs colliding',
 

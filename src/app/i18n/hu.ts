@@ -27,6 +27,7 @@ export const hu: Strings = {
   scenePile: 'Halom képződése a gravitáció hatására',
   sceneHexLoad: 'Hatszöges pakolás terhelés alatt',
   sceneSlope: 'Gördülés és csúszás a lejtőn',
+  sceneHeap: 'Megálló halom (gördülési ellenállás)',
   sceneCradle: 'Newton-inga',
   sceneTwoDiscs: 'Két korong ütközése',
 
