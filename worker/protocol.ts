@@ -34,6 +34,8 @@ export interface LiveParameters {
   localDamping: number;
   /** dt / dt_crit in auto mode; null for a fixed time step. */
   fraction: number | null;
+  /** The scene uses rolling resistance (so the materials' rollingFriction matters). */
+  rolling: boolean;
 }
 
 export interface ParameterChange {

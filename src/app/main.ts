@@ -420,6 +420,8 @@ interface Control extends ControlSpec {
 const SPECS: ControlSpec[] = [
   { id: 'friction', unit: '', read: (p, m) => p.materials[m]?.friction ?? null, change: (v, m) => ({ materials: { [m]: { friction: v } } }) },
   { id: 'restitution', unit: '', read: (p, m) => p.materials[m]?.restitution ?? null, change: (v, m) => ({ materials: { [m]: { restitution: v } } }) },
+  // Shown only where the scene has rolling resistance (model only what a scene needs).
+  { id: 'rolling', unit: '', read: (p, m) => (p.rolling ? p.materials[m]?.rollingFriction ?? null : null), change: (v, m) => ({ materials: { [m]: { rollingFriction: v } } }) },
   { id: 'kn', unit: 'N/m', log: true, read: (p, m) => p.materials[m]?.normalStiffness ?? null, change: (v, m) => ({ materials: { [m]: { normalStiffness: v } } }) },
   { id: 'ks', unit: 'N/m', log: true, read: (p, m) => p.materials[m]?.shearStiffness ?? null, change: (v, m) => ({ materials: { [m]: { shearStiffness: v } } }) },
   { id: 'damping', unit: '', read: (p) => p.localDamping, change: (v) => ({ localDamping: v }) },
@@ -443,6 +445,9 @@ function renderParameters(): void {
   for (const c of controls) {
     const v = c.read(parameters, material);
     c.input.disabled = v === null;
+    // A parameter the scene does not use is not shown (the Hertz law's stiffnesses, rolling friction without it).
+    const row = c.input.closest('label');
+    if (row) row.hidden = v === null && c.id !== 'fraction';
     if (v === null) { setText(c.output, '–'); continue; }
     c.input.value = String(c.fromValue(v));
     setText(c.output, `${num(v, 3)}${c.unit ? ` ${c.unit}` : ''}`);

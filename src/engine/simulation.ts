@@ -483,9 +483,10 @@ export class Simulation {
     if (this.scene.timeStep.mode === 'auto') this.dt = this.fraction * dtCritical;
   }
 
-  /** The current parameters (what setParameters changes). */
-  parameters(): { materials: Record<string, Material>; gravity: [number, number]; localDamping: number; fraction: number | null } {
+  /** The current parameters (what setParameters changes); `rolling` says whether rollingFriction is in use. */
+  parameters(): { materials: Record<string, Material>; gravity: [number, number]; localDamping: number; fraction: number | null; rolling: boolean } {
     return {
+      rolling: this.flags.rolling,
       materials: Object.fromEntries(this.materialNames.map((n, i) => [n, { ...this.materialList[i] }])),
       gravity: [this.gravityX, this.gravityY],
       localDamping: this.localDamping,

@@ -50,6 +50,7 @@ export const en = {
   restitution: 'Restitution e',
   normalStiffness: 'Normal stiffness k_n',
   shearStiffness: 'Shear stiffness k_s',
+  rollingFriction: 'Rolling friction μ_r',
   localDamping: 'Local damping α',
   gravityX: 'Gravity g_x',
   gravityY: 'Gravity g_y',

@@ -48,6 +48,7 @@ export const hu: Strings = {
   restitution: 'Ütközési tényező e',
   normalStiffness: 'Normális merevség k_n',
   shearStiffness: 'Nyírási merevség k_s',
+  rollingFriction: 'Gördülési súrlódás μ_r',
   localDamping: 'Lokális csillapítás α',
   gravityX: 'Gravitáció g_x',
   gravityY: 'Gravitáció g_y',
