@@ -66,115 +66,89 @@ export class CriticalStep {
 
   /**
    * Hertz-Mindlin stiffnesses (N/m) of a contact of effective radius rStar at overlap delta for material pair p:
-   * writes the tangent normal K_t and the shear K_s (0 without a shear law) into `hertzOut`.
+   * writes the tangent normal K_t and the shear K_s (0 without a shear law) into `out`.
    */
   private hertzStiffness(p: number, rStar: number, delta: number): void {
     const a = this.table.pairHertz[p] * Math.sqrt(2 * rStar);
     const root = Math.sqrt(delta);
-    this.hertzOut[0] = 1.5 * a * root;
-    this.hertzOut[1] = this.shear ? this.table.pairMindlin[p] * Math.cbrt(rStar * a * delta * root) : 0;
+    this.out[0] = 1.5 * a * root;
+    this.out[1] = this.shear ? this.table.pairMindlin[p] * Math.cbrt(rStar * a * delta * root) : 0;
   }
 
-  private readonly hertzOut = new Float64Array(2);
+  /** Scratch of the per-contact and lone-disc stiffnesses: [normal (K_n or K_t), K_s] or [k_tran, k_rot]. */
+  private readonly out = new Float64Array(2);
+
+  /**
+   * The stiffnesses a contact of material pair p counts with (into `out`): the linear law's K_n and K_s, or the
+   * Hertz law's K_t and K_s at max(delta, 1 % of the smaller radius), so a shallow contact never counts as none.
+   */
+  private contactStiffness(p: number, ri: number, rj: number, delta: number, wall: boolean): void {
+    if (this.hertz) {
+      const floor = HERTZ_REFERENCE_OVERLAP * (wall || ri < rj ? ri : rj);
+      this.hertzStiffness(p, wall ? 2 * ri : hertzRadius(ri, rj), delta > floor ? delta : floor);
+    } else {
+      this.out[0] = this.table.pairNormalStiffness[p];
+      this.out[1] = this.shear ? this.table.pairShearStiffness[p] : 0;
+    }
+  }
+
+  /** k_tran and k_rot (into `out`) of a free disc with no contact: the stiffest one it could form. */
+  private loneStiffness(a: number, r: number): void {
+    const m = this.table.count;
+    if (!this.hertz) {
+      this.out[0] = this.loneTran[a];
+      this.out[1] = this.loneShear[a] * r * r;
+      return;
+    }
+    // At the reference overlap: a like disc (R* = R, Rbar = R/2) and each wall (R* = 2 R, Rbar = R); with rolling
+    // resistance k_rot = K_s R^2 + K_s Rbar^2.
+    const reference = HERTZ_REFERENCE_OVERLAP * r;
+    this.hertzStiffness(a * m + a, r, reference);
+    let tran = this.out[0] + this.out[1];
+    let rot = this.out[1] * r * r * (this.rolling ? 1.25 : 1);
+    for (const w of this.wallMaterials) {
+      this.hertzStiffness(a * m + w, 2 * r, reference);
+      tran = Math.max(tran, this.out[0] + this.out[1]);
+      rot = Math.max(rot, this.out[1] * r * r * (this.rolling ? 2 : 1));
+    }
+    this.out[0] = tran;
+    this.out[1] = rot;
+  }
 
   /** dt_crit (s) from the pairs marked active; +Infinity when no disc is free. */
   estimate(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState): number {
-    if (this.hertz) return this.estimateHertz(discs, discPairs, wallPairs, walls);
-    const { kTran, kShear, table, shear } = this;
-    const m = table.count;
-    const kn = table.pairNormalStiffness;
-    const ks = table.pairShearStiffness;
-    const material = discs.material;
-    const { kRoll, rolling } = this;
-    const radius = discs.radius;
-    kTran.fill(0);
-    kShear.fill(0);
-    kRoll.fill(0);
-    const n = discs.count;
-    for (let i = 0; i < n; i++) {
-      const row = material[i] * m;
-      for (let k = discPairs.rowStart[i], e = discPairs.rowStart[i + 1]; k < e; k++) {
-        if (discPairs.active[k] === 0) continue;
-        const j = discPairs.partner[k];
-        const p = row + material[j];
-        const s = shear ? ks[p] : 0;
-        kTran[i] += kn[p] + s;
-        kTran[j] += kn[p] + s;
-        kShear[i] += s;
-        kShear[j] += s;
-        if (rolling) {
-          const rbar = (radius[i] * radius[j]) / (radius[i] + radius[j]);
-          kRoll[i] += s * rbar * rbar;
-          kRoll[j] += s * rbar * rbar;
-        }
-      }
-      for (let k = wallPairs.rowStart[i], e = wallPairs.rowStart[i + 1]; k < e; k++) {
-        if (wallPairs.active[k] === 0) continue;
-        const p = row + walls.material[wallPairs.partner[k]];
-        const s = shear ? ks[p] : 0;
-        kTran[i] += kn[p] + s;
-        kShear[i] += s;
-        if (rolling) kRoll[i] += s * radius[i] * radius[i];
-      }
-    }
-    let dt = Infinity;
-    for (let i = 0; i < n; i++) {
-      if (discs.motion[i] !== MOTION_FREE) continue;
-      let tran = kTran[i];
-      let rot = kShear[i];
-      if (tran === 0) {
-        tran = this.loneTran[material[i]];
-        rot = this.loneShear[material[i]];
-      }
-      const r = discs.radius[i];
-      const t = Math.sqrt(discs.mass[i] / tran);
-      if (t < dt) dt = t;
-      const rotational = rot * r * r + (kTran[i] === 0 ? 0 : kRoll[i]);
-      if (rotational > 0) {
-        const tr = Math.sqrt(discs.inertia[i] / rotational);
-        if (tr < dt) dt = tr;
-      }
-    }
-    return dt * this.dampingFactor;
-  }
-
-  /** The same for the Hertz law: K_t + K_s at each contact's overlap, at least 1 % of the smaller radius; a lone
-   *  disc counts one contact at 1 % of its radius. */
-  private estimateHertz(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState): number {
-    const { kTran, kShear, kRoll, rolling, table, hertzOut } = this;
+    const { kTran, kShear, kRoll, rolling, table, out } = this;
     const m = table.count;
     const { material, radius } = discs;
+    const overlap = discPairs.overlap, wallOverlap = wallPairs.overlap;
     kTran.fill(0);
     kShear.fill(0);
     kRoll.fill(0);
     const n = discs.count;
     for (let i = 0; i < n; i++) {
       const row = material[i] * m;
+      const ri = radius[i];
       for (let k = discPairs.rowStart[i], e = discPairs.rowStart[i + 1]; k < e; k++) {
         if (discPairs.active[k] === 0) continue;
         const j = discPairs.partner[k];
-        // At max(delta, 1 % of the smaller radius): a shallow contact never counts as no stiffness.
-        const floor = HERTZ_REFERENCE_OVERLAP * (radius[i] < radius[j] ? radius[i] : radius[j]);
-        const delta = discPairs.overlap[k];
-        this.hertzStiffness(row + material[j], hertzRadius(radius[i], radius[j]), delta > floor ? delta : floor);
-        kTran[i] += hertzOut[0] + hertzOut[1];
-        kTran[j] += hertzOut[0] + hertzOut[1];
-        kShear[i] += hertzOut[1];
-        kShear[j] += hertzOut[1];
+        const rj = radius[j];
+        this.contactStiffness(row + material[j], ri, rj, this.hertz ? overlap[k] : 0, false);
+        kTran[i] += out[0] + out[1];
+        kTran[j] += out[0] + out[1];
+        kShear[i] += out[1];
+        kShear[j] += out[1];
         if (rolling) {
-          const rbar = (radius[i] * radius[j]) / (radius[i] + radius[j]);
-          kRoll[i] += hertzOut[1] * rbar * rbar;
-          kRoll[j] += hertzOut[1] * rbar * rbar;
+          const rbar = (ri * rj) / (ri + rj);
+          kRoll[i] += out[1] * rbar * rbar;
+          kRoll[j] += out[1] * rbar * rbar;
         }
       }
       for (let k = wallPairs.rowStart[i], e = wallPairs.rowStart[i + 1]; k < e; k++) {
         if (wallPairs.active[k] === 0) continue;
-        const floor = HERTZ_REFERENCE_OVERLAP * radius[i];
-        const delta = wallPairs.overlap[k];
-        this.hertzStiffness(row + walls.material[wallPairs.partner[k]], 2 * radius[i], delta > floor ? delta : floor);
-        kTran[i] += hertzOut[0] + hertzOut[1];
-        kShear[i] += hertzOut[1];
-        if (rolling) kRoll[i] += hertzOut[1] * radius[i] * radius[i];
+        this.contactStiffness(row + walls.material[wallPairs.partner[k]], ri, ri, this.hertz ? wallOverlap[k] : 0, true);
+        kTran[i] += out[0] + out[1];
+        kShear[i] += out[1];
+        if (rolling) kRoll[i] += out[1] * ri * ri;
       }
     }
     let dt = Infinity;
@@ -184,18 +158,9 @@ export class CriticalStep {
       let tran = kTran[i];
       let rot = kShear[i] * r * r + kRoll[i];
       if (tran === 0) {
-        // One contact at the reference overlap: the stiffest of a like disc (R* = R, Rbar = R/2) and each wall
-        // (R* = 2 R, Rbar = R); with rolling resistance k_rot = K_s R^2 + K_s Rbar^2.
-        const a = material[i];
-        const reference = HERTZ_REFERENCE_OVERLAP * r;
-        this.hertzStiffness(a * m + a, r, reference);
-        tran = hertzOut[0] + hertzOut[1];
-        rot = hertzOut[1] * r * r * (rolling ? 1.25 : 1);
-        for (const w of this.wallMaterials) {
-          this.hertzStiffness(a * m + w, 2 * r, reference);
-          tran = Math.max(tran, hertzOut[0] + hertzOut[1]);
-          rot = Math.max(rot, hertzOut[1] * r * r * (rolling ? 2 : 1));
-        }
+        this.loneStiffness(material[i], r);
+        tran = out[0];
+        rot = out[1];
       }
       if (tran > 0) dt = Math.min(dt, Math.sqrt(discs.mass[i] / tran));
       if (rot > 0) dt = Math.min(dt, Math.sqrt(discs.inertia[i] / rot));
