@@ -376,6 +376,8 @@ export class Simulation {
     if (walls.count > 0) discWallForces(discs, walls, this.neighbors.wallPairs, this.materials, this.flags, dt, ledger, totals);
     this.lastContacts = totals.contacts;
     this.checkGuards();
+    // Servo walls take this step's velocity from the stress the discs put on them (it moves them at stage 6).
+    if (walls.hasServo) walls.updateServo(this.scene.thickness);
 
     // 3-4. Local damping and velocities to t + dt/2.
     if (keepOld) {
@@ -427,7 +429,7 @@ export class Simulation {
     integratePositions(discs, dt);
     this.time += dt;
     this.stepIndex++;
-    if (walls.moving) walls.moveTo(this.time);
+    if (walls.moving) walls.moveTo(this.time, dt);
 
     // 7. Next time step from this step's contacts.
     const ts = this.scene.timeStep;

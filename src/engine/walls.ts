@@ -28,6 +28,13 @@ export class WallState {
   private readonly pivot0X: Float64Array;
   private readonly pivot0Y: Float64Array;
   readonly moving: boolean;
+  /** Servo control (docs/model-decisions.md "Servo-controlled walls"): 1 for a servo wall, its target stress (Pa),
+   *  gain (m/s per Pa) and speed cap (m/s). A servo wall's geometry is integrated, not exact. */
+  readonly servo: Uint8Array;
+  readonly servoStress: Float64Array;
+  readonly servoGain: Float64Array;
+  readonly servoMaxSpeed: Float64Array;
+  readonly hasServo: boolean;
 
   constructor(walls: readonly Wall[], material: Int32Array) {
     const n = walls.length;
@@ -38,7 +45,12 @@ export class WallState {
     this.forceX = f(); this.forceY = f(); this.moment = f();
     this.start0X = f(); this.start0Y = f(); this.end0X = f(); this.end0Y = f(); this.pivot0X = f(); this.pivot0Y = f();
     this.material = Int32Array.from(material);
+    this.servo = new Uint8Array(n);
+    this.servoStress = f();
+    this.servoGain = f();
+    this.servoMaxSpeed = f();
     let moving = false;
+    let servo = false;
     walls.forEach((w, k) => {
       this.start0X[k] = w.from[0]; this.start0Y[k] = w.from[1];
       this.end0X[k] = w.to[0]; this.end0Y[k] = w.to[1];
@@ -46,9 +58,49 @@ export class WallState {
       this.pivot0Y[k] = w.pivot ? w.pivot[1] : (w.from[1] + w.to[1]) / 2;
       this.velX[k] = w.velocity[0]; this.velY[k] = w.velocity[1]; this.spin[k] = w.spin;
       if (w.velocity[0] !== 0 || w.velocity[1] !== 0 || w.spin !== 0) moving = true;
+      if (w.servo) {
+        this.servo[k] = 1;
+        this.servoStress[k] = w.servo.stress;
+        this.servoGain[k] = w.servo.gain;
+        this.servoMaxSpeed[k] = w.servo.maxSpeed;
+        moving = true;
+        servo = true;
+      }
     });
     this.moving = moving;
-    this.moveTo(0);
+    this.hasServo = servo;
+    this.placeAt(0);
+  }
+
+  /**
+   * Sets each servo wall's velocity from the stress the discs put on it this step (forceX/forceY):
+   * sigma = -(F . n)/(L t), v = clamp(G (s - sigma), +-v_max) n, n the wall's unit left normal, t the thickness.
+   */
+  updateServo(thickness: number): void {
+    for (let k = 0; k < this.count; k++) {
+      if (this.servo[k] === 0) continue;
+      const ex = this.endX[k] - this.startX[k], ey = this.endY[k] - this.startY[k];
+      const length = Math.hypot(ex, ey);
+      const nx = -ey / length, ny = ex / length;
+      const sigma = -(this.forceX[k] * nx + this.forceY[k] * ny) / (length * thickness);
+      let speed = this.servoGain[k] * (this.servoStress[k] - sigma);
+      const cap = this.servoMaxSpeed[k];
+      if (speed > cap) speed = cap; else if (speed < -cap) speed = -cap;
+      this.velX[k] = speed * nx;
+      this.velY[k] = speed * ny;
+    }
+  }
+
+  /** Moves every wall over one step to time t (s): the exact rigid motion, or dt of a servo wall's velocity. */
+  moveTo(time: number, dt: number): void {
+    if (!this.hasServo) { this.placeAt(time); return; }
+    for (let k = 0; k < this.count; k++) {
+      if (this.servo[k] === 0) { this.placeOne(k, time); continue; }
+      const dx = this.velX[k] * dt, dy = this.velY[k] * dt;
+      this.pivotX[k] += dx; this.pivotY[k] += dy;
+      this.startX[k] += dx; this.startY[k] += dy;
+      this.endX[k] += dx; this.endY[k] += dy;
+    }
   }
 
   /** Writes the current end points, stride 4 (x1, y1, x2, y2), into `out`. */
@@ -61,31 +113,33 @@ export class WallState {
     }
   }
 
-  /** Places every wall at its geometry at time t (s). */
-  moveTo(time: number): void {
-    for (let k = 0; k < this.count; k++) {
-      const px = this.pivot0X[k] + this.velX[k] * time;
-      const py = this.pivot0Y[k] + this.velY[k] * time;
-      this.pivotX[k] = px;
-      this.pivotY[k] = py;
-      const rotation = this.spin[k] * time;
-      if (rotation === 0) {
-        this.startX[k] = px + (this.start0X[k] - this.pivot0X[k]);
-        this.startY[k] = py + (this.start0Y[k] - this.pivot0Y[k]);
-        this.endX[k] = px + (this.end0X[k] - this.pivot0X[k]);
-        this.endY[k] = py + (this.end0Y[k] - this.pivot0Y[k]);
-      } else {
-        const c = Math.cos(rotation);
-        const s = Math.sin(rotation);
-        const sx = this.start0X[k] - this.pivot0X[k];
-        const sy = this.start0Y[k] - this.pivot0Y[k];
-        const ex = this.end0X[k] - this.pivot0X[k];
-        const ey = this.end0Y[k] - this.pivot0Y[k];
-        this.startX[k] = px + (c * sx - s * sy);
-        this.startY[k] = py + (s * sx + c * sy);
-        this.endX[k] = px + (c * ex - s * ey);
-        this.endY[k] = py + (s * ex + c * ey);
-      }
+  /** Places every wall at its exact geometry at time t (s). */
+  private placeAt(time: number): void {
+    for (let k = 0; k < this.count; k++) this.placeOne(k, time);
+  }
+
+  private placeOne(k: number, time: number): void {
+    const px = this.pivot0X[k] + this.velX[k] * time;
+    const py = this.pivot0Y[k] + this.velY[k] * time;
+    this.pivotX[k] = px;
+    this.pivotY[k] = py;
+    const rotation = this.spin[k] * time;
+    if (rotation === 0) {
+      this.startX[k] = px + (this.start0X[k] - this.pivot0X[k]);
+      this.startY[k] = py + (this.start0Y[k] - this.pivot0Y[k]);
+      this.endX[k] = px + (this.end0X[k] - this.pivot0X[k]);
+      this.endY[k] = py + (this.end0Y[k] - this.pivot0Y[k]);
+    } else {
+      const c = Math.cos(rotation);
+      const s = Math.sin(rotation);
+      const sx = this.start0X[k] - this.pivot0X[k];
+      const sy = this.start0Y[k] - this.pivot0Y[k];
+      const ex = this.end0X[k] - this.pivot0X[k];
+      const ey = this.end0Y[k] - this.pivot0Y[k];
+      this.startX[k] = px + (c * sx - s * sy);
+      this.startY[k] = py + (s * sx + c * sy);
+      this.endX[k] = px + (c * ex - s * ey);
+      this.endY[k] = py + (s * ex + c * ey);
     }
   }
 }

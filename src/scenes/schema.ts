@@ -101,6 +101,14 @@ export const wallSchema = z.strictObject({
   velocity: vec2.default([0, 0]).describe('m/s, of the pivot'),
   spin: finite().default(0).describe('rad/s about the pivot'),
   pivot: vec2.optional().describe('m; default the midpoint'),
+  servo: z
+    .strictObject({
+      stress: positive('Pa, the compressive stress to hold'),
+      gain: positive('m/s per Pa'),
+      maxSpeed: positive('m/s'),
+    })
+    .optional()
+    .describe('moves the wall along its left normal to hold the stress (docs/model-decisions.md)'),
 });
 
 const autoStep = z.strictObject({
@@ -204,6 +212,7 @@ export const sceneSchema = z
     }
     const seen = new Map<string, number>();
     scene.walls.forEach((wall, w) => {
+      if (wall.servo && wall.spin !== 0) ctx.addIssue({ code: 'custom', path: ['walls', w, 'spin'], message: 'a servo wall may not spin' });
       check(wall.material, ['walls', w, 'material']);
       // At least MIN_WALL_LENGTH long, so that its squared length is a normal float64 (no 0/0 in contacts).
       if (Math.hypot(wall.to[0] - wall.from[0], wall.to[1] - wall.from[1]) < MIN_WALL_LENGTH) {
