@@ -289,7 +289,7 @@ def _list_disc(value, path: str, materials: dict, group_material: str) -> dict:
 
 
 def _wall(value, path: str, materials: dict) -> dict:
-    _object(value, path, ("from", "to", "material"), ("velocity", "spin", "pivot"))
+    _object(value, path, ("from", "to", "material"), ("velocity", "spin", "pivot", "servo"))
     start = _numbers(value["from"], _join(path, "from"), 2)
     end = _numbers(value["to"], _join(path, "to"), 2)
     if start == end or math.hypot(end[0] - start[0], end[1] - start[1]) < MIN_WALL_LENGTH:
@@ -304,6 +304,13 @@ def _wall(value, path: str, materials: dict) -> dict:
         wall["pivot"] = _numbers(value["pivot"], _join(path, "pivot"), 2)
     else:
         wall["pivot"] = [(start[0] + end[0]) / 2.0, (start[1] + end[1]) / 2.0]
+    if "servo" in value:  # docs/model-decisions.md "Servo-controlled walls"
+        servo_path = _join(path, "servo")
+        servo = _object(value["servo"], servo_path, ("stress", "gain", "maxSpeed"), ())
+        wall["servo"] = {key: _number(servo[key], _join(servo_path, key), gt=0)
+                         for key in ("stress", "gain", "maxSpeed")}
+        if wall["spin"] != 0:
+            _fail(_join(path, "spin"), "a servo wall may not spin (spin must be 0)")
     return wall
 
 
@@ -535,6 +542,15 @@ def build_scene(spec: dict) -> Scene:
     def wall_array(key):
         return np.array([w[key] for w in walls], dtype=np.float64).reshape(len(walls), 2)
 
+    servo = np.array([("servo" in w) for w in walls], dtype=bool)
+
+    def servo_array(key):
+        return np.array([w["servo"][key] if "servo" in w else 0.0 for w in walls], dtype=np.float64)
+
+    servo_fields = {}
+    if servo.any():
+        servo_fields = dict(wall_servo=servo, wall_servo_stress=servo_array("stress"),
+                            wall_servo_gain=servo_array("gain"), wall_servo_max_speed=servo_array("maxSpeed"))
     ts = spec["timeStep"]
     run = spec["run"]
     rec = spec["record"]
@@ -568,6 +584,7 @@ def build_scene(spec: dict) -> Scene:
         guards=GuardSettings(max_overlap=spec["guards"]["maxOverlap"], max_travel=spec["guards"]["maxTravel"],
                              warn_travel=spec["guards"]["warnTravel"], initial_overlap=spec["guards"]["initialOverlap"],
                              domain=spec["guards"]["domain"], outside=spec["guards"]["outside"]),
+        **servo_fields,
     )
     contacts0 = find_contacts(scene, scene.position0, scene.wall_from0, scene.wall_to0)
     dt_critical = critical_time_step(scene, contacts0)

@@ -118,6 +118,16 @@ class Scene:
     guards: GuardSettings = GuardSettings()
     removed: np.ndarray | None = None  # (N,) bool, set only on a step's effective scene: discs out of the run
     rolling: str = "none"  # "none" | "linear" (rolling resistance, PFC's rrlinear; needs tangential "coulomb")
+    # servo-controlled walls (docs/model-decisions.md "Servo-controlled walls"); None: no servo wall in the scene.
+    # Per wall (W,): servo or not, and its target stress s (Pa), gain G (m/s per Pa), max speed (m/s); 0 if not servo
+    wall_servo: np.ndarray | None = None
+    wall_servo_stress: np.ndarray | None = None
+    wall_servo_gain: np.ndarray | None = None
+    wall_servo_max_speed: np.ndarray | None = None
+
+    @property
+    def has_servo(self) -> bool:
+        return self.wall_servo is not None and bool(self.wall_servo.any())
 
     @property
     def particle_count(self) -> int:
@@ -180,3 +190,7 @@ class State:
     ledger: LedgerTotals
     removed: np.ndarray | None = None  # (N,) bool: taken out of the run (guards.outside "remove"); None: none
     removals: tuple[tuple[int, int, float], ...] = ()  # (disc, step, time) in order of removal
+    # the velocity of every wall for the next step's contact forces (W, 2): a servo wall's is the one it was given
+    # at the end of the last step's stage 2 (its scene `velocity` at step 0); the others' is their scene velocity.
+    # None when the scene has no servo wall (then scene.wall_velocity is used).
+    wall_velocity: np.ndarray | None = None

@@ -5,7 +5,8 @@
   3.   local damping of the free discs                              -> local_damping
   4.   integrate: v(t + dt/2), then x(t + dt)                       -> integrate_velocities, advance positions
   5.   ledger and sample at t (positions at t, velocity at t = mean of the half steps)
-  6.   walls move to their geometry at t + dt; t += dt              -> wall_geometry
+  2b.  servo walls get this step's velocity from the wall force      -> servo_velocity
+  6.   walls move to their geometry at t + dt; t += dt              -> wall_geometry (servo: wall_move_servo)
   7.   auto mode: every `every` steps, dt = fraction * dt_crit of this step's contacts
 """
 from __future__ import annotations
@@ -96,9 +97,12 @@ def previous_shear(old_i, old_j, old_shear, new_i, new_j, stride: int) -> np.nda
     return np.where(found, old_shear[clipped], 0.0)
 
 
-def wall_velocity_at(scene: Scene, wall: np.ndarray, pivot: np.ndarray, point: np.ndarray) -> np.ndarray:
-    """v_w + w_w perp(x_c - p_w) of walls `wall` at points `point`; p_w the pivots at t."""
-    return scene.wall_velocity[wall] + perp_times(scene.wall_spin[wall], point - pivot[wall])
+def wall_velocity_at(scene: Scene, wall: np.ndarray, pivot: np.ndarray, point: np.ndarray,
+                     wall_velocity: np.ndarray | None = None) -> np.ndarray:
+    """v_w + w_w perp(x_c - p_w) of walls `wall` at points `point`; p_w the pivots at t; v_w the scene's velocity
+    unless `wall_velocity` (the state's, with servo walls) is given."""
+    velocity = scene.wall_velocity if wall_velocity is None else wall_velocity
+    return velocity[wall] + perp_times(scene.wall_spin[wall], point - pivot[wall])
 
 
 def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool = True) -> ContactForces:
@@ -113,7 +117,7 @@ def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool
     velocity_i = velocity[i] + perp_times(spin[i], point - position[i])
     velocity_j = np.concatenate([
         velocity[j_disc] + perp_times(spin[j_disc], point[:p] - position[j_disc]),
-        wall_velocity_at(scene, wall, state.wall_pivot, point[p:]),
+        wall_velocity_at(scene, wall, state.wall_pivot, point[p:], state.wall_velocity),
     ])
     relative = velocity_j - velocity_i
     normal = contacts.normal
@@ -244,6 +248,27 @@ def wall_geometry(scene: Scene, time: float) -> tuple[np.ndarray, np.ndarray, np
         return pivot + np.stack([c * arm[:, 0] - s * arm[:, 1], s * arm[:, 0] + c * arm[:, 1]], axis=1)
 
     return moved(scene.wall_from0), moved(scene.wall_to0), pivot
+
+
+def servo_velocity(scene: Scene, state: State, loads: Loads) -> np.ndarray:
+    """End of stage 2 (docs/model-decisions.md "Servo-controlled walls"): the velocity of every wall for this step's
+    boundary work and move. A servo wall: v = clamp(G (s - sigma), -v_max, v_max) n_w with n_w = (-e_y, e_x)/L
+    (e = to - from at t, L = |e|) and sigma = -(F_w . n_w)/(L t), F_w the force the discs put on it this step and t
+    the scene's thickness; the other walls keep their scene velocity."""
+    e = state.wall_to - state.wall_from
+    normal = np.stack([-e[:, 1], e[:, 0]], axis=1) / np.hypot(e[:, 0], e[:, 1])[:, None]
+    sigma = servo_stress(scene, state.wall_from, state.wall_to, loads.wall_force)
+    speed = np.clip(scene.wall_servo_gain * (scene.wall_servo_stress - sigma), -scene.wall_servo_max_speed,
+                    scene.wall_servo_max_speed)
+    return np.where(scene.wall_servo[:, None], speed[:, None] * normal, scene.wall_velocity)
+
+
+def servo_stress(scene: Scene, wall_from: np.ndarray, wall_to: np.ndarray, wall_force: np.ndarray) -> np.ndarray:
+    """sigma = -(F_w . n_w)/(L t) of every wall (Pa, compression positive), as `servo_velocity` measures it."""
+    e = wall_to - wall_from
+    length = np.hypot(e[:, 0], e[:, 1])
+    normal = np.stack([-e[:, 1], e[:, 0]], axis=1) / length[:, None]
+    return -(wall_force[:, 0] * normal[:, 0] + wall_force[:, 1] * normal[:, 1]) / (length * scene.thickness)
 
 
 def step_work(scene: Scene, forces: ContactForces, damping_force, damping_moment, mean_velocity, mean_spin,
@@ -386,6 +411,18 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
     forces = contact_forces(scene, state, contacts, no_pull=no_pull)
     loads = sum_loads(scene, state, forces)
     check_guards(scene, state, contacts, loads)
+    # 2b. servo walls: this step's velocity from this step's wall force (used by the boundary work and the move;
+    # the contact forces above used the previous one)
+    servo = scene.has_servo
+    work_forces = forces
+    if servo:
+        wall_velocity = servo_velocity(scene, state, loads)
+        p = contacts.pair_count
+        wall = contacts.w[p:]
+        moved = scene.wall_servo[wall]  # servo walls do not spin: their velocity at x_c is v_w
+        velocity_j = forces.velocity_j.copy()
+        velocity_j[p:] = np.where(moved[:, None], wall_velocity[wall], velocity_j[p:])
+        work_forces = replace(forces, velocity_j=velocity_j)
     # 3. local damping
     damping_force, damping_moment = local_damping(scene, state, loads)
     # 4. integrate (velocities now, positions after the ledger has read x(t))
@@ -402,7 +439,7 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
         strain_energy(scene, contacts.kn, contacts.ks, contacts.overlap, forces.shear, contacts.elastic,
                       forces.rolling_moment, forces.rolling_stiffness),
     )
-    totals = book_work(totals, step_work(scene, forces, damping_force, damping_moment, mean_velocity,
+    totals = book_work(totals, step_work(scene, work_forces, damping_force, damping_moment, mean_velocity,
                                          mean_spin, dt))
     driven_ids = np.flatnonzero(original.driven & ~state.removed if state.removed is not None else original.driven)
     result = StepResult(
@@ -415,6 +452,12 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
     # 6. walls to t + dt
     time = state.time + dt
     wall_from, wall_to, wall_pivot = wall_geometry(scene, time)
+    if servo:  # integrated, not exact: pivot and both ends += v dt
+        keep = scene.wall_servo[:, None]
+        shift = wall_velocity * dt
+        wall_from = np.where(keep, state.wall_from + shift, wall_from)
+        wall_to = np.where(keep, state.wall_to + shift, wall_to)
+        wall_pivot = np.where(keep, state.wall_pivot + shift, wall_pivot)
     # 7. time step (auto mode)
     dt_next, dt_critical = dt, state.dt_critical
     settings = scene.time_step
@@ -424,7 +467,8 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
     new_state = State(step=state.step + 1, time=time, dt=dt_next, dt_critical=dt_critical, position=position,
                       angle=angle, velocity=velocity, spin=spin, wall_from=wall_from, wall_to=wall_to,
                       wall_pivot=wall_pivot, history=new_history(scene, forces), ledger=totals,
-                      removed=state.removed, removals=state.removals)
+                      removed=state.removed, removals=state.removals,
+                      wall_velocity=wall_velocity if servo else None)
     return new_state, result
 
 
@@ -438,4 +482,5 @@ def initial_state(scene: Scene) -> State:
     return State(step=0, time=0.0, dt=dt, dt_critical=scene.dt_critical0, position=scene.position0.copy(),
                  angle=scene.angle0.copy(), velocity=scene.velocity0.copy(), spin=scene.spin0.copy(),
                  wall_from=scene.wall_from0.copy(), wall_to=scene.wall_to0.copy(),
-                 wall_pivot=scene.wall_pivot0.copy(), history=ContactHistory(), ledger=LedgerTotals())
+                 wall_pivot=scene.wall_pivot0.copy(), history=ContactHistory(), ledger=LedgerTotals(),
+                 wall_velocity=scene.wall_velocity.copy() if scene.has_servo else None)

@@ -78,7 +78,7 @@ def compare(ts: dict, py: dict, upto: int | None = None) -> dict[str, float]:
     return worst
 
 
-FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster", "remove-outside", "hertz-mix", "rolling-mix"]
+FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster", "remove-outside", "hertz-mix", "rolling-mix", "servo-box"]
 
 
 @pytest.mark.parametrize("name", FEW_BODY)
