@@ -105,6 +105,15 @@ def wall_velocity_at(scene: Scene, wall: np.ndarray, pivot: np.ndarray, point: n
     return velocity[wall] + perp_times(scene.wall_spin[wall], point - pivot[wall])
 
 
+def previous_history(scene: Scene, history, pair_values, wall_values, i, j_disc, wall, p: int) -> np.ndarray:
+    """The stored values (shear force or rolling moment) of this step's contacts in contact order: disc pairs
+    (the first p) then disc-wall contacts; 0 for a contact new this step."""
+    return np.concatenate([
+        previous_shear(history.pair_i, history.pair_j, pair_values, i[:p], j_disc, max(scene.particle_count, 1)),
+        previous_shear(history.wall_i, history.wall_w, wall_values, i[p:], wall, max(scene.wall_count, 1)),
+    ])
+
+
 def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool = True) -> ContactForces:
     """Stage 2: v_rel, v_n, v_s and the laws of the scene for every contact (physics.md, "Contact laws")."""
     p = contacts.pair_count
@@ -140,13 +149,8 @@ def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool
     else:
         fn = normal_linear(contacts.kn, cn, contacts.overlap, vn, no_pull=no_pull)
     if scene.tangential == "coulomb":
-        history = state.history
-        old = np.concatenate([
-            previous_shear(history.pair_i, history.pair_j, history.pair_shear, i[:p], j_disc,
-                           max(scene.particle_count, 1)),
-            previous_shear(history.wall_i, history.wall_w, history.wall_shear, i[p:], wall,
-                           max(scene.wall_count, 1)),
-        ])
+        old = previous_history(scene, state.history, state.history.pair_shear, state.history.wall_shear,
+                               i, j_disc, wall, p)
         if hertz:  # cap mu F_el
             shear, applied, sliding, trial = tangential_coulomb_capped(
                 contacts.ks, cs, contacts.friction * contacts.elastic, vs, old, state.dt)
@@ -159,13 +163,8 @@ def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool
     force = fn[:, None] * normal + applied[:, None] * tangent
     rolling = {}
     if scene.rolling == "linear":  # docs/model-decisions.md "Rolling resistance"; needs coulomb (history exists)
-        history = state.history
-        old_moment = np.concatenate([
-            previous_shear(history.pair_i, history.pair_j, history.pair_rolling, i[:p], j_disc,
-                           max(scene.particle_count, 1)),
-            previous_shear(history.wall_i, history.wall_w, history.wall_rolling, i[p:], wall,
-                           max(scene.wall_count, 1)),
-        ])
+        old_moment = previous_history(scene, state.history, state.history.pair_rolling, state.history.wall_rolling,
+                                      i, j_disc, wall, p)
         mu_r, rbar = rolling_parameters(scene, contacts)
         kr = rolling_stiffness(contacts.ks, rbar)
         spin_i = spin[i]
