@@ -5,7 +5,7 @@ import { discGas, pileInBox } from '../src/scenes/library.ts';
 import type { Simulation } from '../src/engine/simulation.ts';
 import { runSimulation } from '../src/engine/run.ts';
 import { convergenceOrder } from './support/analytic.ts';
-import { simulate } from './support/run.ts';
+import { energyBand, simulate } from './support/run.ts';
 
 function momentum(sim: Simulation): [number, number, number, number] {
   const d = sim.discs;
@@ -42,17 +42,9 @@ describe('wall-free gas of 100 discs, no gravity', () => {
     // Central differences conserve a shadow energy: the error is O(dt^2) and bounded, with no drift. At
     // dt = 0.2 dt_crit the measured band is 0.5 %.
     const sim = simulate(discGas({ count: 100, tangential: 'none', fraction: 0.2 }));
-    let e0 = NaN, lo = Infinity, hi = -Infinity;
-    for (let n = 0; n < 20_000; n++) {
-      sim.step();
-      const e = sim.energy!;
-      const total = e.kinetic + e.strain;
-      if (n === 0) e0 = total;
-      lo = Math.min(lo, total);
-      hi = Math.max(hi, total);
-    }
-    expect((hi - e0) / e0).toBeLessThan(0.01);
-    expect((e0 - lo) / e0).toBeLessThan(0.01);
+    const [below, above] = energyBand(sim, 20_000);
+    expect(above).toBeLessThan(0.01);
+    expect(below).toBeLessThan(0.01);
   });
 });
 

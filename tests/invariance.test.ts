@@ -5,7 +5,7 @@ import { describe, expect, it } from 'vitest';
 import { discGas } from '../src/scenes/library.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import type { Simulation } from '../src/engine/simulation.ts';
-import { simulate } from './support/run.ts';
+import { energyBand, simulate } from './support/run.ts';
 
 interface Disc { x: number; y: number; radius: number; vx: number; vy: number; spin: number }
 
@@ -72,16 +72,8 @@ describe('long runs', () => {
     const sim = simulate(scene);
     const momentum = () => { let p = 0; for (let i = 0; i < 100; i++) p += sim.discs.mass[i] * sim.discs.velX[i]; return p; };
     const p0 = momentum();
-    let e0 = NaN, lo = Infinity, hi = -Infinity;
-    for (let n = 0; n < 1_000_000; n++) {
-      sim.step();
-      const e = sim.energy!;
-      const total = e.kinetic + e.strain;
-      if (n === 0) e0 = total;
-      if (total < lo) lo = total;
-      if (total > hi) hi = total;
-    }
-    return { band: [(e0 - lo) / e0, (hi - e0) / e0], dp: Math.abs(momentum() - p0) };
+    const band = energyBand(sim, 1_000_000);
+    return { band, dp: Math.abs(momentum() - p0) };
   }
 
   it('an elastic gas over 10^6 steps: energy within 1 %, momentum to round-off; the same 10^6 radii away', () => {

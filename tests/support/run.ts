@@ -27,3 +27,20 @@ export function runThroughImpact(sim: Simulation, maxSteps = 200_000): ImpactRec
 
 /** Equal hashes mean bit-identical states (src/engine/hash.ts). */
 export { stateHash } from '../../src/engine/hash.ts';
+
+/**
+ * Steps `steps` times and returns the band of kinetic + strain energy relative to its value at the first step:
+ * [(E0 - min)/E0, (max - E0)/E0]. Needs the ledger on.
+ */
+export function energyBand(sim: Simulation, steps: number): [number, number] {
+  let e0 = NaN, lo = Infinity, hi = -Infinity;
+  for (let n = 0; n < steps; n++) {
+    sim.step();
+    const e = sim.energy!;
+    const total = e.kinetic + e.strain;
+    if (n === 0) e0 = total;
+    if (total < lo) lo = total;
+    if (total > hi) hi = total;
+  }
+  return [(e0 - lo) / e0, (hi - e0) / e0];
+}
