@@ -106,8 +106,7 @@ export function fillFrame(sim: Simulation, out: FrameArrays): FrameSummary {
       if (!wp.active[k]) continue;
       const q = wp.partner[k];
       const ax = w.startX[q], ay = w.startY[q], ex = w.endX[q] - ax, ey = w.endY[q] - ay;
-      let u = ((d.posX[i] - ax) * ex + (d.posY[i] - ay) * ey) / (ex * ex + ey * ey);
-      u = u < 0 ? 0 : u > 1 ? 1 : u;
+      const u = w.closestParameter(q, d.posX[i], d.posY[i]);
       const f = wp.normalForce[k];
       const o = C * c++;
       oc[o] = d.posX[i]; oc[o + 1] = d.posY[i]; oc[o + 2] = ax + u * ex; oc[o + 3] = ay + u * ey;
@@ -175,8 +174,7 @@ export function collectContacts(sim: Simulation): ContactList {
       if (!wp.active[k]) continue;
       const q = wp.partner[k];
       const ax = w.startX[q], ay = w.startY[q], ex = w.endX[q] - ax, ey = w.endY[q] - ay;
-      let u = ((d.posX[i] - ax) * ex + (d.posY[i] - ay) * ey) / (ex * ex + ey * ey);
-      u = u < 0 ? 0 : u > 1 ? 1 : u;
+      const u = w.closestParameter(q, d.posX[i], d.posY[i]);
       list.first[c] = i; list.second[c] = q; list.wall[c] = 1;
       list.wallPointX[c] = ax + u * ex; list.wallPointY[c] = ay + u * ey;
       list.normalForce[c] = wp.normalForce[k]; list.shearForce[c] = wp.shearForce[k]; list.sliding[c] = wp.sliding[k];

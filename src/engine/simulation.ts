@@ -268,7 +268,7 @@ export class Simulation {
         if (!wp.active[k]) continue;
         const q = wp.partner[k];
         const ax = w.startX[q], ay = w.startY[q], ex = w.endX[q] - ax, ey = w.endY[q] - ay;
-        const u = Math.min(1, Math.max(0, ((posX[i] - ax) * ex + (posY[i] - ay) * ey) / (ex * ex + ey * ey)));
+        const u = w.closestParameter(q, posX[i], posY[i]);
         const fraction = (radius[i] - Math.hypot(ax + u * ex - posX[i], ay + u * ey - posY[i])) / radius[i];
         if (fraction > 1e-9) { total++; found.push({ disc: i, partner: -1 - q, fraction }); }
       }
@@ -329,9 +329,7 @@ export class Simulation {
       for (let k = wp.rowStart[i]; k < wp.rowStart[i + 1]; k++) {
         const q = wp.partner[k];
         const ax = w.startX[q], ay = w.startY[q], ex = w.endX[q] - ax, ey = w.endY[q] - ay;
-        const px = posX[i] - ax, py = posY[i] - ay;
-        let u = (px * ex + py * ey) / (ex * ex + ey * ey);
-        if (u < 0) u = 0; else if (u > 1) u = 1;
+        const u = w.closestParameter(q, posX[i], posY[i]);
         const dx = ax + u * ex - posX[i], dy = ay + u * ey - posY[i];
         const d2 = dx * dx + dy * dy;
         wp.active[k] = d2 <= radius[i] * radius[i] ? 1 : 0;

@@ -103,6 +103,17 @@ export class WallState {
     }
   }
 
+  /**
+   * The parameter u in [0, 1] of wall k's point closest to (x, y): the point is start + u (end - start). The
+   * contact loops inline the same expression; the cold paths (initial contacts, frames) call this.
+   */
+  closestParameter(k: number, x: number, y: number): number {
+    const ax = this.startX[k], ay = this.startY[k];
+    const ex = this.endX[k] - ax, ey = this.endY[k] - ay;
+    const u = ((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey);
+    return u < 0 ? 0 : u > 1 ? 1 : u;
+  }
+
   /** Writes the current end points, stride 4 (x1, y1, x2, y2), into `out`. */
   copyEndpoints(out: Float64Array | Float32Array): void {
     for (let k = 0; k < this.count; k++) {
