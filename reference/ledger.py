@@ -11,6 +11,8 @@ Work accumulated per step and contact (v_n, v_s at t - dt/2, forces as applied):
                 (+ |M_r| |M_r* - M_r| / k_r while the rolling moment slips; and the strain gains M_r^2/(2 k_r))
   local damping D_local += -sum (F_d . vbar + M_d wbar) dt
   boundary work W_b += sum over contacts with a wall or driven disc (-force on that body) . (its velocity at x_c) dt
+                + sum over loaded free discs F_load . v(t + dt/2) dt   (applied loads, docs "Bodies" and "Energy
+                ledger": booked with step n's other work, so the ledger of step n holds F_load . (x(t_n) - x(t_0)))
 Bonds (docs/model-decisions.md "Bonds"): the intact bonds add their strain to E_s and a contact bond its dashpot
 work to D_dash; E_bondBreak accumulates the strain energy released by the breaks, those of step n already in the
 ledger of step n (whose E_s no longer holds the broken bonds).
@@ -132,7 +134,8 @@ def unbalanced_ratio(scene: Scene, contact_force_sum: np.ndarray, contact_force:
                      bond_force: np.ndarray | None = None) -> float | None:
     """ratio = mean over free discs |F_p + m_p g| / mean over contacts |F_n n + F_s t| (applied shear).
 
-    F_p is the contact force sum at t (local damping excluded; with bonds it includes their forces). With bonds the
+    F_p is the contact force sum at t (local damping excluded; with bonds it includes their forces, with applied
+    loads the disc's F_load; the denominator has neither load nor weight in it). With bonds the
     denominator averages |force on j| over the contacts and the bonds that acted this step together
     (`bond_force`, in bond order after the contacts). None (undefined) without a contact (or bond), without a
     free disc, or when every such force is zero.

@@ -167,7 +167,7 @@ def _first_non_finite(value, path: str) -> str | None:
 
 TOP_REQUIRED = ("version", "name", "materials", "particles")
 TOP_OPTIONAL = ("description", "massModel", "thickness", "gravity", "contactModel", "contactTypes", "walls",
-                "neighbor", "guards", "timeStep", "run", "record", "bonds", "measure", "periodic")
+                "neighbor", "guards", "timeStep", "run", "record", "bonds", "measure", "periodic", "profiles")
 # Required material keys per normal law (docs/scene-format.md "Material"); the other law's keys are optional
 # (checked when given, not used).
 MATERIAL_REQUIRED = {
@@ -400,11 +400,11 @@ def _grading(value, path: str, materials: dict) -> dict:
 
 
 def _list_disc(value, path: str, materials: dict, group_material: str) -> dict:
-    _object(value, path, ("x", "y", "radius"), ("angle", "vx", "vy", "spin", "motion", "material"))
+    _object(value, path, ("x", "y", "radius"), ("angle", "vx", "vy", "spin", "motion", "material", "load"))
     material = group_material
     if "material" in value:
         material = _material_ref(value["material"], _join(path, "material"), materials)
-    return {
+    disc = {
         "x": _number(value["x"], _join(path, "x")),
         "y": _number(value["y"], _join(path, "y")),
         "radius": _number(value["radius"], _join(path, "radius"), gt=0),
@@ -415,6 +415,11 @@ def _list_disc(value, path: str, materials: dict, group_material: str) -> dict:
         "motion": _choice(value.get("motion", "free"), _join(path, "motion"), ("free", "fixed", "prescribed")),
         "material": material,
     }
+    if "load" in value:  # docs/model-decisions.md "Bodies": [F_x, F_y] (N), a constant force on a free disc
+        disc["load"] = _numbers(value["load"], _join(path, "load"), 2)
+        if disc["motion"] != "free":
+            _fail(_join(path, "load"), "a driven disc may not carry a load")
+    return disc
 
 
 def _wall(value, path: str, materials: dict) -> dict:
@@ -559,7 +564,41 @@ def validate_scene(raw: Any) -> dict:
     spec["bonds"] = _bonds(raw.get("bonds", []), "bonds", materials, spec)
     spec["measure"] = _measure(raw.get("measure", []), "measure")
     spec["periodic"] = _periodic(raw["periodic"], "periodic", spec) if "periodic" in raw else None
+    _profiles(raw.get("profiles", []), "profiles", {c["name"] for c in spec["measure"]})
     return spec
+
+
+def _profiles(value, path: str, circles: set[str]) -> None:
+    """Presentation only (the page plots them; no physics): checked like every key, then not used. At most 10 of
+    { name, stress?: xx | yy | xy, surface, points: [[circle name, ...], ...], reference?: { label, values } }."""
+    items = _array(value, path)
+    if len(items) > 10:
+        _fail(path, f"at most 10 profiles (got {len(items)})")
+    for k, item in enumerate(items):
+        at = f"{path}[{k}]"
+        _object(item, at, ("name", "surface", "points"), ("stress", "reference"))
+        _string(item["name"], _join(at, "name"), min_length=1, max_length=100)
+        if item.get("stress", "yy") not in ("xx", "yy", "xy"):
+            _fail(_join(at, "stress"), 'must be "xx", "yy" or "xy"')
+        _number(item["surface"], _join(at, "surface"))
+        points = _array(item["points"], _join(at, "points"))
+        if not 2 <= len(points) <= 100:
+            _fail(_join(at, "points"), "2 to 100 points")
+        for j, names in enumerate(points):
+            names = _array(names, f"{_join(at, 'points')}[{j}]")
+            if not 1 <= len(names) <= 20:
+                _fail(f"{_join(at, 'points')}[{j}]", "1 to 20 circle names")
+            for c, name in enumerate(names):
+                if _string(name, f"{_join(at, 'points')}[{j}][{c}]") not in circles:
+                    _fail(f"{_join(at, 'points')}[{j}][{c}]", f'no measurement circle named "{name}"')
+        if "reference" in item:
+            ref = _object(item["reference"], _join(at, "reference"), ("label", "values"), ())
+            _string(ref["label"], _join(at, "reference.label"), min_length=1, max_length=100)
+            values = _array(ref["values"], _join(at, "reference.values"))
+            for j, v in enumerate(values):
+                _number(v, f"{_join(at, 'reference.values')}[{j}]")
+            if len(values) != len(points):
+                _fail(_join(at, "reference.values"), f"one value per point: {len(points)}, not {len(values)}")
 
 
 def _periodic(value, path: str, spec: dict) -> dict:
@@ -727,16 +766,17 @@ def _initial_overlaps(scene: Scene, contacts) -> tuple[int, list[tuple[int, str,
 def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
     """All discs in id order: groups in order, discs in group order."""
     out = {key: [] for key in ("x", "y", "radius", "angle", "vx", "vy", "spin", "material", "driven", "final",
-                               "steps")}
+                               "steps", "load")}
     out["assemblies"] = []  # the reports of the grading groups, in group order
     attempts = 0  # random placement attempts of the whole scene (MAX_PLACEMENT_ATTEMPTS)
 
-    def add(x, y, radius, material, angle=0.0, vx=0.0, vy=0.0, spin=0.0, motion="free", final=None, steps=0):
+    def add(x, y, radius, material, angle=0.0, vx=0.0, vy=0.0, spin=0.0, motion="free", final=None, steps=0,
+            load=None):
         if motion == "fixed":
             vx = vy = spin = 0.0
         for key, val in (("x", x), ("y", y), ("radius", radius), ("angle", angle), ("vx", vx), ("vy", vy),
                          ("spin", spin), ("material", material_id[material]), ("driven", motion != "free"),
-                         ("final", radius if final is None else final), ("steps", steps)):
+                         ("final", radius if final is None else final), ("steps", steps), ("load", load)):
             out[key].append(val)
 
     for k, group in enumerate(spec["particles"]):
@@ -746,7 +786,7 @@ def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
         if kind == "list":
             for disc in group["discs"]:
                 add(disc["x"], disc["y"], disc["radius"], disc["material"], disc["angle"], disc["vx"], disc["vy"],
-                    disc["spin"], disc["motion"])
+                    disc["spin"], disc["motion"], load=disc.get("load"))
             continue
         if kind == "grading":  # docs/model-decisions.md "Graded assemblies"
             try:
@@ -841,6 +881,10 @@ def build_scene(spec: dict) -> Scene:
                                          np.array(discs["y"], dtype=np.float64)]).reshape(len(radius), 2),
                         radius, spec["neighbor"]["skin"])
         periodic = Periodic(x=spec["periodic"]["x"], y=spec["periodic"]["y"])
+    load = None
+    if any(value is not None for value in discs["load"]):  # docs "Bodies": a scene without loads has no load array
+        load = np.array([value if value is not None else [0.0, 0.0] for value in discs["load"]],
+                        dtype=np.float64).reshape(len(radius), 2)
     growth = None
     if growth_steps.any():  # a grading group with a target porosity: its discs grow during the run
         growth = Growth(start=radius.copy(), final=np.array(discs["final"], dtype=np.float64), steps=growth_steps,
@@ -899,6 +943,7 @@ def build_scene(spec: dict) -> Scene:
         growth=growth,
         assemblies=tuple(discs["assemblies"]),
         periodic=periodic,
+        load=load,
     )
     warnings = []
     if spec["guards"]["initialOverlap"] == "relax":

@@ -258,6 +258,10 @@ class Scene:
     # periodic boundaries (docs/model-decisions.md "Periodic boundaries"); None for a scene without `periodic` (the
     # trace then has no `images`)
     periodic: Periodic | None = None
+    # applied loads (docs/model-decisions.md "Bodies": `load: [F_x, F_y]` on a disc of a `list` group, PFC's
+    # force-app): (N, 2) N, a constant force on each free disc (rows of 0 for the discs without one; driven discs never
+    # carry one). None for a scene in which no disc gives `load`.
+    load: np.ndarray | None = None
 
     @property
     def has_burgers(self) -> bool:

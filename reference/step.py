@@ -21,6 +21,11 @@ Torques: -(R_k - delta/2) F_s on each disc of a contact (the exact 2D form of th
 no moment). Burgers contacts (burgers_update): their own trapezoid update replaces the linear law's forces; their
 history rides in the contact history; their dissipation goes to `dashpot`.
 
+Applied loads (docs/model-decisions.md "Bodies"; `Scene.load`, None without loads): a free disc's force sum starts at
+its F_load (sum_loads), before the bonds' and the contacts' terms, so local damping, the ratio's numerator, the guards
+and the integration see F_contact + F_load; the ratio's denominator is the contacts' (and bonds') forces only. Their
+work F_load . v(t + dt/2) dt joins the step's boundary work (step_work).
+
 Measurement circles (measure.measure_circles) read the step after stage 2. With a radius expansion the ledger of a
 step before N_e is all 0 and nothing of it is booked (ledger_started).
 """
@@ -77,7 +82,7 @@ class ContactForces:
 
 @dataclass(frozen=True)
 class Loads:
-    force: np.ndarray  # (N, 2) contact force sum per disc, N
+    force: np.ndarray  # (N, 2) force sum per disc, N: the applied load (if any), the bonds' and the contacts' forces
     moment: np.ndarray  # (N,) contact moment sum per disc, N m
     wall_force: np.ndarray  # (W, 2) force the discs put on each wall
 
@@ -304,23 +309,42 @@ class BondTerms:
 
 
 def sum_with_bonds(count: int, contacts: Contacts, value_i, value_j, bonds: BondTerms | None, bond_value_i,
-                   bond_value_j) -> np.ndarray:
-    """Per-disc sums in the loop order of stage 2: the acting bonds' terms in bond order (for a bond: i's term, then
-    j's), then `sum_per_disc`'s contact terms, in one sequential sum."""
-    if bonds is None:
+                   bond_value_j, start: np.ndarray | None = None) -> np.ndarray:
+    """Per-disc sums in the loop order of stage 2: `start` (a per-disc value the sum starts from: the applied loads,
+    docs/model-decisions.md "Bodies"), then the acting bonds' terms in bond order (for a bond: i's term, then j's),
+    then `sum_per_disc`'s contact terms, in one sequential sum."""
+    if bonds is None and start is None:
         return sum_per_disc(count, contacts, value_i, value_j)
     p = contacts.pair_count
-    index = np.concatenate([np.stack([bonds.i, bonds.j], axis=1).reshape(-1),
+    first_index, first_value = np.zeros(0, np.int64), np.zeros(0)
+    if start is not None:  # F_p = F_load before any other term is added
+        first_index, first_value = np.arange(count, dtype=np.int64), start
+    bond_index, bond_value = np.zeros(0, np.int64), np.zeros(0)
+    if bonds is not None:
+        bond_index = np.stack([bonds.i, bonds.j], axis=1).reshape(-1)
+        bond_value = np.stack([bond_value_i, bond_value_j], axis=1).reshape(-1)
+    index = np.concatenate([first_index, bond_index,
                             np.stack([contacts.i[:p], contacts.j[:p]], axis=1).reshape(-1), contacts.i[p:]])
-    value = np.concatenate([np.stack([bond_value_i, bond_value_j], axis=1).reshape(-1),
+    value = np.concatenate([first_value, bond_value,
                             np.stack([value_i[:p], value_j[:p]], axis=1).reshape(-1), value_i[p:]])
     return np.bincount(index, weights=value, minlength=count)[:count].astype(np.float64)
+
+
+def applied_loads(scene: Scene) -> np.ndarray | None:
+    """The loads this step applies (docs/model-decisions.md "Bodies"): the scene's `load` on the free discs, 0 on
+    the others (a driven disc never carries one; a removed disc, driven in the step's effective scene, carries none
+    any more). None for a scene without loads."""
+    if scene.load is None:
+        return None
+    return np.where(scene.free[:, None], scene.load, 0.0)
 
 
 def sum_loads(scene: Scene, state: State, forces: ContactForces, bonds: BondTerms | None = None) -> Loads:
     """Force on j = f, on i = -f; torque on k = cross(x_c - x_k, force on k) (physics.md eq. 36), written
     -(R_k - delta/2) F_s_applied; the acting bonds' forces and moments (docs/model-decisions.md "Bonds") come first,
-    as their loop runs first."""
+    as their loop runs first. With applied loads (docs "Bodies") each free disc's force sum starts at F_load, so the
+    force of a disc is F_contact + F_load (+ the bonds'), for local damping, the ratio, the guards and the
+    integration alike."""
     contacts = forces.contacts
     p = contacts.pair_count
     count = scene.particle_count
@@ -330,8 +354,11 @@ def sum_loads(scene: Scene, state: State, forces: ContactForces, bonds: BondTerm
     bond_f = bonds.force if bonds is not None else np.zeros((0, 2))
     bond_torque_i = bonds.torque_i if bonds is not None else None
     bond_torque_j = bonds.torque_j if bonds is not None else None
-    force = np.stack([sum_with_bonds(count, contacts, -f[:, 0], f[:, 0], bonds, -bond_f[:, 0], bond_f[:, 0]),
-                      sum_with_bonds(count, contacts, -f[:, 1], f[:, 1], bonds, -bond_f[:, 1], bond_f[:, 1])], axis=1)
+    load = applied_loads(scene)
+    force = np.stack([sum_with_bonds(count, contacts, -f[:, 0], f[:, 0], bonds, -bond_f[:, 0], bond_f[:, 0],
+                                     None if load is None else load[:, 0]),
+                      sum_with_bonds(count, contacts, -f[:, 1], f[:, 1], bonds, -bond_f[:, 1], bond_f[:, 1],
+                                     None if load is None else load[:, 1])], axis=1)
     # torque on k = cross(x_c - x_k, force on k) in its exact 2D form -(R_k - delta/2) F_s (F_s the applied shear):
     # x_c - x_k is parallel to n, so the normal force has no moment (docs/model-decisions.md "One step", stage 2; a
     # literal cross product leaves round-off moments whose sign local damping would read)
@@ -420,8 +447,9 @@ def servo_stress(scene: Scene, wall_from: np.ndarray, wall_to: np.ndarray, wall_
 
 
 def step_work(scene: Scene, forces: ContactForces, damping_force, damping_moment, mean_velocity, mean_spin,
-              dt: float) -> StepWork:
-    """The work one step books into the ledger (see ledger.py for the formulas)."""
+              dt: float, new_velocity: np.ndarray | None = None) -> StepWork:
+    """The work one step books into the ledger (see ledger.py for the formulas). `new_velocity` (v(t + dt/2)) is
+    needed with applied loads: their work F_load . v(t + dt/2) dt joins the boundary work."""
     contacts = forces.contacts
     p = contacts.pair_count
     # F_el = K_n delta (linear; the same floating-point product as K_n * delta) or A delta^(3/2) (hertz)
@@ -459,6 +487,11 @@ def step_work(scene: Scene, forces: ContactForces, damping_force, damping_moment
         dot_i = dot_i + forces.rolling_moment * forces.spin_i  # (-(-M_r)) w_i
         dot_j = dot_j - forces.rolling_moment * forces.spin_j  # (-M_r) w_j
     boundary = np.sum(np.where(i_driven, dot_i * dt, 0.0) + np.where(j_driven, dot_j * dt, 0.0))
+    load = applied_loads(scene)
+    if load is not None:  # docs/model-decisions.md "Energy ledger": W_b += sum F_load . v(t + dt/2) dt
+        loaded = scene.free & np.any(load != 0.0, axis=1)
+        v = new_velocity[loaded]
+        boundary = boundary + np.sum((load[loaded, 0] * v[:, 0] + load[loaded, 1] * v[:, 1]) * dt)
     return StepWork(dashpot=float(dashpot), slip=float(slip), local_damping=float(local),
                     boundary_work=float(boundary))
 
@@ -671,7 +704,7 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
         gravitational_energy(scene, state.position, state.images),
         strain,
     )
-    work = step_work(scene, work_forces, damping_force, damping_moment, mean_velocity, mean_spin, dt)
+    work = step_work(scene, work_forces, damping_force, damping_moment, mean_velocity, mean_spin, dt, velocity)
     if bonded:
         work = replace(work, dashpot=work.dashpot + float(np.sum(bonds.acting_values("dashpot"))))
     totals = book_work(totals, work)

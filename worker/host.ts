@@ -194,6 +194,11 @@ export class EngineHost {
       timeStepMode: next.scene.timeStep.mode, warnings: [...next.warnings],
       circles: next.scene.measure.map((c) => ({ name: c.name, centre: [c.centre[0], c.centre[1]], radius: c.radius })),
       platens: this.platenCount,
+      loads: loadList(d),
+      profiles: next.scene.profiles.map((p) => ({
+        name: p.name, stress: p.stress, points: p.points, reference: p.reference ?? null,
+        depths: p.points.map((names) => p.surface - next.scene.measure.find((c) => c.name === names[0])!.centre[1]),
+      })),
       edited: !fresh,
     });
     this.dirty = true;
@@ -384,4 +389,12 @@ export function sceneWithParameters(sim: Simulation): string {
   scene.contactModel = { ...scene.contactModel, localDamping: p.localDamping };
   if (scene.timeStep.mode === 'auto' && p.fraction !== null) scene.timeStep = { ...scene.timeStep, fraction: p.fraction };
   return JSON.stringify(scene, null, 2);
+}
+
+/** The discs' applied loads as id, F_x, F_y triples (the scene's: a disc dragged by the mouse keeps its arrow). */
+function loadList(d: { hasLoads: boolean; count: number; sceneLoadX: Float64Array; sceneLoadY: Float64Array }): number[] {
+  const out: number[] = [];
+  if (!d.hasLoads) return out;
+  for (let i = 0; i < d.count; i++) if (d.sceneLoadX[i] !== 0 || d.sceneLoadY[i] !== 0) out.push(i, d.sceneLoadX[i], d.sceneLoadY[i]);
+  return out;
 }

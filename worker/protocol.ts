@@ -120,6 +120,11 @@ export type FromWorker =
     platens: number;
     /** The scene's measurement circles (drawn on the canvas; their values come with each frame). */
     circles: { name: string; centre: [number, number]; radius: number }[];
+    /** Applied loads (scene `load`): disc id, F_x, F_y (N), ...; drawn as arrows on the discs. Empty without loads. */
+    loads: number[];
+    /** The scene's depth profiles (scene `profiles`), each point's depth (m) from its first circle; their values come
+     *  with each frame's measurements. Empty without profiles. */
+    profiles: { name: string; stress: 'xx' | 'yy' | 'xy'; depths: number[]; points: string[][]; reference: { label: string; values: number[] } | null }[];
   }
   | { type: 'frame'; buffers: FrameBuffers; discCount: number; contactCount: number; wallCount: number; stats: FrameStats }
   | { type: 'params'; parameters: LiveParameters; dt: number; dtCritical: number }

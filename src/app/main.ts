@@ -17,6 +17,7 @@ import { applyStrings, format, formatNumber, isLanguage, LANGUAGES, type Languag
 import { Plots } from './plots.ts';
 import { nextScaleMax } from './scale.ts';
 import { PRESETS } from './scenes.ts';
+import { teacherNotes, type Span } from './teachers.ts';
 import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, ShareError } from './share.ts';
 import { fitTransform, toModel, viewBounds, type Bounds, type Transform } from './transform.ts';
 import { drawFrame, drawLegend, legendBand, type ColourBy, type Scales, type ViewOptions } from './view.ts';
@@ -80,7 +81,7 @@ const worker = new Worker(new URL('../../worker/engine.worker.ts', import.meta.u
 const send = (m: ToWorker) => worker.postMessage(m);
 
 const plots = new Plots(
-  { energy: $('plot-energy'), ratio: $('plot-ratio'), walls: $('plot-walls') },
+  { energy: $('plot-energy'), ratio: $('plot-ratio'), walls: $('plot-walls'), profiles: $('plot-profiles') },
   strings,
   () => Math.max(240, ($('plot-energy').parentElement?.clientWidth ?? 300) - 16),
 );
@@ -228,7 +229,7 @@ function draw(): void {
     return;
   }
   drawFrame(ctx, transform, held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, options, scales, held.stats.dragged,
-    { cracks, crackCount: cracks.length / 3, circles: scene?.circles ?? [] });
+    { cracks, crackCount: cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [] });
   drawLegend(ctx, options, scales, {
     title: legendTitle(),
     materials: scene?.materials ?? [],
@@ -266,6 +267,7 @@ function onAnimationFrame(now: number): void {
   if (now - lastPlotUpdate > 250) {
     lastPlotUpdate = now;
     plots.update(history.rows);
+    if (held) plots.updateProfiles(held.stats.measurements);
   }
 }
 
@@ -322,6 +324,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   framesSeen = 0;
   scales.colour = scales.chain = scales.velocity = scales.force = 0;
   setText($('scene-description'), m.description || m.name);
+  renderTeacherNotes(m.source.startsWith('preset:') ? m.source.slice(7) : null);
   renderPicker();
   materialSelect.replaceChildren(...m.materials.map((name) => {
     const o = document.createElement('option');
@@ -330,11 +333,35 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
     return o;
   }));
   renderParameters();
-  plots.configure(strings, m.wallCount, projector.checked, m.platens);
+  plots.configure(strings, m.wallCount, projector.checked, m.platens, m.profiles);
+  $('profiles-figure').hidden = m.profiles.length === 0;
   $('no-walls').hidden = m.wallCount + m.platens > 0;
   $('plot-walls').hidden = m.wallCount + m.platens === 0;
   renderVtkCount();
   resize();
+}
+
+/** The teacher's notes of a preset (docs/teachers.md), built from text nodes; hidden for other scenes. */
+function renderTeacherNotes(file: string | null): void {
+  const notes = file === null ? null : teacherNotes(file);
+  const host = $('teacher-text');
+  $('teacher-notes').hidden = notes === null;
+  if (notes === null) { host.replaceChildren(); return; }
+  const inline = (spans: Span[]) => spans.map((s) => {
+    if (!s.bold && !s.italic) return document.createTextNode(s.text);
+    const el = document.createElement(s.bold ? 'strong' : 'em');
+    el.textContent = s.text;
+    return el;
+  });
+  const title = document.createElement('p');
+  title.className = 'teacher-title';
+  title.textContent = notes.title;
+  host.replaceChildren(title, ...notes.blocks.map((b) => {
+    if (b.kind === 'p') { const p = document.createElement('p'); p.append(...inline(b.spans)); return p; }
+    const ul = document.createElement('ul');
+    ul.append(...b.items.map((item) => { const li = document.createElement('li'); li.append(...inline(item)); return li; }));
+    return ul;
+  }));
 }
 
 function onFrame(m: Extract<FromWorker, { type: 'frame' }>): void {

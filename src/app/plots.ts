@@ -92,6 +92,76 @@ class Plot {
   }
 }
 
+/** A scene's depth profiles as the page receives them (worker/protocol.ts, `ready`). */
+export interface ProfileSpec {
+  name: string;
+  stress: 'xx' | 'yy' | 'xy';
+  depths: number[];
+  points: string[][];
+  reference: { label: string; values: number[] } | null;
+}
+
+const COMPONENT = { xx: 0, xy: 1, yy: 3 } as const;
+
+/**
+ * Stress against depth (scene `profiles`): per profile, the mean of each point's measurement circles at the latest
+ * frame, and its reference curve (dashed), in kPa against depth in m. Only in a scene with profiles.
+ */
+class ProfilePlot {
+  private chart: uPlot | null = null;
+  private depths: number[] = [];
+  constructor(private readonly host: HTMLElement) {}
+
+  configure(strings: Strings, profiles: ProfileSpec[], lineWidth: number, width: number): void {
+    this.chart?.destroy();
+    this.chart = null;
+    this.host.replaceChildren();
+    this.profiles = profiles;
+    if (profiles.length === 0) return;
+    this.depths = [...new Set(profiles.flatMap((p) => p.depths))].sort((a, b) => a - b);
+    const series: uPlot.Series[] = [{ label: strings.plotDepth }];
+    profiles.forEach((p, k) => {
+      const stroke = OKABE_ITO[k % OKABE_ITO.length];
+      series.push({ label: format(strings.seriesProfile, { name: p.name }), stroke, width: lineWidth, points: { show: true, size: 7 }, spanGaps: true });
+      if (p.reference) series.push({ label: format(strings.seriesProfileReference, { name: p.name, label: p.reference.label }), stroke, width: lineWidth, dash: [6, 4], spanGaps: true });
+    });
+    this.chart = new uPlot({
+      width, height: 220,
+      scales: { x: { time: false } },
+      legend: { live: false },
+      series,
+      axes: [{ label: strings.plotDepth, size: 40 }, { size: 60 }],
+    }, [this.depths, ...series.slice(1).map(() => this.depths.map(() => null))] as uPlot.AlignedData, this.host);
+  }
+
+  private profiles: ProfileSpec[] = [];
+
+  update(measurements: readonly { name: string; stress: readonly number[] }[]): void {
+    if (!this.chart || measurements.length === 0) return;
+    const stress = new Map(measurements.map((m) => [m.name, m.stress]));
+    const columns: (number | null)[][] = [];
+    for (const p of this.profiles) {
+      const c = COMPONENT[p.stress];
+      const at = (depth: number, values: (k: number) => number | null) => {
+        const k = p.depths.indexOf(depth);
+        return k < 0 ? null : values(k);
+      };
+      columns.push(this.depths.map((depth) => at(depth, (k) => {
+        const names = p.points[k];
+        let sum = 0;
+        for (const n of names) { const s = stress.get(n); if (!s) return null; sum += s[c]; }
+        return sum / names.length / 1e3;
+      })));
+      if (p.reference) columns.push(this.depths.map((depth) => at(depth, (k) => p.reference!.values[k] / 1e3)));
+    }
+    this.chart.setData([this.depths, ...columns] as uPlot.AlignedData);
+  }
+
+  resize(width: number): void {
+    this.chart?.setSize({ width, height: 220 });
+  }
+}
+
 export class Plots {
   frozen = false;
   private readonly energy: Plot;
@@ -102,8 +172,12 @@ export class Plots {
   private strings: Strings;
   private lineWidth = 1.5;
 
-  constructor(private readonly hosts: { energy: HTMLElement; ratio: HTMLElement; walls: HTMLElement }, strings: Strings, private readonly widthOf: () => number) {
+  private readonly profiles: ProfilePlot;
+  private profileSpecs: ProfileSpec[] = [];
+
+  constructor(private readonly hosts: { energy: HTMLElement; ratio: HTMLElement; walls: HTMLElement; profiles: HTMLElement }, strings: Strings, private readonly widthOf: () => number) {
     this.strings = strings;
+    this.profiles = new ProfilePlot(hosts.profiles);
     this.energy = new Plot(hosts.energy, energySpec(strings), strings.plotTime, this.lineWidth);
     this.ratio = new Plot(hosts.ratio, ratioSpec(strings), strings.plotTime, this.lineWidth);
     this.walls = new Plot(hosts.walls, wallSpec(strings, 0), strings.plotTime, this.lineWidth);
@@ -111,8 +185,9 @@ export class Plots {
   }
 
   /** Rebuilds the three charts: a new language, a new wall count, projector line widths. */
-  configure(strings: Strings, wallCount: number, projector: boolean, platenCount = this.platenCount): void {
+  configure(strings: Strings, wallCount: number, projector: boolean, platenCount = this.platenCount, profiles = this.profileSpecs): void {
     this.strings = strings;
+    this.profileSpecs = profiles;
     this.wallCount = wallCount;
     this.platenCount = platenCount;
     this.lineWidth = projector ? 3 : 1.5;
@@ -125,6 +200,13 @@ export class Plots {
     this.energy.reconfigure(energySpec(s), s.plotTime, this.lineWidth, w);
     this.ratio.reconfigure(ratioSpec(s), s.plotTime, this.lineWidth, w);
     this.walls.reconfigure(wallSpec(s, this.wallCount, this.platenCount), s.plotTime, this.lineWidth, w);
+    this.profiles.configure(s, this.profileSpecs, this.lineWidth, w);
+  }
+
+  /** The depth profiles from the latest frame's measurement circles. */
+  updateProfiles(measurements: readonly { name: string; stress: readonly number[] }[]): void {
+    if (this.frozen || this.profileSpecs.length === 0) return;
+    this.profiles.update(measurements);
   }
 
   update(rows: HistoryRow[], force = false): void {
@@ -139,5 +221,6 @@ export class Plots {
     this.energy.resize(w);
     this.ratio.resize(w);
     this.walls.resize(w);
+    this.profiles.resize(w);
   }
 }

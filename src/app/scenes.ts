@@ -14,5 +14,6 @@ export const PRESETS: { file: string; label: StringKey }[] = [
   { file: 'biaxial-dense.json', label: 'sceneBiaxialDense' },
   { file: 'biaxial-loose.json', label: 'sceneBiaxialLoose' },
   { file: 'silo.json', label: 'sceneSilo' },
+  { file: 'pavement.json', label: 'scenePavement' },
   { file: 'sandbox.json', label: 'sceneSandbox' },
 ];

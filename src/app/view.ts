@@ -238,9 +238,11 @@ export interface Overlay {
   cracks: ArrayLike<number>;
   crackCount: number;
   circles: readonly { centre: readonly [number, number]; radius: number }[];
+  /** Applied loads: disc id, F_x, F_y (N) per loaded disc; each drawn as an arrow pressing on its disc. */
+  loads: ArrayLike<number>;
 }
 
-const NO_OVERLAY: Overlay = { cracks: [], crackCount: 0, circles: [] };
+const NO_OVERLAY: Overlay = { cracks: [], crackCount: 0, circles: [], loads: [] };
 
 export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: FrameBuffers, counts: Counts, options: ViewOptions, scales: Scales, dragged = -1, overlay: Overlay = NO_OVERLAY): void {
   const { width, height } = ctx.canvas;
@@ -398,6 +400,25 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
     }
     ctx.stroke();
     ctx.setLineDash([]);
+  }
+
+  // Applied loads: an arrow along each load, two radii long, its head on the disc's edge (a tyre's pressure).
+  if (overlay.loads.length > 0) {
+    ctx.strokeStyle = th.force;
+    ctx.lineWidth = 2 * dpr * th.weight;
+    ctx.beginPath();
+    for (let k = 0; k + 2 < overlay.loads.length; k += 3) {
+      const i = overlay.loads[k];
+      if (i >= counts.discs) continue;
+      const fx = overlay.loads[k + 1], fy = overlay.loads[k + 2];
+      const f = Math.sqrt(fx * fx + fy * fy);
+      if (!(f > 0)) continue;
+      const o = D * i, r = d[o + 2] * t.scale;
+      const ux = fx / f, uy = -fy / f; // canvas y points down
+      const tipX = t.offsetX + d[o] * t.scale - ux * r, tipY = t.offsetY - d[o + 1] * t.scale - uy * r;
+      arrow(ctx, tipX - 2 * ux * r, tipY - 2 * uy * r, 2 * ux * r, 2 * uy * r, 5 * dpr * th.weight);
+    }
+    ctx.stroke();
   }
 
   // Arrows: the largest of the scale is three mean radii long.

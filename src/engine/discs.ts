@@ -31,6 +31,13 @@ export class DiscState {
   readonly motion: Uint8Array;
   readonly largestRadius: number;
   freeCount: number;
+  /** Applied loads (docs/model-decisions.md "Bodies", `load`): the scene's, and the acting ones (the scene's on a
+   *  free disc, 0 on a driven or removed one), where each step's force sums start. Empty in a scene without loads. */
+  readonly hasLoads: boolean;
+  readonly sceneLoadX: Float64Array;
+  readonly sceneLoadY: Float64Array;
+  readonly loadX: Float64Array;
+  readonly loadY: Float64Array;
   /** Periodic boundaries (docs/model-decisions.md "Periodic boundaries"): the period in x and y (0: none), the
    *  lower bounds, and per disc how many periods it has crossed (for the unwrapped positions). */
   periodX = 0;
@@ -71,6 +78,18 @@ export class DiscState {
     }
     this.largestRadius = rmax;
     this.freeCount = free;
+    this.hasLoads = spec.load !== null;
+    this.sceneLoadX = spec.load === null ? new Float64Array(0) : Float64Array.from(spec.load.x);
+    this.sceneLoadY = spec.load === null ? new Float64Array(0) : Float64Array.from(spec.load.y);
+    this.loadX = new Float64Array(this.sceneLoadX.length);
+    this.loadY = new Float64Array(this.sceneLoadY.length);
+    for (let i = 0; i < this.loadX.length; i++) this.actLoad(i);
+  }
+
+  private actLoad(i: number): void {
+    const free = this.motion[i] === MOTION_FREE;
+    this.loadX[i] = free ? this.sceneLoadX[i] : 0;
+    this.loadY[i] = free ? this.sceneLoadY[i] : 0;
   }
 
   private readonly densities: ArrayLike<number>;
@@ -126,6 +145,7 @@ export class DiscState {
     this.invMass[i] = free ? 1 / this.mass[i] : 0;
     this.invInertia[i] = free ? 1 / this.inertia[i] : 0;
     if (wasFree !== free) this.freeCount += free ? 1 : -1;
+    if (this.hasLoads) this.actLoad(i);
   }
 }
 

@@ -17,6 +17,8 @@ export interface MotionTotals {
   localDampingWork: number;
   /** Work done on the free discs by driven discs this step (J). */
   drivenWork: number;
+  /** Work of the applied loads this step, F_load . v(t + dt/2) dt (J). */
+  loadWork: number;
   /** Sum over free discs of |F_contact + m g| (N). */
   unbalanced: number;
 }
@@ -26,6 +28,7 @@ export function resetMotionTotals(t: MotionTotals): void {
   t.gravitational = 0;
   t.localDampingWork = 0;
   t.drivenWork = 0;
+  t.loadWork = 0;
   t.unbalanced = 0;
 }
 
@@ -40,7 +43,9 @@ export function integrateVelocities(
   totals: MotionTotals,
 ): void {
   const { posX, posY, velX, velY, angVel, mass, inertia, invMass, invInertia, forceX, forceY, torque, motion, count } = discs;
-  let kinetic = 0, gravitational = 0, localWork = 0, drivenWork = 0, unbalancedSum = 0;
+  let kinetic = 0, gravitational = 0, localWork = 0, drivenWork = 0, loadWork = 0, unbalancedSum = 0;
+  const loads = ledger && discs.hasLoads;
+  const loadX = discs.loadX, loadY = discs.loadY;
   // the gravitational energy of a periodic scene from the unwrapped positions
   const periodic = discs.periodX > 0 || discs.periodY > 0;
   const imageX = discs.imageX, imageY = discs.imageY;
@@ -74,12 +79,14 @@ export function integrateVelocities(
       kinetic += 0.5 * m * (mx * mx + my * my) + 0.5 * inertia[i] * mw * mw;
       gravitational -= m * (gx * (periodic ? posX[i] + imageX[i] * discs.periodX : posX[i]) + gy * (periodic ? posY[i] + imageY[i] * discs.periodY : posY[i]));
       localWork -= (dampX * mx + dampY * my + dampM * mw) * dt;
+      if (loads) loadWork += (loadX[i] * nvx + loadY[i] * nvy) * dt;
     }
   }
   totals.kinetic += kinetic;
   totals.gravitational += gravitational;
   totals.localDampingWork += localWork;
   totals.drivenWork += drivenWork;
+  totals.loadWork += loadWork;
   totals.unbalanced += unbalancedSum;
 }
 

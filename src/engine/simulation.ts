@@ -157,7 +157,7 @@ export class Simulation {
   private warnedTravel = false;
   private readonly domain: readonly number[] | null;
   private readonly removeOutside: boolean;
-  private readonly motionTotals: MotionTotals = { kinetic: 0, gravitational: 0, localDampingWork: 0, drivenWork: 0, unbalanced: 0 };
+  private readonly motionTotals: MotionTotals = { kinetic: 0, gravitational: 0, localDampingWork: 0, drivenWork: 0, loadWork: 0, unbalanced: 0 };
   private readonly oldVelX: Float64Array;
   private readonly oldVelY: Float64Array;
   private readonly oldAngVel: Float64Array;
@@ -450,8 +450,13 @@ export class Simulation {
     this.neighbors.update();
 
     // 2. Contact forces at t.
-    discs.forceX.fill(0);
-    discs.forceY.fill(0);
+    if (discs.hasLoads) {
+      discs.forceX.set(discs.loadX);
+      discs.forceY.set(discs.loadY);
+    } else {
+      discs.forceX.fill(0);
+      discs.forceY.fill(0);
+    }
     discs.torque.fill(0);
     walls.forceX.fill(0);
     walls.forceY.fill(0);
@@ -480,7 +485,7 @@ export class Simulation {
     const motion = this.motionTotals;
     resetMotionTotals(motion);
     integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion);
-    let boundary = motion.drivenWork;
+    let boundary = motion.drivenWork + motion.loadWork;
     if (ledger && walls.moving) {
       for (let k = 0; k < walls.count; k++) {
         boundary -= (walls.forceX[k] * walls.velX[k] + walls.forceY[k] * walls.velY[k] + walls.spin[k] * walls.moment[k]) * dt;

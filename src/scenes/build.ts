@@ -27,6 +27,8 @@ export interface DiscSpec {
   material: Int32Array;
   /** MOTION_FREE | MOTION_FIXED | MOTION_PRESCRIBED. */
   motion: Uint8Array;
+  /** The discs' applied loads (N), or null in a scene without loads. */
+  load: { x: Float64Array; y: Float64Array } | null;
 }
 
 export interface BuiltScene {
@@ -155,6 +157,7 @@ export function buildScene(scene: Scene): BuiltScene {
     spin: new Float64Array(n),
     material: new Int32Array(n),
     motion: new Uint8Array(n),
+    load: null,
   };
   const needsGrid = scene.particles.some((g) => g.kind === 'random' || g.kind === 'grading');
   const grid = needsGrid ? new PlacementGrid(2 * largestRadius(scene, graded), discs) : null;
@@ -206,6 +209,11 @@ export function buildScene(scene: Scene): BuiltScene {
         const material = d.material === undefined ? groupMaterial : materialIndex.get(d.material)!;
         discs.angle[id] = d.angle;
         discs.motion[id] = motion;
+        if (d.load !== undefined) {
+          discs.load ??= { x: new Float64Array(n), y: new Float64Array(n) };
+          discs.load.x[id] = d.load[0];
+          discs.load.y[id] = d.load[1];
+        }
         if (motion === MOTION_FIXED) put(d.x, d.y, d.radius, material, 0, 0, 0);
         else put(d.x, d.y, d.radius, material, d.vx, d.vy, d.spin);
       }

@@ -16,9 +16,11 @@ export function sceneOfState(sim: Simulation): SceneInput {
   for (let i = 0; i < d.count; i++) {
     if (d.motion[i] === MOTION_REMOVED) continue;
     const motion = d.motion[i] === MOTION_FIXED ? 'fixed' : d.motion[i] === MOTION_PRESCRIBED ? 'prescribed' : 'free';
+    const loaded = d.hasLoads && motion === 'free' && (d.sceneLoadX[i] !== 0 || d.sceneLoadY[i] !== 0);
     discs.push({
       x: d.posX[i], y: d.posY[i], radius: d.radius[i], angle: d.angle[i],
       vx: d.velX[i], vy: d.velY[i], spin: d.angVel[i], motion, material: names[d.material[i]],
+      ...(loaded ? { load: [d.sceneLoadX[i], d.sceneLoadY[i]] as [number, number] } : {}),
     } as const);
   }
   const w = sim.walls;
@@ -29,9 +31,9 @@ export function sceneOfState(sim: Simulation): SceneInput {
     pivot: [w.pivotX[k], w.pivotY[k]] as [number, number],
     velocity: [w.velX[k], w.velY[k]] as [number, number],
   }));
-  const { version, name, description, massModel, thickness, gravity, materials, contactModel, neighbor, guards, timeStep, run, record, measure, bonds } = sim.scene;
+  const { version, name, description, massModel, thickness, gravity, materials, contactModel, neighbor, guards, timeStep, run, record, measure, profiles, bonds } = sim.scene;
   return {
-    version, massModel, thickness, gravity, materials, contactModel, neighbor, guards, timeStep, run, record, measure, bonds,
+    version, massModel, thickness, gravity, materials, contactModel, neighbor, guards, timeStep, run, record, measure, profiles, bonds,
     name: `${name} at t = ${sim.time.toPrecision(6)} s`.slice(0, 200),
     description: `Saved from "${name}" after ${sim.stepIndex} steps. ${description}`.slice(0, 5000),
     particles: discs.length > 0 ? [{ kind: 'list', material: names[0], discs }] : [],

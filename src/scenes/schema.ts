@@ -76,6 +76,7 @@ const discSchema = z.strictObject({
   spin: finite().default(0).describe('rad/s'),
   motion: z.enum(['free', 'fixed', 'prescribed']).default('free'),
   material: name.optional(),
+  load: vec2.optional().describe('N; a constant applied force on a free disc (PFC force-app)'),
 });
 
 const groupMotion = {
@@ -213,6 +214,17 @@ export const sceneSchema = z
       .max(100)
       .default([])
       .describe('measurement circles: porosity, coordination, sliding fraction and stress in every sample'),
+    profiles: z
+      .array(z.strictObject({
+        name: z.string().min(1).max(100),
+        stress: z.enum(['xx', 'yy', 'xy']).default('yy').describe('the stress component plotted'),
+        surface: finite().describe('m: the height depth is measured down from'),
+        points: z.array(z.array(name).min(1).max(20)).min(2).max(100).describe('per point, the circles whose mean it is (depth from the first)'),
+        reference: z.strictObject({ label: z.string().min(1).max(100), values: z.array(finite()).describe('Pa, one per point') }).optional(),
+      }))
+      .max(10)
+      .default([])
+      .describe('presentation only: stress against depth from the measurement circles, plotted by the page beside a reference curve'),
     bonds: z.array(bondSchema).max(100).default([]).describe('bond specs (docs/model-decisions.md "Bonds"); the first matching spec bonds a pair'),
     neighbor: z.strictObject({ skin: nonNegative('m, Verlet skin; 0 rebuilds every step').default(0) }).default({ skin: 0 }),
     guards: z
@@ -281,7 +293,12 @@ export const sceneSchema = z
       check(group.material, ['particles', g, 'material']);
       if (group.kind === 'list') {
         count += group.discs.length;
-        group.discs.forEach((disc, d) => check(disc.material, ['particles', g, 'discs', d, 'material']));
+        group.discs.forEach((disc, d) => {
+          check(disc.material, ['particles', g, 'discs', d, 'material']);
+          if (disc.load !== undefined && disc.motion !== 'free') {
+            ctx.addIssue({ code: 'custom', path: ['particles', g, 'discs', d, 'load'], message: 'a driven disc may not carry a load' });
+          }
+        });
       } else if (group.kind === 'random') {
         count += group.count;
         const [xmin, ymin, xmax, ymax] = group.box;
@@ -339,6 +356,14 @@ export const sceneSchema = z
     scene.measure.forEach((circle, c) => {
       if (circleNames.has(circle.name)) ctx.addIssue({ code: 'custom', path: ['measure', c, 'name'], message: `a second circle named "${circle.name}"` });
       circleNames.add(circle.name);
+    });
+    scene.profiles.forEach((profile, q) => {
+      profile.points.forEach((names, k) => names.forEach((n, c) => {
+        if (!circleNames.has(n)) ctx.addIssue({ code: 'custom', path: ['profiles', q, 'points', k, c], message: `no measurement circle named "${n}"` });
+      }));
+      if (profile.reference && profile.reference.values.length !== profile.points.length) {
+        ctx.addIssue({ code: 'custom', path: ['profiles', q, 'reference', 'values'], message: `one value per point: ${profile.points.length}, not ${profile.reference.values.length}` });
+      }
     });
     const seen = new Map<string, number>();
     scene.walls.forEach((wall, w) => {

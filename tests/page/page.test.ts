@@ -261,6 +261,26 @@ describe('the page in Chromium', () => {
     await page.close();
   });
 
+  it("the pavement: the tyre's loads drawn, the depth profiles plotted beside the half-plane, the teacher's notes shown", async () => {
+    const { page, problems } = await open();
+    // the pile (the default) has no profiles and shows the pile's notes
+    expect(await page.isHidden('#profiles-figure')).toBe(true);
+    expect(await page.textContent('#teacher-text')).toMatch(/pile/i);
+    await page.selectOption('#scene-picker', 'preset:pavement.json');
+    await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '1875');
+    await page.waitForFunction(() => !document.getElementById('profiles-figure')!.hidden);
+    // two profiles, each with its circles and its reference: four series in the legend
+    const labels = await page.$$eval('#plot-profiles .u-legend .u-series th', (ths) => ths.map((t) => t.textContent ?? ''));
+    expect(labels.filter((l) => /under the tyres|between the tyres/.test(l))).toHaveLength(4);
+    expect(labels.some((l) => /elastic half-plane/.test(l))).toBe(true);
+    expect(await page.textContent('#teacher-text')).toMatch(/twin tyre/);
+    expect(await page.evaluate(() => document.getElementById('teacher-notes')!.hidden)).toBe(false);
+    await page.click('#play');
+    await waitForStep(page, 20);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
   it('determinism: the pile after 2,000 steps in Chromium\'s worker has the state hash of the same run in Node', async () => {
     const { page, problems } = await open();
     const text = readFileSync(new URL('../../public/scenes/pile.json', import.meta.url), 'utf8');

@@ -19,3 +19,11 @@ def test_reference_scenes_satisfy_the_schema():
     for path in sorted(SCENES.glob("*.json")):
         errors = sorted(validator.iter_errors(json.loads(path.read_text())), key=str)
         assert not errors, f"{path.name}: {errors[0].message}"
+
+
+def test_every_scene_of_the_page_loads_in_the_reference():
+    """Each preset in public/scenes/ is a valid scene for the reference too (one format, two readers)."""
+    from reference.scene import load_scene
+
+    for path in sorted((ROOT / "public" / "scenes").glob("*.json")):
+        load_scene(path)

@@ -1,24 +1,28 @@
 /**
  * The seed's flexible pavement (issue 7, scene 9; seed section 4, Dondi et al. 2007), in 2D: asphalt 0.23 m
  * (Burgers contacts and parallel bonds: seed table 1's model, its stiffnesses scaled to table 3's 2200 MPa), a
- * granular base 0.30 m and a subgrade 0.05 m of equal 2.5 cm discs (linear contacts; 800 and 150 MPa), 2 m wide,
- * loaded by a twin tyre: two strips of pressure 0.8 MPa, 0.218 m wide and 0.10 m apart (servo walls holding that
- * stress). Built as a lab builds it: the layers placed, grown and settled under gravity, then the asphalt bonded.
+ * granular base 0.30 m (graded 2-4 cm) and a subgrade 0.05 m (two rows of 2.5 cm discs; linear contacts; 800 and
+ * 150 MPa), 2 m wide, loaded by a twin tyre: two strips of pressure 0.8 MPa, 0.218 m wide and 0.10 m apart. Built as
+ * a lab builds it: the layers placed, grown and settled under a lid, relaxed, then the asphalt bonded and settled.
  *
- * STATUS: in progress, not yet a scene of the page (not in builders/index.ts, no test). What works (22 s to build,
- * about 1,900 discs): the layers are placed, grown under a lid, relaxed under a 20 kPa servo lid, bonded and
- * brought to rest without the lid (stresses of a few kPa left); the tyres (servo walls resting on the highest grain
- * under each) reach and hold 0.8 MPa (174.4 kN per metre each) with every bond intact. What is not understood yet:
- * the load's vertical stress in the circles under the tyres comes out tensile in the asphalt (-180 to -310 kPa at
- * 5-15 cm) while between the tyres it is compressive (and larger than the elastic strip solution at 40 cm).
- * Next: check the circles' Love stress with parallel-bond forces in a bent bonded slab against a case with a known
- * answer, and which grains carry each tyre; then the comparison test and its plot in the page.
+ * The tyres: each strip's pressure as loads on the surface grains under it (scene `load`), a flexible tyre; one rigid
+ * wall per tyre touched only the highest grain under it (174 kN on one grain at the tyre's edge). The circles under
+ * the tyres and between them give the page's depth profiles beside the elastic half-plane (src/scenes/strip-load.ts);
+ * tests/scene-pavement.test.ts checks the statics and the stiff layer's spreading of the load.
+ * Build: about 25 s, 1,875 discs, 1,568 parallel bonds.
  */
 import { parseScene } from '../load.ts';
 import type { SceneInput } from '../schema.ts';
 import { Simulation } from '../../engine/simulation.ts';
 import { runSimulation } from '../../engine/run.ts';
 import { sceneOfState } from '../save.ts';
+import { stripVerticalStressInCircle } from '../strip-load.ts';
+
+/** Depths (m below the surface) of the measurement circles' centres: under each tyre (radius 8 cm, about 40
+ * grains: smaller circles hold a force chain or none) and between the tyres (5 cm, the gap is 10 cm); the first
+ * below the loaded surface grains. */
+export const PROFILE_DEPTHS = [0.12, 0.2, 0.28, 0.36, 0.44];
+const UNDER_RADIUS = 0.08, BETWEEN_RADIUS = 0.05;
 
 export const PAVEMENT = {
   width: 2, subgrade: 0.05, base: 0.3, asphalt: 0.23,
@@ -114,13 +118,34 @@ function loaded(sim: Simulation | null, tyres: boolean, from?: SceneInput): Scen
   const surface = tops[Math.floor(tops.length / 2)];
   group.discs = group.discs.filter((disc) => disc.y - disc.radius < surface);
   const centre = W / 2, offset = tyre.gap / 2 + tyre.width / 2;
-  const servo = { stress: tyre.pressure, gain: 5e-7, maxSpeed: 0.2 };
-  // each tyre: a wall whose left normal points down, into the asphalt, resting on the highest grain under it
-  const tyreWall = (x: number) => {
-    let y = 0;
-    for (const disc of group.discs) if (Math.abs(disc.x - x) < tyre.width / 2) y = Math.max(y, disc.y + disc.radius);
-    return { from: [x + tyre.width / 2, y] as [number, number], to: [x - tyre.width / 2, y] as [number, number], material: 'steel', servo };
+  // Each tyre: its pressure as loads on the surface grains under it (PFC's applied forces), each grain carrying the
+  // pressure times the width of the strip over which it is the first grain seen from above (vertical rays 0.5 mm
+  // apart), so that the strip's pressure is uniform whatever the surface's roughness: a flexible tyre (the seed's
+  // loading plates were built of grains, 17. abra). A rigid wall per tyre touches only the highest grain under it:
+  // measured, one grain carried all 174 kN at the tyre's edge.
+  const loadStrip = (from: number, to: number) => {
+    const rays = Math.ceil((to - from) / 5e-4), h = (to - from) / rays;
+    for (let k = 0; k < rays; k++) {
+      const x = from + (k + 0.5) * h;
+      let top = -Infinity, hit: (typeof group.discs)[number] | null = null;
+      for (const disc of group.discs) {
+        const dx = x - disc.x;
+        if (Math.abs(dx) >= disc.radius) continue;
+        const y = disc.y + Math.sqrt(disc.radius * disc.radius - dx * dx);
+        if (y > top) { top = y; hit = disc; }
+      }
+      if (hit === null) throw new Error(`no grain under the tyre at x = ${x}`);
+      const load = hit.load ?? [0, 0];
+      hit.load = [0, load[1] - tyre.pressure * h]; // thickness 1 m
+    }
   };
+  if (tyres) for (const x of [centre - offset, centre + offset]) loadStrip(x - tyre.width / 2, x + tyre.width / 2);
+  const strips = [centre - offset, centre + offset].map((x) => ({ from: x - tyre.width / 2, to: x + tyre.width / 2, pressure: tyre.pressure }));
+  const circles = PROFILE_DEPTHS.flatMap((z, k) => [
+    { name: `tyreA${k}`, centre: [centre - offset, surface - z] as [number, number], radius: UNDER_RADIUS },
+    { name: `tyreB${k}`, centre: [centre + offset, surface - z] as [number, number], radius: UNDER_RADIUS },
+    { name: `between${k}`, centre: [centre, surface - z] as [number, number], radius: BETWEEN_RADIUS },
+  ]);
   const depths = [0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5];
   return {
     version: 1,
@@ -128,17 +153,29 @@ function loaded(sim: Simulation | null, tyres: boolean, from?: SceneInput): Scen
     description:
       "The seed's pavement (Dondi et al. 2007) in 2D: asphalt 0.23 m (bonded grains, Burgers contacts: it creeps), " +
       'a granular base 0.30 m and a subgrade, loaded by a twin tyre: two strips of 0.8 MPa, 0.218 m wide, 0.10 m ' +
-      'apart. Watch the force chains spread the load with depth; the circles under a tyre and between the tyres ' +
-      'measure the vertical stress, to compare with the elastic solution for strip loads on a half-plane.',
+      'apart (loads on the surface grains). Watch the force chains spread the load with depth; the circles under the ' +
+      'tyres and between them measure the vertical stress, plotted against depth beside the elastic solution for ' +
+      'strip loads on a homogeneous half-plane: the stiff bonded asphalt spreads the load more than the half-plane does.',
     gravity: [0, -9.81],
     materials: MATERIALS,
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
     particles: [group],
-    walls: [...saved.walls!.slice(0, 3).map((w) => ({ from: w.from, to: w.to, material: w.material })), ...(tyres ? [tyreWall(centre - offset), tyreWall(centre + offset)] : [])],
+    walls: [...saved.walls!.slice(0, 3).map((w) => ({ from: w.from, to: w.to, material: w.material }))],
     bonds: [{ kind: 'parallel', gap: 1e-4, radiusMultiplier: 0.8, normalStiffness: 2e11, shearStiffness: 7e10, tensileStrength: 8e6, shearStrength: 1.6e7, materials: ['asphalt'] }],
-    measure: [
-      ...depths.map((z, k) => ({ name: `tyre${k}`, centre: [centre - offset, surface - z] as [number, number], radius: 0.04 })),
-      ...depths.map((z, k) => ({ name: `between${k}`, centre: [centre, surface - z] as [number, number], radius: 0.04 })),
+    measure: circles,
+    // the depth profiles of the page: the mean of both tyres' circles, and the circles between the tyres, beside the
+    // half-plane's sigma_z averaged over the same circles
+    profiles: [
+      {
+        name: 'under the tyres', stress: 'yy', surface,
+        points: PROFILE_DEPTHS.map((_, k) => [`tyreA${k}`, `tyreB${k}`]),
+        reference: { label: 'elastic half-plane', values: PROFILE_DEPTHS.map((z) => stripVerticalStressInCircle(strips, centre - offset, z, UNDER_RADIUS)) },
+      },
+      {
+        name: 'between the tyres', stress: 'yy', surface,
+        points: PROFILE_DEPTHS.map((_, k) => [`between${k}`]),
+        reference: { label: 'elastic half-plane', values: PROFILE_DEPTHS.map((z) => stripVerticalStressInCircle(strips, centre, z, BETWEEN_RADIUS)) },
+      },
     ],
     neighbor: { skin: 0.002 },
     timeStep: { mode: 'auto', fraction: 0.5, every: 20 },
