@@ -37,6 +37,7 @@ const errorBox = $<HTMLDivElement>('error');
 const warningBox = $<HTMLDivElement>('warning');
 const stability = $<HTMLParagraphElement>('stability');
 const statsList = $<HTMLDListElement>('stats');
+const circleStats = $<HTMLDListElement>('circle-stats');
 const colourBy = $<HTMLSelectElement>('colour-by');
 const showChains = $<HTMLInputElement>('show-chains');
 const showVelocity = $<HTMLInputElement>('show-velocity');
@@ -133,6 +134,7 @@ const STAT_KEYS: StringKey[] = ['statTime', 'statStep', 'statDt', 'statDtCritica
 const statValues = new Map<StringKey, HTMLElement>();
 function buildStats(): void {
   statsList.replaceChildren();
+  circleStats.replaceChildren();
   extraStats.clear();
   for (const key of STAT_KEYS) {
     const dt = document.createElement('dt');
@@ -146,7 +148,7 @@ function buildStats(): void {
 
 /** Rows only some scenes have (bonds, measurement circles): made when the scene has them, else absent. */
 const extraStats = new Map<string, HTMLElement>();
-function extraStat(key: string, label: string, value: string): void {
+function extraStat(key: string, label: string, value: string, list: HTMLDListElement = statsList): void {
   let dd = extraStats.get(key);
   if (!dd) {
     const dt = document.createElement('dt');
@@ -154,7 +156,7 @@ function extraStat(key: string, label: string, value: string): void {
     dd = document.createElement('dd');
     dd.dataset.stat = key;
     extraStats.set(key, dd);
-    statsList.append(dt, dd);
+    list.append(dt, dd);
   }
   setText(dd, value);
 }
@@ -167,7 +169,7 @@ function renderExtraStats(s: FrameStats): void {
       coordination: m.coordination === null ? '–' : num(m.coordination, 3),
       sliding: m.slidingFraction === null ? '–' : num(m.slidingFraction, 2),
       sxx: num(m.stress[0], 3), syy: num(m.stress[3], 3), sxy: num(m.stress[1], 3),
-    }));
+    }), circleStats);
   }
 }
 
@@ -335,6 +337,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   renderParameters();
   plots.configure(strings, m.wallCount, projector.checked, m.platens, m.profiles);
   $('profiles-figure').hidden = m.profiles.length === 0;
+  $('circles-details').hidden = m.circles.length === 0;
   $('no-walls').hidden = m.wallCount + m.platens > 0;
   $('plot-walls').hidden = m.wallCount + m.platens === 0;
   renderVtkCount();

@@ -75,6 +75,7 @@ export const en = {
   statBonds: 'bonds',
   statBondsValue: '{intact} intact, {broken} broken',
   statCircle: 'circle {name}',
+  circlesHeading: 'Measurement circles (porosity n, coordination C, stress)',
   statCircleValue: 'n = {porosity}, C = {coordination}, sliding {sliding}, σxx {sxx} Pa, σyy {syy} Pa, σxy {sxy} Pa',
   tool: 'Mouse',
   toolDrag: 'drags discs',

@@ -72,6 +72,7 @@ export const hu: Strings = {
   statDtRatio: 'dt / dt_krit',
   statBonds: 'kötések',
   statBondsValue: '{intact} ép, {broken} törött',
+  circlesHeading: 'Mérőkörök (porozitás n, koordinációs szám C, feszültség)',
   statCircle: 'mérőkör: {name}',
   statCircleValue: 'n = {porosity}, C = {coordination}, csúszó {sliding}, σxx {sxx} Pa, σyy {syy} Pa, σxy {sxy} Pa',
   tool: 'Egér',
