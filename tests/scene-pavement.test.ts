@@ -7,31 +7,19 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { parseScene } from '../src/scenes/load.ts';
 import type { Scene } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
-import { measureCircles, type Measurement } from '../src/engine/measure.ts';
-import { PAVEMENT, PROFILE_DEPTHS } from '../src/scenes/builders/pavement.ts';
+import { loadRoad, LOADING_STEPS, type LoadedRoad } from './support/pavement.ts';
+import { PAVEMENT } from '../src/scenes/builders/pavement.ts';
 import { stripVerticalStress } from '../src/scenes/strip-load.ts';
 
 const scene: Scene = parseScene(JSON.parse(readFileSync(new URL('../public/scenes/pavement.json', import.meta.url), 'utf8')));
 const G = 9.81;
-/** Steps of loading: 0.034 s, three times the slowest layer's settling under the load (the circles change by
- * under 1 % from here to 60,000 steps). */
-const STEPS = 20_000;
 
+let road: LoadedRoad;
 let sim: Simulation;
-let before: Measurement[];
-let after: Measurement[];
 beforeAll(() => {
-  sim = new Simulation(scene);
-  before = measureCircles(sim);
-  for (let n = 0; n < STEPS; n++) sim.step();
-  after = measureCircles(sim);
+  road = loadRoad(scene, LOADING_STEPS);
+  sim = road.sim;
 }, 120_000);
-
-/** The load's change of sigma_yy (Pa) in the circles of a profile point: their mean. */
-function loadStress(names: string[]): number {
-  const at = (m: Measurement[], n: string) => m.find((c) => c.name === n)!.stress[3];
-  return names.reduce((s, n) => s + at(after, n) - at(before, n), 0) / names.length;
-}
 
 /**
  * The vertical force (N) the discs and bonds below a horizontal cut at y0 put on the discs above it, and the vertical
@@ -93,27 +81,11 @@ describe('the pavement scene', () => {
     expect(broken / b.count).toBeLessThan(0.01);
   });
 
-  it('spreads the load more than a homogeneous half-plane: the stiff bonded asphalt on a granular base', () => {
-    // Layered elastic theory (Burmister 1943; Odemark's equivalent thickness): a stiff top layer spreads a surface
-    // load over a wider area, so the layers below see less vertical stress under the load than the homogeneous
-    // half-plane gives, and the profile across the twin tyre is flatter (the middle, between the tyres, carries
-    // relatively more). Asserted in the base and subgrade (the points at 0.28 m and deeper, below the 0.23 m
-    // asphalt): the mean under the tyres below the half-plane's sigma_z over the same circles, and the ratio
-    // between / under above the half-plane's. Measured: under the tyres 0.35 to 0.45 of the half-plane's, the
-    // ratio between / under 2.8 to 5.3 against the half-plane's 1.05 to 1.10.
-    const [under, between] = scene.profiles;
-    const deep = PROFILE_DEPTHS.map((z, k) => k).filter((k) => PROFILE_DEPTHS[k] > PAVEMENT.asphalt);
-    expect(deep.length).toBeGreaterThanOrEqual(3);
-    let dem = 0, elastic = 0, demBetween = 0, elasticBetween = 0;
-    for (const k of deep) {
-      dem += loadStress(under.points[k]);
-      elastic += under.reference!.values[k];
-      demBetween += loadStress(between.points[k]);
-      elasticBetween += between.reference!.values[k];
-    }
-    expect(dem).toBeGreaterThan(0); // compressive: the load reaches the base
-    expect(dem / elastic).toBeLessThan(0.8);
-    expect(demBetween / dem).toBeGreaterThan(1.2 * (elasticBetween / elastic));
+  it('puts the load into the base: the vertical stress under and between the tyres is compressive at every depth', () => {
+    // Statics again, point by point: the load's stress is compression wherever it goes down (a tensile change would
+    // mean grains pulled off the base). How close one road comes to the elastic solution is the ensemble test's
+    // business (tests/scene-pavement-ensemble.test.ts): one road is one realization of its force chains.
+    for (const profile of road.profiles) for (const value of profile) expect(value).toBeGreaterThan(0);
   });
 
   it("compares with the half-plane's strip solution: p at the surface, Flamant's closed form under the middle", () => {

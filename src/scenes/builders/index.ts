@@ -10,5 +10,5 @@ export const BUILT_SCENES: Record<string, () => SceneInput> = {
   'biaxial-dense.json': biaxialDense,
   'biaxial-loose.json': biaxialLoose,
   'silo.json': () => siloScene(),
-  'pavement.json': pavementScene,
+  'pavement.json': () => pavementScene(),
 };

@@ -8,7 +8,8 @@
  * The tyres: each strip's pressure as loads on the surface grains under it (scene `load`), a flexible tyre; one rigid
  * wall per tyre touched only the highest grain under it (174 kN on one grain at the tyre's edge). The circles under
  * the tyres and between them give the page's depth profiles beside the elastic half-plane (src/scenes/strip-load.ts);
- * tests/scene-pavement.test.ts checks the statics and the stiff layer's spreading of the load.
+ * tests/scene-pavement.test.ts checks the statics, tests/scene-pavement-ensemble.test.ts the mean of four roads (other
+ * placement seeds) against the half-plane: one road is one draw of its force chains (19 to 54 % RMS from it).
  * Build: about 25 s, 1,875 discs, 1,568 parallel bonds.
  */
 import { parseScene } from '../load.ts';
@@ -45,7 +46,11 @@ const MATERIALS = {
   steel: { density: 7800, normalStiffness: 2e10, shearStiffness: 2e9, friction: 0.8, restitution: 0.5 },
 };
 
-function settledLayers(): Simulation {
+/** The placement seeds of the base's and the asphalt's grains: one road of many (the page's: 2007 and 2014). */
+export interface RoadSeeds { base: number; asphalt: number }
+const PAGE_ROAD: RoadSeeds = { base: 2007, asphalt: 2014 };
+
+function settledLayers(seeds: RoadSeeds): Simulation {
   const { width: W, subgrade, base, asphalt } = PAVEMENT;
   const top = subgrade + base + asphalt;
   const R = 0.0125;
@@ -56,8 +61,8 @@ function settledLayers(): Simulation {
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
     particles: [
       { kind: 'square', material: 'subgrade', origin: [R, R], rows: 2, columns: Math.floor(W / (2 * R)), radius: R },
-      { kind: 'grading', material: 'base', seed: 2007, box: [0, subgrade, W, subgrade + base], curve: [[0.02, 0], [0.03, 50], [0.04, 100]], porosity: 0.21, expansionSteps: 4000 },
-      { kind: 'grading', material: 'asphalt', seed: 2014, box: [0, subgrade + base, W, top], curve: [[0.015, 0], [0.022, 50], [0.03, 100]], porosity: 0.21, expansionSteps: 4000 },
+      { kind: 'grading', material: 'base', seed: seeds.base, box: [0, subgrade, W, subgrade + base], curve: [[0.02, 0], [0.03, 50], [0.04, 100]], porosity: 0.21, expansionSteps: 4000 },
+      { kind: 'grading', material: 'asphalt', seed: seeds.asphalt, box: [0, subgrade + base, W, top], curve: [[0.015, 0], [0.022, 50], [0.03, 100]], porosity: 0.21, expansionSteps: 4000 },
     ],
     walls: [
       { from: [0, 0], to: [W, 0], material: 'steel' },
@@ -78,8 +83,8 @@ function settledLayers(): Simulation {
 }
 
 /** The scene without tyres: the settled layers, the asphalt bonded, the lid off, brought to rest again. */
-function bondedAtRest(): SceneInput {
-  const scene = loaded(settledLayers(), false);
+function bondedAtRest(seeds: RoadSeeds): SceneInput {
+  const scene = loaded(settledLayers(seeds), false);
   scene.run = { untilEquilibrium: true, ratio: 1e-3, maxSteps: 40_000 };
   scene.record = { every: 1_000_000, particles: false, energy: false, walls: false };
   const sim = new Simulation(parseScene(scene));
@@ -90,8 +95,8 @@ function bondedAtRest(): SceneInput {
   return rest;
 }
 
-export function pavementScene(): SceneInput {
-  const rest = bondedAtRest();
+export function pavementScene(seeds: RoadSeeds = PAGE_ROAD): SceneInput {
+  const rest = bondedAtRest(seeds);
   const scene = loaded(null, true, rest);
   return scene;
 }
@@ -155,7 +160,8 @@ function loaded(sim: Simulation | null, tyres: boolean, from?: SceneInput): Scen
       'a granular base 0.30 m and a subgrade, loaded by a twin tyre: two strips of 0.8 MPa, 0.218 m wide, 0.10 m ' +
       'apart (loads on the surface grains). Watch the force chains spread the load with depth; the circles under the ' +
       'tyres and between them measure the vertical stress, plotted against depth beside the elastic solution for ' +
-      'strip loads on a homogeneous half-plane: the stiff bonded asphalt spreads the load more than the half-plane does.',
+      'strip loads on a homogeneous half-plane (one road strays from it: a footprint is nine grains wide; the mean ' +
+      'of several roads follows it).',
     gravity: [0, -9.81],
     materials: MATERIALS,
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
