@@ -252,6 +252,166 @@ export function discDiscForces(
   }
 }
 
+/** Values per disc-disc slot that the linear kernel reads instead of the tables, the masses and the radii. */
+export const PAIR_CONSTANTS = 8;
+
+/**
+ * The linear kernel's per-slot constants, filled after each rebuild of the candidate list (and after anything
+ * that changes a pair's materials, masses or radii): per slot k at 8 k, K_n, c_n, K_s, c_s, mu K_n, the overlap
+ * guard's limit overlapLimit min(R_i, R_j), R_j and R_i + R_j. Each is the very expression the general loop
+ * evaluates per contact and step (c = 2 beta sqrt(K m_eff): a sqrt and a division per contact per step there), so
+ * the kernel's results are the same bits.
+ */
+export class PairConstants {
+  values = new Float64Array(0);
+  /** The neighbour build (NeighborStats.builds) the values are for; -1: stale. */
+  build = -1;
+
+  fill(discs: DiscState, pairs: PairList, table: MaterialTable, overlapLimit: number, build: number): void {
+    if (this.values.length < PAIR_CONSTANTS * pairs.capacity) this.values = new Float64Array(PAIR_CONSTANTS * pairs.capacity);
+    const c = this.values;
+    const { radius, invMass, material, count } = discs;
+    const { rowStart, partner } = pairs;
+    const m = table.count;
+    for (let i = 0; i < count; i++) {
+      const ri = radius[i];
+      const rowMaterial = material[i] * m;
+      for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+        const j = partner[k];
+        const rj = radius[j];
+        const p = rowMaterial + material[j];
+        const kn = table.pairNormalStiffness[p];
+        const ks = table.pairShearStiffness[p];
+        const effectiveMass = 1 / (invMass[i] + invMass[j]);
+        const q = PAIR_CONSTANTS * k;
+        c[q] = kn;
+        c[q + 1] = dashpotCoefficient(table.pairDampingRatio[p], kn, effectiveMass);
+        c[q + 2] = ks;
+        c[q + 3] = dashpotCoefficient(table.pairDampingRatio[p], ks, effectiveMass);
+        c[q + 4] = table.pairFriction[p] * kn;
+        c[q + 5] = overlapLimit * (ri < rj ? ri : rj);
+        c[q + 6] = rj;
+        c[q + 7] = ri + rj;
+      }
+    }
+    this.build = build;
+  }
+}
+
+/**
+ * The common case's disc-disc kernel ("model only what a scene needs"): linear normal law, Coulomb shear, viscous
+ * dashpots, no pull, no Hertz, no rolling resistance, no Burgers materials, no contact bonds, not periodic
+ * (`linearKernelApplies`), radii and masses fixed since `constants` were filled. The same arithmetic as
+ * discDiscForces in the same order, so the same bits; it repeats that loop's law block without the branches on
+ * the model flags and with the per-slot constants in place of the tables (measured on the benchmark's 10,000-disc
+ * bed, contact pass alone: 88 ns per disc for discDiscForces, 59 for this kernel).
+ * `magnitude`: whether the step reads the sum of |F_c| (the unbalanced force ratio); its sqrt per contact is
+ * skipped otherwise.
+ */
+export function discDiscLinear(
+  discs: DiscState,
+  pairs: PairList,
+  constants: PairConstants,
+  dt: number,
+  ledger: boolean,
+  magnitude: boolean,
+  totals: ContactTotals,
+): void {
+  const { posX, posY, velX, velY, angVel, radius, forceX, forceY, torque, count } = discs;
+  const { rowStart, partner, shear, normalForce, shearForce, active, sliding } = pairs;
+  const c = constants.values;
+  let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = 0; i < count; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const q = PAIR_CONSTANTS * k;
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const sum = c[q + 7];
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          shear[k] = 0;
+        }
+        continue;
+      }
+      const kn = c[q], cn = c[q + 1], ks = c[q + 2], cs = c[q + 3], capPerOverlap = c[q + 4], limit = c[q + 5], rj = c[q + 6];
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > limit) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      const elasticNormal = kn * delta;
+      const trialN = elasticNormal - cn * vn;
+      const fn = trialN > 0 ? trialN : 0;
+      const trial = shear[k] - ks * (vs * dt);
+      const cap = capPerOverlap * delta;
+      const elastic = trial > cap ? cap : trial < -cap ? -cap : trial;
+      shear[k] = elastic;
+      const slides = elastic !== trial;
+      sliding[k] = slides ? 1 : 0;
+      const fs = slides ? elastic : elastic - cs * vs;
+      if (ledger && ks > 0) {
+        strainEnergy += (elastic * elastic) / (2 * ks);
+        dashpotWork += (elastic - fs) * vs * dt;
+        if (slides) slipWork += (Math.abs(elastic) * Math.abs(trial - elastic)) / ks;
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      forceX[j] += fx;
+      forceY[j] += fy;
+      torque[j] -= aj * fs;
+      if (ledger) {
+        strainEnergy += 0.5 * elasticNormal * delta;
+        dashpotWork += (elasticNormal - fn) * vn * dt;
+      }
+      if (magnitude) forceMagnitude += Math.sqrt(fx * fx + fy * fy);
+    }
+    forceX[i] += fxi;
+    forceY[i] += fyi;
+    torque[i] += mi;
+  }
+  totals.contacts += contacts;
+  totals.forceMagnitude += forceMagnitude;
+  totals.dashpotWork += dashpotWork;
+  totals.slipWork += slipWork;
+  totals.strainEnergy += strainEnergy;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
+/** Whether discDiscLinear computes this scene's disc-disc contacts (see there). */
+export function linearKernelApplies(flags: ModelFlags, pairs: PairList, periodic: boolean): boolean {
+  return flags.shear && flags.viscous && !flags.pull && !flags.hertz && !flags.rolling && !pairs.hasBurgers && !pairs.hasBondFlags && !periodic;
+}
+
 export function discWallForces(
   discs: DiscState,
   walls: WallState,

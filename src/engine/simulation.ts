@@ -10,7 +10,7 @@ import type { AssemblyReport } from '../scenes/grading.ts';
 import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { NeighborSearch } from './contacts.ts';
 import { DiscState, minimumImage } from './discs.ts';
-import { discDiscForces, discWallForces, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
+import { discDiscForces, discDiscLinear, discWallForces, linearKernelApplies, PairConstants, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
 import { integrateVelocities, integratePositions, preflight, type MotionTotals, type PreflightReport, resetMotionTotals } from './integrate.ts';
 import { SimulationError } from './errors.ts';
 import { MaterialTable } from './materials.ts';
@@ -107,6 +107,8 @@ export interface SimulationOptions {
   ledger?: boolean;
   /** Tests only: unbonded contacts may pull (the unclipped spring-dashpot). */
   allowPull?: boolean;
+  /** Tests only: the general contact loop even where the linear kernel applies (they must agree bit for bit). */
+  generalKernel?: boolean;
 }
 
 export class Simulation {
@@ -120,6 +122,10 @@ export class Simulation {
   /** The scene's bonds (null without any). */
   readonly bonds: BondState | null;
   readonly flags: ModelFlags;
+  /** The scene's disc-disc contacts are the common case that discDiscLinear computes (fixed for the run). */
+  private readonly linearKernel: boolean;
+  /** Its per-slot constants (stale after a rebuild, a change of materials and while radii grow). */
+  private readonly pairConstants = new PairConstants();
   gravityX: number;
   gravityY: number;
   localDamping: number;
@@ -212,6 +218,7 @@ export class Simulation {
     for (const g of built.growth) this.finalRadius.set(g.to, g.first);
     this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, this.flags.shear, this.flags.hertz, this.flags.rolling, this.bonds, this.finalRadius, this.materials.hasBurgers || this.wallMaterials.hasBurgers);
     if (this.growthEnd > 0) this.neighbors.trackGrowth(true);
+    this.linearKernel = !options.generalKernel && linearKernelApplies(this.flags, this.neighbors.discPairs, this.discs.periodX > 0 || this.discs.periodY > 0);
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags, this.wallMaterials);
     const n = this.discs.count;
     this.oldVelX = new Float64Array(n);
@@ -464,7 +471,16 @@ export class Simulation {
     if (this.bonds !== null) {
       bondForces(discs, this.bonds, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, this.stepIndex, this.time, bondTotals);
     }
-    discDiscForces(discs, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, totals);
+    // The linear kernel once the radii are final (growing discs change their masses and radii every step).
+    if (this.linearKernel && (this.growthEnd === 0 || this.stepIndex > this.growthEnd)) {
+      const constants = this.pairConstants;
+      const build = this.neighbors.stats.builds;
+      if (constants.build !== build) constants.fill(discs, this.neighbors.discPairs, this.materials, this.flags.overlapLimit, build);
+      discDiscLinear(discs, this.neighbors.discPairs, constants, dt, ledger, wantRatio, totals);
+    } else {
+      this.pairConstants.build = -1;
+      discDiscForces(discs, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, totals);
+    }
     if (walls.count > 0) discWallForces(discs, walls, this.neighbors.wallPairs, this.wallMaterials, this.flags, dt, ledger, totals);
     this.lastContacts = totals.contacts;
     this.checkGuards();
@@ -579,6 +595,7 @@ export class Simulation {
     }
     this.materialList = next;
     this.materials = table;
+    this.pairConstants.build = -1;
     this.wallMaterials = wallTable;
     this.critical = critical;
     this.dtCritical = dtCritical;
