@@ -157,6 +157,46 @@ export class CriticalStep {
     }
   }
 
+  /**
+   * The linear law's k_tran and k_shear sums (the loop of `estimate` with contactStiffness written out: the same
+   * additions in the same order; without the call and its scratch array per contact the pass costs a third).
+   */
+  private linearStiffness(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState): void {
+    const { kTran, kShear, table, wallTable } = this;
+    const m = table.count;
+    const { material, count } = discs;
+    const shear = this.shear;
+    const kn = table.pairNormalStiffness, ks = table.pairShearStiffness;
+    const wallKn = wallTable.pairNormalStiffness, wallKs = wallTable.pairShearStiffness;
+    const wallMaterial = walls.material;
+    const { rowStart, partner, active } = discPairs;
+    const wallStart = wallPairs.rowStart, wallPartner = wallPairs.partner, wallActive = wallPairs.active;
+    for (let i = 0; i < count; i++) {
+      const row = material[i] * m;
+      let tranI = kTran[i], shearI = kShear[i];
+      for (let k = rowStart[i], e = rowStart[i + 1]; k < e; k++) {
+        if (active[k] === 0) continue;
+        const j = partner[k];
+        const p = row + material[j];
+        const s = shear ? ks[p] : 0;
+        const t = kn[p] + s;
+        tranI += t;
+        kTran[j] += t;
+        shearI += s;
+        kShear[j] += s;
+      }
+      for (let k = wallStart[i], e = wallStart[i + 1]; k < e; k++) {
+        if (wallActive[k] === 0) continue;
+        const p = row + wallMaterial[wallPartner[k]];
+        const s = shear ? wallKs[p] : 0;
+        tranI += wallKn[p] + s;
+        shearI += s;
+      }
+      kTran[i] = tranI;
+      kShear[i] = shearI;
+    }
+  }
+
   /** dt_crit (s) from the pairs marked active and the intact bonds; +Infinity when no disc is free. */
   estimate(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState, bonds: BondState | null = null): number {
     const { kTran, kShear, kRoll, rolling, table, out } = this;
@@ -167,7 +207,8 @@ export class CriticalStep {
     kShear.fill(0);
     kRoll.fill(0);
     const n = discs.count;
-    for (let i = 0; i < n; i++) {
+    if (!this.hertz && !rolling) this.linearStiffness(discs, discPairs, wallPairs, walls);
+    else for (let i = 0; i < n; i++) {
       const row = material[i] * m;
       const ri = radius[i];
       for (let k = discPairs.rowStart[i], e = discPairs.rowStart[i + 1]; k < e; k++) {
@@ -194,9 +235,12 @@ export class CriticalStep {
       }
     }
     if (bonds !== null) this.bondStiffness(discs, bonds);
-    let dt = Infinity;
+    // The least m/k, then one sqrt: sqrt is monotonic, so sqrt(min) is min(sqrt), bit for bit.
+    let least = Infinity;
+    const free = MOTION_FREE;
+    const { motion, mass, inertia } = discs;
     for (let i = 0; i < n; i++) {
-      if (discs.motion[i] !== MOTION_FREE) continue;
+      if (motion[i] !== free) continue;
       const r = radius[i];
       let tran = kTran[i];
       let rot = kShear[i] * r * r + kRoll[i];
@@ -210,9 +254,9 @@ export class CriticalStep {
         tran += this.bondTran[i];
         rot += this.bondRot[i];
       }
-      if (tran > 0) dt = Math.min(dt, Math.sqrt(discs.mass[i] / tran));
-      if (rot > 0) dt = Math.min(dt, Math.sqrt(discs.inertia[i] / rot));
+      if (tran > 0) { const q = mass[i] / tran; if (q < least) least = q; }
+      if (rot > 0) { const q = inertia[i] / rot; if (q < least) least = q; }
     }
-    return dt * this.dampingFactor;
+    return Math.sqrt(least) * this.dampingFactor;
   }
 }
