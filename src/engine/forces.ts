@@ -304,11 +304,99 @@ export class PairConstants {
  * (`linearKernelApplies`), radii and masses fixed since `constants` were filled. The same arithmetic as
  * discDiscForces in the same order, so the same bits; it repeats that loop's law block without the branches on
  * the model flags and with the per-slot constants in place of the tables (measured on the benchmark's 10,000-disc
- * bed, contact pass alone: 88 ns per disc for discDiscForces, 59 for this kernel).
- * `magnitude`: whether the step reads the sum of |F_c| (the unbalanced force ratio); its sqrt per contact is
- * skipped otherwise.
+ * bed, contact pass alone: 88 ns per disc for discDiscForces, 61 for this kernel). Neither the energy ledger nor
+ * the sum of |F_c|: the steps that read them run discDiscLinearLedger.
  */
 export function discDiscLinear(
+  discs: DiscState,
+  pairs: PairList,
+  constants: PairConstants,
+  dt: number,
+  totals: ContactTotals,
+): void {
+  const { posX, posY, velX, velY, angVel, radius, forceX, forceY, torque, count } = discs;
+  const { rowStart, partner, shear, normalForce, shearForce, active, sliding } = pairs;
+  const c = constants.values;
+  let contacts = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = 0; i < count; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const q = PAIR_CONSTANTS * k;
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const sum = c[q + 7];
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          shear[k] = 0;
+        }
+        continue;
+      }
+      const kn = c[q], cn = c[q + 1], ks = c[q + 2], cs = c[q + 3], capPerOverlap = c[q + 4], limit = c[q + 5], rj = c[q + 6];
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > limit) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      const elasticNormal = kn * delta;
+      const trialN = elasticNormal - cn * vn;
+      const fn = trialN > 0 ? trialN : 0;
+      const trial = shear[k] - ks * (vs * dt);
+      const cap = capPerOverlap * delta;
+      const elastic = trial > cap ? cap : trial < -cap ? -cap : trial;
+      shear[k] = elastic;
+      const slides = elastic !== trial;
+      sliding[k] = slides ? 1 : 0;
+      const fs = slides ? elastic : elastic - cs * vs;
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      forceX[j] += fx;
+      forceY[j] += fy;
+      torque[j] -= aj * fs;
+    }
+    forceX[i] += fxi;
+    forceY[i] += fyi;
+    torque[i] += mi;
+  }
+  totals.contacts += contacts;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
+/**
+ * discDiscLinear with the energy ledger and the sum of |F_c| (for the unbalanced force ratio), for the steps that
+ * read them (`magnitude`: whether this one does; its sqrt per contact is skipped otherwise). A copy of that kernel
+ * plus the ledger's lines, on purpose: the ledger's branches and accumulators in the kernel itself cost 7 % of its
+ * time (contact pass alone on the 10,000-disc bed: 61 ns per disc without them, 66 with them, ledger off).
+ */
+export function discDiscLinearLedger(
   discs: DiscState,
   pairs: PairList,
   constants: PairConstants,

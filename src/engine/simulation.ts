@@ -10,7 +10,7 @@ import type { AssemblyReport } from '../scenes/grading.ts';
 import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { NeighborSearch } from './contacts.ts';
 import { DiscState, minimumImage } from './discs.ts';
-import { discDiscForces, discDiscLinear, discWallForces, linearKernelApplies, PairConstants, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
+import { discDiscForces, discDiscLinear, discDiscLinearLedger, discWallForces, linearKernelApplies, PairConstants, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
 import { integrateVelocities, integratePositions, preflight, type MotionTotals, type PreflightReport, resetMotionTotals } from './integrate.ts';
 import { SimulationError } from './errors.ts';
 import { MaterialTable } from './materials.ts';
@@ -476,7 +476,8 @@ export class Simulation {
       const constants = this.pairConstants;
       const build = this.neighbors.stats.builds;
       if (constants.build !== build) constants.fill(discs, this.neighbors.discPairs, this.materials, this.flags.overlapLimit, build);
-      discDiscLinear(discs, this.neighbors.discPairs, constants, dt, ledger, wantRatio, totals);
+      if (ledger || wantRatio) discDiscLinearLedger(discs, this.neighbors.discPairs, constants, dt, ledger, wantRatio, totals);
+      else discDiscLinear(discs, this.neighbors.discPairs, constants, dt, totals);
     } else {
       this.pairConstants.build = -1;
       discDiscForces(discs, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, totals);
