@@ -29,6 +29,22 @@ export function resetMotionTotals(t: MotionTotals): void {
   t.unbalanced = 0;
 }
 
+/** The limits of the guards of `preflight`, for integrateVelocities to test in its own pass. */
+export interface GuardLimits {
+  maxTravel: number;
+  warnTravel: number;
+  domain: readonly number[] | null;
+  /** Whether a travel above warnTravel still matters (the warning is given once). */
+  warnOpen: boolean;
+}
+
+/**
+ * With `guards`, the pass first tests each disc as `preflight` does (the same predicted velocity, the same
+ * tests, a little wider: a sum of finite values that overflows counts too) and returns false at the first disc
+ * that preflight could report, with discs before it already moved: the caller then restores the velocities and
+ * runs preflight and this pass again without `guards`. One pass instead of two over the discs (on the 10,000-disc
+ * bed, guards and velocities 16.4 -> 11.8 ns per disc, the caller's copy of the velocities included).
+ */
 export function integrateVelocities(
   discs: DiscState,
   gx: number,
@@ -38,16 +54,41 @@ export function integrateVelocities(
   ledger: boolean,
   unbalanced: boolean,
   totals: MotionTotals,
-): void {
-  const { posX, posY, velX, velY, angVel, mass, inertia, invMass, invInertia, forceX, forceY, torque, motion, count } = discs;
+  guards: GuardLimits | null = null,
+): boolean {
+  const { posX, posY, velX, velY, angVel, radius, mass, inertia, invMass, invInertia, forceX, forceY, torque, motion, count } = discs;
   let kinetic = 0, gravitational = 0, localWork = 0, drivenWork = 0, unbalancedSum = 0;
   // the gravitational energy of a periodic scene from the unwrapped positions
   const periodic = discs.periodX > 0 || discs.periodY > 0;
   const imageX = discs.imageX, imageY = discs.imageY;
+  const guarded = guards !== null;
+  const stop2 = guarded ? guards.maxTravel * guards.maxTravel : 0;
+  const warn2 = guarded ? guards.warnTravel * guards.warnTravel : 0;
+  const warnOpen = guarded && guards.warnOpen;
+  const dt2 = dt * dt;
+  const domain = guarded ? guards.domain : null;
+  const hasDomain = domain !== null;
+  const x0 = hasDomain ? domain[0] : 0, y0 = hasDomain ? domain[1] : 0;
+  const x1 = hasDomain ? domain[2] : 0, y1 = hasDomain ? domain[3] : 0;
   for (let i = 0; i < count; i++) {
     const fx = forceX[i], fy = forceY[i], mz = torque[i];
     const vx = velX[i], vy = velY[i], w = angVel[i];
-    if (motion[i] !== MOTION_FREE) {
+    const mo = motion[i];
+    if (guarded && mo !== MOTION_REMOVED) {
+      let px = vx, py = vy;
+      if (mo === MOTION_FREE) {
+        px += (fx * invMass[i] + gx) * dt;
+        py += (fy * invMass[i] + gy) * dt;
+      }
+      const x = posX[i], y = posY[i];
+      const sum = fx + fy + mz + px + py + x + y;
+      const r = radius[i];
+      const travel2 = (px * px + py * py) * dt2;
+      const r2 = r * r;
+      if (sum - sum !== 0 || (travel2 > warn2 * r2 && (warnOpen || travel2 > stop2 * r2))) return false;
+      if (hasDomain && (x < x0 || x > x1 || y < y0 || y > y1)) return false;
+    }
+    if (mo !== MOTION_FREE) {
       if (ledger) drivenWork -= (fx * vx + fy * vy + mz * w) * dt;
       continue;
     }
@@ -81,6 +122,7 @@ export function integrateVelocities(
   totals.localDampingWork += localWork;
   totals.drivenWork += drivenWork;
   totals.unbalanced += unbalancedSum;
+  return true;
 }
 
 export function integratePositions(discs: DiscState, dt: number): void {

@@ -11,7 +11,7 @@ import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { NeighborSearch } from './contacts.ts';
 import { DiscState, minimumImage } from './discs.ts';
 import { discDiscForces, discDiscLinear, discDiscLinearLedger, discWallForces, linearKernelApplies, PairConstants, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
-import { integrateVelocities, integratePositions, preflight, type MotionTotals, type PreflightReport, resetMotionTotals } from './integrate.ts';
+import { integrateVelocities, integratePositions, preflight, type GuardLimits, type MotionTotals, type PreflightReport, resetMotionTotals } from './integrate.ts';
 import { SimulationError } from './errors.ts';
 import { MaterialTable } from './materials.ts';
 import { CriticalStep } from './timestep.ts';
@@ -161,6 +161,7 @@ export class Simulation {
   };
   private readonly preflightReport: PreflightReport = { nonFiniteDisc: -1, travelDisc: -1, travel: 0, domainDisc: -1, warnDisc: -1, warnTravel: 0 };
   private warnedTravel = false;
+  private readonly guardLimits: GuardLimits;
   private readonly domain: readonly number[] | null;
   private readonly removeOutside: boolean;
   private readonly motionTotals: MotionTotals = { kinetic: 0, gravitational: 0, localDampingWork: 0, drivenWork: 0, unbalanced: 0 };
@@ -205,6 +206,7 @@ export class Simulation {
     this.ledgerOn = options.ledger ?? scene.record.energy;
     this.domain = scene.guards.domain ?? null;
     this.removeOutside = this.domain !== null && scene.guards.outside === 'remove';
+    this.guardLimits = { maxTravel: scene.guards.maxTravel, warnTravel: scene.guards.warnTravel, domain: this.domain, warnOpen: true };
     if (scene.periodic) this.makePeriodic(scene);
     // A labelled phase before t = 0: overlapping discs pushed apart (guards.initialOverlap "relax").
     this.relax = scene.guards.initialOverlap === 'relax' ? relaxOverlaps(this.discs, this.walls, scene.guards.relaxIterations) : null;
@@ -484,19 +486,39 @@ export class Simulation {
     }
     if (walls.count > 0) discWallForces(discs, walls, this.neighbors.wallPairs, this.wallMaterials, this.flags, dt, ledger, totals);
     this.lastContacts = totals.contacts;
-    this.checkGuards();
-    // Servo walls take this step's velocity from the stress the discs put on them (it moves them at stage 6).
-    if (walls.hasServo) walls.updateServo(this.scene.thickness);
-
-    // 3-4. Local damping and velocities to t + dt/2.
-    if (keepOld) {
+    const motion = this.motionTotals;
+    // The guards and stages 3-4 in one pass over the discs when no contact broke the overlap guard: it stops at
+    // a disc the guards could report, and then the velocities are restored and the step goes the long way, the
+    // guards' pass (which stops the run or warns), then the velocities' (see integrateVelocities).
+    let integrated = false;
+    if (totals.overlapDisc < 0) {
       this.oldVelX.set(discs.velX);
       this.oldVelY.set(discs.velY);
       this.oldAngVel.set(discs.angVel);
+      const limits = this.guardLimits;
+      limits.warnOpen = !this.warnedTravel;
+      resetMotionTotals(motion);
+      integrated = integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion, limits);
+      if (!integrated) {
+        discs.velX.set(this.oldVelX);
+        discs.velY.set(this.oldVelY);
+        discs.angVel.set(this.oldAngVel);
+      }
     }
-    const motion = this.motionTotals;
-    resetMotionTotals(motion);
-    integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion);
+    if (!integrated) this.checkGuards();
+    // Servo walls take this step's velocity from the stress the discs put on them (it moves them at stage 6).
+    if (walls.hasServo) walls.updateServo(this.scene.thickness);
+
+    // 3-4. Local damping and velocities to t + dt/2 (unless done above).
+    if (!integrated) {
+      if (keepOld) {
+        this.oldVelX.set(discs.velX);
+        this.oldVelY.set(discs.velY);
+        this.oldAngVel.set(discs.angVel);
+      }
+      resetMotionTotals(motion);
+      integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion);
+    }
     let boundary = motion.drivenWork;
     if (ledger && walls.moving) {
       for (let k = 0; k < walls.count; k++) {
