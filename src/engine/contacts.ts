@@ -48,6 +48,9 @@ export class PairList {
   kelvinS: Float64Array;
   lastOverlap: Float64Array;
   slotCount = 0;
+  /** The discs whose rows are not empty, ascending, and how many (kept for the disc-wall list only). */
+  rows: Int32Array = new Int32Array(0);
+  rowCount = 0;
   capacity: number;
   readonly hasShear: boolean;
   readonly keepOverlap: boolean;
@@ -577,6 +580,10 @@ export class NeighborSearch {
     }
     for (let i = count; i > 0; i--) rowStart[i] = rowStart[i - 1];
     rowStart[0] = 0;
+    if (list.rows.length < count) list.rows = new Int32Array(count);
+    let rows = 0;
+    for (let i = 0; i < count; i++) if (rowStart[i + 1] > rowStart[i]) list.rows[rows++] = i;
+    list.rowCount = rows;
     return true;
   }
 

@@ -536,9 +536,10 @@ export function discWallForces(
   let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
   let badDisc = -1, badPartner = -1, badDepth = 0;
 
-  for (let i = 0; i < count; i++) {
+  const rows = pairs.rows;
+  for (let n = 0, rowCount = pairs.rowCount; n < rowCount; n++) {
+    const i = rows[n];
     const begin = rowStart[i], end = rowStart[i + 1];
-    if (begin === end) continue;
     const xi = posX[i], yi = posY[i], ri = radius[i];
     const rowMaterial = material[i] * m;
     for (let k = begin; k < end; k++) {
