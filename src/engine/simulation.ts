@@ -10,8 +10,8 @@ import type { AssemblyReport } from '../scenes/grading.ts';
 import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { NeighborSearch } from './contacts.ts';
 import { DiscState, minimumImage } from './discs.ts';
-import { discDiscForces, discWallForces, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
-import { integrateVelocities, integratePositions, preflight, type MotionTotals, type PreflightReport, resetMotionTotals } from './integrate.ts';
+import { discDiscForces, discDiscLinear, discDiscLinearLedger, discWallForces, linearKernelApplies, PairConstants, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
+import { integrateVelocities, integratePositions, preflight, type GuardLimits, type MotionTotals, type PreflightReport, resetMotionTotals } from './integrate.ts';
 import { SimulationError } from './errors.ts';
 import { MaterialTable } from './materials.ts';
 import { CriticalStep } from './timestep.ts';
@@ -107,6 +107,8 @@ export interface SimulationOptions {
   ledger?: boolean;
   /** Tests only: unbonded contacts may pull (the unclipped spring-dashpot). */
   allowPull?: boolean;
+  /** Tests only: the general contact loop even where the linear kernel applies (they must agree bit for bit). */
+  generalKernel?: boolean;
 }
 
 export class Simulation {
@@ -120,6 +122,10 @@ export class Simulation {
   /** The scene's bonds (null without any). */
   readonly bonds: BondState | null;
   readonly flags: ModelFlags;
+  /** The scene's disc-disc contacts are the common case that discDiscLinear computes (fixed for the run). */
+  private readonly linearKernel: boolean;
+  /** Its per-slot constants (stale after a rebuild, a change of materials and while radii grow). */
+  private readonly pairConstants = new PairConstants();
   gravityX: number;
   gravityY: number;
   localDamping: number;
@@ -155,6 +161,7 @@ export class Simulation {
   };
   private readonly preflightReport: PreflightReport = { nonFiniteDisc: -1, travelDisc: -1, travel: 0, domainDisc: -1, warnDisc: -1, warnTravel: 0 };
   private warnedTravel = false;
+  private readonly guardLimits: GuardLimits;
   private readonly domain: readonly number[] | null;
   private readonly removeOutside: boolean;
   private readonly motionTotals: MotionTotals = { kinetic: 0, gravitational: 0, localDampingWork: 0, drivenWork: 0, loadWork: 0, unbalanced: 0 };
@@ -199,6 +206,7 @@ export class Simulation {
     this.ledgerOn = options.ledger ?? scene.record.energy;
     this.domain = scene.guards.domain ?? null;
     this.removeOutside = this.domain !== null && scene.guards.outside === 'remove';
+    this.guardLimits = { maxTravel: scene.guards.maxTravel, warnTravel: scene.guards.warnTravel, domain: this.domain, warnOpen: true };
     if (scene.periodic) this.makePeriodic(scene);
     // A labelled phase before t = 0: overlapping discs pushed apart (guards.initialOverlap "relax").
     this.relax = scene.guards.initialOverlap === 'relax' ? relaxOverlaps(this.discs, this.walls, scene.guards.relaxIterations) : null;
@@ -212,6 +220,7 @@ export class Simulation {
     for (const g of built.growth) this.finalRadius.set(g.to, g.first);
     this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, this.flags.shear, this.flags.hertz, this.flags.rolling, this.bonds, this.finalRadius, this.materials.hasBurgers || this.wallMaterials.hasBurgers);
     if (this.growthEnd > 0) this.neighbors.trackGrowth(true);
+    this.linearKernel = !options.generalKernel && linearKernelApplies(this.flags, this.neighbors.discPairs, this.discs.periodX > 0 || this.discs.periodY > 0);
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags, this.wallMaterials);
     const n = this.discs.count;
     this.oldVelX = new Float64Array(n);
@@ -469,22 +478,52 @@ export class Simulation {
     if (this.bonds !== null) {
       bondForces(discs, this.bonds, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, this.stepIndex, this.time, bondTotals);
     }
-    discDiscForces(discs, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, totals);
+    // The linear kernel once the radii are final (growing discs change their masses and radii every step).
+    if (this.linearKernel && (this.growthEnd === 0 || this.stepIndex > this.growthEnd)) {
+      const constants = this.pairConstants;
+      const build = this.neighbors.stats.builds;
+      if (constants.build !== build) constants.fill(discs, this.neighbors.discPairs, this.materials, this.flags.overlapLimit, build);
+      if (ledger || wantRatio) discDiscLinearLedger(discs, this.neighbors.discPairs, constants, dt, ledger, wantRatio, totals);
+      else discDiscLinear(discs, this.neighbors.discPairs, constants, dt, totals);
+    } else {
+      this.pairConstants.build = -1;
+      discDiscForces(discs, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, totals);
+    }
     if (walls.count > 0) discWallForces(discs, walls, this.neighbors.wallPairs, this.wallMaterials, this.flags, dt, ledger, totals);
     this.lastContacts = totals.contacts;
-    this.checkGuards();
-    // Servo walls take this step's velocity from the stress the discs put on them (it moves them at stage 6).
-    if (walls.hasServo) walls.updateServo(this.scene.thickness);
-
-    // 3-4. Local damping and velocities to t + dt/2.
-    if (keepOld) {
+    const motion = this.motionTotals;
+    // The guards and stages 3-4 in one pass over the discs when no contact broke the overlap guard: it stops at
+    // a disc the guards could report, and then the velocities are restored and the step goes the long way, the
+    // guards' pass (which stops the run or warns), then the velocities' (see integrateVelocities).
+    let integrated = false;
+    if (totals.overlapDisc < 0) {
       this.oldVelX.set(discs.velX);
       this.oldVelY.set(discs.velY);
       this.oldAngVel.set(discs.angVel);
+      const limits = this.guardLimits;
+      limits.warnOpen = !this.warnedTravel;
+      resetMotionTotals(motion);
+      integrated = integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion, limits);
+      if (!integrated) {
+        discs.velX.set(this.oldVelX);
+        discs.velY.set(this.oldVelY);
+        discs.angVel.set(this.oldAngVel);
+      }
     }
-    const motion = this.motionTotals;
-    resetMotionTotals(motion);
-    integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion);
+    if (!integrated) this.checkGuards();
+    // Servo walls take this step's velocity from the stress the discs put on them (it moves them at stage 6).
+    if (walls.hasServo) walls.updateServo(this.scene.thickness);
+
+    // 3-4. Local damping and velocities to t + dt/2 (unless done above).
+    if (!integrated) {
+      if (keepOld) {
+        this.oldVelX.set(discs.velX);
+        this.oldVelY.set(discs.velY);
+        this.oldAngVel.set(discs.angVel);
+      }
+      resetMotionTotals(motion);
+      integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion);
+    }
     let boundary = motion.drivenWork + motion.loadWork;
     if (ledger && walls.moving) {
       for (let k = 0; k < walls.count; k++) {
@@ -584,6 +623,7 @@ export class Simulation {
     }
     this.materialList = next;
     this.materials = table;
+    this.pairConstants.build = -1;
     this.wallMaterials = wallTable;
     this.critical = critical;
     this.dtCritical = dtCritical;
