@@ -7,6 +7,7 @@ import { parseScene } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { bedScene, bedWidth } from '../src/scenes/bed.ts';
+import { spatialOrder } from '../src/scenes/spatial-order.ts';
 
 const cacheDir = new URL('./.cache/', import.meta.url);
 
@@ -58,9 +59,12 @@ export function settle(count: number): SettledBed {
   return bed;
 }
 
-export function measurementScene(bed: SettledBed, skin: number): SceneInput {
+/** The bed as a scene; `spatialOrder`: its discs listed along a Hilbert curve (src/scenes/spatial-order.ts), as
+ * `--save-scene FILE --spatial-order` writes a relaxed assembly; else in the order they were poured (random). */
+export function measurementScene(bed: SettledBed, skin: number, options: { spatialOrder?: boolean } = {}): SceneInput {
   const scene = structuredClone(bed.scene);
-  scene.particles = [{ kind: 'list', material: 'sand', discs: bed.x.map((x, i) => ({ x, y: bed.y[i], radius: bed.r[i] })) }];
+  const ids = options.spatialOrder ? Array.from(spatialOrder(bed.x, bed.y, bed.r)) : bed.x.map((_, i) => i);
+  scene.particles = [{ kind: 'list', material: 'sand', discs: ids.map((i) => ({ x: bed.x[i], y: bed.y[i], radius: bed.r[i] })) }];
   scene.contactModel = { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0 };
   scene.neighbor = { skin: skin * 0.001 };
   scene.timeStep = { mode: 'auto', fraction: 0.2, every: 10 };

@@ -24,19 +24,22 @@ const k = args.indexOf('--sizes');
 const sizes = (k >= 0 ? args[k + 1] : '1000,10000').split(',').map(Number);
 
 console.log('\nLAMMPS (22 Jul 2025, PyPI) against dem2d on the same bed, dt = 0.2 dt_crit, skin 0.2 R, one core, best of 3 alternating runs');
-console.log('discs      steps   dem2d particle-steps/s   LAMMPS granular   dem2d / granular   LAMMPS gran/hooke/history   dem2d / hooke');
+console.log('The bed\'s discs are listed in spatial order (a Hilbert curve; --save-scene FILE --spatial-order), the file both engines read; LAMMPS also sorts its atoms itself (atom_modify sort, on by default). Last column: ours on the same bed listed in the order it was poured.');
+console.log('discs      steps   dem2d particle-steps/s   LAMMPS granular   dem2d / granular   LAMMPS gran/hooke/history   dem2d / hooke   dem2d, as poured / hooke');
 for (const count of sizes) {
   const steps = Math.max(200, Math.round(1e7 / count));
-  const scene = parseScene(measurementScene(settle(count), 0.2));
+  const scene = parseScene(measurementScene(settle(count), 0.2, { spatialOrder: true }));
+  const poured = new Simulation(parseScene(measurementScene(settle(count), 0.2)), { ledger: false });
+  for (let n = 0; n < 200; n++) poured.step();
   // ours: warm-up, then the measured steps (the same dt is written into the deck below: our dt at load)
   const sim = new Simulation(scene, { ledger: false });
   const deck = lammpsDeck(new Simulation(scene, { ledger: false }), steps, steps);
   for (let n = 0; n < 200; n++) sim.step();
   // Best of three, alternating with LAMMPS's runs below: the machine's speed drifts by 20-40 % (compare only
   // within one run).
-  const oursOnce = () => {
+  const oursOnce = (s: Simulation = sim) => {
     const t0 = performance.now();
-    for (let n = 0; n < steps; n++) sim.step();
+    for (let n = 0; n < steps; n++) s.step();
     return (count * steps) / ((performance.now() - t0) / 1000);
   };
   const dir = mkdtempSync(join(tmpdir(), 'dem2d-lammps-'));
@@ -64,12 +67,13 @@ for (const count of sizes) {
     const loop = /Loop time of ([0-9.eE+-]+) on 1 procs for (\d+) steps/.exec(readFileSync(join(dir, `log.${input}`), 'utf8'));
     return loop ? (count * Number(loop[2])) / Number(loop[1]) : NaN;
   };
-  let ours = 0, granular = 0, history = 0;
+  let ours = 0, granular = 0, history = 0, asPoured = 0;
   for (let round = 0; round < 3; round++) {
     ours = Math.max(ours, oursOnce());
+    asPoured = Math.max(asPoured, oursOnce(poured));
     granular = Math.max(granular, loopRate('in.dem2d'));
     history = Math.max(history, loopRate('in.hooke'));
   }
   const M = (v: number) => (v / 1e6).toFixed(2) + ' M';
-  console.log(`${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${M(ours).padEnd(24)} ${M(granular).padEnd(17)} ${(ours / granular).toFixed(2).padEnd(18)} ${M(history).padEnd(27)} ${(ours / history).toFixed(2)}`);
+  console.log(`${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${M(ours).padEnd(24)} ${M(granular).padEnd(17)} ${(ours / granular).toFixed(2).padEnd(18)} ${M(history).padEnd(27)} ${(ours / history).toFixed(2).padEnd(15)} ${(asPoured / history).toFixed(2)}`);
 }

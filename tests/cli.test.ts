@@ -49,5 +49,8 @@ describe('npm run sim', () => {
     const r = sim(['public/scenes/two-discs.json', '--steps', '-3']);
     expect(r.status).toBe(2);
     expect(r.stderr).toMatch(/--steps: expected a whole number/);
+    const lone = sim(['public/scenes/two-discs.json', '--spatial-order']);
+    expect(lone.status).toBe(2);
+    expect(lone.stderr).toMatch(/--spatial-order goes with --save-scene/);
   });
 });

@@ -19,7 +19,7 @@ import { runSimulation } from '../engine/run.ts';
 import { traceToCsv, traceToJson } from '../engine/trace.ts';
 import { sceneOfState } from '../scenes/save.ts';
 
-const USAGE = 'usage: npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE] [--history FILE] [--vtk DIR] [--save-scene FILE]';
+const USAGE = 'usage: npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE] [--history FILE] [--vtk DIR] [--save-scene FILE [--spatial-order]]';
 
 function fail(message: string, code = 2): never {
   process.stderr.write(`${message}\n`);
@@ -41,6 +41,7 @@ export function main(argv: string[]): void {
   let history: string | undefined;
   let vtk: string | undefined;
   let save: string | undefined;
+  let spatial = false;
   for (let k = 0; k < argv.length; k++) {
     const a = argv[k];
     if (a === '--steps') steps = positiveInteger(a, argv[++k]);
@@ -50,12 +51,14 @@ export function main(argv: string[]): void {
     else if (a === '--history') history = argv[++k] ?? fail(`--history needs a file\n${USAGE}`);
     else if (a === '--vtk') vtk = argv[++k] ?? fail(`--vtk needs a directory\n${USAGE}`);
     else if (a === '--save-scene') save = argv[++k] ?? fail(`--save-scene needs a file\n${USAGE}`);
+    else if (a === '--spatial-order') spatial = true;
     else if (a === '--help' || a === '-h') { process.stdout.write(`${USAGE}\n`); return; }
     else if (a.startsWith('--')) fail(`unknown option ${a}\n${USAGE}`);
     else if (file === undefined) file = a;
     else fail(`one scene file only\n${USAGE}`);
   }
   if (!file) fail(USAGE);
+  if (spatial && !save) fail(`--spatial-order goes with --save-scene FILE\n${USAGE}`);
   let text: string;
   try {
     text = readFileSync(file, 'utf8');
@@ -132,7 +135,7 @@ export function main(argv: string[]): void {
       ratio: sample.ratio, energy: sample.energy ?? null, wallForces: (sample.wallForces ?? []).flat(),
     })), trace.wallCount));
   }
-  if (save) writeFileSync(save, JSON.stringify(sceneOfState(s), null, 1) + '\n');
+  if (save) writeFileSync(save, JSON.stringify(sceneOfState(s, { spatialOrder: spatial }), null, 1) + '\n');
   if (vtk) {
     mkdirSync(vtk, { recursive: true });
     for (const f of vtkSeries(snapshots)) writeFileSync(join(vtk, f.name), f.text);

@@ -8,12 +8,15 @@
 import type { Simulation } from '../engine/simulation.ts';
 import { MOTION_FIXED, MOTION_PRESCRIBED, MOTION_REMOVED } from './build.ts';
 import type { SceneInput } from './schema.ts';
+import { spatialOrder } from './spatial-order.ts';
 
-export function sceneOfState(sim: Simulation): SceneInput {
+/** `spatialOrder`: list the discs along a Hilbert curve (src/scenes/spatial-order.ts; ids renumbered), else in id order. */
+export function sceneOfState(sim: Simulation, options: { spatialOrder?: boolean } = {}): SceneInput {
   const d = sim.discs;
   const names = Object.keys(sim.scene.materials);
   const discs = [];
-  for (let i = 0; i < d.count; i++) {
+  const ids = options.spatialOrder ? spatialOrder(d.posX, d.posY, d.radius) : Int32Array.from({ length: d.count }, (_, i) => i);
+  for (const i of ids) {
     if (d.motion[i] === MOTION_REMOVED) continue;
     const motion = d.motion[i] === MOTION_FIXED ? 'fixed' : d.motion[i] === MOTION_PRESCRIBED ? 'prescribed' : 'free';
     const loaded = d.hasLoads && motion === 'free' && (d.sceneLoadX[i] !== 0 || d.sceneLoadY[i] !== 0);
