@@ -23,19 +23,25 @@ const args = process.argv.slice(2);
 const k = args.indexOf('--sizes');
 const sizes = (k >= 0 ? args[k + 1] : '1000,10000').split(',').map(Number);
 
-console.log('\nLAMMPS (22 Jul 2025, PyPI) against dem2d on the same bed, dt = 0.2 dt_crit, skin 0.2 R, one core, best of 3 alternating runs');
+console.log('\nLAMMPS (22 Jul 2025, PyPI) against dem2d on the same bed, one fixed dt = 0.2 dt_crit at load in both, skin 0.2 R, one core, best of 5 alternating runs of 2e7 particle-steps');
 console.log('The bed\'s discs are listed in spatial order (a Hilbert curve; --save-scene FILE --spatial-order), the file both engines read; LAMMPS also sorts its atoms itself (atom_modify sort, on by default). Last column: ours on the same bed listed in the order it was poured.');
 console.log('discs      steps   dem2d particle-steps/s   LAMMPS granular   dem2d / granular   LAMMPS gran/hooke/history   dem2d / hooke   dem2d, as poured / hooke');
 for (const count of sizes) {
-  const steps = Math.max(200, Math.round(1e7 / count));
-  const scene = parseScene(measurementScene(settle(count), 0.2, { spatialOrder: true }));
-  const poured = new Simulation(parseScene(measurementScene(settle(count), 0.2)), { ledger: false });
+  const steps = Math.max(200, Math.round(2e7 / count));
+  // Both engines at one fixed dt, 0.2 of dt_crit at load (LAMMPS has no re-estimate; ours in auto mode would
+  // re-estimate dt_crit every 10 steps, 4 % of its time on this bed, for a dt that does not change here).
+  const fixed = (input: ReturnType<typeof measurementScene>) => {
+    const dt = new Simulation(parseScene(input), { ledger: false }).dt;
+    return parseScene({ ...input, timeStep: { mode: 'fixed', dt } });
+  };
+  const scene = fixed(measurementScene(settle(count), 0.2, { spatialOrder: true }));
+  const poured = new Simulation(fixed(measurementScene(settle(count), 0.2)), { ledger: false });
   for (let n = 0; n < 200; n++) poured.step();
   // ours: warm-up, then the measured steps (the same dt is written into the deck below: our dt at load)
   const sim = new Simulation(scene, { ledger: false });
   const deck = lammpsDeck(new Simulation(scene, { ledger: false }), steps, steps);
   for (let n = 0; n < 200; n++) sim.step();
-  // Best of three, alternating with LAMMPS's runs below: the machine's speed drifts by 20-40 % (compare only
+  // Best of five, alternating with LAMMPS's runs below: the machine's speed drifts by 20-40 % (compare only
   // within one run).
   const oursOnce = (s: Simulation = sim) => {
     const t0 = performance.now();
@@ -68,7 +74,7 @@ for (const count of sizes) {
     return loop ? (count * Number(loop[2])) / Number(loop[1]) : NaN;
   };
   let ours = 0, granular = 0, history = 0, asPoured = 0;
-  for (let round = 0; round < 3; round++) {
+  for (let round = 0; round < 5; round++) {
     ours = Math.max(ours, oursOnce());
     asPoured = Math.max(asPoured, oursOnce(poured));
     granular = Math.max(granular, loopRate('in.dem2d'));
