@@ -4,7 +4,9 @@
  * of the mean radius. Settled beds are cached in bench/.cache (the pour is not what is measured); beds above
  * 10,000 discs are tiles of the settled 10,000-disc bed side by side (a pour of 100,000 takes hours), so they
  * stay as deep and as dense, only wider.
- * Options: --sizes 1000,10000  --steps N  --skin F (fraction of the mean radius; 0 rebuilds every step).
+ * The beds' discs are listed in spatial order (src/scenes/spatial-order.ts, as `--save-scene FILE --spatial-order`
+ * writes a relaxed assembly); `--order poured` lists them as poured (at random).
+ * Options: --sizes 1000,10000  --steps N  --skin F (fraction of the mean radius; 0 rebuilds every step)  --order spatial|poured.
  */
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { parseScene } from '../src/scenes/load.ts';
@@ -20,13 +22,15 @@ const option = (name: string, fallback: string) => {
 const sizes = option('--sizes', '1000,10000,100000').split(',').map(Number);
 const skinFraction = Number(option('--skin', '0.2'));
 const stepsOverride = option('--steps', '');
+const order = option('--order', 'spatial');
+if (order !== 'spatial' && order !== 'poured') throw new Error(`--order: spatial or poured, not ${order}`);
 
-console.log('engine speed on a dense settled frictional bed (Node, one core), dt = 0.2 dt_crit');
+console.log(`engine speed on a dense settled frictional bed (Node, one core), dt = 0.2 dt_crit, discs in ${order === 'spatial' ? 'spatial order' : 'the order poured'}`);
 console.log('discs      steps   contacts/disc   builds   dangerous   wall s   particle-steps/s   bytes/disc');
 const perStep: [number, number][] = [];
 for (const count of sizes) {
   const bed = settle(count);
-  const scene = parseScene(measurementScene(bed, skinFraction));
+  const scene = parseScene(measurementScene(bed, skinFraction, { spatialOrder: order === 'spatial' }));
   const before = process.memoryUsage().arrayBuffers;
   const sim = new Simulation(scene, { ledger: false });
   const bytesPerDisc = (process.memoryUsage().arrayBuffers - before) / count;
