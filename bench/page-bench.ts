@@ -8,7 +8,7 @@
  * and the ratio of the two step rates. The scene's state evolves while it settles, so Node runs first to the step
  * where the browser's window began (untimed) and is timed over exactly the browser's steps.
  * Headless Chromium without a GPU rasterises the canvas in software: it draws slower than a laptop's browser.
- * Options: --sizes 2000,10000,20000  --seconds 5  --screenshots DIR (PNG of the view at each N)
+ * Options: --sizes 2000,10000,20000  --seconds 5  --rounds 3  --screenshots DIR (PNG of the view at each N)
  */
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
@@ -27,6 +27,7 @@ const sizes = option('--sizes', '2000,10000,20000').split(',').map(Number);
 const seconds = Number(option('--seconds', '5'));
 const warmSeconds = 1.5;
 const shots = option('--screenshots', '');
+const rounds_ = Number(option('--rounds', '3'));
 
 /**
  * public/scenes/pile.json scaled up: N sand grains (radii 0.8 to 1.2 of the mean, 5 mm) placed at random in a box
@@ -139,17 +140,25 @@ function measureNode(count: number, from: number, to: number): number {
 }
 
 async function main(): Promise<void> {
-  const rows = await measurePage();
-  for (const row of rows) row.nodeRate = measureNode(row.discs, row.steps[0], row.steps[1]);
-
-  console.log(`\nthe page in headless Chromium (software canvas, no GPU), 1280 x 900, "as fast as it can", force chains on, ${seconds} s each`);
-  console.log('discs    contacts   frames/s   draw ms/frame   worker steps/s (shown)   Node steps/s   worker/Node');
-  for (const r of rows) {
+  // Rounds of (the page's window, then Node over the same steps): the machine's speed drifts between windows, so
+  // the ratio is taken per round, and its median and range over the rounds printed.
+  const rounds: Row[][] = [];
+  for (let round = 0; round < rounds_; round++) {
+    const rows = await measurePage();
+    for (const row of rows) row.nodeRate = measureNode(row.discs, row.steps[0], row.steps[1]);
+    rounds.push(rows);
+  }
+  console.log(`\nthe page in headless Chromium (software canvas, no GPU), 1280 x 900, "as fast as it can", force chains on, ${seconds} s each, ${rounds_} rounds (each the page's window, then Node over the same steps)`);
+  console.log('discs    contacts   frames/s   draw ms/frame   worker steps/s (shown)   Node steps/s   worker/Node per round   median');
+  sizes.forEach((_, k) => {
+    const rows = rounds.map((r) => r[k]);
+    const ratios = rows.map((r) => r.pageRate / r.nodeRate).sort((a, b) => a - b);
+    const r = rows[rows.length - 1];
     console.log(
       `${String(r.discs).padEnd(8)} ${String(r.contacts).padEnd(10)} ${r.fps.toFixed(1).padEnd(10)} ${r.drawMs.toFixed(1).padEnd(15)} `
-      + `${`${r.pageRate.toFixed(0)} (${r.shownRate})`.padEnd(24)} ${r.nodeRate.toFixed(0).padEnd(14)} ${(r.pageRate / r.nodeRate).toFixed(2)}`,
+      + `${`${r.pageRate.toFixed(0)} (${r.shownRate})`.padEnd(24)} ${r.nodeRate.toFixed(0).padEnd(14)} ${rows.map((x) => (x.pageRate / x.nodeRate).toFixed(2)).join(' ').padEnd(23)} ${ratios[Math.floor(ratios.length / 2)].toFixed(2)}`,
     );
-  }
+  });
 }
 
 if (import.meta.url === pathToFileURL(process.argv[1] ?? '').href) await main();
