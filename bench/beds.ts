@@ -59,7 +59,7 @@ export function settle(count: number): SettledBed {
   return bed;
 }
 
-/** The bed as a scene; `spatialOrder`: its discs listed along a Hilbert curve (src/scenes/spatial-order.ts), as
+/** The bed as a scene; `spatialOrder`: its discs listed in serpentine strips (src/scenes/spatial-order.ts), as
  * `--save-scene FILE --spatial-order` writes a relaxed assembly; else in the order they were poured (random). */
 export function measurementScene(bed: SettledBed, skin: number, options: { spatialOrder?: boolean } = {}): SceneInput {
   const scene = structuredClone(bed.scene);

@@ -10,7 +10,7 @@ import { MOTION_FIXED, MOTION_PRESCRIBED, MOTION_REMOVED } from './build.ts';
 import type { SceneInput } from './schema.ts';
 import { spatialOrder } from './spatial-order.ts';
 
-/** `spatialOrder`: list the discs along a Hilbert curve (src/scenes/spatial-order.ts; ids renumbered), else in id order. */
+/** `spatialOrder`: list the discs in serpentine strips (src/scenes/spatial-order.ts; ids renumbered), else in id order. */
 export function sceneOfState(sim: Simulation, options: { spatialOrder?: boolean } = {}): SceneInput {
   const d = sim.discs;
   const names = Object.keys(sim.scene.materials);
