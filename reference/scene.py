@@ -743,6 +743,11 @@ def _guards(value, path: str) -> dict:
     return out
 
 
+# Initial overlaps up to this fraction of the smaller radius are a settled assembly's contacts: listed, not warned
+# (docs/model-decisions.md "Guards").
+SHALLOW_OVERLAP = 0.01
+
+
 def _initial_overlaps(scene: Scene, contacts) -> tuple[int, list[tuple[int, str, float]]]:
     """Overlaps at t = 0 deeper than 1e-9 of the smaller radius, deepest first: (disc, partner, fraction)."""
     found = []
@@ -976,7 +981,8 @@ def build_scene(spec: dict) -> Scene:
         message = f"{count} overlap{'s' if count > 1 else ''} at t = 0 (deepest, as a fraction of the smaller radius: {listed})"
         if spec["guards"]["initialOverlap"] == "error":
             _fail("particles", message + '; set guards.initialOverlap to "allow" to run anyway')
-        warnings.append(message)
+        if overlaps[0][2] > SHALLOW_OVERLAP:
+            warnings.append(message)
     if ts["mode"] == "auto" and not math.isfinite(dt_critical):
         _fail("timeStep.mode", "auto needs at least one free disc (the critical time step is infinite)")
     if ts["mode"] == "fixed" and ts["dt"] > dt_critical:

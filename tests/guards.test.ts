@@ -202,6 +202,16 @@ describe('initial overlaps', () => {
     expect(sim.warnings[0]).toMatch(/2 overlaps at t = 0/);
   });
 
+  it('shallow ones (a settled assembly\'s contacts, at most 0.01 R) are counted, not warned; "error" still refuses them', () => {
+    const scene: SceneInput = { ...overlapping('allow'), particles: [{ kind: 'list', material: 'g', discs: [
+      { x: 0, y: 0, radius: 0.01 }, { x: 0.01995, y: 0, radius: 0.01 }, // overlap 0.005 R: shallow
+    ] }] };
+    const sim = simulate(scene);
+    expect(sim.initialOverlaps.count).toBe(1);
+    expect(sim.warnings.filter((w) => /overlap/.test(w))).toEqual([]);
+    expect(() => simulate({ ...scene, guards: { initialOverlap: 'error' } })).toThrow(/1 overlap at t = 0/);
+  });
+
   it('are refused with guards.initialOverlap "error", naming the pairs', () => {
     let error: unknown;
     try { simulate(overlapping('error')); } catch (e) { error = e; }

@@ -80,6 +80,9 @@ export interface InitialOverlaps {
   deepest: InitialOverlap[];
 }
 
+/** Initial overlaps up to this fraction of the smaller radius are a settled assembly's contacts: not warned. */
+export const SHALLOW_OVERLAP = 0.01;
+
 function describeOverlaps(o: InitialOverlaps): string {
   const list = o.deepest.slice(0, 5).map((x) => `disc ${x.disc} and ${x.partner >= 0 ? `disc ${x.partner}` : `wall ${-1 - x.partner}`} by ${x.fraction.toPrecision(3)}`);
   return `${o.count} overlap${o.count > 1 ? 's' : ''} at t = 0 (deepest, as a fraction of the smaller radius: ${list.join('; ')}${o.count > 5 ? '; ...' : ''})`;
@@ -235,7 +238,10 @@ export class Simulation {
     if (scene.guards.initialOverlap === 'error' && this.initialOverlaps.count > 0) {
       throw SceneError.at('particles', `${describeOverlaps(this.initialOverlaps)}; set guards.initialOverlap to "allow" to run anyway`);
     }
-    if (this.initialOverlaps.count > 0) this.warnings.push(describeOverlaps(this.initialOverlaps));
+    // Warned only when one is deeper than a contact's ordinary deformation: a saved, settled assembly has thousands
+    // of shallow ones (docs/model-decisions.md "Guards").
+    const deepest = this.initialOverlaps.deepest[0]?.fraction ?? 0;
+    if (deepest > SHALLOW_OVERLAP) this.warnings.push(describeOverlaps(this.initialOverlaps));
     // A bonded pair is not a contact (the geometric marking above saw it as one).
     if (this.bonds !== null && this.bonds.hasContactBonds) markContactBonds(this.neighbors.discPairs, this.bonds);
     this.dtCritical = this.estimateCritical();

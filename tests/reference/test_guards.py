@@ -59,6 +59,16 @@ def test_leaving_the_domain_stops_at_the_first_step_outside():
     assert 1 < result.final_state.position[0, 0] <= 1 + 1e-4 + 1e-12
 
 
+def test_shallow_initial_overlaps_are_not_warned_but_still_refused():
+    # docs "Guards": up to 0.01 of the smaller radius an initial overlap is a settled assembly's contact
+    discs = [{"x": 0, "y": 0, "radius": 0.01}, {"x": 0.01995, "y": 0, "radius": 0.01}]
+    scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": discs}]))
+    assert not any("overlap" in w for w in scene.warnings)
+    with pytest.raises(SceneError, match=r"1 overlap at t = 0"):
+        load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": discs}],
+                              guards={"initialOverlap": "error"}))
+
+
 def test_initial_overlaps_are_listed_or_refused():
     discs = [{"x": 0, "y": 0, "radius": 0.01}, {"x": 0.015, "y": 0, "radius": 0.01},
              {"x": 0.2, "y": 0, "radius": 0.01}, {"x": 0.22, "y": 0, "radius": 0.01}]  # the last two only touch
