@@ -8,7 +8,7 @@
 import { parseScene } from '../load.ts';
 import type { SceneInput } from '../schema.ts';
 import { Simulation } from '../../engine/simulation.ts';
-import { runSimulation } from '../../engine/run.ts';
+import { settle } from './settle.ts';
 
 /** Sample width and height (m) at the start of consolidation, confining stress (Pa), lid speed (m/s). */
 export const BIAXIAL = { width: 0.08, height: 0.16, confining: 1e5, lidSpeed: 0.08 };
@@ -32,11 +32,8 @@ function consolidated(friction: number): Simulation {
     ],
     neighbor: { skin: 0.0005 },
     run: { untilEquilibrium: true, ratio: 1e-4, maxSteps: 40_000 },
-    record: { every: 1_000_000, particles: false, energy: false, walls: false },
   };
-  const sim = new Simulation(parseScene(scene));
-  runSimulation(sim);
-  return sim;
+  return settle(scene, 'the biaxial sample');
 }
 
 function biaxialScene(kind: 'dense' | 'loose'): SceneInput {

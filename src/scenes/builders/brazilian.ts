@@ -4,10 +4,9 @@
  * a box (radius expansion, local damping, no friction), cut to a circle, then bonded with parallel bonds.
  * `npm run scenes` writes public/scenes/brazilian.json from this builder; a test checks the file is up to date.
  */
-import { parseScene } from '../load.ts';
 import type { SceneInput } from '../schema.ts';
-import { Simulation } from '../../engine/simulation.ts';
-import { runSimulation } from '../../engine/run.ts';
+import type { Simulation } from '../../engine/simulation.ts';
+import { settle } from './settle.ts';
 
 /** Specimen diameter D (m), its centre, and the platens' speed (m/s, each). */
 export const BRAZILIAN = { diameter: 0.06, centre: [0.035, 0.035] as [number, number], platenSpeed: 0.01 };
@@ -32,11 +31,8 @@ function relaxedBox(): Simulation {
     walls: corners.map((from, k) => ({ from, to: corners[(k + 1) % 4], material: 'rock', ...(k === 1 || k === 2 ? { servo } : {}) })),
     neighbor: { skin: 0.0002 },
     run: { untilEquilibrium: true, ratio: 1e-4, maxSteps: 40_000 },
-    record: { every: 1_000_000, particles: false, energy: false, walls: false },
   };
-  const sim = new Simulation(parseScene(scene));
-  runSimulation(sim);
-  return sim;
+  return settle(scene, 'the Brazilian box');
 }
 
 export function brazilianScene(): SceneInput {

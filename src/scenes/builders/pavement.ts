@@ -12,10 +12,9 @@
  * placement seeds) against the half-plane: one road is one draw of its force chains (19 to 54 % RMS from it).
  * Build: about 25 s, 1,875 discs, 1,568 parallel bonds.
  */
-import { parseScene } from '../load.ts';
 import type { SceneInput } from '../schema.ts';
-import { Simulation } from '../../engine/simulation.ts';
-import { runSimulation } from '../../engine/run.ts';
+import type { Simulation } from '../../engine/simulation.ts';
+import { settle } from './settle.ts';
 import { sceneOfState } from '../save.ts';
 import { stripVerticalStressInCircle } from '../strip-load.ts';
 
@@ -74,35 +73,24 @@ function settledLayers(seeds: RoadSeeds): Simulation {
     ],
     neighbor: { skin: 0.002 },
     run: { untilEquilibrium: true, ratio: 1e-3, maxSteps: 40_000 },
-    record: { every: 1_000_000, particles: false, energy: false, walls: false },
   };
-  const sim = new Simulation(parseScene(scene));
-  const trace = runSimulation(sim);
-  if (trace.summary.stoppedBy === 'guard') throw new Error(`the layers did not settle: ${trace.summary.error}`);
-  return sim;
+  return settle(scene, 'the layers');
 }
 
 /** The scene without tyres: the settled layers, the asphalt bonded, the lid off, brought to rest again. */
 function bondedAtRest(seeds: RoadSeeds): SceneInput {
-  const scene = loaded(settledLayers(seeds), false);
+  const scene = loaded(sceneOfState(settledLayers(seeds)), false);
   scene.run = { untilEquilibrium: true, ratio: 1e-3, maxSteps: 40_000 };
-  scene.record = { every: 1_000_000, particles: false, energy: false, walls: false };
-  const sim = new Simulation(parseScene(scene));
-  const trace = runSimulation(sim);
-  if (trace.summary.stoppedBy === 'guard') throw new Error(`the bonded layers did not settle: ${trace.summary.error}`);
-  const rest = sceneOfState(sim);
   // the bonds stand (saved with the scene, remade between the same grains at their new places)
-  return rest;
+  return sceneOfState(settle(scene, 'the bonded layers'));
 }
 
 export function pavementScene(seeds: RoadSeeds = PAGE_ROAD): SceneInput {
-  const rest = bondedAtRest(seeds);
-  const scene = loaded(null, true, rest);
-  return scene;
+  return loaded(bondedAtRest(seeds), true);
 }
 
-function loaded(sim: Simulation | null, tyres: boolean, from?: SceneInput): SceneInput {
-  const saved = from ?? sceneOfState(sim!);
+/** A saved state of the layers as the scene: surface found, loose grains swept off, the tyres' loads if `tyres`. */
+function loaded(saved: SceneInput, tyres: boolean): SceneInput {
   const group = saved.particles[0];
   if (group.kind !== 'list') throw new Error('the saved state is a list');
   for (const disc of group.discs) {

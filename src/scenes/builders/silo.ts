@@ -4,10 +4,9 @@
  * of width D discharges at a steady rate, Beverloo's law W ~ (D - k d)^(3/2) in 2D, whatever the fill height.
  * `npm run scenes` writes public/scenes/silo.json (the settled fill, the orifice open, 5 grain diameters wide).
  */
-import { parseScene } from '../load.ts';
 import type { SceneInput } from '../schema.ts';
-import { Simulation } from '../../engine/simulation.ts';
-import { runSimulation } from '../../engine/run.ts';
+import type { Simulation } from '../../engine/simulation.ts';
+import { settle } from './settle.ts';
 
 export const SILO = { width: 0.06, grainDiameter: 0.005, orifice: 5 };
 
@@ -29,11 +28,8 @@ function filled(): Simulation {
     ],
     neighbor: { skin: 0.0005 },
     run: { untilEquilibrium: true, ratio: 1e-3, maxSteps: 80_000 },
-    record: { every: 1_000_000, particles: false, energy: false, walls: false },
   };
-  const sim = new Simulation(parseScene(scene));
-  runSimulation(sim);
-  return sim;
+  return settle(scene, 'the silo fill');
 }
 
 /** The silo scene with an orifice of `orifice` grain diameters in the middle of the floor (the fill as settled). */
