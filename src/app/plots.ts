@@ -110,6 +110,7 @@ const COMPONENT = { xx: 0, xy: 1, yy: 3 } as const;
 class ProfilePlot {
   private chart: uPlot | null = null;
   private depths: number[] = [];
+  private profiles: ProfileSpec[] = [];
   constructor(private readonly host: HTMLElement) {}
 
   configure(strings: Strings, profiles: ProfileSpec[], lineWidth: number, width: number): void {
@@ -133,8 +134,6 @@ class ProfilePlot {
       axes: [{ label: strings.plotDepth, size: 40 }, { size: 60 }],
     }, [this.depths, ...series.slice(1).map(() => this.depths.map(() => null))] as uPlot.AlignedData, this.host);
   }
-
-  private profiles: ProfileSpec[] = [];
 
   update(measurements: readonly { name: string; stress: readonly number[] }[]): void {
     if (!this.chart || measurements.length === 0) return;
