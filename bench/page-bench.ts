@@ -7,16 +7,22 @@
  * engine steps per second. Then the same scene in Node over the same steps (new Simulation(...).step() in a loop),
  * and the ratio of the two step rates. The scene's state evolves while it settles, so Node runs first to the step
  * where the browser's window began (untimed) and is timed over exactly the browser's steps.
- * Headless Chromium without a GPU rasterises the canvas in software: it draws slower than a laptop's browser.
- * Options: --sizes 2000,10000,20000  --seconds 5  --rounds 3  --screenshots DIR (PNG of the view at each N)
+ * Headless Chromium without a GPU rasterises the canvas in software: it draws slower than a laptop's browser, and on
+ * two cores that drawing takes CPU from the worker. So each round also runs the worker alone: the page's own worker
+ * bundle, started by a bare page that draws nothing and asks for no frames (`measureAlone` below), stepping the same
+ * scene in windows of about a second that alternate with Node over the same steps from the same state. That is
+ * issue 5's "the same engine inside Chromium's worker" without the page's drawing competing for the cores.
+ * Options: --sizes 2000,10000,20000  --seconds 5  --rounds 3  --pairs 5 (the worker alone's windows per size and
+ * round)  --screenshots DIR (PNG of the view at each N)
  */
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { parseSceneText } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
-import { buildAndServe, launch } from '../tests/page/serve.ts';
+import { buildAndServe, launch, type Site } from '../tests/page/serve.ts';
+import type { Browser } from 'playwright-core';
 
 const args = process.argv.slice(2);
 const option = (name: string, fallback: string) => {
@@ -64,13 +70,90 @@ export function pileScene(count: number): SceneInput {
 }
 
 interface Row { discs: number; contacts: number; fps: number; drawMs: number; pageRate: number; shownRate: string; nodeRate: number; steps: [number, number] }
+interface AloneRow { discs: number; workerRate: number; nodeRate: number; steps: [number, number] }
 
 type Hook = { dem2d: { framesDrawn(): number; drawMilliseconds(): number } };
 
-async function measurePage(): Promise<Row[]> {
+/**
+ * A page with nothing but the app's engine worker (the built bundle's `assets/engine.worker-*.js`, the file the app
+ * loads): `alone.init(text)` loads a scene and resolves on its `ready`; `alone.steps(n)` sends the worker's `step`
+ * command (n steps, paused) and then `hash`, and resolves to the step index and the milliseconds from sending to the
+ * reply. It never sends `next`, so the worker fills no frames; nothing is drawn.
+ */
+function writeAlonePage(site: Site): string {
+  const script = readdirSync(join(site.dir, 'assets')).find((f) => /^engine\.worker-.*\.js$/.test(f));
+  if (!script) throw new Error(`no engine.worker-*.js in the built page's assets (${site.dir})`);
+  writeFileSync(join(site.dir, 'worker-alone.html'), `<!doctype html><meta charset="utf-8"><title>worker alone</title>
+<script type="module">
+const worker = new Worker('/assets/${script}', { type: 'module' });
+const waiting = { ready: [], hash: [], error: [] };
+worker.onmessage = (e) => {
+  const m = e.data;
+  if (m.type === 'ready') waiting.ready.splice(0).forEach((f) => f(m.discCount));
+  if (m.type === 'hash') waiting.hash.splice(0).forEach((f) => f(m.step));
+  if (m.type === 'error') waiting.error.push(m.message);
+};
+window.alone = {
+  init: (text) => new Promise((resolve) => { waiting.ready.push(resolve); worker.postMessage({ type: 'init', sceneText: text, source: 'bench' }); }),
+  steps: (n) => new Promise((resolve) => {
+    const t0 = performance.now();
+    waiting.hash.push((step) => resolve({ step, ms: performance.now() - t0 }));
+    worker.postMessage({ type: 'step', count: n });
+    worker.postMessage({ type: 'hash' });
+  }),
+  errors: () => waiting.error.slice(),
+};
+</script>`);
+  return `${site.url}worker-alone.html`;
+}
+
+type Alone = { alone: { init(text: string): Promise<number>; steps(n: number): Promise<{ step: number; ms: number }>; errors(): string[] } };
+
+/** Alternating windows of about a second per size: the worker alone runs n steps, then Node the same n steps of
+ *  the same scene from the same state (its own Simulation, kept in step with the worker's); one ratio per pair. */
+const ALONE_PAIRS = Number(option('--pairs', '5'));
+
+async function measureAlone(browser: Browser, url: string): Promise<AloneRow[]> {
+  const rows: AloneRow[] = [];
+  for (const count of sizes) {
+    const page = await browser.newPage({ viewport: { width: 400, height: 300 } });
+    try {
+      await page.goto(url);
+      await page.waitForFunction(() => 'alone' in window);
+      const text = JSON.stringify(pileScene(count));
+      const loaded = await page.evaluate((t) => (window as unknown as Alone).alone.init(t), text);
+      if (loaded !== count) throw new Error(`the worker alone loaded ${loaded} discs, not ${count}`);
+      const steps = (n: number) => page.evaluate((k) => (window as unknown as Alone).alone.steps(k), n);
+      const sim = new Simulation(parseSceneText(text));
+      // Warm both (JIT, and past the first rebuilds), and size the windows to about a second of the worker.
+      const warm = await steps(200);
+      for (let k = 0; k < 200; k++) sim.step();
+      let chunk = Math.max(50, Math.round(200 / (warm.ms / 1000)));
+      for (let pair = 0; pair < ALONE_PAIRS; pair++) {
+        const w = await steps(chunk);
+        const t0 = performance.now();
+        for (let k = 0; k < chunk; k++) sim.step();
+        const nodeMs = performance.now() - t0;
+        if (w.step !== sim.stepIndex) throw new Error(`the worker is at step ${w.step}, Node at ${sim.stepIndex}`);
+        rows.push({ discs: count, workerRate: chunk / (w.ms / 1000), nodeRate: chunk / (nodeMs / 1000), steps: [w.step - chunk, w.step] });
+        chunk = Math.max(50, Math.round(chunk / (w.ms / 1000)));
+      }
+      const errors = await page.evaluate(() => (window as unknown as Alone).alone.errors());
+      if (errors.length > 0) throw new Error(`the worker alone at N = ${count}: ${errors.join('; ')}`);
+      const mine = rows.filter((r) => r.discs === count);
+      process.stderr.write(`N = ${count}: worker alone / Node ${mine.map((r) => (r.workerRate / r.nodeRate).toFixed(2)).join(' ')}\n`);
+    } finally {
+      await page.close();
+    }
+  }
+  return rows;
+}
+
+async function measurePage(): Promise<{ rows: Row[]; alone: AloneRow[] }> {
   const site = await buildAndServe();
   const { browser, close } = await launch();
   const rows: Row[] = [];
+  let alone: AloneRow[] = [];
   try {
     if (shots) {
       // The look at a size where outlines and rotation lines show: the default pile, settled, paused.
@@ -123,11 +206,12 @@ async function measurePage(): Promise<Row[]> {
       });
       process.stderr.write(`N = ${count}: ${(frames / wall).toFixed(1)} fps, ${((b.step - a.step) / wall).toFixed(0)} steps/s in the worker\n`);
     }
+    alone = await measureAlone(browser, writeAlonePage(site));
   } finally {
     await close();
     await site.close();
   }
-  return rows;
+  return { rows, alone };
 }
 
 /** Node over the browser's steps [from, to): run to `from` untimed (a few hundred steps of it warm the JIT). */
@@ -139,24 +223,37 @@ function measureNode(count: number, from: number, to: number): number {
   return (to - from) / ((performance.now() - t0) / 1000);
 }
 
+const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+
 async function main(): Promise<void> {
-  // Rounds of (the page's window, then Node over the same steps): the machine's speed drifts between windows, so
-  // the ratio is taken per round, and its median and range over the rounds printed.
+  // Rounds of (the page's window, the worker alone's windows, then Node over the page's steps): the machine's speed
+  // drifts between windows, so the ratio is taken per window, and its median and range printed.
   const rounds: Row[][] = [];
+  const aloneRounds: AloneRow[][] = [];
   for (let round = 0; round < rounds_; round++) {
-    const rows = await measurePage();
+    const { rows, alone } = await measurePage();
     for (const row of rows) row.nodeRate = measureNode(row.discs, row.steps[0], row.steps[1]);
     rounds.push(rows);
+    aloneRounds.push(alone);
   }
   console.log(`\nthe page in headless Chromium (software canvas, no GPU), 1280 x 900, "as fast as it can", force chains on, ${seconds} s each, ${rounds_} rounds (each the page's window, then Node over the same steps)`);
   console.log('discs    contacts   frames/s   draw ms/frame   worker steps/s (shown)   Node steps/s   worker/Node per round   median');
   sizes.forEach((_, k) => {
     const rows = rounds.map((r) => r[k]);
-    const ratios = rows.map((r) => r.pageRate / r.nodeRate).sort((a, b) => a - b);
     const r = rows[rows.length - 1];
     console.log(
       `${String(r.discs).padEnd(8)} ${String(r.contacts).padEnd(10)} ${r.fps.toFixed(1).padEnd(10)} ${r.drawMs.toFixed(1).padEnd(15)} `
-      + `${`${r.pageRate.toFixed(0)} (${r.shownRate})`.padEnd(24)} ${r.nodeRate.toFixed(0).padEnd(14)} ${rows.map((x) => (x.pageRate / x.nodeRate).toFixed(2)).join(' ').padEnd(23)} ${ratios[Math.floor(ratios.length / 2)].toFixed(2)}`,
+      + `${`${r.pageRate.toFixed(0)} (${r.shownRate})`.padEnd(24)} ${r.nodeRate.toFixed(0).padEnd(14)} ${rows.map((x) => (x.pageRate / x.nodeRate).toFixed(2)).join(' ').padEnd(23)} ${median(rows.map((x) => x.pageRate / x.nodeRate)).toFixed(2)}`,
+    );
+  });
+  console.log(`\nthe engine in Chromium's worker alone (the page's worker bundle; no drawing, no frames): windows of about 1 s of the worker's \`step\` command, each followed by Node over the same steps from the same state, ${ALONE_PAIRS} pairs per size per round (issue 5's bar: worker/Node >= 0.9)`);
+  console.log('discs    worker steps/s   Node steps/s   worker/Node: least, median, most (pairs)');
+  sizes.forEach((count) => {
+    const rows = aloneRounds.flat().filter((r) => r.discs === count);
+    const ratios = rows.map((r) => r.workerRate / r.nodeRate).sort((x, y) => x - y);
+    console.log(
+      `${String(count).padEnd(8)} ${median(rows.map((r) => r.workerRate)).toFixed(0).padEnd(16)} ${median(rows.map((r) => r.nodeRate)).toFixed(0).padEnd(14)} `
+      + `${ratios[0].toFixed(2)}, ${median(ratios).toFixed(2)}, ${ratios[ratios.length - 1].toFixed(2)} (${ratios.length})`,
     );
   });
 }
