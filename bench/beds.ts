@@ -1,6 +1,8 @@
 /**
  * The benchmark's settled beds (shared by bench.ts and lammps-bench.ts): poured to rest once and cached in
- * bench/.cache; beds above 10,000 discs are tiles of the settled 10,000-disc bed side by side.
+ * bench/.cache; beds above 10,000 discs are tiles of the settled 10,000-disc bed side by side. A bed of 4,096 discs
+ * or more is poured from a group numbered in spatial order (docs/model-decisions.md "Numbering of large generated
+ * groups"); the cache's file names say so (`v2`), so a bed cached before that rule is not read as one.
  */
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { parseScene } from '../src/scenes/load.ts';
@@ -39,7 +41,7 @@ function tiled(count: number): SettledBed {
 
 export function settle(count: number): SettledBed {
   if (count > TILE) return tiled(count);
-  const file = new URL(`bed-${count}.json`, cacheDir);
+  const file = new URL(`bed-v2-${count}.json`, cacheDir);
   if (existsSync(file)) return JSON.parse(readFileSync(file, 'utf8')) as SettledBed;
   const scene = bedScene({ count });
   const sim = new Simulation(parseScene(scene), { ledger: false });

@@ -190,3 +190,44 @@ def graded_assembly(group: dict, placed_x: np.ndarray, placed_y: np.ndarray, pla
         grading.append([d_k, p_k, 100.0 * passing / squares if squares > 0 else None])
     report = {"count": len(radii), "targetPorosity": target, "porosity": 1.0 - area / box_area, "grading": grading}
     return {"radius": radii, "placement": placement, "x": xs, "y": ys, "attempts": attempts, "report": report}
+
+
+# ---------------------------------------------------------------- spatial numbering (docs "Numbering of large
+# generated groups (spatial order)")
+
+SPATIAL_ORDER_MIN_COUNT = 4096  # a random or grading group of this many discs or more is renumbered
+
+
+def spatial_order(xs: list[float], ys: list[float], radii: list[float]) -> list[int]:
+    """The serpentine strip order of a group's discs k = 0..n-1 (placed order), centres (xs, ys) at t = 0 and true
+    radii: returns `order`, the placed index k of the disc that takes position m (id first + m).
+
+    w = 4 (r_0 + ... + r_{n-1}) / n (summed left to right, Python floats), floored at 1e-300; the bounding box of
+    the centres; strips along x when x_hi - x_lo >= y_hi - y_lo (along = x, across = y, low = y_lo), else along y
+    (across = x, low = x_lo); s_k = floor((across_k - low) / w); sorted by (s_k ascending, along_k ascending in an
+    even strip and descending in an odd one, k ascending)."""
+    n = len(radii)
+    if n == 0:
+        return []
+    total = 0.0
+    for r in radii:  # left to right, not numpy's pairwise sum
+        total += float(r)
+    w = max(4.0 * total / n, 1e-300)
+    xs = [float(x) for x in xs]
+    ys = [float(y) for y in ys]
+    x_lo, x_hi, y_lo, y_hi = min(xs), max(xs), min(ys), max(ys)
+    if x_hi - x_lo >= y_hi - y_lo:
+        along, across, low = xs, ys, y_lo
+    else:
+        along, across, low = ys, xs, x_lo
+
+    def key(k: int):
+        q = (across[k] - low) / w
+        # q >= 0 and finite for any real scene. An overflow to inf (random radii under ~1e-200 in a box ~1e100 wide)
+        # is a reading of ours, the doc being silent: an inf strip (floor(inf) = inf, after every finite one), not
+        # even (inf mod 2 is NaN), so walked descending.
+        strip = math.floor(q) if math.isfinite(q) else q
+        even = strip % 2 == 0
+        return (strip, along[k] if even else -along[k], k)
+
+    return sorted(range(n), key=key)

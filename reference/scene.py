@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from .assemblies import (PlacementError, graded_assembly, grading_bin_caps, hexagonal_packing, random_placement,
-                         square_packing)
+from .assemblies import (SPATIAL_ORDER_MIN_COUNT, PlacementError, graded_assembly, grading_bin_caps,
+                         hexagonal_packing, random_placement, spatial_order, square_packing)
 from .bonds import MAX_BONDS, BondLimitError, initial_bond_state, contact_bond_keys, make_bonds
 from .contacts import find_contacts
 from .laws import mass_and_inertia
@@ -768,10 +768,15 @@ def _initial_overlaps(scene: Scene, contacts) -> tuple[int, list[tuple[int, str,
 
 # ---------------------------------------------------------------- building
 
+PER_DISC_KEYS = ("x", "y", "radius", "angle", "vx", "vy", "spin", "material", "driven", "final", "steps", "load")
+
+
 def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
-    """All discs in id order: groups in order, discs in group order."""
-    out = {key: [] for key in ("x", "y", "radius", "angle", "vx", "vy", "spin", "material", "driven", "final",
-                               "steps", "load")}
+    """All discs in id order: groups in order, discs in group order; then every random or grading group of 4,096
+    discs or more renumbered in spatial order within its id range (docs/model-decisions.md "Numbering of large
+    generated groups (spatial order)")."""
+    out = {key: [] for key in PER_DISC_KEYS}
+    spatial = []  # (first id, count) of the groups to renumber once the whole scene is placed
     out["assemblies"] = []  # the reports of the grading groups, in group order
     attempts = 0  # random placement attempts of the whole scene (MAX_PLACEMENT_ATTEMPTS)
 
@@ -806,6 +811,8 @@ def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
                 add(float(x), float(y), float(start), group["material"], 0.0, velocity["vx"], velocity["vy"],
                     velocity["spin"], final=float(final), steps=steps)
             out["assemblies"].append({"group": k, **made["report"]})
+            if len(made["radius"]) >= SPATIAL_ORDER_MIN_COUNT:
+                spatial.append((len(out["x"]) - len(made["radius"]), len(made["radius"])))
             continue
         if kind == "random":
             box, (rmin, rmax) = group["box"], group["radius"]
@@ -825,6 +832,15 @@ def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
         for x, y, r in zip(xs, ys, rs):
             add(float(x), float(y), float(r), group["material"], 0.0, velocity["vx"], velocity["vy"],
                 velocity["spin"])
+        if kind == "random" and len(xs) >= SPATIAL_ORDER_MIN_COUNT:
+            spatial.append((len(out["x"]) - len(xs), len(xs)))
+    for first, count in spatial:  # after every group's placement (the later groups saw the placed order)
+        ids = range(first, first + count)
+        # centres at t = 0 and true radii r ("final": r of a grading group's expansion, the radius otherwise)
+        order = spatial_order([out["x"][i] for i in ids], [out["y"][i] for i in ids], [out["final"][i] for i in ids])
+        for key in PER_DISC_KEYS:  # every per-disc property moves with its disc (r' in "radius", r in "final")
+            values = out[key][first:first + count]
+            out[key][first:first + count] = [values[k] for k in order]
     return out
 
 

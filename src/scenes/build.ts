@@ -7,6 +7,7 @@ import { Mulberry32 } from '../engine/rng.ts';
 import { SceneError } from './load.ts';
 import type { Material, Scene } from './schema.ts';
 import { assemblyReport, boxArea, drawGradedRadii, gradingBound, type AssemblyReport } from './grading.ts';
+import { spatialOrder } from './spatial-order.ts';
 
 export const MOTION_FREE = 0;
 export const MOTION_FIXED = 1;
@@ -139,6 +140,29 @@ function gradedRadii(group: Extract<Scene['particles'][number], { kind: 'grading
  */
 export const MAX_PLACEMENT_ATTEMPTS = 1e8;
 
+/**
+ * A `random` or `grading` group of at least this many discs is renumbered in spatial order once the scene is placed
+ * (docs/model-decisions.md "Numbering of large generated groups"): past a few thousand discs the state outgrows a
+ * core's L2 cache, and a contact's two discs should sit close in the arrays.
+ */
+export const SPATIAL_NUMBERING_MIN = 4096;
+
+/** A generated group's discs first .. end - 1 renumbered by `order` (position m takes the disc at first + order[m]),
+ *  every per-disc array with them, and its expansion's radii. */
+function renumber(discs: DiscSpec, first: number, order: Int32Array, growth: Growth | null): void {
+  const fields: (Float64Array | Int32Array | Uint8Array)[] = [discs.x, discs.y, discs.radius, discs.angle, discs.vx, discs.vy, discs.spin, discs.material, discs.motion];
+  if (discs.load) fields.push(discs.load.x, discs.load.y);
+  for (const field of fields) {
+    const old = field.slice(first, first + order.length);
+    for (let m = 0; m < order.length; m++) field[first + m] = old[order[m]];
+  }
+  if (growth) {
+    const from = growth.from, to = growth.to;
+    growth.from = Float64Array.from(order, (k) => from[k]);
+    growth.to = Float64Array.from(order, (k) => to[k]);
+  }
+}
+
 export function buildScene(scene: Scene): BuiltScene {
   const materialNames = Object.keys(scene.materials);
   const materials = materialNames.map((name) => scene.materials[name]);
@@ -163,6 +187,8 @@ export function buildScene(scene: Scene): BuiltScene {
   const grid = needsGrid ? new PlacementGrid(2 * largestRadius(scene, graded), discs) : null;
   const assemblies: AssemblyReport[] = [];
   const growth: Growth[] = [];
+  /** The random and grading groups' id ranges, with a grading group's expansion, for the spatial numbering. */
+  const generated: { first: number; end: number; growth: Growth | null }[] = [];
   let id = 0;
   let attempts = 0;
   const put = (x: number, y: number, r: number, material: number, vx: number, vy: number, spin: number) => {
@@ -226,9 +252,12 @@ export function buildScene(scene: Scene): BuiltScene {
         place(r, group.box, rng, group.maxAttempts, { g, k, of: radii.length, what: 'graded', advice }, groupMaterial, group);
       }
       // Radius expansion: the discs start at r' and grow to their true radii in the run's first steps.
-      if (group.porosity !== undefined) growth.push({ first, from: discs.radius.slice(first, id), to: radii, steps: group.expansionSteps ?? 2000 });
+      const grow = group.porosity === undefined ? null : { first, from: discs.radius.slice(first, id), to: radii, steps: group.expansionSteps ?? 2000 };
+      if (grow) growth.push(grow);
+      generated.push({ first, end: id, growth: grow });
       assemblies.push(assemblyReport(g, group, radii));
     } else if (group.kind === 'random') {
+      generated.push({ first: id, end: id + group.count, growth: null });
       const rng = new Mulberry32(group.seed);
       const [rmin, rmax] = group.radius;
       for (let k = 0; k < group.count; k++) {
@@ -248,6 +277,13 @@ export function buildScene(scene: Scene): BuiltScene {
       }
     }
   });
+
+  for (const { first, end, growth: grow } of generated) {
+    if (end - first < SPATIAL_NUMBERING_MIN) continue;
+    // Strip width from the true radii (a grading group's expansion grows r' to r).
+    const radius = grow ? grow.to : discs.radius.subarray(first, end);
+    renumber(discs, first, spatialOrder(discs.x.subarray(first, end), discs.y.subarray(first, end), radius), grow);
+  }
 
   const wallMaterial = Int32Array.from(scene.walls, (w) => materialIndex.get(w.material)!);
   return { materialNames, materials, discs, wallMaterial, assemblies, growth };

@@ -104,7 +104,7 @@ def compare(ts: dict, py: dict, upto: int | None = None) -> dict[str, float]:
 
 
 FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster", "remove-outside", "hertz-mix", "rolling-mix", "servo-box",
-            "bonded-mix", "graded-relax", "burgers-mix", "relax-overlaps", "periodic-shear", "loads-mix"]
+            "bonded-mix", "graded-relax", "burgers-mix", "relax-overlaps", "periodic-shear", "loads-mix", "numbered-groups"]
 
 
 @pytest.mark.parametrize("name", FEW_BODY)
