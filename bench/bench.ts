@@ -5,7 +5,10 @@
  * 10,000 discs are tiles of the settled 10,000-disc bed side by side (a pour of 100,000 takes hours), so they
  * stay as deep and as dense, only wider.
  * The beds' discs are listed in spatial order (src/scenes/spatial-order.ts, as `--save-scene FILE --spatial-order`
- * writes a relaxed assembly); `--order poured` lists them as poured (at random).
+ * writes a relaxed assembly); `--order poured` lists them in the order they were poured in: a bed of 1,000 discs
+ * at random (placement order), the 10,000-disc bed (and its tiles) in the spatial order its random group was
+ * numbered in at load (docs/model-decisions.md "Numbering of large generated groups"), which a pour then shuffles
+ * only locally.
  * Options: --sizes 1000,10000  --steps N  --skin F (fraction of the mean radius; 0 rebuilds every step)  --order spatial|poured.
  */
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';

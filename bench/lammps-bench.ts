@@ -24,7 +24,7 @@ const k = args.indexOf('--sizes');
 const sizes = (k >= 0 ? args[k + 1] : '1000,10000').split(',').map(Number);
 
 console.log('\nLAMMPS (22 Jul 2025, PyPI) against dem2d on the same bed, one fixed dt = 0.2 dt_crit at load in both, skin 0.2 R, one core, best of 5 alternating runs of 2e7 particle-steps');
-console.log('The bed\'s discs are listed in spatial order (serpentine strips, as --save-scene FILE --spatial-order writes them), the file both engines read; LAMMPS also sorts its atoms itself (atom_modify sort, on by default). Last column: ours on the same bed listed in the order it was poured.');
+console.log('The bed\'s discs are listed in spatial order (serpentine strips, as --save-scene FILE --spatial-order writes them), the file both engines read; LAMMPS also sorts its atoms itself (atom_modify sort, on by default). Last column: ours on the same bed listed in the order it was poured (a group of 4,096 discs or more is numbered in spatial order at load, so the 10,000-disc bed was poured from that order).');
 console.log('discs      steps   dem2d particle-steps/s   LAMMPS granular   dem2d / granular   LAMMPS gran/hooke/history   dem2d / hooke   dem2d, as poured / hooke');
 for (const count of sizes) {
   const steps = Math.max(200, Math.round(2e7 / count));

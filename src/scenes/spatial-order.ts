@@ -5,7 +5,10 @@
  * runs faster in large beds: a contact's two discs sit close in memory. Measured on the benchmark's 10,000-disc
  * bed, one process, CPU time, 40 alternating pairs: +8 to 10 % (median of pairs 1.08-1.10; a Hilbert curve over
  * cells of one diameter gave +5 %). LAMMPS sorts its atoms itself (atom_modify sort). The ids are renumbered; the
- * physics is the same up to the order of floating-point sums.
+ * physics is the same up to the order of floating-point sums. The scene build numbers every `random` or `grading`
+ * group of 4,096 discs or more in this order (src/scenes/build.ts, docs/model-decisions.md "Numbering of large
+ * generated groups"), which the NumPy reference repeats to the bit: the sum of radii left to right, the comparisons
+ * below exactly as written.
  */
 
 /** The discs' ids in spatial order (a permutation of 0..N-1). */
