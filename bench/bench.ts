@@ -9,6 +9,8 @@
  * at random (placement order), the 10,000-disc bed (and its tiles) in the spatial order its random group was
  * numbered in at load (docs/model-decisions.md "Numbering of large generated groups"), which a pour then shuffles
  * only locally.
+ * After each timed run, one more step's contacts are compared with brute force (`bruteForceCheck`); a difference
+ * is printed and fails the run (exit code 1).
  * Options: --sizes 1000,10000  --steps N  --skin F (fraction of the mean radius; 0 rebuilds every step)  --order spatial|poured.
  */
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -29,7 +31,50 @@ const order = option('--order', 'spatial');
 if (order !== 'spatial' && order !== 'poured') throw new Error(`--order: spatial or poured, not ${order}`);
 
 console.log(`engine speed on a dense settled frictional bed (Node, one core), dt = 0.2 dt_crit, discs in ${order === 'spatial' ? 'spatial order' : 'the order poured'}`);
-console.log('discs      steps   contacts/disc   builds   dangerous   wall s   particle-steps/s   bytes/disc');
+/**
+ * Issue 5's bar "contacts identical to brute force", on the benchmark's bed after the timed run: one more step, and
+ * its contacts (the active disc-disc and disc-wall slots) against every pair that overlaps at the positions that
+ * step's contact pass read (time t, copied before it). Up to 10,000 discs every disc against every disc; above,
+ * 1,000 discs spread over the ids, each against all N. Returns the contacts compared and the ones that differ.
+ */
+function bruteForceCheck(sim: Simulation): { compared: number; differ: number } {
+  const d = sim.discs, n = d.count, w = sim.walls;
+  const x = d.posX.slice(0, n), y = d.posY.slice(0, n), r = d.radius, motion = d.motion;
+  sim.step();
+  const sample = n <= 10_000 ? Int32Array.from({ length: n }, (_, i) => i) : Int32Array.from({ length: 1000 }, (_, k) => Math.floor((k * n) / 1000));
+  const inSample = new Uint8Array(n);
+  for (const i of sample) inSample[i] = 1;
+  // The engine's contacts of the sampled discs, as "i-j" (i < j) and "i-wall k".
+  const engine = new Set<string>();
+  const dp = sim.neighbors.discPairs, wp = sim.neighbors.wallPairs;
+  for (let i = 0; i < n; i++) {
+    for (let k = dp.rowStart[i]; k < dp.rowStart[i + 1]; k++) {
+      if (dp.active[k] && (inSample[i] || inSample[dp.partner[k]])) engine.add(`${i}-${dp.partner[k]}`);
+    }
+    if (!inSample[i]) continue;
+    for (let k = wp.rowStart[i]; k < wp.rowStart[i + 1]; k++) if (wp.active[k]) engine.add(`${i}-wall ${wp.partner[k]}`);
+  }
+  const brute = new Set<string>();
+  for (const i of sample) {
+    for (let j = 0; j < n; j++) {
+      if (j === i || (motion[i] !== 0 && motion[j] !== 0)) continue;
+      const dx = x[j] - x[i], dy = y[j] - y[i], sum = r[i] + r[j];
+      if (dx * dx + dy * dy <= sum * sum) brute.add(i < j ? `${i}-${j}` : `${j}-${i}`);
+    }
+    for (let q = 0; q < w.count; q++) {
+      const ax = w.startX[q], ay = w.startY[q], ex = w.endX[q] - ax, ey = w.endY[q] - ay;
+      const u = Math.min(1, Math.max(0, ((x[i] - ax) * ex + (y[i] - ay) * ey) / (ex * ex + ey * ey)));
+      const dx = ax + u * ex - x[i], dy = ay + u * ey - y[i];
+      if (dx * dx + dy * dy <= r[i] * r[i]) brute.add(`${i}-wall ${q}`);
+    }
+  }
+  let differ = 0;
+  for (const c of brute) if (!engine.has(c)) differ++;
+  for (const c of engine) if (!brute.has(c)) differ++;
+  return { compared: brute.size, differ };
+}
+
+console.log('discs      steps   contacts/disc   builds   dangerous   wall s   particle-steps/s   bytes/disc   contacts against brute force');
 const perStep: [number, number][] = [];
 for (const count of sizes) {
   const bed = settle(count);
@@ -45,9 +90,12 @@ for (const count of sizes) {
   const seconds = (performance.now() - t0) / 1000;
   const rate = (count * steps) / seconds;
   perStep.push([count, seconds / steps]);
+  const check = bruteForceCheck(sim);
+  const checked = `${check.differ === 0 ? 'identical' : `${check.differ} DIFFER`} (${check.compared} contacts of ${count <= 10_000 ? 'all discs' : '1,000 discs'})`;
   console.log(
-    `${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${(sim.lastContacts / count).toFixed(2).padEnd(15)} ${String(sim.neighbors.stats.builds - builds0).padEnd(8)} ${String(sim.neighbors.stats.dangerous).padEnd(11)} ${seconds.toFixed(2).padEnd(8)} ${((rate / 1e6).toFixed(2) + ' M').padEnd(18)} ${bytesPerDisc.toFixed(0)}`,
+    `${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${(sim.lastContacts / count).toFixed(2).padEnd(15)} ${String(sim.neighbors.stats.builds - builds0).padEnd(8)} ${String(sim.neighbors.stats.dangerous).padEnd(11)} ${seconds.toFixed(2).padEnd(8)} ${((rate / 1e6).toFixed(2) + ' M').padEnd(18)} ${bytesPerDisc.toFixed(0).padEnd(12)} ${checked}`,
   );
+  if (check.differ > 0) process.exitCode = 1;
 }
 if (perStep.length >= 2) {
   // Least-squares slope of log(time per step) against log(N): issue 5's bar is at most 1.1.

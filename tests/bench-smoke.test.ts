@@ -1,5 +1,5 @@
 // The benchmark keeps running (issue 5: CI keeps a short smoke version): a 1,000-disc bed for 100 steps, the
-// table printed with a positive speed and the exponent line. Speed itself is measured by `npm run bench`, not here.
+// table printed with a positive speed, the contacts identical to brute force, and the exponent line. Speed itself is measured by `npm run bench`, not here.
 import { spawnSync } from 'node:child_process';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
@@ -15,6 +15,8 @@ describe('npm run bench (smoke)', () => {
     const rate = Number(/([\d.]+) M/.exec(row!)![1]);
     expect(rate).toBeGreaterThan(0);
     expect(r.stdout).toMatch(/bytes\/disc/);
+    // issue 5's bar, printed by the bench: the last step's contacts against brute force over all pairs
+    expect(row).toMatch(/ identical \(\d+ contacts of all discs\)/);
   }, 120_000);
 });
 
