@@ -65,6 +65,8 @@ let playing = false;
 let framesSeen = 0;
 /** Frames drawn by requestAnimationFrame since the page opened (read by the page benchmark through the hook). */
 let framesDrawn = 0;
+/** The force chains' keys the legend drew last (the inspection hook's `chainKeys`). */
+let chainKeys: string[] = [];
 /** Milliseconds spent in those draws (the same hook). */
 let drawMilliseconds = 0;
 let lastPlotUpdate = 0;
@@ -232,12 +234,12 @@ function draw(): void {
   }
   drawFrame(ctx, transform, held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, options, scales, held.stats.dragged,
     { cracks, crackCount: cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [] });
-  drawLegend(ctx, options, scales, {
+  chainKeys = drawLegend(ctx, options, scales, {
     title: legendTitle(),
     materials: scene?.materials ?? [],
     chains: format(strings.legendChains, { force: `${num(scales.chain, 3)} N` }),
     compression: strings.legendCompression,
-    tension: strings.legendTension,
+    tension: held.stats.bonds ? strings.legendTension : null,
     fixed: strings.legendFixed,
     arrows: [
       ...(options.velocity ? [format(strings.legendVelocity, { v: `${num(scales.velocity, 3)} m/s` })] : []),
@@ -736,13 +738,16 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
 
 // ---------------------------------------------------------------- inspection hook
 // Read-only, for the page tests, the page benchmark and the curious (devtools): where disc i is drawn, in CSS
-// pixels of the canvas, and how many animation frames have been drawn.
+// pixels of the canvas, how many animation frames have been drawn, and the force chains' keys in the legend.
 (window as unknown as { dem2d: unknown }).dem2d = Object.freeze({
   framesDrawn(): number {
     return framesDrawn;
   },
   drawMilliseconds(): number {
     return drawMilliseconds;
+  },
+  chainKeys(): string[] {
+    return chainKeys.slice();
   },
   discOnScreen(i: number): [number, number] | null {
     if (!held || !(i >= 0 && i < held.discCount)) return null;

@@ -42,7 +42,8 @@ export interface LegendText {
   materials: string[];
   chains: string;
   compression: string;
-  tension: string;
+  /** Null in a scene without bonds: only a bond carries tension, so the key shows none. */
+  tension: string | null;
   fixed: string;
   /** One line per arrow kind shown, e.g. "velocity arrows: longest 0.2 m/s". */
   arrows: string[];
@@ -448,7 +449,8 @@ export function legendBand(options: ViewOptions): number {
  * The legend, one band across the top, drawn on the canvas so a PNG of the view carries it: the disc colouring
  * (a colour bar with ticks, or the material swatches), the force-chain scale and colours, and the arrow scales.
  */
-export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText): void {
+/** Draws the legend band; returns the force chains' keys it drew (none with chains off). */
+export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText): string[] {
   const th = options.theme;
   const s = options.dpr * th.weight;
   const font = 12 * s;
@@ -504,10 +506,14 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
   x += width + 3 * pad;
 
   // 2. Force chains.
+  const drawn: string[] = [];
   if (options.chains) {
     const w = label(text.chains, x, row1);
     let sx = x;
-    for (const [t, colour] of [[text.compression, rgb(th.compression)], [text.tension, rgb(th.tension)]] as const) {
+    const keys: [string, string][] = [[text.compression, rgb(th.compression)]];
+    if (text.tension !== null) keys.push([text.tension, rgb(th.tension)]);
+    for (const [t, colour] of keys) {
+      drawn.push(t);
       ctx.strokeStyle = colour;
       ctx.lineWidth = 4 * s;
       ctx.beginPath();
@@ -530,4 +536,5 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
     text.arrows.forEach((line, k) => label(line, pad, h - boxH + pad / 2 + k * lineH));
   }
   ctx.restore();
+  return drawn;
 }

@@ -60,6 +60,11 @@ function countChainRed(page: Page): Promise<number> {
   });
 }
 
+/** The force chains' keys the page's legend drew last (its inspection hook). */
+function chainKeys(page: Page): Promise<string[]> {
+  return page.evaluate(() => (window as unknown as { dem2d: { chainKeys(): string[] } }).dem2d.chainKeys());
+}
+
 describe('the page in Chromium', () => {
   it('the built page has a CSP without unsafe-eval or inline scripts', () => {
     const html = readFileSync(join(site.dir, 'index.html'), 'utf8');
@@ -119,6 +124,8 @@ describe('the page in Chromium', () => {
     await page.waitForTimeout(200);
     const withChains = await countChainRed(page);
     expect(withChains).toBeGreaterThan(1000);
+    // the pile has no bonds, so nothing can pull: the legend keys compression only
+    expect(await chainKeys(page)).toEqual(['compression']);
     await page.uncheck('#show-chains');
     await page.waitForTimeout(100);
     const without = await countChainRed(page);
@@ -277,6 +284,8 @@ describe('the page in Chromium', () => {
     expect(await page.evaluate(() => document.getElementById('teacher-notes')!.hidden)).toBe(false);
     await page.click('#play');
     await waitForStep(page, 20);
+    // the asphalt's parallel bonds can carry tension: the legend keys both
+    expect(await chainKeys(page)).toEqual(['compression', 'tension']);
     expect(problems).toEqual([]);
     await page.close();
   });
