@@ -102,6 +102,17 @@ describe('the page in Chromium', () => {
 
   it('a parameter change applies live: the time-step fraction sets dt / dt_crit; a stiff change warns plainly', async () => {
     const { page, problems } = await open();
+    // the pile has no rolling resistance: its slider is not shown; the heap has it, and shows it
+    expect(await page.isHidden('#p-rolling')).toBe(true);
+    expect(await page.isVisible('#p-friction')).toBe(true);
+    await page.selectOption('#scene-picker', 'preset:heap.json');
+    await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '300');
+    await page.waitForFunction(() => !document.getElementById('p-rolling')!.closest('label')!.hidden);
+    expect(await page.isVisible('#p-rolling')).toBe(true);
+    await page.selectOption('#scene-picker', 'preset:pile.json');
+    await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '600');
+    await page.waitForFunction(() => document.getElementById('p-rolling')!.closest('label')!.hidden);
+    expect(await page.isHidden('#p-rolling')).toBe(true);
     await page.locator('#p-fraction').fill('0.25');
     await page.waitForFunction(() => document.querySelector('[data-stat="statDtRatio"]')!.textContent === '0.25');
     expect(await page.textContent('#o-fraction')).toBe('0.25');
