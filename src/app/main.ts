@@ -336,6 +336,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
     o.textContent = name;
     return o;
   }));
+  fitLogRanges(m.parameters);
   renderParameters();
   plots.configure(strings, m.wallCount, projector.checked, m.platens, m.profiles);
   $('profiles-figure').hidden = m.profiles.length === 0;
@@ -516,6 +517,21 @@ const controls: Control[] = SPECS.map((c) => ({
   toValue: c.log ? (v: number) => Number(Math.pow(10, v).toPrecision(3)) : identity,
   fromValue: c.log ? (v: number) => Math.log10(v) : identity,
 }));
+
+/**
+ * A log slider's range for a new scene: two decades either side of its materials' values (whole decades), so a
+ * stiff rock or asphalt (4.4e9 N/m) sits inside its slider as a sand (1e6 N/m) does. Set once per scene, not while
+ * the user drags.
+ */
+function fitLogRanges(p: LiveParameters): void {
+  for (const c of controls) {
+    if (!c.log) continue;
+    const values = Object.keys(p.materials).map((m) => c.read(p, m)).filter((v): v is number => v !== null && v > 0);
+    if (values.length === 0) continue;
+    c.input.min = String(Math.floor(Math.log10(Math.min(...values))) - 2);
+    c.input.max = String(Math.ceil(Math.log10(Math.max(...values))) + 2);
+  }
+}
 
 function renderParameters(): void {
   if (!parameters) return;

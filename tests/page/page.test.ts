@@ -292,6 +292,13 @@ describe('the page in Chromium', () => {
     expect(labels.filter((l) => /under the tyres|between the tyres/.test(l))).toHaveLength(4);
     expect(labels.some((l) => /elastic half-plane/.test(l))).toBe(true);
     expect(await page.textContent('#teacher-text')).toMatch(/twin tyre/);
+    // the asphalt's stiffness (4.4e9 N/m) sits inside its slider, which spans two decades either side of the
+    // scene's stiffnesses, not at the end of a fixed one
+    const kn = await page.$eval('#p-kn', (e) => [Number((e as HTMLInputElement).min), Number((e as HTMLInputElement).value), Number((e as HTMLInputElement).max)]);
+    expect(await page.textContent('#o-kn')).toBe('4.40e9 N/m');
+    expect(kn[1]).toBeCloseTo(Math.log10(4.4e9), 1);
+    expect(kn[0]).toBeLessThan(kn[1] - 1.5);
+    expect(kn[2]).toBeGreaterThan(kn[1] + 1.5);
     expect(await page.evaluate(() => document.getElementById('teacher-notes')!.hidden)).toBe(false);
     await page.click('#play');
     await waitForStep(page, 20);
