@@ -308,8 +308,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   if (edited) {
     // a sandbox edit: the same run goes on with one more disc or wall; history, view and cracks stay
     plots.configure(strings, m.wallCount, projector.checked, m.platens);
-    $('no-walls').hidden = m.wallCount + m.platens > 0;
-    $('plot-walls').hidden = m.wallCount + m.platens === 0;
+    $('walls-figure').hidden = m.wallCount + m.platens === 0;
     warnings.push(...m.warnings);
     renderWarnings();
     return;
@@ -341,8 +340,8 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   plots.configure(strings, m.wallCount, projector.checked, m.platens, m.profiles);
   $('profiles-figure').hidden = m.profiles.length === 0;
   $('circles-details').hidden = m.circles.length === 0;
-  $('no-walls').hidden = m.wallCount + m.platens > 0;
-  $('plot-walls').hidden = m.wallCount + m.platens === 0;
+  // A scene without walls or platens has no wall forces to plot: no panel (model, and show, only what it needs).
+  $('walls-figure').hidden = m.wallCount + m.platens === 0;
   renderVtkCount();
   resize();
 }

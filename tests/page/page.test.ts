@@ -109,10 +109,16 @@ describe('the page in Chromium', () => {
     await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '300');
     await page.waitForFunction(() => !document.getElementById('p-rolling')!.closest('label')!.hidden);
     expect(await page.isVisible('#p-rolling')).toBe(true);
+    // two discs in free space: no walls, so no wall-force panel; the pile's three walls bring it back
+    expect(await page.isVisible('#walls-figure')).toBe(true);
+    await page.selectOption('#scene-picker', 'preset:two-discs.json');
+    await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '2');
+    expect(await page.isHidden('#walls-figure')).toBe(true);
     await page.selectOption('#scene-picker', 'preset:pile.json');
     await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '600');
     await page.waitForFunction(() => document.getElementById('p-rolling')!.closest('label')!.hidden);
     expect(await page.isHidden('#p-rolling')).toBe(true);
+    expect(await page.isVisible('#walls-figure')).toBe(true);
     await page.locator('#p-fraction').fill('0.25');
     await page.waitForFunction(() => document.querySelector('[data-stat="statDtRatio"]')!.textContent === '0.25');
     expect(await page.textContent('#o-fraction')).toBe('0.25');
@@ -129,8 +135,11 @@ describe('the page in Chromium', () => {
     const { page, problems } = await open();
     await page.selectOption('#speed', 'fast');
     await page.click('#play');
-    // the pile has landed and most grains touch (about 1,090 contacts once settled)
-    await page.waitForFunction(() => Number(document.querySelector('[data-stat="statContacts"]')!.textContent) > 1000, undefined, { timeout: 20_000 });
+    // the pile has landed and most grains touch (about 1,090 contacts once settled), and the landing's impacts are
+    // over (unbalanced force ratio below 1e-2): while grains still land, one impact sets the widest chain and the
+    // weight's chains are drawn hairline-thin (the red pixels then ranged from 996 to 3,700 between runs)
+    await page.waitForFunction(() => Number(document.querySelector('[data-stat="statContacts"]')!.textContent) > 1000
+      && Number(document.querySelector('[data-stat="statRatio"]')!.textContent) < 1e-2, undefined, { timeout: 20_000 });
     await page.click('#play');
     await page.waitForTimeout(200);
     const withChains = await countChainRed(page);

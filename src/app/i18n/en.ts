@@ -104,7 +104,6 @@ export const en = {
   plotTime: 'time (s)',
   freeze: 'Freeze the plots',
   exportHistory: 'Export the histories (CSV)',
-  noWalls: 'This scene has no walls.',
   seriesKinetic: 'kinetic',
   seriesGravitational: 'gravitational (change)',
   seriesStrain: 'strain',

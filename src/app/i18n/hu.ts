@@ -102,7 +102,6 @@ export const hu: Strings = {
   plotTime: 'idő (s)',
   freeze: 'Grafikonok kimerevítése',
   exportHistory: 'Az idősorok exportja (CSV)',
-  noWalls: 'Ebben a jelenetben nincs fal.',
   seriesKinetic: 'mozgási',
   seriesGravitational: 'helyzeti (változás)',
   seriesStrain: 'rugalmas',
