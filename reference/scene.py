@@ -726,7 +726,7 @@ def _guards(value, path: str) -> dict:
         "maxTravel": _number(g.get("maxTravel", 0.5), _join(path, "maxTravel"), gt=0, le=100),
         "warnTravel": _number(g.get("warnTravel", 0.1), _join(path, "warnTravel"), gt=0, le=100),
         "initialOverlap": _choice(g.get("initialOverlap", "allow"), _join(path, "initialOverlap"),
-                                  ("allow", "error", "relax")),
+                                  ("allow", "error", "relax", "settled")),
         # docs/model-decisions.md "Relaxing initial overlaps": at most this many iterations (default 1000)
         "relaxIterations": _integer(g.get("relaxIterations", 1000), _join(path, "relaxIterations"), ge=1,
                                     le=MAX_RELAX_ITERATIONS),
@@ -997,8 +997,8 @@ def build_scene(spec: dict) -> Scene:
         message = f"{count} overlap{'s' if count > 1 else ''} at t = 0 (deepest, as a fraction of the smaller radius: {listed})"
         if spec["guards"]["initialOverlap"] == "error":
             _fail("particles", message + '; set guards.initialOverlap to "allow" to run anyway')
-        if overlaps[0][2] > SHALLOW_OVERLAP:
-            warnings.append(message)
+        if overlaps[0][2] > SHALLOW_OVERLAP and spec["guards"]["initialOverlap"] != "settled":
+            warnings.append(message)  # "settled": a settled assembly's contacts, never warned of
     if ts["mode"] == "auto" and not math.isfinite(dt_critical):
         _fail("timeStep.mode", "auto needs at least one free disc (the critical time step is infinite)")
     if ts["mode"] == "fixed" and ts["dt"] > dt_critical:

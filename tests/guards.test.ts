@@ -2,6 +2,7 @@
 // values, deep overlaps, steps too long to resolve a contact, leaving the domain) with the state kept, initial
 // overlaps listed or refused, very stiff contacts.
 import { describe, expect, it } from 'vitest';
+import { sceneOfState } from '../src/scenes/save.ts';
 import { SceneError } from '../src/scenes/load.ts';
 import { SimulationError } from '../src/engine/errors.ts';
 import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
@@ -210,6 +211,25 @@ describe('initial overlaps', () => {
     expect(sim.initialOverlaps.count).toBe(1);
     expect(sim.warnings.filter((w) => /overlap/.test(w))).toEqual([]);
     expect(() => simulate({ ...scene, guards: { initialOverlap: 'error' } })).toThrow(/1 overlap at t = 0/);
+  });
+
+  it('"settled" runs deep ones as a settled assembly\'s contacts: counted, never warned of; a saved state says so', () => {
+    const sim = simulate({ ...overlapping('allow'), guards: { initialOverlap: 'settled', maxOverlap: 100, maxTravel: 100, warnTravel: 100 } });
+    expect(sim.initialOverlaps.count).toBe(2); // the same 3.5 R and 0.5 R overlaps that "allow" warns of (above)
+    expect(sim.warnings.filter((w) => /overlap/.test(w))).toEqual([]);
+    sim.step();
+    // A scene that refused overlaps, run into contact and saved: the saved file loads (its overlaps are contacts).
+    const strict = simulate({ ...overlapping('error'), particles: [{ kind: 'list', material: 'g', discs: [
+      { x: 0, y: 0, radius: 0.01 }, { x: 0.021, y: 0, radius: 0.01, vx: -1 },
+    ] }] });
+    for (let n = 0; n < 200 && strict.lastContacts === 0; n++) strict.step();
+    strict.step();
+    expect(strict.lastContacts).toBe(1);
+    const saved = sceneOfState(strict);
+    expect(saved.guards?.initialOverlap).toBe('settled');
+    const reloaded = simulate(saved);
+    expect(reloaded.initialOverlaps.count).toBe(1);
+    expect(reloaded.warnings.filter((w) => /overlap/.test(w))).toEqual([]);
   });
 
   it('are refused with guards.initialOverlap "error", naming the pairs', () => {

@@ -240,8 +240,9 @@ export class Simulation {
     }
     // Warned only when one is deeper than a contact's ordinary deformation: a saved, settled assembly has thousands
     // of shallow ones (docs/model-decisions.md "Guards").
+    // "settled": the scene says they are a settled assembly's contacts, however deep (a saved state).
     const deepest = this.initialOverlaps.deepest[0]?.fraction ?? 0;
-    if (deepest > SHALLOW_OVERLAP) this.warnings.push(describeOverlaps(this.initialOverlaps));
+    if (deepest > SHALLOW_OVERLAP && scene.guards.initialOverlap !== 'settled') this.warnings.push(describeOverlaps(this.initialOverlaps));
     // A bonded pair is not a contact (the geometric marking above saw it as one).
     if (this.bonds !== null && this.bonds.hasContactBonds) markContactBonds(this.neighbors.discPairs, this.bonds);
     this.dtCritical = this.estimateCritical();

@@ -3,7 +3,8 @@
  * are now, with their velocities (at t - dt/2, which a scene's initial velocity means) and spins, and the walls
  * where they are now. The usual workflow of a DEM lab: make an assembly (place, expand, relax), save it, then
  * load it as the specimen of a test (add bonds, walls, a load). Removed discs are left out; materials, contact
- * model, bonds, guards, time step and run are kept from the original scene.
+ * model, bonds, guards, time step and run are kept from the original scene, except that the guards say
+ * `initialOverlap: "settled"` (the saved overlaps are the state's contacts).
  */
 import type { Simulation } from '../engine/simulation.ts';
 import { MOTION_FIXED, MOTION_PRESCRIBED, MOTION_REMOVED } from './build.ts';
@@ -34,7 +35,10 @@ export function sceneOfState(sim: Simulation, options: { spatialOrder?: boolean 
     pivot: [w.pivotX[k], w.pivotY[k]] as [number, number],
     velocity: [w.velX[k], w.velY[k]] as [number, number],
   }));
-  const { version, name, description, massModel, thickness, gravity, materials, contactModel, neighbor, guards, timeStep, run, record, measure, profiles, bonds } = sim.scene;
+  const { version, name, description, massModel, thickness, gravity, materials, contactModel, neighbor, timeStep, run, record, measure, profiles, bonds } = sim.scene;
+  // The saved overlaps are the state's contacts (docs/model-decisions.md "Guards"): "error" would refuse the file,
+  // "relax" would push apart what the run settled, "allow" would warn of every confined assembly.
+  const guards = { ...sim.scene.guards, initialOverlap: 'settled' as const };
   return {
     version, massModel, thickness, gravity, materials, contactModel, neighbor, guards, timeStep, run, record, measure, profiles, bonds,
     name: `${name} at t = ${sim.time.toPrecision(6)} s`.slice(0, 200),

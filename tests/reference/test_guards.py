@@ -69,6 +69,17 @@ def test_shallow_initial_overlaps_are_not_warned_but_still_refused():
                               guards={"initialOverlap": "error"}))
 
 
+def test_settled_initial_overlaps_are_counted_never_warned():
+    # docs "Guards": "settled" runs them as a settled assembly's contacts, however deep (here 0.5 R, which "allow"
+    # warns of, as the next test checks)
+    discs = [{"x": 0, "y": 0, "radius": 0.01}, {"x": 0.015, "y": 0, "radius": 0.01}]
+    scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": discs}],
+                                  guards={"initialOverlap": "settled"}))
+    assert not any("overlap" in w for w in scene.warnings)
+    allowed = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": discs}]))
+    assert any(w.startswith("1 overlap at t = 0") for w in allowed.warnings)
+
+
 def test_initial_overlaps_are_listed_or_refused():
     discs = [{"x": 0, "y": 0, "radius": 0.01}, {"x": 0.015, "y": 0, "radius": 0.01},
              {"x": 0.2, "y": 0, "radius": 0.01}, {"x": 0.22, "y": 0, "radius": 0.01}]  # the last two only touch

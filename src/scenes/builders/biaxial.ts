@@ -67,6 +67,7 @@ function biaxialScene(kind: 'dense' | 'loose'): SceneInput {
     ],
     measure: [{ name: 'sample', centre: [right / 2, top / 2], radius: 0.3 * right }],
     neighbor: { skin: 0.0005 },
+    guards: { initialOverlap: 'settled' }, // a confined specimen's contacts (3-12 % of a radius deep), not a mistake
     timeStep: { mode: 'auto', fraction: 0.5, every: 20 },
     run: { steps: 1 },
     record: { every: 100, particles: false, energy: true, walls: true },

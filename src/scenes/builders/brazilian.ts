@@ -77,6 +77,7 @@ export function brazilianScene(): SceneInput {
     bonds: [{ kind: 'parallel', gap: 5e-5, radiusMultiplier: 1, normalStiffness: 4e12, shearStiffness: 2e12, tensileStrength: 3e6, shearStrength: 6e6, materials: ['rock'] }],
     measure: [{ name: 'centre', centre: [cx, cy], radius: 0.4 * R }],
     neighbor: { skin: 0.0001 },
+    guards: { initialOverlap: 'settled' }, // the relaxed specimen's contacts
     timeStep: { mode: 'auto', fraction: 0.8, every: 20 },
     run: { steps: 40_000 },
     record: { every: 250, particles: false, energy: true, walls: true },

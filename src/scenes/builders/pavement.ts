@@ -172,6 +172,7 @@ function loaded(saved: SceneInput, tyres: boolean): SceneInput {
       },
     ],
     neighbor: { skin: 0.002 },
+    guards: { initialOverlap: 'settled' }, // the settled road's contacts
     timeStep: { mode: 'auto', fraction: 0.5, every: 20 },
     run: { steps: 50_000 },
     record: { every: 1000, particles: false, energy: true, walls: true },

@@ -58,7 +58,7 @@ export function siloScene(orifice = SILO.orifice): SceneInput {
     ],
     measure: [0.04, 0.1, 0.16, 0.22, 0.28].map((y, k) => ({ name: `height${k}`, centre: [W / 2, y] as [number, number], radius: 0.02 })),
     neighbor: { skin: 0.0005 },
-    guards: { domain: [-0.1, -0.2, W + 0.1, 1], outside: 'remove' },
+    guards: { domain: [-0.1, -0.2, W + 0.1, 1], outside: 'remove', initialOverlap: 'settled' },
     timeStep: { mode: 'auto', fraction: 0.5, every: 20 },
     run: { steps: 30_000 },
     record: { every: 500, particles: false, energy: true, walls: true },
