@@ -20,14 +20,21 @@ if (!existsSync(lmp)) {
   process.exit(0);
 }
 const args = process.argv.slice(2);
-const k = args.indexOf('--sizes');
-const sizes = (k >= 0 ? args[k + 1] : '1000,10000').split(',').map(Number);
+const option = (name: string, fallback: string) => {
+  const k = args.indexOf(name);
+  return k >= 0 && args[k + 1] !== undefined ? args[k + 1] : fallback;
+};
+// --sizes 1000,10000  --particle-steps 2e7 (per run)  --rounds 5 (alternating runs; the best of them is printed)
+const sizes = option('--sizes', '1000,10000').split(',').map(Number);
+const particleSteps = Number(option('--particle-steps', '2e7'));
+const ROUNDS = Number(option('--rounds', '5'));
+if (!(particleSteps > 0) || !(ROUNDS >= 1)) throw new Error('--particle-steps: a positive number; --rounds: at least 1');
 
-console.log('\nLAMMPS (22 Jul 2025, PyPI) against dem2d on the same bed, one fixed dt = 0.2 dt_crit at load in both, skin 0.2 R, one core, best of 5 alternating runs of 2e7 particle-steps');
+console.log(`\nLAMMPS (22 Jul 2025, PyPI) against dem2d on the same bed, one fixed dt = 0.2 dt_crit at load in both, skin 0.2 R, one core, best of ${ROUNDS} alternating runs of ${particleSteps.toExponential(0)} particle-steps`);
 console.log('The bed\'s discs are listed in spatial order (serpentine strips, as --save-scene FILE --spatial-order writes them), the file both engines read; LAMMPS also sorts its atoms itself (atom_modify sort, on by default). Last column: ours on the same bed listed in the order it was poured (a group of 4,096 discs or more is numbered in spatial order at load, so the 10,000-disc bed was poured from that order).');
 console.log('discs      steps   dem2d particle-steps/s   LAMMPS granular   dem2d / granular   LAMMPS gran/hooke/history   dem2d / hooke   dem2d, as poured / hooke');
 for (const count of sizes) {
-  const steps = Math.max(200, Math.round(2e7 / count));
+  const steps = Math.max(200, Math.round(particleSteps / count));
   // Both engines at one fixed dt, 0.2 of dt_crit at load (LAMMPS has no re-estimate; ours in auto mode would
   // re-estimate dt_crit every 10 steps, 4 % of its time on this bed, for a dt that does not change here).
   const fixed = (input: ReturnType<typeof measurementScene>) => {
@@ -74,7 +81,7 @@ for (const count of sizes) {
     return loop ? (count * Number(loop[2])) / Number(loop[1]) : NaN;
   };
   let ours = 0, granular = 0, history = 0, asPoured = 0;
-  for (let round = 0; round < 5; round++) {
+  for (let round = 0; round < ROUNDS; round++) {
     ours = Math.max(ours, oursOnce());
     asPoured = Math.max(asPoured, oursOnce(poured));
     granular = Math.max(granular, loopRate('in.dem2d'));

@@ -3,8 +3,12 @@
  * swept from 0.02 to 1.0 of the critical one; for each run the error against the closed form and the cost (wall
  * time per simulated second, particle-steps per second). Writes docs/speed-vs-error.md with one SVG plot of error
  * against cost per scene, so a user reads off which time step to choose. A run a guard stops is marked unstable.
+ * Options (for the smoke test, tests/bench-smoke.test.ts): --fractions 0.6,1,3 (a part of the sweep)  --once (one
+ * run per point, not repeats up to 0.2 s)  --out DIR (write DIR/speed-vs-error.md and DIR/plots/ only, not docs/
+ * and the page's public/plots/).
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
+import { pathToFileURL } from 'node:url';
 import { parseScene } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
@@ -12,6 +16,14 @@ import { SimulationError } from '../src/engine/errors.ts';
 import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
 import { GLASS, discOnFloor, headOnPair, pileInBox } from '../src/scenes/library.ts';
 import { springDashpotImpact } from '../tests/support/analytic.ts';
+
+const args = process.argv.slice(2);
+const option = (name: string): string | null => {
+  const k = args.indexOf(name);
+  return k >= 0 && args[k + 1] !== undefined ? args[k + 1] : null;
+};
+const once = args.includes('--once');
+const outDir = option('--out');
 
 /** Up to 1 as an automatic step; above 1 as a fixed dt = f dt_crit(t = 0) with a warning, to find the edge. */
 const FRACTIONS = [0.02, 0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0];
@@ -133,15 +145,22 @@ const CASES: Case[] = [
   },
 ];
 
+const fractionsOption = option('--fractions');
+const SWEEP = fractionsOption === null ? FRACTIONS : fractionsOption.split(',').map((f) => {
+  const v = Number(f);
+  if (!(v > 0 && v <= 10)) throw new Error(`--fractions: each a number in (0, 10], not "${f}"`);
+  return v;
+});
+
 function measure(c: Case): Point[] {
   try { c.run(0.2); } catch { /* warm-up of the JIT only */ }
-  return FRACTIONS.map((fraction) => {
+  return SWEEP.map((fraction) => {
     const t0 = performance.now();
     try {
       // Small scenes run in milliseconds: repeat until 0.2 s of wall time and take the mean (results are equal).
       let { sim, error } = c.run(fraction);
       let runs = 1;
-      while (performance.now() - t0 < 200 && runs < 50) { ({ sim, error } = c.run(fraction)); runs++; }
+      while (!once && performance.now() - t0 < 200 && runs < 50) { ({ sim, error } = c.run(fraction)); runs++; }
       const wallSeconds = (performance.now() - t0) / 1000 / runs;
       return { fraction, error, steps: sim.stepIndex, discs: sim.discs.count, wallSeconds, simulatedSeconds: sim.time, unstable: Number.isFinite(error) ? null : 'non-finite error' };
     } catch (e) {
@@ -180,9 +199,10 @@ function svgPlot(title: string, points: Point[]): string {
 }
 
 function main(): void {
-  const docs = new URL('../docs/', import.meta.url);
+  const docs = outDir === null ? new URL('../docs/', import.meta.url) : pathToFileURL(`${outDir.replace(/\/$/, '')}/`);
+  const page = outDir === null; // the page's copy of the plots only in the real run
   mkdirSync(new URL('plots/', docs), { recursive: true });
-  mkdirSync(new URL('../public/plots/', import.meta.url), { recursive: true });
+  if (page) mkdirSync(new URL('../public/plots/', import.meta.url), { recursive: true });
   const lines = [
     '# Speed against error',
     '',
@@ -198,7 +218,7 @@ function main(): void {
     const file = `plots/${c.name.replace(/\W+/g, '-')}.svg`;
     writeFileSync(new URL(file, docs), svgPlot(c.name, points));
     // the same plot for the page's "Choosing the time step" panel
-    writeFileSync(new URL(`../public/${file}`, import.meta.url), svgPlot(c.name, points));
+    if (page) writeFileSync(new URL(`../public/${file}`, import.meta.url), svgPlot(c.name, points));
     lines.push(`## ${c.name}`, '', `${c.what}. Expected: ${c.expected}.`, '', `![${c.name}](${file})`, '');
     lines.push('| f = dt/dt_crit | relative error | steps | wall s | wall s per simulated s | particle-steps/s |', '|---|---|---|---|---|---|');
     for (const p of points) {
@@ -210,7 +230,7 @@ function main(): void {
     process.stdout.write(`${c.name}: ${points.map((p) => `f=${p.fraction} ${p.unstable ? 'unstable' : p.error!.toExponential(2)}`).join(', ')}\n`);
   }
   writeFileSync(new URL('speed-vs-error.md', docs), lines.join('\n'));
-  process.stdout.write(`wrote docs/speed-vs-error.md\n`);
+  process.stdout.write(`wrote ${new URL('speed-vs-error.md', docs).pathname}\n`);
 }
 
 main();

@@ -1,6 +1,8 @@
 // The benchmark keeps running (issue 5: CI keeps a short smoke version): a 1,000-disc bed for 100 steps, the
 // table printed with a positive speed, the contacts identical to brute force, and the exponent line. Speed itself is measured by `npm run bench`, not here.
 import { spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
@@ -39,4 +41,55 @@ describe('bench/page-bench.ts (smoke)', () => {
     expect(Number(aloneRow[2])).toBeGreaterThan(0); // Node steps/s
     expect(aloneRow.at(-1)).toBe('(2)'); // two pairs
   }, 240_000);
+});
+
+/** The report's error cells: scene name -> time-step fraction -> the "relative error" cell as printed. */
+function reportErrors(markdown: string): Map<string, Map<string, string>> {
+  const out = new Map<string, Map<string, string>>();
+  let scene: Map<string, string> | null = null;
+  for (const line of markdown.split('\n')) {
+    if (line.startsWith('## ')) { scene = new Map(); out.set(line.slice(3), scene); continue; }
+    const cells = line.split('|').map((c) => c.trim());
+    if (scene && cells.length > 3 && /^[\d.]+$/.test(cells[1])) scene.set(cells[1], cells[2]);
+  }
+  return out;
+}
+
+describe('bench/speed-vs-error.ts (smoke)', () => {
+  // The committed report (docs/speed-vs-error.md, written by npm run bench) is what the code computes: a part of
+  // the sweep, run once per point, gives the same error in every scene to the printed digit (the errors are
+  // deterministic: the same scene and dt give the same bits; only the costs are timings).
+  it('reproduces the committed report\'s errors at f = 0.6, 1 and 3 (stable, at the limit, unstable)', () => {
+    const dir = mkdtempSync(join(tmpdir(), 'dem2d-sve-'));
+    try {
+      const r = spawnSync(join(root, 'node_modules', '.bin', 'tsx'), ['bench/speed-vs-error.ts', '--fractions', '0.6,1,3', '--once', '--out', dir], { cwd: root, encoding: 'utf8' });
+      expect(r.status).toBe(0);
+      const fresh = reportErrors(readFileSync(join(dir, 'speed-vs-error.md'), 'utf8'));
+      const committed = reportErrors(readFileSync(join(root, 'docs', 'speed-vs-error.md'), 'utf8'));
+      expect([...fresh.keys()]).toEqual([...committed.keys()]);
+      expect(fresh.size).toBeGreaterThanOrEqual(5);
+      for (const [scene, errors] of fresh) {
+        expect([...errors.keys()]).toEqual(['0.6', '1', '3']);
+        for (const [f, cell] of errors) expect(`${scene}, f = ${f}: ${cell}`).toBe(`${scene}, f = ${f}: ${committed.get(scene)!.get(f)}`);
+      }
+      expect([...fresh.values()].some((e) => e.get('3')!.startsWith('unstable'))).toBe(true);
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
+  }, 120_000);
+});
+
+describe('bench/lammps-bench.ts (smoke)', () => {
+  // `npm test` installs LAMMPS into .venv before vitest (tools/run-tests.mjs); a bare `npx vitest` without it skips.
+  it.skipIf(!existsSync(join(root, '.venv', 'bin', 'lmp')))('runs both engines on the 1,000-disc bed and prints their speeds and ratios', () => {
+    const r = spawnSync(join(root, 'node_modules', '.bin', 'tsx'), ['bench/lammps-bench.ts', '--sizes', '1000', '--particle-steps', '2e5', '--rounds', '1'], { cwd: root, encoding: 'utf8' });
+    expect(r.status).toBe(0);
+    const row = r.stdout.split('\n').find((l) => l.startsWith('1000 '));
+    expect(row).toBeDefined();
+    // discs, steps, ours "M", granular "M", ratio, hooke "M", ratio, as poured ratio
+    const cells = row!.replace(/ M/g, '').trim().split(/\s+/).map(Number);
+    expect(cells).toHaveLength(8);
+    expect(cells[1]).toBe(200);
+    for (const v of cells.slice(2)) expect(v).toBeGreaterThan(0);
+  }, 120_000);
 });
