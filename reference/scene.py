@@ -167,7 +167,7 @@ def _first_non_finite(value, path: str) -> str | None:
 
 TOP_REQUIRED = ("version", "name", "materials", "particles")
 TOP_OPTIONAL = ("description", "massModel", "thickness", "gravity", "contactModel", "contactTypes", "walls",
-                "neighbor", "guards", "timeStep", "run", "record", "bonds", "measure", "periodic", "profiles")
+                "neighbor", "guards", "timeStep", "run", "record", "bonds", "measure", "periodic", "profiles", "view")
 # Required material keys per normal law (docs/scene-format.md "Material"); the other law's keys are optional
 # (checked when given, not used).
 MATERIAL_REQUIRED = {
@@ -565,7 +565,17 @@ def validate_scene(raw: Any) -> dict:
     spec["measure"] = _measure(raw.get("measure", []), "measure")
     spec["periodic"] = _periodic(raw["periodic"], "periodic", spec) if "periodic" in raw else None
     _profiles(raw.get("profiles", []), "profiles", {c["name"] for c in spec["measure"]})
+    if "view" in raw:
+        _view(raw["view"], "view")
     return spec
+
+
+def _view(value, path: str) -> None:
+    """Presentation only (how the page opens the scene; no physics): checked like every key, then not used.
+    { speed?: "realtime" | "slow" | "slower" | "fast" }."""
+    _object(value, path, (), ("speed",))
+    if "speed" in value and value["speed"] not in ("realtime", "slow", "slower", "fast"):
+        _fail(_join(path, "speed"), 'must be "realtime", "slow", "slower" or "fast"')
 
 
 def _profiles(value, path: str, circles: set[str]) -> None:

@@ -18,7 +18,7 @@ function harness() {
   const host = new EngineHost((message, transfer = []) => posts.push({ message, transfer }), () => { pending++; }, () => (clock += 0.5));
   const of = <T extends FromWorker['type']>(type: T) => posts.filter((p) => p.message.type === type).map((p) => p.message as Extract<FromWorker, { type: T }>);
   const runSlices = (n: number) => { for (let k = 0; k < n && pending > 0; k++) { pending--; host.slice(); } };
-  return { host, posts, of, runSlices, pendingSlices: () => pending };
+  return { host, posts, of, runSlices, pendingSlices: () => pending, now: () => clock };
 }
 
 describe('EngineHost', () => {
@@ -43,6 +43,29 @@ describe('EngineHost', () => {
     expect(of('frame')).toHaveLength(2);
     expect(of('frame')[1].stats.step).toBe(10);
     expect(of('frame')[1].buffers).toBe(frame.buffers); // the handed-back buffers are reused
+  });
+
+  it("a newly opened scene runs at its own speed (view.speed, default real time); a reset keeps the page's", () => {
+    const { host, of, runSlices, now } = harness();
+    // two-discs.json opens in slow motion 1/100: simulated time runs at 1/100 of the (fake, 0.5 ms a call) clock's,
+    // within a step
+    host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'preset:two-discs.json' });
+    expect(of('ready')[0].speed).toBe('slower');
+    const t0 = now();
+    host.handle({ type: 'play' });
+    runSlices(200);
+    host.handle({ type: 'next', buffers: null });
+    const slow = of('frame').at(-1)!.stats;
+    const wall = (now() - t0) / 1000;
+    expect(slow.time).toBeGreaterThan(0.01 * wall - 3 * slow.dt);
+    expect(slow.time).toBeLessThan(0.01 * wall + 3 * slow.dt);
+    // the page picks real time, then resets: the reset keeps real time (speed null: the control stays)
+    host.handle({ type: 'speed', speed: 'realtime' });
+    host.handle({ type: 'reset' });
+    expect(of('ready')[1].speed).toBeNull();
+    // a scene without view opens in real time
+    host.handle({ type: 'init', sceneText: sceneText('pile.json'), source: 'preset:pile.json' });
+    expect(of('ready')[2].speed).toBe('realtime');
   });
 
   it('play steps in slices and frames advance; pause stops; step advances exactly; reset goes back to 0', () => {

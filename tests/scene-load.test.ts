@@ -101,6 +101,13 @@ describe('defaults and the JSON Schema', () => {
     expect(scene.neighbor.skin).toBe(0);
   });
 
+  it('view (presentation only) takes a known speed, and names the field otherwise', () => {
+    const base = JSON.parse(readFileSync(new URL('../public/scenes/two-discs.json', import.meta.url), 'utf8'));
+    expect(parseScene(base).view).toEqual({ speed: 'slower' });
+    expect(() => parseScene({ ...base, view: { speed: 'warp' } })).toThrow(/view\.speed/);
+    expect(() => parseScene({ ...base, view: { zoom: 2 } })).toThrow(/view/);
+  });
+
   it('public/scene.schema.json is the schema generated from src/scenes/schema.ts (run npm run schema)', () => {
     const committed = readFileSync(new URL('../public/scene.schema.json', import.meta.url), 'utf8');
     expect(committed).toBe(sceneJsonSchema());

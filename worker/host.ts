@@ -162,6 +162,10 @@ export class EngineHost {
     }
     this.simulation = next;
     if (fresh) { this.sceneText = text; this.timeOffset = 0; this.stepOffset = 0; }
+    // A newly opened scene runs at its own speed (scene `view.speed`, default real time); a reset or an edit keeps
+    // the one the page set.
+    const opened = fresh && keep === null;
+    if (opened) { this.speed = next.scene.view?.speed ?? 'realtime'; this.resetPace(); }
     this.source = source;
     this.grab = null;
     this.rate = 0;
@@ -200,6 +204,7 @@ export class EngineHost {
         depths: p.points.map((names) => p.surface - next.scene.measure.find((c) => c.name === names[0])!.centre[1]),
       })),
       edited: !fresh,
+      speed: opened ? this.speed : null,
     });
     this.dirty = true;
     this.maybeSendFrame();

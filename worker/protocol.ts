@@ -125,6 +125,9 @@ export type FromWorker =
     /** The scene's depth profiles (scene `profiles`), each point's depth (m) from its first circle; their values come
      *  with each frame's measurements. Empty without profiles. */
     profiles: { name: string; stress: 'xx' | 'yy' | 'xy'; depths: number[]; points: string[][]; reference: { label: string; values: number[] } | null }[];
+    /** The speed the worker now runs at, for the page's control: a newly opened scene's own (`view.speed`, default
+     *  real time); null after a reset or a sandbox edit, which keep the speed the page set. */
+    speed: Speed | null;
   }
   | { type: 'frame'; buffers: FrameBuffers; discCount: number; contactCount: number; wallCount: number; stats: FrameStats }
   | { type: 'params'; parameters: LiveParameters; dt: number; dtCritical: number }

@@ -314,6 +314,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
     return;
   }
   cracks.length = 0;
+  if (m.speed !== null) speedSelect.value = m.speed; // a newly opened scene's own speed (scene view.speed)
   buildStats();
   parameters = m.parameters;
   bounds = viewBounds(m.bounds, m.wallCount > 0);

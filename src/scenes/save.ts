@@ -35,12 +35,13 @@ export function sceneOfState(sim: Simulation, options: { spatialOrder?: boolean 
     pivot: [w.pivotX[k], w.pivotY[k]] as [number, number],
     velocity: [w.velX[k], w.velY[k]] as [number, number],
   }));
-  const { version, name, description, massModel, thickness, gravity, materials, contactModel, neighbor, timeStep, run, record, measure, profiles, bonds } = sim.scene;
+  const { version, name, description, massModel, thickness, gravity, materials, contactModel, neighbor, timeStep, run, record, measure, profiles, view, bonds } = sim.scene;
   // The saved overlaps are the state's contacts (docs/model-decisions.md "Guards"): "error" would refuse the file,
   // "relax" would push apart what the run settled, "allow" would warn of every confined assembly.
   const guards = { ...sim.scene.guards, initialOverlap: 'settled' as const };
   return {
     version, massModel, thickness, gravity, materials, contactModel, neighbor, guards, timeStep, run, record, measure, profiles, bonds,
+    ...(view ? { view } : {}),
     name: `${name} at t = ${sim.time.toPrecision(6)} s`.slice(0, 200),
     description: `Saved from "${name}" after ${sim.stepIndex} steps. ${description}`.slice(0, 5000),
     particles: discs.length > 0 ? [{ kind: 'list', material: names[0], discs }] : [],

@@ -225,6 +225,12 @@ export const sceneSchema = z
       .max(10)
       .default([])
       .describe('presentation only: stress against depth from the measurement circles, plotted by the page beside a reference curve'),
+    view: z
+      .strictObject({
+        speed: z.enum(['realtime', 'slow', 'slower', 'fast']).optional().describe('the page opens the scene at this speed: real time, slow motion 1/10 or 1/100, or as fast as it can (default real time)'),
+      })
+      .optional()
+      .describe('presentation only: how the page opens the scene (a millisecond collision wants slow motion)'),
     bonds: z.array(bondSchema).max(100).default([]).describe('bond specs (docs/model-decisions.md "Bonds"); the first matching spec bonds a pair'),
     neighbor: z.strictObject({ skin: nonNegative('m, Verlet skin; 0 rebuilds every step').default(0) }).default({ skin: 0 }),
     guards: z

@@ -111,14 +111,18 @@ describe('the page in Chromium', () => {
     expect(await page.isVisible('#p-rolling')).toBe(true);
     // two discs in free space: no walls, so no wall-force panel; the pile's three walls bring it back
     expect(await page.isVisible('#walls-figure')).toBe(true);
+    expect(await page.inputValue('#speed')).toBe('realtime');
     await page.selectOption('#scene-picker', 'preset:two-discs.json');
     await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '2');
     expect(await page.isHidden('#walls-figure')).toBe(true);
+    // and a collision over in a millisecond opens in slow motion 1/100 (its view.speed); the pile in real time
+    expect(await page.inputValue('#speed')).toBe('slower');
     await page.selectOption('#scene-picker', 'preset:pile.json');
     await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '600');
     await page.waitForFunction(() => document.getElementById('p-rolling')!.closest('label')!.hidden);
     expect(await page.isHidden('#p-rolling')).toBe(true);
     expect(await page.isVisible('#walls-figure')).toBe(true);
+    expect(await page.inputValue('#speed')).toBe('realtime');
     await page.locator('#p-fraction').fill('0.25');
     await page.waitForFunction(() => document.querySelector('[data-stat="statDtRatio"]')!.textContent === '0.25');
     expect(await page.textContent('#o-fraction')).toBe('0.25');
