@@ -36,4 +36,13 @@ describe('saving the state as a scene', () => {
     // a moving wall's exact motion p0 + v t restarts from the saved p0: equal to round-off, not bit for bit
     for (let k = 0; k < a.walls.count; k++) expect(Math.abs(b.walls.startX[k] - a.walls.startX[k])).toBeLessThan(1e-15);
   });
+
+  it('keeps the presentation (view) and says its overlaps are the settled contacts', () => {
+    const a = new Simulation(parseScene({ ...scene, view: { speed: 'slow' } }));
+    for (let n = 0; n < 500; n++) a.step();
+    const saved = sceneOfState(a);
+    expect(saved.view).toEqual({ speed: 'slow' });
+    expect(saved.guards?.initialOverlap).toBe('settled');
+    expect(sceneOfState(new Simulation(parseScene(scene))).view).toBeUndefined();
+  });
 });
