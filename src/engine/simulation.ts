@@ -502,11 +502,15 @@ export class Simulation {
     // The guards and stages 3-4 in one pass over the discs when no contact broke the overlap guard: it stops at
     // a disc the guards could report, and then the velocities are restored and the step goes the long way, the
     // guards' pass (which stops the run or warns), then the velocities' (see integrateVelocities).
+    // The velocities at t - dt/2 are kept for the fused pass to restore, and for a sample's mean velocity at t.
     let integrated = false;
-    if (totals.overlapDisc < 0) {
+    const fused = totals.overlapDisc < 0;
+    if (fused || keepOld) {
       this.oldVelX.set(discs.velX);
       this.oldVelY.set(discs.velY);
       this.oldAngVel.set(discs.angVel);
+    }
+    if (fused) {
       const limits = this.guardLimits;
       limits.warnOpen = !this.warnedTravel;
       resetMotionTotals(motion);
@@ -523,11 +527,6 @@ export class Simulation {
 
     // 3-4. Local damping and velocities to t + dt/2 (unless done above).
     if (!integrated) {
-      if (keepOld) {
-        this.oldVelX.set(discs.velX);
-        this.oldVelY.set(discs.velY);
-        this.oldAngVel.set(discs.angVel);
-      }
       resetMotionTotals(motion);
       integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion);
     }
