@@ -18,12 +18,8 @@ import { parseScene } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { measurementScene, settle } from './beds.ts';
+import { flag, option } from './options.ts';
 
-const args = process.argv.slice(2);
-const option = (name: string, fallback: string) => {
-  const k = args.indexOf(name);
-  return k >= 0 && args[k + 1] !== undefined ? args[k + 1] : fallback;
-};
 const sizes = option('--sizes', '1000,10000,100000').split(',').map(Number);
 const skinFraction = Number(option('--skin', '0.2'));
 const stepsOverride = option('--steps', '');
@@ -63,7 +59,7 @@ function bruteForceCheck(sim: Simulation): { compared: number; differ: number } 
     }
     for (let q = 0; q < w.count; q++) {
       const ax = w.startX[q], ay = w.startY[q], ex = w.endX[q] - ax, ey = w.endY[q] - ay;
-      const u = Math.min(1, Math.max(0, ((x[i] - ax) * ex + (y[i] - ay) * ey) / (ex * ex + ey * ey)));
+      const u = w.closestParameter(q, x[i], y[i]);
       const dx = ax + u * ex - x[i], dy = ay + u * ey - y[i];
       if (dx * dx + dy * dy <= r[i] * r[i]) brute.add(`${i}-wall ${q}`);
     }
@@ -130,7 +126,7 @@ function polydisperse(count: number, ratio: number): SceneInput {
   };
 }
 
-if (!args.includes('--no-poly')) {
+if (!flag('--no-poly')) {
   console.log('\npolydisperse assemblies, candidates rebuilt every step (skin 0): cost per particle-step against N');
   console.log('ratio  discs     steps   ns/particle-step');
   for (const ratio of [10, 50]) {

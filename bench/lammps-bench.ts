@@ -13,17 +13,13 @@ import { parseScene } from '../src/scenes/load.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { lammpsDeck } from '../src/io/lammps.ts';
 import { measurementScene, settle } from './beds.ts';
+import { option } from './options.ts';
 
 const lmp = new URL('../.venv/bin/lmp', import.meta.url).pathname;
 if (!existsSync(lmp)) {
   console.log('\nLAMMPS side by side: skipped (no .venv/bin/lmp; pip install -r tools/lammps-requirements.txt into .venv)');
   process.exit(0);
 }
-const args = process.argv.slice(2);
-const option = (name: string, fallback: string) => {
-  const k = args.indexOf(name);
-  return k >= 0 && args[k + 1] !== undefined ? args[k + 1] : fallback;
-};
 // --sizes 1000,10000  --particle-steps 2e7 (per run)  --rounds 5 (alternating runs; the best of them is printed)
 const sizes = option('--sizes', '1000,10000').split(',').map(Number);
 const particleSteps = Number(option('--particle-steps', '2e7'));

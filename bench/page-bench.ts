@@ -23,12 +23,8 @@ import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { buildAndServe, launch, type Site } from '../tests/page/serve.ts';
 import type { Browser } from 'playwright-core';
+import { option } from './options.ts';
 
-const args = process.argv.slice(2);
-const option = (name: string, fallback: string) => {
-  const k = args.indexOf(name);
-  return k >= 0 && args[k + 1] !== undefined ? args[k + 1] : fallback;
-};
 const sizes = option('--sizes', '2000,10000,20000').split(',').map(Number);
 const seconds = Number(option('--seconds', '5'));
 const warmSeconds = 1.5;

@@ -16,14 +16,10 @@ import { SimulationError } from '../src/engine/errors.ts';
 import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
 import { GLASS, discOnFloor, headOnPair, pileInBox } from '../src/scenes/library.ts';
 import { springDashpotImpact } from '../tests/support/analytic.ts';
+import { flag, option } from './options.ts';
 
-const args = process.argv.slice(2);
-const option = (name: string): string | null => {
-  const k = args.indexOf(name);
-  return k >= 0 && args[k + 1] !== undefined ? args[k + 1] : null;
-};
-const once = args.includes('--once');
-const outDir = option('--out');
+const once = flag('--once');
+const outDir = option('--out', '') || null;
 
 /** Up to 1 as an automatic step; above 1 as a fixed dt = f dt_crit(t = 0) with a warning, to find the edge. */
 const FRACTIONS = [0.02, 0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0];
@@ -145,7 +141,7 @@ const CASES: Case[] = [
   },
 ];
 
-const fractionsOption = option('--fractions');
+const fractionsOption = option('--fractions', '') || null;
 const SWEEP = fractionsOption === null ? FRACTIONS : fractionsOption.split(',').map((f) => {
   const v = Number(f);
   if (!(v > 0 && v <= 10)) throw new Error(`--fractions: each a number in (0, 10], not "${f}"`);

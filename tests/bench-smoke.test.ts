@@ -7,10 +7,12 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
 const root = new URL('..', import.meta.url).pathname;
+/** A bench script run from source as `npm run bench` runs it (tsx, in the project root). */
+const tsx = (args: string[]) => spawnSync(join(root, 'node_modules', '.bin', 'tsx'), args, { cwd: root, encoding: 'utf8' });
 
 describe('npm run bench (smoke)', () => {
   it('settles and measures a 1,000-disc bed and prints its table', () => {
-    const r = spawnSync(join(root, 'node_modules', '.bin', 'tsx'), ['bench/bench.ts', '--sizes', '1000', '--steps', '100', '--no-poly'], { cwd: root, encoding: 'utf8' });
+    const r = tsx(['bench/bench.ts', '--sizes', '1000', '--steps', '100', '--no-poly']);
     expect(r.status).toBe(0);
     const row = r.stdout.split('\n').find((l) => l.startsWith('1000 '));
     expect(row).toBeDefined();
@@ -26,7 +28,7 @@ describe('bench/page-bench.ts (smoke)', () => {
   // The page's benchmark builds the page, plays a small pile in Chromium, then runs the page's worker bundle alone
   // against Node; both tables print with positive rates. (Chromium: see tests/page/serve.ts.)
   it('measures the page and the worker alone and prints both tables', () => {
-    const r = spawnSync(join(root, 'node_modules', '.bin', 'tsx'), ['bench/page-bench.ts', '--sizes', '400', '--seconds', '1', '--rounds', '1', '--pairs', '2'], { cwd: root, encoding: 'utf8' });
+    const r = tsx(['bench/page-bench.ts', '--sizes', '400', '--seconds', '1', '--rounds', '1', '--pairs', '2']);
     expect(r.stderr).not.toMatch(/Error/);
     expect(r.status).toBe(0);
     const lines = r.stdout.split('\n');
@@ -62,7 +64,7 @@ describe('bench/speed-vs-error.ts (smoke)', () => {
   it('reproduces the committed report\'s errors at f = 0.6, 1 and 3 (stable, at the limit, unstable)', () => {
     const dir = mkdtempSync(join(tmpdir(), 'dem2d-sve-'));
     try {
-      const r = spawnSync(join(root, 'node_modules', '.bin', 'tsx'), ['bench/speed-vs-error.ts', '--fractions', '0.6,1,3', '--once', '--out', dir], { cwd: root, encoding: 'utf8' });
+      const r = tsx(['bench/speed-vs-error.ts', '--fractions', '0.6,1,3', '--once', '--out', dir]);
       expect(r.status).toBe(0);
       const fresh = reportErrors(readFileSync(join(dir, 'speed-vs-error.md'), 'utf8'));
       const committed = reportErrors(readFileSync(join(root, 'docs', 'speed-vs-error.md'), 'utf8'));
@@ -82,7 +84,7 @@ describe('bench/speed-vs-error.ts (smoke)', () => {
 describe('bench/lammps-bench.ts (smoke)', () => {
   // `npm test` installs LAMMPS into .venv before vitest (tools/run-tests.mjs); a bare `npx vitest` without it skips.
   it.skipIf(!existsSync(join(root, '.venv', 'bin', 'lmp')))('runs both engines on the 1,000-disc bed and prints their speeds and ratios', () => {
-    const r = spawnSync(join(root, 'node_modules', '.bin', 'tsx'), ['bench/lammps-bench.ts', '--sizes', '1000', '--particle-steps', '2e5', '--rounds', '1'], { cwd: root, encoding: 'utf8' });
+    const r = tsx(['bench/lammps-bench.ts', '--sizes', '1000', '--particle-steps', '2e5', '--rounds', '1']);
     expect(r.status).toBe(0);
     const row = r.stdout.split('\n').find((l) => l.startsWith('1000 '));
     expect(row).toBeDefined();
