@@ -25,10 +25,10 @@ export const SCENES_HU: Record<string, { name: string; description: string }> = 
   },
   'slope.json': {
     name: 'gördülés és csúszás a lejtőn',
-    description: 'Két egyforma korong egyszerre indul két egyforma lejtőn. A felső súrlódik, és gördül; az alsó '
-      + 'súrlódásmentes, és csúszik. A csúszó korong ér le előbb: elvesztett magassága teljes egészében lejtő menti '
-      + 'mozgássá válik, a gördülő korongnak viszont forgásba is kell jönnie (mozgási energiájának harmada a '
-      + 'forgásé). Ez látszik, ha „A korongok színe: forgás”.',
+    description: 'Két egyforma korong egyszerre indul két egyforma lejtőn. A felső korongra súrlódás hat, és '
+      + 'gördül; az alsó súrlódásmentes, és csúszik. A csúszó korong ér le előbb: elvesztett magassága teljes '
+      + 'egészében lejtő menti mozgássá válik, a gördülő korongnak viszont forgásba is kell jönnie (mozgási '
+      + 'energiájának harmada a forgásé). Ez látszik, ha „A korongok színe: forgás”.',
   },
   'cradle.json': {
     name: 'Newton-inga',
@@ -64,7 +64,7 @@ export const SCENES_HU: Record<string, { name: string; description: string }> = 
       + 'alakja miatt pedig vízszintesen széthúzza: a kötések a terhelt átmérő mentén húzásra tönkremennek, és a '
       + 'korong kettéhasad. A terhelőlap-erő P csúcsértékéből adódik a közvetett (hasító-) húzószilárdság, '
       + '2 P / (pi D t). Mindkét lapos vég szemcséi egy-egy terhelőlaphoz vannak ragasztva, és azzal együtt '
-      + 'mozognak (a grafikon terhelőlap-erői maguk a terhelés); a középső kör a feszültséget méri.',
+      + 'mozognak (a grafikon terhelőlap-erői maguk a terhelés); a középső mérőkör a feszültséget méri.',
   },
   'biaxial-dense.json': {
     name: 'kétirányú nyomóvizsgálat (tömör)',
