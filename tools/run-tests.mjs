@@ -1,7 +1,8 @@
 #!/usr/bin/env node
 // Runs every test: vitest (the engine, the scene loader, the CLI) and pytest (the NumPy reference and the
-// TypeScript-against-NumPy cross-checks). Creates the Python venv (.venv, numpy + pytest + jsonschema) when it
-// is missing or incomplete, so a fresh machine needs nothing but Node 20 and Python 3.11.
+// TypeScript-against-NumPy cross-checks). Creates the Python venv (.venv, reference/requirements.txt: numpy, pytest,
+// jsonschema, hypothesis, scipy, scikit-fem) when it is missing or incomplete, so a fresh machine needs nothing but
+// Node 20 and Python 3.11.
 import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
@@ -19,7 +20,7 @@ function run(cmd, args, opts = {}) {
 
 function ensureVenv() {
   const probe = existsSync(venvPython)
-    ? spawnSync(venvPython, ['-c', 'import numpy, pytest, jsonschema, hypothesis'], { cwd: root })
+    ? spawnSync(venvPython, ['-c', 'import numpy, pytest, jsonschema, hypothesis, scipy, skfem'], { cwd: root })
     : { status: 1 };
   if (probe.status === 0) return;
   const python = process.env.PYTHON ?? 'python3';

@@ -218,21 +218,29 @@ def locate(layers: Sequence[Layer], base: Base, z: np.ndarray, side: str = "belo
 
 
 def _amplitudes(layers, base, k, coefficients, index, local):
-    """Mode amplitudes at the points for unit P and Q: (npts, nk, 5 fields, 2 loads), fields (U, W, s_zz^t,
-    tau^t, s_xx^t) with U, W in metres per pascal."""
+    """Mode amplitudes at the points for one load's coefficients (nk, nsolids, 4): (npts, nk, 5 fields), fields
+    (U, W, s_zz^t, tau^t, s_xx^t) with U, W in metres per pascal; the module doc's expressions, term by term."""
     mu, nu = _materials(layers, base)
-    out = np.zeros((index.size, k.size, 5, 2))
+    out = np.zeros((index.size, k.size, 5))
     for i in np.unique(index):
         pick = np.nonzero(index == i)[0]
-        h = layers[i].thickness if i < len(layers) else None
-        cols = _basis(k[None, :], local[pick, None], h, mu[i], nu[i], mu[0])
-        if h is None:
-            cols = cols[..., :2]
-            coef = coefficients[:, i, 0:2, :]
-        else:
-            coef = coefficients[:, i]
-        out[pick] = np.einsum("pkfc,kcl->pkfl", cols, coef)
-    out[:, :, 0:2, :] /= 2 * mu[0] * k[None, :, None, None]
+        t = k[None, :] * local[pick, None]
+        et = np.exp(-t)
+        a, b = coefficients[None, :, i, 0], coefficients[None, :, i, 1]
+        a1, b1 = (a + t * b) * et, b * et
+        if i < len(layers):
+            s = k[None, :] * (layers[i].thickness - local[pick, None])
+            es = np.exp(-s)
+            c, d = coefficients[None, :, i, 2], coefficients[None, :, i, 3]
+            c1, d1 = (c + s * d) * es, d * es
+        else:  # the half-space: no C, D
+            c1 = d1 = np.zeros_like(a1)
+        n, kappa, r = nu[i], 3 - 4 * nu[i], 1 / (2 * mu[i] * k[None, :])
+        out[pick, :, 0] = r * (a1 + c1)
+        out[pick, :, 1] = r * (a1 + kappa * b1 - c1 - kappa * d1)
+        out[pick, :, 2] = -(a1 + 2 * (1 - n) * b1) - (c1 + 2 * (1 - n) * d1)
+        out[pick, :, 3] = -(a1 + (1 - 2 * n) * b1) + (c1 + (1 - 2 * n) * d1)
+        out[pick, :, 4] = a1 - 2 * n * b1 + c1 - 2 * n * d1
     return out
 
 
@@ -280,7 +288,7 @@ def _box_load_coefficients(strips, width, k):
     return p_n, q_n, mean
 
 
-def _box_sum(layers, base, strips, width, z, x_cos, x_sin, x_zero, terms, side, chunk=4_000_000):
+def _box_sum(layers, base, strips, width, z, x_cos, x_sin, x_zero, terms, side, chunk=2_000_000):
     """The series at depths z with x-weights x_cos(k) (what multiplies cos kx: cos kx itself, or its mean over a
     chord) and x_sin(k); x_zero is the weight of the n = 0 term. Returns the tension-positive sums."""
     z = np.asarray(z, dtype=float).ravel()
@@ -291,11 +299,11 @@ def _box_sum(layers, base, strips, width, z, x_cos, x_sin, x_zero, terms, side, 
     index, local = locate(layers, base, z, side)
     s_zz0, s_xx0, u_z0 = _uniform_mode(layers, base, index, local, mean)
     totals = np.zeros((z.size, 5))
-    step = max(1, chunk // (terms * 10))
+    combined = coefficients[..., 0] * p_n[:, None, None] + coefficients[..., 1] * q_n[:, None, None]
+    step = max(1, chunk // (terms * 5))
     for lo in range(0, z.size, step):
         sl = slice(lo, lo + step)
-        amp = _amplitudes(layers, base, k, coefficients, index[sl], local[sl])
-        modal = amp[..., 0] * p_n[None, :, None] + amp[..., 1] * q_n[None, :, None]  # (pts, k, field)
+        modal = _amplitudes(layers, base, k, combined, index[sl], local[sl])  # (pts, k, field)
         c, s = x_cos(k, sl), x_sin(k, sl)
         totals[sl, 0] = np.sum(modal[:, :, 0] * s, axis=1)   # U sin
         totals[sl, 1] = np.sum(modal[:, :, 1] * c, axis=1)   # W cos
@@ -431,7 +439,8 @@ def infinite_solution(layers: Sequence[Layer], base: Base, strips: Sequence[Stri
     step = max(1, 4_000_000 // (k.size * 10))
     for lo in range(0, zf.size, step):
         sl = slice(lo, lo + step)
-        amp = _amplitudes(layers, base, k, coefficients, index[sl], local[sl])  # (pts, k, field, load)
+        amp = np.stack([_amplitudes(layers, base, k, coefficients[..., load], index[sl], local[sl])
+                        for load in (0, 1)], axis=-1)  # (pts, k, field, load)
         cs = np.zeros((xf[sl].size, k.size, 2))  # (pts, k, load): sum_j p_j Cs_j, sum_j q_j Cs_j
         sn = np.zeros_like(cs)
         for s in strips:

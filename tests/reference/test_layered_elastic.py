@@ -260,3 +260,45 @@ def test_fem_floor_carries_the_load(fem_meshes):
         s = fine.sample(x, np.full(x.size, depth)).sigma_zz
         integral = (x[1] - x[0]) / 3 * (s[0] + s[-1] + 4 * s[1:-1:2].sum() + 2 * s[2:-1:2].sum())
         assert abs(integral - total) < 1e-3 * total
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# The committed reference of the pavement scene (tools/pavement-reference.py)
+
+
+def _tool():
+    import importlib.util
+    from ref_helpers import ROOT
+    spec = importlib.util.spec_from_file_location("pavement_reference", ROOT / "tools" / "pavement-reference.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_pavement_reference_not_stale():
+    # recomputed from public/scenes/pavement.json, the committed file must match to 1e-8 (10 digits are written);
+    # stale after `npm run scenes` rebuilds the pavement: then run .venv/bin/python tools/pavement-reference.py
+    import json
+    tool = _tool()
+    committed = json.loads(tool.OUT.read_text())
+    fresh = tool.compute(json.loads(tool.SCENE.read_text()))
+    assert tool.same(committed, fresh), f"{tool.OUT} is stale: run .venv/bin/python tools/pavement-reference.py"
+
+
+def test_pavement_reference_statics():
+    # what the file says must hold whatever the scene: the tyres carry the scene's loads (2 x 174.4 kN/m at 0.8 MPa
+    # on 0.218 m), sigma_yy under a tyre 1 cm down is within 1 % of the tyre pressure (Flamant's decay over 1 cm
+    # of a 0.218 m strip: 0.1 %; the layers' effect that close to the surface: small), and the interfaces' sigma_yy
+    # and sigma_xy are continuous while sigma_xx jumps
+    import json
+    tool = _tool()
+    data = json.loads(tool.OUT.read_text())
+    assert [round(s["pressure"] * (s["to"] - s["from"])) for s in data["strips"]] == [174400, 174400]
+    line = data["lines"][0]
+    assert abs(line["sigma_yy"][0] - 8e5) < 0.01 * 8e5
+    planes = {(p["name"], p.get("side")): p for p in data["planes"]}
+    for name in ("bb", "cc"):
+        above, below = planes[(name, "above")], planes[(name, "below")]
+        assert np.allclose(above["sigma_yy"], below["sigma_yy"], rtol=0, atol=1e-6 * P)
+        assert np.allclose(above["sigma_xy"], below["sigma_xy"], rtol=0, atol=1e-6 * P)
+        assert np.max(np.abs(np.subtract(above["sigma_xx"], below["sigma_xx"]))) > 0.05 * P
