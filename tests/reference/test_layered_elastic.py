@@ -16,6 +16,8 @@ P = 8e5  # the tyre pressure, Pa: the scale of every absolute tolerance below
 PAVEMENT = [Layer(0.23, 2200e6, 0.35), Layer(0.30, 800e6, 0.45), Layer(0.05, 150e6, 0.47)]
 WIDTH = 2.0
 TWIN = [Strip(1 - 0.268, 1 - 0.05, P), Strip(1 + 0.05, 1 + 0.268, P)]
+# the same tyres with shear tractions (a braking and a dragged wheel): q = 0.3 p and -0.2 p
+BRAKING = [Strip(1 - 0.268, 1 - 0.05, P, 0.3 * P), Strip(1 + 0.05, 1 + 0.268, P, -0.2 * P)]
 ONE = [Strip(-0.1, 0.1, 1.0)]
 SHEAR = [Strip(-0.1, 0.1, 0.0, 1.0)]
 # points below a 0.2 m strip, on and off its axis, where every component is well away from zero
@@ -67,15 +69,17 @@ def test_box_series_tends_to_the_infinite_integral():
     # (displacements, ~1e-4 m)
     wide = 100.0
     c = wide / 2
-    strips = [Strip(s.start - 1 + c, s.end - 1 + c, s.pressure) for s in TWIN]
     x = np.array([0.0, 0.159, 0.3, 0.6, -0.2])
     z = np.array([0.05, 0.23, 0.53, 0.3, 0.4])
-    f = box_solution(PAVEMENT, Base("rigid"), strips, wide, x + c, z)
-    g = infinite_solution(PAVEMENT, Base("rigid"), [Strip(s.start - 1, s.end - 1, s.pressure) for s in TWIN], x, z)
-    for name in ("sigma_zz", "sigma_xx", "tau_xz"):
-        assert np.max(np.abs(getattr(f, name) - getattr(g, name))) < 1e-6 * P
-    for name in ("u_x", "u_z"):
-        assert np.max(np.abs(getattr(f, name) - getattr(g, name))) < 1e-6 * np.max(np.abs(g.u_z))
+    for twin in (TWIN, BRAKING):  # the pressures alone, then with the tyres' shear (the shear's series too)
+        strips = [Strip(s.start - 1 + c, s.end - 1 + c, s.pressure, s.shear) for s in twin]
+        f = box_solution(PAVEMENT, Base("rigid"), strips, wide, x + c, z)
+        g = infinite_solution(PAVEMENT, Base("rigid"), [Strip(s.start - 1, s.end - 1, s.pressure, s.shear)
+                                                        for s in twin], x, z)
+        for name in ("sigma_zz", "sigma_xx", "tau_xz"):
+            assert np.max(np.abs(getattr(f, name) - getattr(g, name))) < 1e-6 * P
+        for name in ("u_x", "u_z"):
+            assert np.max(np.abs(getattr(f, name) - getattr(g, name))) < 1e-6 * np.max(np.abs(g.u_z))
 
 
 def test_surface_tractions_and_floor():
@@ -248,6 +252,22 @@ def test_fem_mesh_converged(fem_meshes):
     # expected; measured 10-fold, 0.020 p -> 0.0019 p, the worst point near the surface between the tyres)
     worst = [max(np.max(np.abs(g - e)) for g, e in _errors(m)) for m in fem_meshes]
     assert worst[1] < worst[0] / 3
+
+
+def test_fem_agrees_with_the_series_under_shear():
+    # the tyres with shear tractions, on the 2 cm mesh (0.7 s): the series' sine coefficients Q_n against the FEM's
+    # facet load q. At the interfaces within 2 % where a stress exceeds 5 % of p (measured 1.35 %) and 0.5 % of p
+    # everywhere there (measured 0.18 %)
+    from reference.elastic.fem import box_fem
+    fem = box_fem(PAVEMENT, BRAKING, WIDTH, size=0.02)
+    for x, z, side in _comparison_points()[:4]:
+        exact = box_solution(PAVEMENT, Base("rigid"), BRAKING, WIDTH, x, z, side=side)
+        got = fem.sample(x, z, side=side)
+        for name in ("sigma_zz", "sigma_xx", "tau_xz"):
+            e, g = getattr(exact, name), getattr(got, name)
+            big = np.abs(e) > 0.05 * P
+            assert np.max(np.abs(g - e)[big] / np.abs(e[big]), initial=0) < 0.02
+            assert np.max(np.abs(g - e)) < 0.005 * P
 
 
 def test_fem_floor_carries_the_load(fem_meshes):
