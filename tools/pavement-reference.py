@@ -27,7 +27,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from reference.elastic.layered import Base, Layer, Strip, box_circle_mean, box_solution  # noqa: E402
+from reference.elastic.layered import (Base, Layer, Strip, box_circle_mean, box_solution,  # noqa: E402
+                                       plane_strain_constants)
 
 SCENE = ROOT / "public" / "scenes" / "pavement.json"
 OUT = ROOT / "public" / "scenes" / "reference" / "pavement.layered.json"
@@ -36,13 +37,9 @@ TYRE_WIDTH = 0.218  # m, the seed's twin tyre (Dondi et al. 2007): 8 bar on 0.21
 # (E = 1e12 Pa, nu = 0.5) is the DEM's rigid floor here
 TABLE_3 = {"asphalt": (2200e6, 0.35), "base": (800e6, 0.45), "subgrade": (150e6, 0.47)}
 ORDER = ("asphalt", "base", "subgrade")
+MODULI_SOURCE = ("seed table 3 (Dondi et al. 2007), the 3D constants E, nu of plane strain; planeStrain*: "
+                 "E' = E/(1 - nu^2), nu' = nu/(1 - nu), what a 2D test measures")
 SIGNIFICANT = 10  # digits written: the staleness check compares to 1e-8 relative
-
-
-def plane_strain(modulus: float, poisson: float) -> tuple[float, float]:
-    """E' = E/(1 - nu^2), nu' = nu/(1 - nu): the constants of a 2D (plane-strain) medium, what a 2D biaxial test
-    of the DEM measures; inverse nu = nu'/(1 + nu'), E = E' (1 - nu^2)."""
-    return modulus / (1 - poisson ** 2), poisson / (1 - poisson)
 
 
 def scene_geometry(scene: dict) -> dict:
@@ -91,14 +88,20 @@ def _scene_frame(fields) -> dict:
             "u_y": _round(-np.asarray(fields.u_z))}
 
 
-def compute(scene: dict, scene_name: str = "pavement.json") -> dict:
+def compute(scene: dict, scene_name: str = "pavement.json", moduli: dict | None = None,
+            moduli_source: str = MODULI_SOURCE) -> dict:
+    """The reference of the pavement scene; moduli: {layer: (E Pa, nu)} for asphalt, base, subgrade (default
+    table 3; calibrated plane-strain E', nu' convert with layered.layer_from_plane_strain's formulas)."""
+    moduli = TABLE_3 if moduli is None else moduli
+    if set(moduli) != set(ORDER):
+        raise ValueError(f"moduli: needs exactly {', '.join(ORDER)}, got {', '.join(sorted(moduli))}")
     g = scene_geometry(scene)
     width = g["right"] - g["left"]
     depth_of = lambda y: g["surface"] - y  # noqa: E731
     bb, cc = g["interfaces"]["base/asphalt"], g["interfaces"]["subgrade/base"]
     tops = {"asphalt": g["surface"], "base": bb, "subgrade": cc}
     bottoms = {"asphalt": bb, "base": cc, "subgrade": g["floor"]}
-    layers = [Layer(tops[n] - bottoms[n], *TABLE_3[n]) for n in ORDER]
+    layers = [Layer(tops[n] - bottoms[n], *moduli[n]) for n in ORDER]
     base = Base("rigid")
     strips = [Strip(s["from"] - g["left"], s["to"] - g["left"], s["pressure"]) for s in g["strips"]]
     solve = lambda x, y, side="below": box_solution(layers, base, strips, width, np.asarray(x) - g["left"],  # noqa
@@ -162,11 +165,10 @@ def compute(scene: dict, scene_name: str = "pavement.json") -> dict:
                  "(sigma_xy = -tau_xz of reference/elastic/layered.py, whose z points down); u_y up",
         "box": {"left": g["left"], "right": g["right"], "floor": g["floor"], "surface": g["surface"]},
         "layers": [{"name": n, "top": tops[n], "bottom": bottoms[n], "thickness": tops[n] - bottoms[n],
-                    "modulus": TABLE_3[n][0], "poisson": TABLE_3[n][1],
-                    "planeStrainModulus": plane_strain(*TABLE_3[n])[0],
-                    "planeStrainPoisson": plane_strain(*TABLE_3[n])[1]} for n in ORDER],
-        "moduliSource": "seed table 3 (Dondi et al. 2007), the 3D constants E, nu of plane strain; "
-                        "planeStrain*: E' = E/(1 - nu^2), nu' = nu/(1 - nu), what a 2D test measures",
+                    "modulus": moduli[n][0], "poisson": moduli[n][1],
+                    "planeStrainModulus": plane_strain_constants(*moduli[n])[0],
+                    "planeStrainPoisson": plane_strain_constants(*moduli[n])[1]} for n in ORDER],
+        "moduliSource": moduli_source,
         "base": {"kind": "rigid", "note": "the seed's half-space (E = 1e12 Pa, nu = 0.5) is 7000 times stiffer "
                  "than the subgrade: its stresses differ from the rigid floor's by 2e-4 p"},
         "strips": g["strips"],

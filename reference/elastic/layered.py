@@ -73,6 +73,21 @@ class Fields(NamedTuple):
     u_z: np.ndarray
 
 
+def plane_strain_constants(modulus: float, poisson: float) -> tuple[float, float]:
+    """E' = E/(1 - nu^2), nu' = nu/(1 - nu): the constants a 2D (plane-strain) medium shows, what a 2D biaxial test
+    of a DEM material measures (eps_xx = (sigma_xx - nu' sigma_zz)/E' in plane strain)."""
+    return modulus / (1 - poisson ** 2), poisson / (1 - poisson)
+
+
+def layer_from_plane_strain(thickness: float, modulus_2d: float, poisson_2d: float) -> Layer:
+    """A layer from its plane-strain constants E' (Pa), nu' (0 <= nu' < 1 for 0 <= nu < 0.5): nu = nu'/(1 + nu'),
+    E = E' (1 - nu^2); the inverse of `plane_strain_constants` (a calibrated DEM material's E', nu' go in here)."""
+    if not (np.isfinite(poisson_2d) and -0.5 < poisson_2d):
+        raise ValueError(f"poisson_2d: must be finite and > -0.5, got {poisson_2d}")
+    poisson = poisson_2d / (1 + poisson_2d)
+    return Layer(thickness, modulus_2d * (1 - poisson ** 2), poisson)
+
+
 def _check_elastic(name: str, modulus: float, poisson: float) -> None:
     if not (np.isfinite(modulus) and modulus > 0):
         raise ValueError(f"{name}.modulus: must be a finite number > 0 (Pa), got {modulus}")
@@ -383,10 +398,7 @@ def box_circle_mean(layers: Sequence[Layer], base: Base, strips: Sequence[Strip]
     totals = _box_sum(layers, base, strips, width, z, chord_cos, chord_sin, lambda idx: 2 * half[idx] * dz[idx] / area,
                       terms, "below")
     sums = totals.sum(axis=0)
-    one = ()
-    return Fields(-np.float64(sums[2]).reshape(one), -np.float64(sums[4]).reshape(one),
-                  -np.float64(sums[3]).reshape(one), np.float64(sums[0]).reshape(one),
-                  np.float64(sums[1]).reshape(one))
+    return _compression(sums[2], sums[4], sums[3], sums[0], sums[1], ())
 
 
 # ---------------------------------------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from reference.elastic.layered import (Base, Layer, Strip, box_circle_mean, box_solution, flamant_strips,
-                                       infinite_solution)
+                                       infinite_solution, layer_from_plane_strain, plane_strain_constants)
 
 P = 8e5  # the tyre pressure, Pa: the scale of every absolute tolerance below
 # the seed's pavement (table 3; Dondi et al. 2007) in the DEM's box: asphalt, base, subgrade on a rigid floor
@@ -177,6 +177,23 @@ def test_circle_mean_against_a_grid():
     # and the Gauss rule is converged: twice the nodes change nothing above 1e-12 p
     twice = box_circle_mean(PAVEMENT, Base("rigid"), TWIN, WIDTH, cx, cz, r, angles=96)
     assert all(abs(float(a) - float(b)) < 1e-12 * P for a, b in zip(mean[:3], twice[:3]))
+
+
+def test_uniform_load_is_confined_compression():
+    # the whole surface loaded in the box (one strip wall to wall): every mode but n = 0 vanishes, the layers are in
+    # 1D confined compression: sigma_zz = p, sigma_xx = nu/(1 - nu) p = nu' p (the plane-strain Poisson's ratio of
+    # plane_strain_constants), u_z at the surface = p sum h_i (1 - 2 nu_i)(1 + nu_i)/(E_i (1 - nu_i))
+    f = box_solution(PAVEMENT, Base("rigid"), [Strip(0.0, WIDTH, P)], WIDTH, [0.5, 1.3, 0.7], [0.1, 0.4, 0.55])
+    assert np.allclose(f.sigma_zz, P, rtol=1e-9)
+    nu2d = [plane_strain_constants(l.modulus, l.poisson)[1] for l in (PAVEMENT[0], PAVEMENT[1], PAVEMENT[2])]
+    assert np.allclose(f.sigma_xx, np.array(nu2d) * P, rtol=1e-9)
+    top = box_solution(PAVEMENT, Base("rigid"), [Strip(0.0, WIDTH, P)], WIDTH, [1.0], [0.0]).u_z[0]
+    squash = sum(l.thickness * (1 - 2 * l.poisson) * (1 + l.poisson) / (l.modulus * (1 - l.poisson))
+                 for l in PAVEMENT)
+    assert abs(top - P * squash) < 1e-9 * P * squash
+    # and a calibrated 2D material's constants come back as the 3D ones
+    layer = layer_from_plane_strain(0.3, *plane_strain_constants(800e6, 0.45))
+    assert abs(layer.modulus - 800e6) < 1e-3 and abs(layer.poisson - 0.45) < 1e-12
 
 
 def test_bad_input_names_the_field():
