@@ -133,27 +133,40 @@ def _materials(layers: Sequence[Layer], base: Base):
     return mu, nu
 
 
-def _basis(k, depth_local, thickness, mu, nu, mu_ref):
-    """The 4 basis columns (A, B, C, D) of one solid at local depths: rows (2 mu_ref k U, 2 mu_ref k W, s_zz^t,
-    tau_xz^t, s_xx^t), shape (..., 5, 4). thickness None: a half-space (C = D = 0 columns)."""
-    t = k * depth_local
-    et = np.exp(-t)
-    r = mu_ref / mu
+def _mode_fields(nu, scale, t, s, a, b, c, d):
+    """The one source of the mode's expressions (module doc): (U, W, s_zz^t, tau^t, s_xx^t) from coefficients
+    A, B (decaying from the top, t = k zeta) and C, D (from the bottom, s = k (h - zeta); None for a half-space),
+    U and W times `scale` (1/(2 mu k) gives metres per pascal)."""
     kappa = 3 - 4 * nu
-    cols = np.zeros(np.broadcast(k, depth_local).shape + (5, 4))
-    cols[..., 0, 0], cols[..., 0, 1] = r * et, r * t * et
-    cols[..., 1, 0], cols[..., 1, 1] = r * et, r * (kappa + t) * et
-    cols[..., 2, 0], cols[..., 2, 1] = -et, -(2 * (1 - nu) + t) * et
-    cols[..., 3, 0], cols[..., 3, 1] = -et, -(1 - 2 * nu + t) * et
-    cols[..., 4, 0], cols[..., 4, 1] = et, (t - 2 * nu) * et
-    if thickness is not None:
-        s = k * (thickness - depth_local)
+    et = np.exp(-t)
+    a1, b1 = (a + t * b) * et, b * et
+    if c is None:
+        c1 = d1 = 0.0 * a1
+    else:
         es = np.exp(-s)
-        cols[..., 0, 2], cols[..., 0, 3] = r * es, r * s * es
-        cols[..., 1, 2], cols[..., 1, 3] = -r * es, -r * (kappa + s) * es
-        cols[..., 2, 2], cols[..., 2, 3] = -es, -(2 * (1 - nu) + s) * es
-        cols[..., 3, 2], cols[..., 3, 3] = es, (1 - 2 * nu + s) * es
-        cols[..., 4, 2], cols[..., 4, 3] = es, (s - 2 * nu) * es
+        c1, d1 = (c + s * d) * es, d * es
+    return (scale * (a1 + c1),
+            scale * (a1 + kappa * b1 - c1 - kappa * d1),
+            -(a1 + 2 * (1 - nu) * b1) - (c1 + 2 * (1 - nu) * d1),
+            -(a1 + (1 - 2 * nu) * b1) + (c1 + (1 - 2 * nu) * d1),
+            a1 - 2 * nu * b1 + c1 - 2 * nu * d1)
+
+
+def _face(k, at_bottom, thickness, mu, nu, mu_ref):
+    """The columns (A, B, C, D; A, B for a half-space, thickness None) of one solid at its top or bottom face: rows
+    (2 mu_ref k U, 2 mu_ref k W, s_zz^t, tau_xz^t), shape (nk, 4, ncols). Scaling U, W by 2 mu_ref k keeps all
+    entries of one size, the stresses' (every exponential <= 1)."""
+    ncols = 2 if thickness is None else 4
+    depth = thickness if at_bottom else 0.0
+    t = k * depth
+    s = None if thickness is None else k * (thickness - depth)
+    cols = np.zeros((k.size, 4, ncols))
+    for j in range(ncols):
+        unit = [np.full(k.size, float(j == m)) for m in range(4)]
+        fields = _mode_fields(nu, mu_ref / mu, t, s, unit[0], unit[1], *((None, None) if thickness is None
+                                                                         else (unit[2], unit[3])))
+        for row in range(4):
+            cols[:, row, j] = fields[row]
     return cols
 
 
@@ -169,14 +182,11 @@ def mode_coefficients(layers: Sequence[Layer], base: Base, k: np.ndarray) -> np.
     mu_ref = mu[0]
     matrix = np.zeros((k.size, n, n))
     rhs = np.zeros((k.size, n, 2))
-    zero = np.zeros_like(k)
 
     def block(i, at_bottom):
         """Rows (U, W, s_zz, tau) of solid i's columns at its top (or bottom) face: (nk, 4, ncols)."""
-        if i == n_layers:  # the half-space, at its top
-            return _basis(k, zero, None, mu[i], nu[i], mu_ref)[..., :4, :2]
-        h = layers[i].thickness
-        return _basis(k, zero + (h if at_bottom else 0.0), h, mu[i], nu[i], mu_ref)[..., :4, :]
+        h = None if i == n_layers else layers[i].thickness  # i == n_layers: the half-space, at its top
+        return _face(k, at_bottom, h, mu[i], nu[i], mu_ref)
 
     # surface: rows 0, 1 are s_zz^t = -P, tau^t = -Q
     top = block(0, False)
@@ -234,28 +244,21 @@ def locate(layers: Sequence[Layer], base: Base, z: np.ndarray, side: str = "belo
 
 def _amplitudes(layers, base, k, coefficients, index, local):
     """Mode amplitudes at the points for one load's coefficients (nk, nsolids, 4): (npts, nk, 5 fields), fields
-    (U, W, s_zz^t, tau^t, s_xx^t) with U, W in metres per pascal; the module doc's expressions, term by term."""
+    (U, W, s_zz^t, tau^t, s_xx^t) with U, W in metres per pascal."""
     mu, nu = _materials(layers, base)
     out = np.zeros((index.size, k.size, 5))
     for i in np.unique(index):
         pick = np.nonzero(index == i)[0]
         t = k[None, :] * local[pick, None]
-        et = np.exp(-t)
-        a, b = coefficients[None, :, i, 0], coefficients[None, :, i, 1]
-        a1, b1 = (a + t * b) * et, b * et
+        coef = [coefficients[None, :, i, m] for m in range(4)]
         if i < len(layers):
             s = k[None, :] * (layers[i].thickness - local[pick, None])
-            es = np.exp(-s)
-            c, d = coefficients[None, :, i, 2], coefficients[None, :, i, 3]
-            c1, d1 = (c + s * d) * es, d * es
+            cd = coef[2], coef[3]
         else:  # the half-space: no C, D
-            c1 = d1 = np.zeros_like(a1)
-        n, kappa, r = nu[i], 3 - 4 * nu[i], 1 / (2 * mu[i] * k[None, :])
-        out[pick, :, 0] = r * (a1 + c1)
-        out[pick, :, 1] = r * (a1 + kappa * b1 - c1 - kappa * d1)
-        out[pick, :, 2] = -(a1 + 2 * (1 - n) * b1) - (c1 + 2 * (1 - n) * d1)
-        out[pick, :, 3] = -(a1 + (1 - 2 * n) * b1) + (c1 + (1 - 2 * n) * d1)
-        out[pick, :, 4] = a1 - 2 * n * b1 + c1 - 2 * n * d1
+            s, cd = None, (None, None)
+        fields = _mode_fields(nu[i], 1 / (2 * mu[i] * k[None, :]), t, s, coef[0], coef[1], *cd)
+        for f in range(5):
+            out[pick, :, f] = fields[f]
     return out
 
 
