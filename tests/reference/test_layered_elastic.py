@@ -44,7 +44,9 @@ def test_deep_layer_on_rigid_base_is_flamant():
     # every point and component (the brief's bar). The base's constraint adds a uniform sigma_xx of about 0.41 P/H
     # (P = 0.2 p the strip's load; measured 8.3e-5 p at H = 1 km, 8.3e-4 p at 100 m): 0.17 % of the smallest
     # sigma_xx here; sigma_zz and tau_xz to 1e-6
-    f = infinite_solution([Layer(1000.0, 100e6, 0.3)], Base("rigid"), ONE, XS, ZS)
+    # k h reaches 8e5 here: no exponential may overflow or give NaN (they all decay: the module doc)
+    with np.errstate(over="raise", invalid="raise", divide="raise"):
+        f = infinite_solution([Layer(1000.0, 100e6, 0.3)], Base("rigid"), ONE, XS, ZS)
     s_zz, s_xx, tau = flamant_strips(ONE, XS, ZS)
     assert _rel(f.sigma_zz, s_zz) < 0.005 and _rel(f.sigma_xx, s_xx) < 0.005 and _rel(f.tau_xz, tau) < 0.005
     assert np.max(np.abs(f.sigma_zz - s_zz)) < 1e-6 and np.max(np.abs(f.tau_xz - tau)) < 1e-6
