@@ -423,7 +423,9 @@ def _list_disc(value, path: str, materials: dict, group_material: str) -> dict:
 
 
 def _wall(value, path: str, materials: dict) -> dict:
-    _object(value, path, ("from", "to", "material"), ("velocity", "spin", "pivot", "servo"))
+    _object(value, path, ("from", "to", "material"), ("velocity", "spin", "pivot", "servo", "name"))
+    if "name" in value:  # presentation only: the wall's name in plots and messages
+        _string(value["name"], _join(path, "name"), min_length=1, max_length=40)
     start = _numbers(value["from"], _join(path, "from"), 2)
     end = _numbers(value["to"], _join(path, "to"), 2)
     if start == end or math.hypot(end[0] - start[0], end[1] - start[1]) < MIN_WALL_LENGTH:
@@ -572,10 +574,21 @@ def validate_scene(raw: Any) -> dict:
 
 def _view(value, path: str) -> None:
     """Presentation only (how the page opens the scene; no physics): checked like every key, then not used.
-    { speed?: "realtime" | "slow" | "slower" | "fast" }."""
-    _object(value, path, (), ("speed",))
-    if "speed" in value and value["speed"] not in ("realtime", "slow", "slower", "fast"):
-        _fail(_join(path, "speed"), 'must be "realtime", "slow", "slower" or "fast"')
+    { speed?: "realtime" | "slow" | "slower" | "fast" | "watchable", eventDuration?: s > 0,
+      colourBy?: "material" | "speed" | "spin" | "stress", plots?: ["energy" | "ratio" | "walls" | "profiles", ...] }."""
+    _object(value, path, (), ("speed", "eventDuration", "colourBy", "plots"))
+    if "speed" in value:
+        _choice(value["speed"], _join(path, "speed"), ("realtime", "slow", "slower", "fast", "watchable"))
+    if "eventDuration" in value:
+        _number(value["eventDuration"], _join(path, "eventDuration"), gt=0)
+    if "colourBy" in value:
+        _choice(value["colourBy"], _join(path, "colourBy"), ("material", "speed", "spin", "stress"))
+    if "plots" in value:
+        plots = _array(value["plots"], _join(path, "plots"))
+        if not 1 <= len(plots) <= 4:
+            _fail(_join(path, "plots"), f"must have 1 to 4 entries (got {len(plots)})")
+        for k, p in enumerate(plots):
+            _choice(p, f"{_join(path, 'plots')}[{k}]", ("energy", "ratio", "walls", "profiles"))
 
 
 def _profiles(value, path: str, circles: set[str]) -> None:

@@ -101,11 +101,15 @@ describe('defaults and the JSON Schema', () => {
     expect(scene.neighbor.skin).toBe(0);
   });
 
-  it('view (presentation only) takes a known speed, and names the field otherwise', () => {
+  it('view (presentation only) takes a known speed, event duration, colouring and plots, and names the field otherwise', () => {
     const base = JSON.parse(readFileSync(new URL('../public/scenes/two-discs.json', import.meta.url), 'utf8'));
-    expect(parseScene(base).view).toEqual({ speed: 'slower' });
+    expect(parseScene(base).view).toEqual({ speed: 'slower', eventDuration: 0.076, colourBy: 'speed', plots: ['energy', 'ratio'] });
     expect(() => parseScene({ ...base, view: { speed: 'warp' } })).toThrow(/view\.speed/);
     expect(() => parseScene({ ...base, view: { zoom: 2 } })).toThrow(/view/);
+    expect(() => parseScene({ ...base, view: { eventDuration: 0 } })).toThrow(/view\.eventDuration/);
+    expect(() => parseScene({ ...base, view: { colourBy: 'mood' } })).toThrow(/view\.colourBy/);
+    expect(() => parseScene({ ...base, view: { plots: ['energy', 'pressure'] } })).toThrow(/view\.plots/);
+    expect(() => parseScene({ ...base, walls: [{ from: [0, 0], to: [1, 0], material: 'glass', name: '' }] })).toThrow(/walls\.0\.name|walls\[0\]\.name/);
   });
 
   it('public/scene.schema.json is the schema generated from src/scenes/schema.ts (run npm run schema)', () => {

@@ -139,6 +139,7 @@ export const wallSchema = z.strictObject({
   velocity: vec2.default([0, 0]).describe('m/s, of the pivot'),
   spin: finite().default(0).describe('rad/s about the pivot'),
   pivot: vec2.optional().describe('m; default the midpoint'),
+  name: z.string().min(1).max(40).optional().describe('presentation only: the wall\'s name in plots, exports and messages (default from its place: floor, lid, left, right)'),
   servo: z
     .strictObject({
       stress: positive('Pa, the compressive stress to hold'),
@@ -227,7 +228,10 @@ export const sceneSchema = z
       .describe('presentation only: stress against depth from the measurement circles, plotted by the page beside a reference curve'),
     view: z
       .strictObject({
-        speed: z.enum(['realtime', 'slow', 'slower', 'fast']).optional().describe('the page opens the scene at this speed: real time, slow motion 1/10 or 1/100, or as fast as it can (default real time)'),
+        speed: z.enum(['realtime', 'slow', 'slower', 'fast', 'watchable']).optional().describe('the page opens the scene at this speed: real time, slow motion 1/10 or 1/100, as fast as it can, or watchable (the event lasts about 10 s on screen; needs eventDuration) (default real time)'),
+        eventDuration: positive('s of simulated time: how long the scene\'s event lasts (a collision, a crack, a discharge); the page\'s "watchable" speed shows it in about 10 s').optional(),
+        colourBy: z.enum(['material', 'speed', 'spin', 'stress']).optional().describe('the disc colouring the page opens the scene with (default material)'),
+        plots: z.array(z.enum(['energy', 'ratio', 'walls', 'profiles'])).min(1).max(4).optional().describe('the page\'s plots in order of importance: the first two share the first screen with the view'),
       })
       .optional()
       .describe('presentation only: how the page opens the scene (a millisecond collision wants slow motion)'),

@@ -54,6 +54,7 @@ function biaxialScene(kind: 'dense' | 'loose'): SceneInput {
         ? 'A dense sample resists more and more until a peak, then softens as a shear band forms, and its volume grows (dilatancy): the grains must climb over each other to move.'
         : 'A loose sample has no peak: it hardens slowly and its volume shrinks as the grains fall into the gaps.') +
       ' Both end near the same friction angle, the critical state of the sand.',
+    view: { eventDuration: 0.2, speed: 'watchable', plots: ['walls', 'ratio'] },
     gravity: [0, 0],
     materials: { sand: SAND },
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.2 },

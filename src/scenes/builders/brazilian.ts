@@ -70,6 +70,7 @@ export function brazilianScene(): SceneInput {
       'horizontally: the bonds fail in tension along the loaded diameter and the disc splits in two. The peak platen ' +
       'force P gives the indirect tensile strength 2 P / (pi D t). The grains of each flat end are glued to a platen and ' +
       'move with it (the plotted platen forces are the load); the circle at the centre measures the stress.',
+    view: { eventDuration: 0.007, speed: 'watchable', colourBy: 'stress', plots: ['walls', 'energy'] },
     gravity: [0, 0],
     materials: { rock: ROCK },
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'none', localDamping: 0.7 },

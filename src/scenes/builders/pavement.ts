@@ -150,6 +150,7 @@ function loaded(saved: SceneInput, tyres: boolean): SceneInput {
       'tyres and between them measure the vertical stress, plotted against depth beside the elastic solution for ' +
       'strip loads on a homogeneous half-plane (one road strays from it: a footprint is nine grains wide; the mean ' +
       'of several roads follows it).',
+    view: { eventDuration: 0.086, plots: ['profiles', 'walls'] },
     gravity: [0, -9.81],
     materials: MATERIALS,
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },

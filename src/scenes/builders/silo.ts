@@ -46,6 +46,7 @@ export function siloScene(orifice = SILO.orifice): SceneInput {
       'the weight by friction (Janssen): the pressure near the floor is far less than the weight of the grains ' +
       'above, so the outflow does not depend on how full the silo is. It runs at a steady rate (Beverloo: in 2D ' +
       'the rate grows as the orifice width to the power 3/2). Grains that fall out are counted and removed.',
+    view: { eventDuration: 0.7, plots: ['walls', 'energy'] },
     gravity: [0, -9.81],
     materials: { grain: GRAIN, steel: WALL },
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0 },
