@@ -30,7 +30,7 @@ describe('transform (model in metres, y up; pixels y down)', () => {
   });
   it('widens a thin row and pads a wall-less scene', () => {
     const b = viewBounds([0, 0, 1, 0.02], true);
-    expect(b[3] - b[1]).toBeCloseTo(0.35, 12);
+    expect(b[3] - b[1]).toBeCloseTo(0.2, 12); // the minimum aspect: a thin row keeps a band above and below
     const p = viewBounds([0, 0, 1, 1], false);
     expect(p[0]).toBeLessThan(0);
     expect(p[2]).toBeGreaterThan(1);

@@ -18,11 +18,20 @@ import { Simulation } from '../src/engine/simulation.ts';
 import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
 import { measureCircles } from '../src/engine/measure.ts';
 import { sceneOfState } from '../src/scenes/save.ts';
-import type { FrameBuffers, FromWorker, LiveParameters, ParameterChange, Speed, ToWorker } from './protocol.ts';
+import { platenRole, wallLabels, type PlatenRole } from '../src/scenes/wall-roles.ts';
+import type { FrameBuffers, FromWorker, LiveParameters, ParameterChange, RunEvent, Speed, ToWorker } from './protocol.ts';
 
 export const SLICE_MS = 10;
 /** Simulated seconds per wall-clock second of each speed. */
-export const SPEED_RATES: Record<Speed, number> = { fast: Infinity, realtime: 1, slow: 0.1, slower: 0.01 };
+export const SPEED_RATES: Record<Exclude<Speed, 'watchable'>, number> = { fast: Infinity, realtime: 1, slow: 0.1, slower: 0.01 };
+/** Wall seconds the "watchable" speed gives the scene's event (`view.eventDuration`): 5 to 20 s is watchable. */
+export const WATCH_SECONDS = 10;
+/** The achieved speed is measured over windows of at least this many wall seconds. */
+const CLOCK_WINDOW = 0.5;
+/** Events the host reports: the peak load is passed once the load falls below this fraction of its maximum. */
+export const PEAK_DROP = 0.8;
+/** Equilibrium is reached when the unbalanced force ratio falls below this (PFC's usual 1e-3 for a settled state). */
+export const EQUILIBRIUM_RATIO = 1e-3;
 /** Falling behind by more than this (wall s) restarts the pacing, so a slow stretch is not made up in a burst. */
 const MAX_LAG = 0.25;
 /** Drag: the disc is driven toward the pointer with velocity (target - x) / DRAG_RELAX, capped at DRAG_MAX_SPEED. */
@@ -53,6 +62,18 @@ export class EngineHost {
   private platenCount = 0;
   /** Bond breaks already sent to the page as cracks. */
   private cracksSent = 0;
+  /** The achieved speed (simulated s per wall s) over the last window, null until measured; the window's start. */
+  private achieved: number | null = null;
+  private clockWall = 0;
+  private clockSim = 0;
+  /** Events found and not yet sent; which kinds have fired; the largest load so far and when. */
+  private events: RunEvent[] = [];
+  private fired = new Set<RunEvent['kind']>();
+  private peakLoad = 0;
+  private peakTime = 0;
+  private removedSeen = 0;
+  /** The scene loads its discs (platens, moving or servo walls): no equilibrium to reach. */
+  private driven = false;
 
   /**
    * `post`: postMessage with transfers. `schedule`: run `slice` as soon as possible (after pending messages).
@@ -68,6 +89,51 @@ export class EngineHost {
   private resetPace(): void {
     this.paceWall = this.now();
     this.paceSim = this.simulation ? this.simulation.time : 0;
+    this.clockWall = this.paceWall;
+    this.clockSim = this.paceSim;
+    this.achieved = null;
+  }
+
+  /** Simulated seconds per wall second the chosen speed asks for (Infinity: as fast as it can). */
+  rateOf(speed: Speed = this.speed): number {
+    if (speed !== 'watchable') return SPEED_RATES[speed];
+    const event = this.simulation?.scene.view?.eventDuration;
+    return event !== undefined ? event / WATCH_SECONDS : 1;
+  }
+
+  /** The achieved speed, measured over windows of CLOCK_WINDOW wall seconds while playing (waits included). */
+  private measureClock(sim: Simulation): void {
+    const wall = (this.now() - this.clockWall) / 1000;
+    if (wall < CLOCK_WINDOW) return;
+    this.achieved = (sim.time - this.clockSim) / wall;
+    this.clockWall = this.now();
+    this.clockSim = sim.time;
+  }
+
+  /** Events of the run the page marks and may pause at: the first bond break, the peak load passed, equilibrium
+   *  reached, a disc removed. Each kind fires once per run (a removal each time discs go). */
+  private findEvents(sim: Simulation): void {
+    const t = this.timeOffset;
+    const breaks = sim.bonds?.breaks ?? [];
+    if (breaks.length > 0 && !this.fired.has('firstBreak')) { this.fired.add('firstBreak'); this.events.push({ kind: 'firstBreak', time: t + breaks[0].time }); }
+    let load = 0;
+    const w = sim.walls;
+    for (let k = 0; k < w.count; k++) load += Math.hypot(w.forceX[k], w.forceY[k]);
+    const platens = this.platenForces(sim);
+    for (let k = 0; k < platens.length; k += 2) load += Math.hypot(platens[k], platens[k + 1]);
+    if (this.platenCount > 0 && !this.fired.has('peak')) {
+      if (load > this.peakLoad) { this.peakLoad = load; this.peakTime = sim.time; }
+      else if (this.peakLoad > 0 && load < PEAK_DROP * this.peakLoad) { this.fired.add('peak'); this.events.push({ kind: 'peak', time: t + this.peakTime }); }
+    }
+    // equilibrium is a settling scene's event; a specimen loaded by platens or moving walls is never at rest
+    if (!this.fired.has('equilibrium') && !this.driven && sim.stepIndex > 100 && sim.lastContacts > 0 && sim.ratio !== null && sim.ratio < EQUILIBRIUM_RATIO) {
+      this.fired.add('equilibrium');
+      this.events.push({ kind: 'equilibrium', time: t + sim.time });
+    }
+    if (sim.removed.length > this.removedSeen) {
+      this.events.push({ kind: 'removed', time: t + sim.removed[this.removedSeen].time });
+      this.removedSeen = sim.removed.length;
+    }
   }
 
   handle(message: ToWorker): void {
@@ -77,10 +143,15 @@ export class EngineHost {
         // Back to the start of the scene, keeping the parameters set on the page.
         if (this.simulation) this.load(this.sceneText, this.source, this.simulation.parameters());
         break;
+      case 'resetAll':
+        // Back to the scene as its file has it: its parameters, its speed (PhET's Reset All).
+        if (this.simulation) this.load(this.sceneText, this.source, null);
+        break;
       case 'play': this.playing = true; this.dirty = true; this.resetPace(); this.kick(); break;
       case 'pause': this.playing = false; this.dirty = true; this.maybeSendFrame(); break;
-      case 'speed': if (message.speed in SPEED_RATES) { this.speed = message.speed; this.resetPace(); } break;
+      case 'speed': if (message.speed in SPEED_RATES || message.speed === 'watchable') { this.speed = message.speed; this.resetPace(); } break;
       case 'step': this.stepCount(message.count); break;
+      case 'advance': this.advance(message.seconds, message.budgetMs); break;
       case 'setParams': this.setParameters(message.change); break;
       case 'grab': this.startDrag(message.index, message.target); break;
       case 'drag': if (this.grab) this.grab.target = message.target; break;
@@ -103,7 +174,7 @@ export class EngineHost {
     this.scheduled = false;
     const sim = this.simulation;
     if (!sim || !this.playing) return;
-    const rate = SPEED_RATES[this.speed];
+    const rate = this.rateOf();
     const start = this.now();
     let target = Infinity;
     if (Number.isFinite(rate)) {
@@ -111,6 +182,7 @@ export class EngineHost {
       if (target - sim.time > rate * MAX_LAG) { this.paceWall = start; this.paceSim = sim.time; target = sim.time; }
       if (sim.time >= target) {
         // Ahead of the wall clock: show what there is, and wait until simulated time is due again.
+        this.measureClock(sim);
         this.maybeSendFrame();
         this.scheduled = true;
         this.later(Math.min(50, Math.max(1, ((sim.time - target) / rate) * 1000)));
@@ -129,9 +201,11 @@ export class EngineHost {
         steps++;
       }
       this.checkFinite(sim);
+      this.findEvents(sim);
     } catch (error) {
       this.fail(error);
     }
+    this.measureClock(sim);
     const elapsed = (this.now() - start) / 1000;
     if (elapsed > 0) this.rate = this.rate === 0 ? steps / elapsed : 0.8 * this.rate + 0.2 * (steps / elapsed);
     this.dirty = true;
@@ -166,7 +240,13 @@ export class EngineHost {
     // the one the page set.
     const opened = fresh && keep === null;
     if (opened) { this.speed = next.scene.view?.speed ?? 'realtime'; this.resetPace(); }
+    if (this.speed === 'watchable' && next.scene.view?.eventDuration === undefined) this.speed = 'realtime';
     this.source = source;
+    this.events = [];
+    this.fired.clear();
+    this.peakLoad = 0;
+    this.removedSeen = 0;
+    this.driven = next.scene.walls.some((wall) => wall.servo !== undefined || wall.spin !== 0 || wall.velocity[0] !== 0 || wall.velocity[1] !== 0);
     this.grab = null;
     this.rate = 0;
     this.resetPace();
@@ -182,11 +262,16 @@ export class EngineHost {
       this.platenOf[i] = groups.get(key)!;
     }
     this.platenCount = groups.size;
+    if (next.drivenIds.some((i) => d.velX[i] !== 0 || d.velY[i] !== 0 || d.angVel[i] !== 0)) this.driven = true;
+    const platenSum = new Float64Array(3 * groups.size);
+    for (const i of next.drivenIds) { const p = this.platenOf[i]; platenSum[3 * p] += d.posX[i]; platenSum[3 * p + 1] += d.posY[i]; platenSum[3 * p + 2]++; }
     let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
     for (let i = 0; i < d.count; i++) {
       x0 = Math.min(x0, d.posX[i] - d.radius[i]); x1 = Math.max(x1, d.posX[i] + d.radius[i]);
       y0 = Math.min(y0, d.posY[i] - d.radius[i]); y1 = Math.max(y1, d.posY[i] + d.radius[i]);
     }
+    // the discs' middle places the walls (floor below it, lid above) and the platens (the side they press on)
+    const cx = d.count > 0 ? (x0 + x1) / 2 : 0, cy = d.count > 0 ? (y0 + y1) / 2 : 0;
     const w = next.walls;
     for (let k = 0; k < w.count; k++) {
       x0 = Math.min(x0, w.startX[k], w.endX[k]); x1 = Math.max(x1, w.startX[k], w.endX[k]);
@@ -205,6 +290,11 @@ export class EngineHost {
       })),
       edited: !fresh,
       speed: opened ? this.speed : null,
+      view: { colourBy: next.scene.view?.colourBy ?? 'material', eventDuration: next.scene.view?.eventDuration ?? null, plots: next.scene.view?.plots ?? null },
+      wallLabels: wallLabels(next.scene.walls, cx, cy),
+      bonds: next.bonds !== null,
+      settling: !this.driven,
+      platenRoles: Array.from({ length: groups.size }, (_, p): PlatenRole => platenRole(platenSum[3 * p] / platenSum[3 * p + 2], platenSum[3 * p + 1] / platenSum[3 * p + 2], cx, cy)),
     });
     this.dirty = true;
     this.maybeSendFrame();
@@ -220,6 +310,35 @@ export class EngineHost {
       for (let k = 0; k < n - 1; k++) sim.step();
       sim.step(null, true);
       this.checkFinite(sim);
+    } catch (error) {
+      this.fail(error);
+    }
+    this.dirty = true;
+    this.maybeSendFrame();
+  }
+
+  /**
+   * Step while paused until `seconds` of simulated time have passed (a drawn frame's worth, or 1 ms) or `budgetMs`
+   * of wall time is spent, at least one step and at most MAX_STEP_COUNT: "Step" then moves what one frame of play
+   * would, even in a scene whose time step is 1e-7 s.
+   */
+  private advance(seconds: number, budgetMs: number): void {
+    const sim = this.simulation;
+    if (!sim || !(seconds > 0)) return;
+    const target = sim.time + seconds;
+    const budget = Number.isFinite(budgetMs) && budgetMs > 0 ? Math.min(budgetMs, 5000) : 1000 / 60;
+    const start = this.now();
+    this.applyDrag();
+    try {
+      let n = 0;
+      for (;;) {
+        n++;
+        const last = sim.time + sim.dt >= target || n >= MAX_STEP_COUNT || this.now() - start >= budget;
+        sim.step(null, last);
+        if (last) break;
+      }
+      this.checkFinite(sim);
+      this.findEvents(sim);
     } catch (error) {
       this.fail(error);
     }
@@ -314,6 +433,8 @@ export class EngineHost {
         ratio: sim.ratio, energy: e ? { ...e } : null, wallForces,
         maxNormalForce: filled.maxNormalForce, maxSpeed: filled.maxSpeed, maxSpin: filled.maxSpin, maxStress: filled.maxStress,
         maxForce: filled.maxForce, stepsPerSecond: this.playing ? this.rate : 0, playing: this.playing,
+        achievedRate: this.playing ? this.achieved : null, targetRate: this.rateOf(),
+        events: this.events.splice(0),
         dragged: this.grab ? this.grab.index : -1,
         bonds: sim.bonds === null ? null : { intact: sim.bonds.intactCount, broken: sim.bonds.breaks.length },
         cracks: this.newCracks(sim),

@@ -45,9 +45,13 @@ export interface ParameterChange {
   fraction?: number;
 }
 
-/** How fast simulated time runs: as fast as the worker can, real time, or slow motion at 1/10 or 1/100 of it
- *  (all capped by what the worker can do). */
-export type Speed = 'fast' | 'realtime' | 'slow' | 'slower';
+/** How fast simulated time runs: as fast as the worker can, real time, slow motion at 1/10 or 1/100 of it, or
+ *  "watchable" (the scene's event, `view.eventDuration`, lasts WATCH_SECONDS on screen); all capped by what the
+ *  worker can do (the frame's `achievedRate` says what it did). */
+export type Speed = 'fast' | 'realtime' | 'slow' | 'slower' | 'watchable';
+
+/** A moment of the run the page marks on its plots and may pause at. `time` is simulated time (s). */
+export interface RunEvent { kind: 'firstBreak' | 'peak' | 'equilibrium' | 'removed'; time: number }
 
 /** Page -> worker. */
 export type ToWorker =
@@ -58,6 +62,11 @@ export type ToWorker =
   /** Advance `count` steps (1 to 100,000) while paused, then send a frame. */
   | { type: 'step'; count: number }
   | { type: 'reset' }
+  /** Back to the scene as its file has it: its own parameters and speed (the page restores its view settings). */
+  | { type: 'resetAll' }
+  /** Advance while paused by `seconds` of simulated time or `budgetMs` of wall time, whichever comes first (at
+   *  least one step), then send a frame. */
+  | { type: 'advance'; seconds: number; budgetMs: number }
   | { type: 'speed'; speed: Speed }
   | { type: 'setParams'; change: ParameterChange }
   /** Drag: take hold of disc `index`, move it toward `target` (m), let go. */
@@ -75,6 +84,7 @@ export type ToWorker =
   | { type: 'hash' };
 
 import type { Measurement } from '../src/engine/measure.ts';
+import type { PlatenRole, WallLabel } from '../src/scenes/wall-roles.ts';
 
 export interface FrameStats {
   time: number;
@@ -94,6 +104,13 @@ export interface FrameStats {
   maxStress: number;
   maxForce: number;
   stepsPerSecond: number;
+  /** Simulated seconds per wall second achieved over the last half second of play; null when paused or not yet
+   *  measured. */
+  achievedRate: number | null;
+  /** What the chosen speed asks for (Infinity: as fast as it can). */
+  targetRate: number;
+  /** Events since the last frame. */
+  events: RunEvent[];
   playing: boolean;
   /** The disc being dragged, or -1. */
   dragged: number;
@@ -128,6 +145,18 @@ export type FromWorker =
     /** The speed the worker now runs at, for the page's control: a newly opened scene's own (`view.speed`, default
      *  real time); null after a reset or a sandbox edit, which keep the speed the page set. */
     speed: Speed | null;
+    /** The scene's own view settings (scene `view`): the colouring it opens with, its event's duration (s, for the
+     *  "watchable" speed and the clock's message), its plots in order of importance (null: the page's order). */
+    view: { colourBy: 'material' | 'speed' | 'spin' | 'stress'; eventDuration: number | null; plots: ('energy' | 'ratio' | 'walls' | 'profiles')[] | null };
+    /** Per wall: its role by place (floor, lid, left, right, wall), the scene's own name if any, its number among
+     *  walls of that role (0 if alone); the page names it in its language. */
+    wallLabels: WallLabel[];
+    /** Per platen: the side of the specimen it presses on. */
+    platenRoles: PlatenRole[];
+    /** The scene has bonds (so a first break can happen). */
+    bonds: boolean;
+    /** The scene settles (no platen, moving or servo wall loads it), so it can reach equilibrium. */
+    settling: boolean;
   }
   | { type: 'frame'; buffers: FrameBuffers; discCount: number; contactCount: number; wallCount: number; stats: FrameStats }
   | { type: 'params'; parameters: LiveParameters; dt: number; dtCritical: number }

@@ -74,7 +74,7 @@ export interface Theme {
 
 /** The classroom screen: a dark field, as PhET's sims use, light outlines. */
 export const SCREEN: Theme = {
-  background: [22, 30, 46], text: [235, 240, 245], discOutline: 'rgba(10, 14, 22, 0.8)', wall: '#e8edf2',
+  background: [22, 30, 46], text: [235, 240, 245], discOutline: 'rgba(200, 212, 224, 0.4)', wall: '#e8edf2',
   compression: [255, 64, 48], tension: [77, 184, 255], velocity: '#7CFC00', force: '#ffd400', weight: 1, discAlphaUnderChains: 0.45,
 };
 

@@ -14,13 +14,17 @@ import { PROJECTOR, SCREEN, type Theme } from './colors.ts';
 import { download, fileStem } from './download.ts';
 import { History } from './history.ts';
 import { applyStrings, format, formatNumber, isLanguage, LANGUAGES, type Language, type StringKey, type Strings } from './i18n/index.ts';
-import { Plots } from './plots.ts';
+import { plotPicture, Plots, type PlotId, type PlotSettings } from './plots.ts';
+import { formatFactor, formatPlain, formatQuantity } from './units.ts';
+import type { RunEvent } from '../../worker/protocol.ts';
+import type { PlatenRole, WallRole } from '../scenes/wall-roles.ts';
 import { nextScaleMax } from './scale.ts';
 import { PRESETS } from './scenes.ts';
-import { teacherNotes, type Span } from './teachers.ts';
+import { TEACHER_SOURCES, teacherNotes, type Span } from './teachers.ts';
+import { MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
 import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, ShareError } from './share.ts';
 import { fitTransform, toModel, viewBounds, type Bounds, type Transform } from './transform.ts';
-import { drawFrame, drawLegend, legendBand, type ColourBy, type Scales, type ViewOptions } from './view.ts';
+import { drawFrame, drawLegend, legendBand, type ColourBy, type Drawn, type Scales, type ViewOptions } from './view.ts';
 
 // ---------------------------------------------------------------- elements
 const $ = <T extends HTMLElement>(id: string) => {
@@ -35,7 +39,14 @@ const playButton = $<HTMLButtonElement>('play');
 const stepButton = $<HTMLButtonElement>('step');
 const errorBox = $<HTMLDivElement>('error');
 const warningBox = $<HTMLDivElement>('warning');
-const stability = $<HTMLParagraphElement>('stability');
+const stability = $<HTMLDivElement>('stability');
+const stabilityText = $<HTMLParagraphElement>('stability-text');
+const stabilityFix = $<HTMLButtonElement>('stability-fix');
+const stabilityDetail = $<HTMLParagraphElement>('stability-detail');
+const clockBox = $<HTMLDivElement>('clock');
+const eventLog = $<HTMLParagraphElement>('event-log');
+const stepSize = $<HTMLSelectElement>('step-size');
+const stage = $<HTMLElement>('stage');
 const statsList = $<HTMLDListElement>('stats');
 const circleStats = $<HTMLDListElement>('circle-stats');
 const colourBy = $<HTMLSelectElement>('colour-by');
@@ -70,6 +81,15 @@ let chainKeys: string[] = [];
 /** Milliseconds spent in those draws (the same hook). */
 let drawMilliseconds = 0;
 let lastPlotUpdate = 0;
+/** What the last frame drew (the legend keys these) and the legend's rows (the view is fitted below them). */
+const drawn: Drawn = new Set();
+let legendRows = 1;
+let legendKeys: string[] = [];
+/** Events of this run (marked on the plots), and the user's zoom and pan on top of the fit (1, 0, 0: the fit). */
+const events: RunEvent[] = [];
+let zoom = 1, panX = 0, panY = 0;
+/** "Paused: first crack at 0.41 ms", shown until the run goes on. */
+let pausedNote: string | null = null;
 const scales: Scales = { colour: 0, chain: 0, velocity: 0, force: 0 };
 const history = new History(4000);
 const VTK_MAX_FRAMES = 200;
@@ -83,10 +103,31 @@ let errorAfterReady: string | null = null;
 const worker = new Worker(new URL('../../worker/engine.worker.ts', import.meta.url), { type: 'module' });
 const send = (m: ToWorker) => worker.postMessage(m);
 
+/** The names of the walls, then of the platens, in the page's language: the scene's own, else by role. */
+function wallNames(): string[] {
+  if (!scene) return [];
+  const role: Record<WallRole, string> = { floor: strings.wallFloor, lid: strings.wallLid, left: strings.wallLeft, right: strings.wallRight, wall: strings.legendWall };
+  const side: Record<PlatenRole, string> = { top: strings.platenTop, bottom: strings.platenBottom, left: strings.platenLeft, right: strings.platenRight };
+  const walls = scene.wallLabels.map((l) => l.name ?? (l.ordinal > 0 ? format(strings.wallOrdinal, { name: role[l.role], k: l.ordinal }) : role[l.role]));
+  const platens = scene.platenRoles.map((r, k) => (scene!.platenRoles.indexOf(r) !== k || scene!.platenRoles.lastIndexOf(r) !== k
+    ? format(strings.wallOrdinal, { name: side[r], k: scene!.platenRoles.slice(0, k + 1).filter((q) => q === r).length }) : side[r]));
+  return [...walls, ...platens];
+}
+
+function plotSettings(): PlotSettings {
+  return { strings, language, projector: projector.checked, wallLabels: wallNames(), wallCount: scene?.wallCount ?? 0, profiles: scene?.profiles ?? [] };
+}
+
+/** The width of a plot: its figure's, less the padding. */
+function plotWidth(): number {
+  const figure = document.querySelector<HTMLElement>('.plot-grid figure:not([hidden])');
+  return Math.max(240, (figure?.clientWidth ?? 300) - 12);
+}
+
 const plots = new Plots(
   { energy: $('plot-energy'), ratio: $('plot-ratio'), walls: $('plot-walls'), profiles: $('plot-profiles') },
-  strings,
-  () => Math.max(240, ($('plot-energy').parentElement?.clientWidth ?? 300) - 16),
+  plotSettings(),
+  plotWidth,
 );
 
 // ---------------------------------------------------------------- text helpers
@@ -132,7 +173,7 @@ function renderWarnings(): void {
 }
 
 // ---------------------------------------------------------------- stats
-const STAT_KEYS: StringKey[] = ['statTime', 'statStep', 'statDt', 'statDtCritical', 'statDtRatio', 'statContacts', 'statRatio', 'statRate', 'statDiscs'];
+const STAT_KEYS: StringKey[] = ['statTime', 'statSpeed', 'statStep', 'statDt', 'statDtCritical', 'statDtRatio', 'statContacts', 'statRatio', 'statRate', 'statDiscs'];
 const statValues = new Map<StringKey, HTMLElement>();
 function buildStats(): void {
   statsList.replaceChildren();
@@ -170,32 +211,87 @@ function renderExtraStats(s: FrameStats): void {
       porosity: num(m.porosity, 3),
       coordination: m.coordination === null ? '–' : num(m.coordination, 3),
       sliding: m.slidingFraction === null ? '–' : num(m.slidingFraction, 2),
-      sxx: num(m.stress[0], 3), syy: num(m.stress[3], 3), sxy: num(m.stress[1], 3),
+      sxx: formatQuantity(m.stress[0], 'Pa', language, 3), syy: formatQuantity(m.stress[3], 'Pa', language, 3), sxy: formatQuantity(m.stress[1], 'Pa', language, 3),
     }), circleStats);
   }
 }
 
 function renderStats(s: FrameStats, discCount: number): void {
   renderExtraStats(s);
-  const put = (k: StringKey, v: string) => setText(statValues.get(k)!, v);
-  put('statTime', `${num(s.time, 5)} s`);
-  put('statStep', String(s.step));
-  put('statDt', `${num(s.dt)} s`);
-  put('statDtCritical', `${num(s.dtCritical)} s`);
+  // the text is for the reader; data-value keeps the number itself (tests, the inspection hook)
+  const put = (k: StringKey, v: string, value?: number | null) => {
+    const dd = statValues.get(k)!;
+    setText(dd, v);
+    if (value !== undefined) dd.dataset.value = value === null ? '' : String(value);
+  };
+  const count = (v: number) => formatPlain(v, language, 12);
+  put('statTime', formatQuantity(s.time, 's', language, 4), s.time);
+  put('statSpeed', s.achievedRate === null ? '–' : format(strings.statSpeedValue, { achieved: factorText(s.achievedRate), asked: factorText(s.targetRate) }), s.achievedRate);
+  put('statStep', count(s.step), s.step);
+  put('statDt', formatQuantity(s.dt, 's', language, 4), s.dt);
+  put('statDtCritical', formatQuantity(s.dtCritical, 's', language, 4), s.dtCritical);
   const ratio = s.dt / s.dtCritical;
-  put('statDtRatio', num(ratio, 3));
-  put('statContacts', String(s.contacts));
-  put('statRatio', s.ratio === null ? strings.undefinedValue : num(s.ratio, 3));
-  put('statRate', s.playing ? num(Math.round(s.stepsPerSecond), 3) : '–');
-  put('statDiscs', String(discCount));
-  renderStability(ratio);
+  put('statDtRatio', formatPlain(ratio, language, 3), ratio);
+  put('statContacts', count(s.contacts), s.contacts);
+  put('statRatio', s.ratio === null ? strings.undefinedValue : formatPlain(s.ratio, language, 3), s.ratio);
+  put('statRate', s.playing ? count(Math.round(s.stepsPerSecond)) : '–');
+  put('statDiscs', count(discCount), discCount);
+  renderStability(ratio, s.dt, s.dtCritical);
+  renderClock(s);
 }
 
-function renderStability(ratio: number): void {
-  const text = ratio > 1 ? strings.stabilityUnstable : ratio > 0.8 ? strings.stabilityNear : strings.stabilityOk;
-  stability.className = ratio > 1 ? 'danger' : ratio > 0.8 ? 'caution' : 'ok';
-  setText(stability, format(text, { ratio: num(ratio, 3) }));
+/** A speed factor in words: "real time", "as fast as it can", "1/2,000", "10×". */
+function factorText(rate: number): string {
+  if (!Number.isFinite(rate)) return strings.asFastAsItCan;
+  if (Math.abs(rate - 1) < 0.05) return strings.realTime;
+  return formatFactor(rate, language);
 }
+
+/** A wall-clock duration in plain words: "9 s", "3.5 min", "2 h". */
+function durationText(seconds: number): string {
+  if (seconds < 90) return format(strings.durationSeconds, { n: formatPlain(seconds, language, 2) });
+  if (seconds < 5400) return format(strings.durationMinutes, { n: formatPlain(seconds / 60, language, 2) });
+  return format(strings.durationHours, { n: formatPlain(seconds / 3600, language, 2) });
+}
+
+/**
+ * The honest clock: when the run falls short of the chosen speed (by more than 10 %), say so in plain words, with
+ * how long the scene's event (view.eventDuration) or one simulated second takes to watch at the achieved speed.
+ */
+function renderClock(s: FrameStats): void {
+  if (pausedNote !== null && !s.playing) {
+    clockBox.hidden = false;
+    if (clockBox.textContent !== pausedNote) clockBox.textContent = pausedNote;
+    return;
+  }
+  const short = s.playing && s.achievedRate !== null && s.achievedRate > 0 && Number.isFinite(s.targetRate) && s.achievedRate < 0.9 * s.targetRate;
+  clockBox.hidden = !short;
+  if (!short) return;
+  const achieved = s.achievedRate!;
+  const event = scene?.view.eventDuration ?? null;
+  const parts = [format(strings.clockSlow, { factor: formatFactor(achieved, language) })];
+  parts.push(event !== null
+    ? format(strings.clockEvent, { event: formatQuantity(event, 's', language, 2), watch: durationText(event / achieved) })
+    : format(strings.clockSecond, { watch: durationText(1 / achieved) }));
+  // "watchable" helps only where this computer can run it
+  if (event !== null && speedSelect.value !== 'watchable' && event / 10 <= 1.1 * achieved) parts.push(strings.clockWatchable);
+  const text = parts.join(' ');
+  if (clockBox.textContent !== text) clockBox.textContent = text;
+  clockBox.dataset.achieved = String(achieved);
+}
+
+/** The time step in plain words, with a one-click fix and the numbers behind a "details" toggle. */
+function renderStability(ratio: number, dt: number, dtCritical: number): void {
+  const level = ratio > 1 ? 'danger' : ratio > 0.8 ? 'caution' : 'ok';
+  stability.className = level;
+  setText(stabilityText, level === 'danger' ? strings.stabilityPlainUnstable : level === 'caution' ? strings.stabilityPlainNear : strings.stabilityPlainOk);
+  stabilityFix.hidden = level === 'ok' || parameters?.fraction === null;
+  const technical = ratio > 1 ? strings.stabilityUnstable : ratio > 0.8 ? strings.stabilityNear : strings.stabilityOk;
+  setText(stabilityDetail, `${format(technical, { ratio: formatPlain(ratio, language, 3) })} dt = ${formatQuantity(dt, 's', language, 3)}, dt_crit = ${formatQuantity(dtCritical, 's', language, 3)}.`);
+}
+
+/** "Make it stable": the time step at half the critical one (physics.md's safe fraction for these laws). */
+stabilityFix.addEventListener('click', () => send({ type: 'setParams', change: { fraction: 0.5 } }));
 
 // ---------------------------------------------------------------- view
 function theme(): Theme {
@@ -206,23 +302,75 @@ function viewOptions(): ViewOptions {
   return { colourBy: colourBy.value as ColourBy, chains: showChains.checked, velocity: showVelocity.checked, force: showForce.checked, theme: theme(), dpr };
 }
 
+/**
+ * The first screen holds the view and the scene's two most important plots: a tall or round specimen (the pile's
+ * box, the Brazilian disc) gets the plots in a column beside it, a wide one (the chain, the road) gets them in a
+ * row below; whichever shows the specimen larger. The canvas is sized to the space, the plots to their column.
+ */
+function layoutStage(): void {
+  const top = stage.getBoundingClientRect().top + window.scrollY;
+  const width = stage.clientWidth;
+  const height = Math.max(320, window.innerHeight - top - 12);
+  const [x0, y0, x1, y1] = bounds;
+  const aspect = Math.max(1e-3, (x1 - x0) / Math.max(1e-9, y1 - y0));
+  const band = legendBand(viewOptions(), legendRows) / (window.devicePixelRatio || 1);
+  // one row of plots (caption, chart, legend) as drawn, or a first guess before they are
+  const figureHeight = Math.max(0, ...[...document.querySelectorAll<HTMLElement>('.plot-grid figure:not([hidden])')].map((f) => f.offsetHeight));
+  const plotsBelow = Math.max(230, figureHeight + 12);
+  const sideColumn = Math.max(340, Math.round(width * 0.3));
+  const scaleBelow = Math.min(width / aspect, height - plotsBelow - band);
+  const scaleSide = Math.min((width - sideColumn - 12) / aspect, height - band);
+  const side = width > 700 && scaleSide > 1.1 * scaleBelow;
+  stage.classList.toggle('side', side);
+  stage.style.setProperty('--side-column', `${sideColumn}px`);
+  const viewHeight = side ? height : Math.max(240, Math.min(height - plotsBelow, width / aspect + band + 24));
+  canvas.style.height = `${Math.round(viewHeight)}px`;
+}
+
 function resize(): void {
+  layoutStage();
   dpr = window.devicePixelRatio || 1;
   const w = Math.max(1, Math.round(canvas.clientWidth * dpr));
   const h = Math.max(1, Math.round(canvas.clientHeight * dpr));
   if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
-  transform = fitTransform(bounds, canvas.width, canvas.height, 0.04, legendBand(viewOptions()));
-  draw();
+  fit();
   plots.resize();
 }
 
+/** The transform: the scene's discs and walls fitted below the legend with a margin, then the user's zoom and pan. */
+function fit(): void {
+  const base = fitTransform(bounds, canvas.width, canvas.height, 0.04, legendBand(viewOptions(), legendRows));
+  const cx = canvas.width / 2, cy = (canvas.height + legendBand(viewOptions(), legendRows)) / 2;
+  transform = { scale: base.scale * zoom, offsetX: cx + (base.offsetX - cx) * zoom + panX * dpr, offsetY: cy + (base.offsetY - cy) * zoom + panY * dpr };
+  draw();
+}
+
+/** Back to the fit (the "Fit" button, key F, a new scene). */
+function resetZoom(): void {
+  zoom = 1; panX = 0; panY = 0;
+  fit();
+}
+
 function legendTitle(): string {
+  const unit = (title: string, u: string) => format(strings.legendScaleUnit, { title, unit: u });
   switch (colourBy.value as ColourBy) {
-    case 'speed': return strings.legendSpeed;
-    case 'spin': return strings.legendSpin;
-    case 'stress': return strings.legendStress;
+    case 'speed': return unit(strings.legendSpeed, scaleUnit('m/s'));
+    case 'spin': return unit(strings.legendSpin, 'rad/s');
+    case 'stress': return unit(strings.legendStress, scaleUnit('Pa'));
     default: return strings.legendMaterial;
   }
+}
+
+/** The colour scale's unit, scaled to its maximum (a stress scale of 2e7 Pa reads in MPa). */
+function scaleUnit(base: 'm/s' | 'Pa'): string {
+  return formatQuantity(scales.colour, base, language).split(' ')[1] ?? base;
+}
+
+/** A colour bar's end value in the unit its title gives. */
+function scaleNumber(v: number): string {
+  const base = colourBy.value === 'stress' ? 'Pa' : colourBy.value === 'speed' ? 'm/s' : '';
+  if (base === '') return formatPlain(v, language, 3);
+  return formatQuantity(v === 0 ? 0 : v, base, language, 3).split(' ')[0];
 }
 
 function draw(): void {
@@ -233,20 +381,49 @@ function draw(): void {
     return;
   }
   drawFrame(ctx, transform, held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, options, scales, held.stats.dragged,
-    { cracks, crackCount: cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [] });
-  chainKeys = drawLegend(ctx, options, scales, {
+    { cracks, crackCount: cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [] }, drawn);
+  const legend = drawLegend(ctx, options, scales, {
     title: legendTitle(),
-    materials: scene?.materials ?? [],
-    chains: format(strings.legendChains, { force: `${num(scales.chain, 3)} N` }),
+    materials: (scene?.materials ?? []).map(materialName),
+    chains: format(strings.legendChains, { force: formatQuantity(scales.chain, 'N', language, 3) }),
     compression: strings.legendCompression,
-    tension: held.stats.bonds ? strings.legendTension : null,
+    tension: strings.legendTension,
     fixed: strings.legendFixed,
-    arrows: [
-      ...(options.velocity ? [format(strings.legendVelocity, { v: `${num(scales.velocity, 3)} m/s` })] : []),
-      ...(options.force ? [format(strings.legendForce, { f: `${num(scales.force, 3)} N` })] : []),
-    ],
-    number: (v) => num(v, 3),
-  });
+    wall: strings.legendWall,
+    circle: strings.legendCircle,
+    breakTension: strings.legendBreakTension,
+    breakShear: strings.legendBreakShear,
+    load: strings.legendLoad,
+    velocity: format(strings.legendVelocity, { v: formatQuantity(scales.velocity, 'm/s', language, 3) }),
+    force: format(strings.legendForce, { f: formatQuantity(scales.force, 'N', language, 3) }),
+    number: scaleNumber,
+  }, drawn);
+  legendKeys = legend.keys;
+  chainKeys = legend.keys.filter((k) => k.startsWith('chain:') && k !== 'chain:scale').map((k) => (k === 'chain:compression' ? strings.legendCompression : strings.legendTension));
+  if (legend.rows !== legendRows && legend.rows > 0) {
+    // the legend wrapped to another number of rows: fit the view below it (next frame)
+    legendRows = legend.rows;
+    requestAnimationFrame(resize);
+  }
+}
+
+/** A material's name in the page's language (the scene's key where no translation is known). */
+function materialName(key: string): string {
+  return language === 'hu' ? MATERIALS_HU[key] ?? key : key;
+}
+
+/** The preset file on screen, or null for a scene from a file or a link. */
+function presetFile(): string | null {
+  return scene && scene.source.startsWith('preset:') ? scene.source.slice(7) : null;
+}
+
+/** The scene's description in the page's language (a preset's translation; a file's own text otherwise). */
+function renderDescription(): void {
+  if (!scene) return;
+  const file = presetFile();
+  const hu = language === 'hu' && file !== null ? SCENES_HU[file] : undefined;
+  setText($('scene-description'), hu?.description ?? (scene.description || scene.name));
+  renderTeacherNotes(file);
 }
 
 function updateScales(s: FrameStats): void {
@@ -307,14 +484,31 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   scene = m;
   if (edited) {
     // a sandbox edit: the same run goes on with one more disc or wall; history, view and cracks stay
-    plots.configure(strings, m.wallCount, projector.checked, m.platens);
+    plots.configure(plotSettings());
     $('walls-figure').hidden = m.wallCount + m.platens === 0;
     warnings.push(...m.warnings);
     renderWarnings();
     return;
   }
   cracks.length = 0;
-  if (m.speed !== null) speedSelect.value = m.speed; // a newly opened scene's own speed (scene view.speed)
+  events.length = 0;
+  plots.clear();
+  plots.setEvents([]);
+  // "watchable" is offered where the scene says how long its event lasts
+  speedSelect.querySelector<HTMLOptionElement>('option[value="watchable"]')!.hidden = m.view.eventDuration === null;
+  if (m.speed !== null) {
+    // a newly opened scene (or Reset all): its own speed and view (scene `view`)
+    speedSelect.value = m.speed;
+    colourBy.value = m.view.colourBy;
+    scales.colour = 0;
+    resetZoom();
+  }
+  orderPlots(m.view.plots);
+  $<HTMLFieldSetElement>('pause-at').hidden = false;
+  for (const label of document.querySelectorAll<HTMLElement>('#pause-at [data-event]')) {
+    const kind = label.dataset.event;
+    label.hidden = kind === 'firstBreak' ? !m.bonds : kind === 'peak' ? m.platens === 0 : kind === 'equilibrium' ? !m.settling : false;
+  }
   buildStats();
   parameters = m.parameters;
   bounds = viewBounds(m.bounds, m.wallCount > 0);
@@ -327,18 +521,12 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   vtkFrames = [];
   framesSeen = 0;
   scales.colour = scales.chain = scales.velocity = scales.force = 0;
-  setText($('scene-description'), m.description || m.name);
-  renderTeacherNotes(m.source.startsWith('preset:') ? m.source.slice(7) : null);
+  renderDescription();
   renderPicker();
-  materialSelect.replaceChildren(...m.materials.map((name) => {
-    const o = document.createElement('option');
-    o.value = name;
-    o.textContent = name;
-    return o;
-  }));
+  renderMaterials();
   fitLogRanges(m.parameters);
   renderParameters();
-  plots.configure(strings, m.wallCount, projector.checked, m.platens, m.profiles);
+  plots.configure(plotSettings());
   $('profiles-figure').hidden = m.profiles.length === 0;
   $('circles-details').hidden = m.circles.length === 0;
   // A scene without walls or platens has no wall forces to plot: no panel (model, and show, only what it needs).
@@ -349,7 +537,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
 
 /** The teacher's notes of a preset (docs/teachers.md), built from text nodes; hidden for other scenes. */
 function renderTeacherNotes(file: string | null): void {
-  const notes = file === null ? null : teacherNotes(file);
+  const notes = file === null ? null : teacherNotes(file, TEACHER_SOURCES[language]);
   const host = $('teacher-text');
   $('teacher-notes').hidden = notes === null;
   if (notes === null) { host.replaceChildren(); return; }
@@ -370,11 +558,40 @@ function renderTeacherNotes(file: string | null): void {
   }));
 }
 
+/** The scene's plots in its order of importance (scene view.plots): the first two share the first screen. */
+function orderPlots(order: PlotId[] | null): void {
+  const rank = order ?? ['energy', 'ratio', 'walls', 'profiles'];
+  for (const figure of document.querySelectorAll<HTMLElement>('.plot-grid figure')) {
+    const k = rank.indexOf(figure.dataset.plot as PlotId);
+    figure.style.order = String(k < 0 ? 10 : k);
+  }
+}
+
+const EVENT_NAMES: Record<RunEvent['kind'], StringKey> = { firstBreak: 'eventFirstBreak', peak: 'eventPeak', equilibrium: 'eventEquilibrium', removed: 'eventRemoved' };
+
+/** Events of the run: marked on the plots, told to screen readers, and a pause where the teacher asked for one. */
+function onEvents(found: RunEvent[]): void {
+  if (found.length === 0) return;
+  for (const e of found) events.push(e);
+  plots.setEvents(events.filter((e, k) => e.kind !== 'removed' || events.findIndex((f) => f.kind === 'removed') === k).map((e) => ({ time: e.time, label: strings[EVENT_NAMES[e.kind]] })));
+  const wanted = new Set([...document.querySelectorAll<HTMLInputElement>('#pause-at input:checked')].map((i) => i.value));
+  const stop = found.find((e) => wanted.has(e.kind));
+  const last = stop ?? found[found.length - 1];
+  const text = format(strings.pausedAt, { event: strings[EVENT_NAMES[last.kind]], time: formatQuantity(last.time, 's', language, 3) });
+  eventLog.textContent = stop ? text : `${strings[EVENT_NAMES[last.kind]]}: ${formatQuantity(last.time, 's', language, 3)}`;
+  if (stop && playing) {
+    setPlaying(false);
+    send({ type: 'pause' });
+    pausedNote = text;
+  }
+}
+
 function onFrame(m: Extract<FromWorker, { type: 'frame' }>): void {
   if (held) handBack = held.buffers;
   held = { buffers: m.buffers, discCount: m.discCount, contactCount: m.contactCount, wallCount: m.wallCount, stats: m.stats };
   const s = m.stats;
   for (const v of s.cracks) cracks.push(v);
+  onEvents(s.events);
   if (s.playing !== playing) setPlaying(s.playing);
   updateScales(s);
   history.push({ step: s.step, time: s.time, dt: s.dt, dtCritical: s.dtCritical, contacts: s.contacts, ratio: s.ratio, energy: s.energy, wallForces: [...s.wallForces, ...s.platenForces] });
@@ -563,6 +780,18 @@ for (const c of controls) {
 }
 materialSelect.addEventListener('change', renderParameters);
 
+/** The material picker's options, named in the page's language. */
+function renderMaterials(): void {
+  const chosen = materialSelect.value;
+  materialSelect.replaceChildren(...(scene?.materials ?? []).map((key) => {
+    const o = document.createElement('option');
+    o.value = key;
+    o.textContent = materialName(key);
+    return o;
+  }));
+  if (chosen && scene?.materials.includes(chosen)) materialSelect.value = chosen;
+}
+
 // ---------------------------------------------------------------- transport
 function setPlaying(value: boolean): void {
   playing = value;
@@ -573,17 +802,55 @@ function setPlaying(value: boolean): void {
 
 function togglePlay(): void {
   setPlaying(!playing);
-  if (playing) clearError();
+  if (playing) { clearError(); pausedNote = null; }
   send({ type: playing ? 'play' : 'pause' });
 }
 
+/** Simulated seconds per wall second of the speed chosen (what the worker's SPEED_RATES give it). */
+function chosenRate(): number {
+  switch (speedSelect.value) {
+    case 'slow': return 0.1;
+    case 'slower': return 0.01;
+    case 'fast': return Infinity;
+    case 'watchable': return (scene?.view.eventDuration ?? 10) / 10;
+    default: return 1;
+  }
+}
+
+/**
+ * Step while paused by the amount chosen beside the button: one drawn frame's worth of play at the chosen speed
+ * (what the eye sees move between two frames; the worker stops early when the computer cannot do it in a frame's
+ * time, as play would), one time step, or 1 ms of simulated time.
+ */
+function step(): void {
+  if (playing) return;
+  pausedNote = null;
+  if (stepSize.value === 'step') send({ type: 'step', count: 1 });
+  else if (stepSize.value === 'ms') send({ type: 'advance', seconds: 1e-3, budgetMs: 5000 });
+  else send({ type: 'advance', seconds: chosenRate() / 60, budgetMs: 1000 / 60 });
+}
+
+/** PhET's Reset All: the scene as it was made (its parameters, speed and view), not only its start. */
+function resetAll(): void {
+  showChains.checked = true;
+  showVelocity.checked = false;
+  showForce.checked = false;
+  for (const box of document.querySelectorAll<HTMLInputElement>('#pause-at input')) box.checked = false;
+  pausedNote = null;
+  send({ type: 'resetAll' });
+}
+
 playButton.addEventListener('click', togglePlay);
-stepButton.addEventListener('click', () => send({ type: 'step', count: 1 }));
-$('reset').addEventListener('click', () => send({ type: 'reset' }));
+stepButton.addEventListener('click', step);
+$('reset').addEventListener('click', () => { pausedNote = null; send({ type: 'reset' }); });
+$('reset-all').addEventListener('click', resetAll);
+$('fit').addEventListener('click', resetZoom);
+const helpDialog = $<HTMLDialogElement>('help-dialog');
+$('help').addEventListener('click', () => helpDialog.showModal());
 const speedSelect = $<HTMLSelectElement>('speed');
 const sendSpeed = () => {
   const v = speedSelect.value;
-  send({ type: 'speed', speed: v === 'fast' || v === 'slow' || v === 'slower' ? v : 'realtime' });
+  send({ type: 'speed', speed: v === 'fast' || v === 'slow' || v === 'slower' || v === 'watchable' ? v : 'realtime' });
 };
 speedSelect.addEventListener('change', sendSpeed);
 picker.addEventListener('change', () => {
@@ -595,10 +862,13 @@ document.addEventListener('keydown', (e) => {
   if (e.ctrlKey || e.metaKey || e.altKey) return;
   const target = e.target as HTMLElement;
   if (target.closest('input, select, textarea, button, summary')) return;
+  if (e.key === '?') { e.preventDefault(); helpDialog.showModal(); return; }
   const key = e.key.toLowerCase();
   if (key === ' ') { e.preventDefault(); togglePlay(); }
-  else if (key === 's') { if (!playing) send({ type: 'step', count: 1 }); }
-  else if (key === 'r') send({ type: 'reset' });
+  else if (key === 's') step();
+  else if (key === 'r') { pausedNote = null; send({ type: 'reset' }); }
+  else if (key === 'a') resetAll();
+  else if (key === 'f') resetZoom();
 });
 
 // ---------------------------------------------------------------- view controls
@@ -611,7 +881,7 @@ for (const box of [showChains, showVelocity, showForce]) box.addEventListener('c
 projector.addEventListener('change', () => {
   document.body.classList.toggle('projector', projector.checked);
   resize();
-  plots.configure(strings, scene?.wallCount ?? 0, projector.checked);
+  plots.configure(plotSettings());
   plots.update(history.rows, true);
   draw();
 });
@@ -637,6 +907,12 @@ function placedRadius(): number {
 
 canvas.addEventListener('pointerdown', (e) => {
   if (!held) return;
+  if (e.button === 1 || e.button === 2) {
+    e.preventDefault();
+    panFrom = { pointer: e.pointerId, x: e.clientX, y: e.clientY, panX, panY };
+    canvas.setPointerCapture(e.pointerId);
+    return;
+  }
   const [x, y] = modelPoint(e);
   if (toolSelect.value === 'disc') {
     e.preventDefault();
@@ -665,10 +941,17 @@ canvas.addEventListener('pointerdown', (e) => {
   send({ type: 'grab', index: best, target: [x, y] });
 });
 canvas.addEventListener('pointermove', (e) => {
+  if (panFrom && panFrom.pointer === e.pointerId) {
+    panX = panFrom.panX + (e.clientX - panFrom.x);
+    panY = panFrom.panY + (e.clientY - panFrom.y);
+    fit();
+    return;
+  }
   if (dragPointer !== e.pointerId) return;
   send({ type: 'drag', target: modelPoint(e) });
 });
 const release = (e: PointerEvent) => {
+  if (panFrom && panFrom.pointer === e.pointerId) { panFrom = null; return; }
   if (wallStart && wallStart.pointer === e.pointerId) {
     const to = modelPoint(e);
     const from = wallStart.from;
@@ -723,8 +1006,40 @@ $('export-vtk').addEventListener('click', () => {
   download(`${stem()}-vtk.zip`, zipFiles(vtkSeries(frames)), 'application/zip');
 });
 $('export-history').addEventListener('click', () => {
-  download(`${stem()}-history.csv`, historyCsv(history.rows, scene?.wallCount ?? 0), 'text/csv');
+  download(`${stem()}-history.csv`, historyCsv(history.rows, (scene?.wallCount ?? 0) + (scene?.platens ?? 0), wallNames()), 'text/csv');
 });
+for (const figure of document.querySelectorAll<HTMLElement>('.plot-grid figure')) {
+  figure.querySelector('button.png')?.addEventListener('click', async () => {
+    const id = figure.dataset.plot as PlotId;
+    const legend = [...figure.querySelectorAll<HTMLElement>('.u-legend .u-series')].slice(1).map((row) => ({
+      label: row.querySelector('.u-label')?.textContent ?? '',
+      colour: getComputedStyle(row.querySelector('.u-marker') ?? row).borderColor || '#000',
+    }));
+    const blob = await plotPicture(figure.querySelector('figcaption span')?.textContent ?? id, plots.canvasOf(id), legend);
+    if (blob) download(`${stem()}-${id}.png`, blob);
+  });
+}
+
+// Zoom with the wheel about the pointer, pan with the right button (or the middle one); "Fit" or F undoes both.
+canvas.addEventListener('wheel', (e) => {
+  e.preventDefault();
+  const rect = canvas.getBoundingClientRect();
+  const factor = Math.exp(-e.deltaY * 0.0015);
+  const next = Math.min(50, Math.max(0.2, zoom * factor));
+  const k = next / zoom;
+  // keep the model point under the pointer where it is: offset' = p - (p - offset) k, in CSS px of the pan
+  const px = (e.clientX - rect.left) * dpr, py = (e.clientY - rect.top) * dpr;
+  const ox = px - (px - transform.offsetX) * k, oy = py - (py - transform.offsetY) * k;
+  zoom = next;
+  panX = 0; panY = 0;
+  fit();
+  panX = (ox - transform.offsetX) / dpr;
+  panY = (oy - transform.offsetY) / dpr;
+  fit();
+}, { passive: false });
+let panFrom: { pointer: number; x: number; y: number; panX: number; panY: number } | null = null;
+canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+
 $<HTMLInputElement>('freeze').addEventListener('change', (e) => {
   plots.frozen = (e.target as HTMLInputElement).checked;
   if (!plots.frozen) plots.update(history.rows);
@@ -743,11 +1058,14 @@ function applyLanguage(next: Language): void {
   buildStats();
   if (held) renderStats(held.stats, held.discCount);
   renderPicker();
+  renderMaterials();
+  renderDescription();
   renderParameters();
   renderWarnings();
   renderVtkCount();
-  plots.configure(strings, scene?.wallCount ?? 0, projector.checked);
+  plots.configure(plotSettings());
   plots.update(history.rows, true);
+  onEvents([]);
   draw();
 }
 languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.value)) applyLanguage(languageSelect.value); });
@@ -764,6 +1082,21 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
   },
   chainKeys(): string[] {
     return chainKeys.slice();
+  },
+  /** The classes of things the last frame drew, and the legend's keys (every drawn class must have its key). */
+  drawnClasses(): string[] {
+    return [...drawn];
+  },
+  legendKeys(): string[] {
+    return legendKeys.slice();
+  },
+  /** A plot's tick labels as drawn, with their extent along the axis in CSS px (the tests check none overlap). */
+  plotTicks(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
+    return plots.ticksOf(id);
+  },
+  /** A plot's axis titles (with their units). */
+  plotAxes(id: Exclude<PlotId, 'profiles'>): string[] {
+    return plots.axisTitles(id);
   },
   discOnScreen(i: number): [number, number] | null {
     if (!held || !(i >= 0 && i < held.discCount)) return null;

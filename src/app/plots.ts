@@ -1,27 +1,55 @@
 /**
- * Live plots (uPlot): the energy ledger, the unbalanced force ratio (log scale) and the force on each wall,
- * against simulation time, from the History rows. Redrawn a few times a second, not per frame; a frozen plot
- * keeps its picture while the history goes on recording. Pure presentation of the worker's numbers: the only
- * arithmetic is the change of gravitational energy since the first row and the magnitude of a wall's force.
+ * Live plots (uPlot): the energy ledger, the unbalanced force ratio (log scale) and the force on each wall and
+ * platen, against simulation time, from the History rows; and a scene's stress-against-depth profiles. Redrawn a
+ * few times a second, not per frame; a frozen plot keeps its picture while the history goes on recording.
+ *
+ * Built to be read from the back row: every axis has a title with its unit, the unit scaled to the data (a 0.4 ms
+ * test ticks in µs, a 50 kN platen in kN; the chart is rebuilt when the range crosses a prefix), tick labels in
+ * the page's language with enough digits to tell them apart, a log axis labelled by decades only (at most six),
+ * a live readout of every series at the pointer, a ledger that shows only the terms the run has (a scene without
+ * local damping has no "local damping" line), events marked on the time axis, and a PNG of each plot.
+ * Pure presentation of the worker's numbers: the only arithmetic is the change of gravitational energy since the
+ * first row, the magnitude of a wall's force and unit scaling.
  */
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import type { HistoryRow } from '../io/csv.ts';
 import { OKABE_ITO } from './colors.ts';
-import { format, type Strings } from './i18n/index.ts';
+import { format, type Language, type Strings } from './i18n/index.ts';
+import { formatQuantity, logTickLabels, scaledUnit, tickLabels, type BaseUnit, type ScaledUnit } from './units.ts';
 
 const MAX_WALL_SERIES = 8;
 
+export type PlotId = 'energy' | 'ratio' | 'walls' | 'profiles';
+
+/** What the page tells the plots at each (re)configuration. */
+export interface PlotSettings {
+  strings: Strings;
+  language: Language;
+  projector: boolean;
+  /** Names of the walls, then of the platens, in the order of a history row's wallForces. */
+  wallLabels: string[];
+  wallCount: number;
+  profiles: ProfileSpec[];
+}
+
+/** A mark on the time axis: an event of the run (a first break, the peak load, equilibrium). */
+export interface PlotEvent { time: number; label: string }
+
 interface PlotSpec {
+  title: (s: Strings) => string;
+  unit: BaseUnit;
   series: string[];
   log: boolean;
+  /** Series shown even while zero (the others appear once the run gives them a value). */
+  always: number;
   columns: (rows: HistoryRow[]) => (number | null)[][];
 }
 
 function energySpec(s: Strings): PlotSpec {
   return {
+    title: (t) => t.axisEnergy, unit: 'J', log: false, always: 1,
     series: [s.seriesKinetic, s.seriesGravitational, s.seriesStrain, s.seriesDashpot, s.seriesSlip, s.seriesLocal, s.seriesBoundary, s.seriesResidual],
-    log: false,
     columns: (rows) => {
       const g0 = rows.find((r) => r.energy)?.energy?.gravitational ?? 0;
       const pick = (f: (e: NonNullable<HistoryRow['energy']>) => number) => rows.map((r) => (r.energy ? f(r.energy) : null));
@@ -34,61 +62,186 @@ function energySpec(s: Strings): PlotSpec {
 }
 
 function ratioSpec(s: Strings): PlotSpec {
-  return { series: [s.seriesRatio], log: true, columns: (rows) => [rows.map((r) => (r.ratio !== null && r.ratio > 0 ? r.ratio : null))] };
+  return { title: (t) => t.axisRatio, unit: '', log: true, always: 1, series: [s.seriesRatio], columns: (rows) => [rows.map((r) => (r.ratio !== null && r.ratio > 0 ? r.ratio : null))] };
 }
 
 /** Walls first, then platens (groups of driven discs); a history row's wallForces holds them in that order. */
-function wallSpec(s: Strings, wallCount: number, platenCount = 0): PlotSpec {
+function wallSpec(labels: string[], wallCount: number): PlotSpec {
+  const platenCount = labels.length - wallCount;
   const walls = Math.min(wallCount, MAX_WALL_SERIES);
   const platens = Math.min(platenCount, MAX_WALL_SERIES);
   const n = walls + platens;
   const offset = (k: number) => (k < walls ? k : wallCount + k - walls);
   return {
-    series: Array.from({ length: n }, (_, k) => (k < walls ? format(s.seriesWall, { k }) : format(s.seriesPlaten, { k: k - walls }))),
-    log: false,
+    title: (t) => t.axisForce, unit: 'N', log: false, always: n,
+    series: Array.from({ length: n }, (_, k) => labels[offset(k)]),
     columns: (rows) => Array.from({ length: n }, (_, k) => rows.map((r) => Math.hypot(r.wallForces[2 * offset(k)] ?? 0, r.wallForces[2 * offset(k) + 1] ?? 0))),
   };
 }
 
+/** Font sizes (CSS px) of the axes: readable on a screen; larger in projector mode. */
+function fonts(projector: boolean): { tick: string; label: string; px: number } {
+  const px = projector ? 17 : 13;
+  return { tick: `${px}px system-ui, sans-serif`, label: `600 ${px}px system-ui, sans-serif`, px };
+}
+
+function largest(columns: (number | null)[][]): number {
+  let m = 0;
+  for (const c of columns) for (const v of c) if (v !== null && Number.isFinite(v) && Math.abs(v) > m) m = Math.abs(v);
+  return m;
+}
+
+/** Draws the events as dashed vertical lines with their labels, over the plot area (a uPlot draw hook). */
+function drawEvents(u: uPlot, events: readonly PlotEvent[], font: string, colour: string): void {
+  if (events.length === 0) return;
+  const ctx = u.ctx;
+  const { top, height, left, width } = u.bbox;
+  ctx.save();
+  ctx.strokeStyle = colour;
+  ctx.fillStyle = colour;
+  ctx.lineWidth = 1.5 * uPlot.pxRatio;
+  ctx.setLineDash([5 * uPlot.pxRatio, 4 * uPlot.pxRatio]);
+  ctx.font = font.replace(/(\d+)px/, (_, n: string) => `${Number(n) * uPlot.pxRatio * 0.85}px`);
+  ctx.textBaseline = 'top';
+  const lineH = Number(/(\d+(\.\d+)?)px/.exec(ctx.font)?.[1] ?? 12) * 1.2;
+  for (const [k, e] of events.entries()) {
+    const x = u.valToPos(e.time, 'x', true);
+    if (!(x >= left && x <= left + width)) continue;
+    ctx.beginPath();
+    ctx.moveTo(x, top);
+    ctx.lineTo(x, top + height);
+    ctx.stroke();
+    const w = ctx.measureText(e.label).width;
+    // labels stagger down the plot, so two events close in time stay readable
+    ctx.fillText(e.label, Math.min(x + 3 * uPlot.pxRatio, left + width - w), top + 2 * uPlot.pxRatio + (k % 3) * lineH);
+  }
+  ctx.restore();
+}
+
+/**
+ * The tick labels uPlot drew on a chart's axes (its `_splits` and `_values` after a draw), each with its extent
+ * along the axis in CSS px: the x axis's labels are centred on their ticks, the y axis's too (rotated text is not
+ * used). For the page tests, which assert that no two labels overlap.
+ */
+function drawnTicks(u: uPlot | null): { axis: number; text: string; from: number; to: number }[] {
+  if (!u) return [];
+  const out: { axis: number; text: string; from: number; to: number }[] = [];
+  const ctx = u.ctx;
+  u.axes.forEach((axis, k) => {
+    const internal = axis as uPlot.Axis & { _splits?: number[]; _values?: (string | number | null)[] };
+    const splits = internal._splits ?? [], values = internal._values ?? [];
+    ctx.save();
+    // after init uPlot keeps an axis's font as [font scaled to device px, size]
+    const font = axis.font as unknown;
+    ctx.font = Array.isArray(font) ? String(font[0]) : typeof font === 'string' ? font.replace(/(\d+(\.\d+)?)px/, (_, n: string) => `${Number(n) * uPlot.pxRatio}px`) : ctx.font;
+    splits.forEach((v, i) => {
+      const text = values[i] === null || values[i] === undefined ? '' : String(values[i]);
+      if (text === '') return;
+      const at = u.valToPos(v, k === 0 ? 'x' : 'y');
+      const extent = k === 0 ? ctx.measureText(text).width / uPlot.pxRatio : Number(/(\d+(\.\d+)?)px/.exec(ctx.font)?.[1] ?? 12) / uPlot.pxRatio;
+      out.push({ axis: k, text, from: at - extent / 2, to: at + extent / 2 });
+    });
+    ctx.restore();
+  });
+  return out;
+}
+
+/** The legend shows the latest values while the pointer is off the plot (a live readout where it is on it): the
+ *  numbers a reader wants without hovering, and the plot's text for a screen reader. */
+function showLatest(u: uPlot, n: number): void {
+  if (n > 0 && (u.cursor.idx === null || u.cursor.idx === undefined || u.cursor.left === undefined || u.cursor.left < 0)) u.setLegend({ idx: n - 1 });
+}
+
 class Plot {
   private chart: uPlot | null = null;
-  constructor(private readonly host: HTMLElement, private spec: PlotSpec, private timeLabel: string, private lineWidth: number) {}
+  private xUnit: ScaledUnit = { symbol: 's', factor: 1 };
+  private yUnit: ScaledUnit = { symbol: '', factor: 1 };
+  /** Series (indices into spec.series) in the chart now. */
+  private shown: number[] = [];
+  private width = 300;
+  private events: readonly PlotEvent[] = [];
+  constructor(private readonly host: HTMLElement, private spec: PlotSpec, private settings: PlotSettings, private readonly height: number) {}
 
-  private build(width: number): void {
+  get title(): string { return this.spec.title(this.settings.strings); }
+  get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
+  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
+  /** The axes' labels as drawn, for the page tests (no two may overlap). */
+  get axisTitles(): string[] { return [this.xTitle(), this.yTitle()]; }
+
+  private xTitle(): string { return `${this.settings.strings.plotTime} (${this.xUnit.symbol})`; }
+  private yTitle(): string { return this.yUnit.symbol ? `${this.title} (${this.yUnit.symbol})` : this.title; }
+
+  private build(): void {
     this.chart?.destroy();
     this.host.replaceChildren();
+    const { strings, language, projector } = this.settings;
+    const f = fonts(projector);
+    const line = projector ? 3 : 1.75;
+    const axisColour = projector ? '#000' : '#1b232b';
+    const grid = { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 };
+    const readout = (v: number | null) => (v === null || !Number.isFinite(v) ? '–' : this.spec.log ? formatQuantity(v, '', language, 2) : formatQuantity(v, this.spec.unit, language, 3));
     const opts: uPlot.Options = {
-      width, height: 170,
+      width: this.width, height: this.height,
       scales: { x: { time: false }, y: this.spec.log ? { distr: 3 } : {} },
-      legend: { live: false },
-      cursor: { drag: { x: true, y: false } },
+      legend: { live: true },
+      cursor: { drag: { x: true, y: false }, points: { size: projector ? 9 : 7 } },
       series: [
-        { label: this.timeLabel },
-        ...this.spec.series.map((label, k) => ({ label, stroke: OKABE_ITO[(k + (this.spec.log ? 4 : 0)) % OKABE_ITO.length], width: this.lineWidth, spanGaps: false })),
+        { label: this.xTitle(), value: (_u, v) => (v === null ? '–' : formatQuantity(v, 's', language, 4)) },
+        ...this.shown.map((k) => ({
+          label: this.spec.series[k], stroke: OKABE_ITO[(k + (this.spec.log ? 4 : 0)) % OKABE_ITO.length], width: line, spanGaps: false,
+          value: (_u: uPlot, v: number | null) => readout(v),
+        })),
       ],
       axes: [
-        { label: this.timeLabel, size: 40 },
-        { size: 60, values: (_u: uPlot, splits: number[]) => splits.map((v) => (v === null ? '' : this.spec.log || (v !== 0 && (Math.abs(v) < 1e-2 || Math.abs(v) >= 1e5)) ? v.toExponential(0) : String(Number(v.toPrecision(4))))) },
+        { label: this.xTitle(), font: f.tick, labelFont: f.label, stroke: axisColour, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5,
+          values: (_u, splits) => tickLabels(splits, this.xUnit, language) },
+        { label: this.yTitle(), font: f.tick, labelFont: f.label, stroke: axisColour, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 2.2,
+          values: (_u, splits) => (this.spec.log ? logTickLabels(splits) : tickLabels(splits, this.yUnit, language)) },
       ],
+      hooks: { draw: [(u) => drawEvents(u, this.events, f.tick, projector ? '#000' : '#555')] },
     };
-    this.chart = new uPlot(opts, [[], ...this.spec.series.map(() => [])] as uPlot.AlignedData, this.host);
+    this.chart = new uPlot(opts, [[], ...this.shown.map(() => [])] as uPlot.AlignedData, this.host);
+    this.host.dataset.series = String(this.shown.length);
+    void strings;
   }
 
-  reconfigure(spec: PlotSpec, timeLabel: string, lineWidth: number, width: number): void {
+  reconfigure(spec: PlotSpec, settings: PlotSettings, width: number): void {
     this.spec = spec;
-    this.timeLabel = timeLabel;
-    this.lineWidth = lineWidth;
-    this.build(width);
+    this.settings = settings;
+    this.width = width;
+    this.shown = Array.from({ length: Math.min(spec.always, spec.series.length) }, (_, k) => k);
+    this.xUnit = { symbol: 's', factor: 1 };
+    this.yUnit = scaledUnit(0, spec.unit);
+    this.build();
+  }
+
+  setEvents(events: readonly PlotEvent[]): void {
+    this.events = events;
+    this.chart?.redraw(false, false);
   }
 
   update(rows: HistoryRow[]): void {
     if (!this.chart) return;
-    const data = [rows.map((r) => r.time), ...this.spec.columns(rows)] as uPlot.AlignedData;
-    this.chart.setData(data);
+    const columns = this.spec.columns(rows);
+    // A series joins once it is non-zero (model only what the scene has): a ledger term the run never books stays out.
+    const scale = largest(columns);
+    const shown = columns.map((_, k) => k).filter((k) => k < this.spec.always || this.shown.includes(k) || columns[k].some((v) => v !== null && Math.abs(v) > 1e-9 * scale));
+    const time = rows.length > 0 ? rows[rows.length - 1].time : 0;
+    const xUnit = scaledUnit(time, 's');
+    const yUnit = this.spec.log ? this.yUnit : scaledUnit(largest(shown.map((k) => columns[k])), this.spec.unit);
+    if (shown.length !== this.shown.length || xUnit.symbol !== this.xUnit.symbol || yUnit.symbol !== this.yUnit.symbol) {
+      this.shown = shown;
+      this.xUnit = xUnit;
+      this.yUnit = yUnit;
+      this.build();
+    }
+    this.chart!.setData([rows.map((r) => r.time), ...this.shown.map((k) => columns[k])] as uPlot.AlignedData);
+    showLatest(this.chart!, rows.length);
   }
 
   resize(width: number): void {
-    this.chart?.setSize({ width, height: 170 });
+    this.width = width;
+    this.chart?.setSize({ width, height: this.height });
   }
 }
 
@@ -102,42 +255,74 @@ export interface ProfileSpec {
 }
 
 const COMPONENT = { xx: 0, xy: 1, yy: 3 } as const;
+type Measured = readonly { name: string; stress: readonly number[] }[];
 
 /**
  * Stress against depth (scene `profiles`): per profile, the mean of each point's measurement circles at the latest
- * frame, and its reference curve (dashed), in kPa against depth in m. Only in a scene with profiles.
+ * frame, and its reference curve (dashed), against depth. Only in a scene with profiles. It keeps the last
+ * measurements, so a rebuild (a language, projector mode) while paused redraws them instead of going blank.
  */
 class ProfilePlot {
   private chart: uPlot | null = null;
   private depths: number[] = [];
   private profiles: ProfileSpec[] = [];
-  constructor(private readonly host: HTMLElement) {}
+  private last: Measured = [];
+  private width = 300;
+  private settings: PlotSettings | null = null;
+  private stressUnit: ScaledUnit = { symbol: 'Pa', factor: 1 };
+  constructor(private readonly host: HTMLElement, private readonly height: number) {}
 
-  configure(strings: Strings, profiles: ProfileSpec[], lineWidth: number, width: number): void {
+  get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
+  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
+
+  configure(settings: PlotSettings, width: number): void {
+    this.settings = settings;
+    this.width = width;
+    this.profiles = settings.profiles;
+    this.depths = [...new Set(this.profiles.flatMap((p) => p.depths))].sort((a, b) => a - b);
+    const refs = this.profiles.flatMap((p) => p.reference?.values ?? []);
+    this.stressUnit = scaledUnit(refs.length > 0 ? Math.max(...refs.map(Math.abs)) : 1e3, 'Pa');
+    this.build();
+    if (this.last.length > 0) this.update(this.last);
+  }
+
+  private build(): void {
     this.chart?.destroy();
     this.chart = null;
     this.host.replaceChildren();
-    this.profiles = profiles;
-    if (profiles.length === 0) return;
-    this.depths = [...new Set(profiles.flatMap((p) => p.depths))].sort((a, b) => a - b);
-    const series: uPlot.Series[] = [{ label: strings.plotDepth }];
-    profiles.forEach((p, k) => {
+    const settings = this.settings;
+    if (!settings || this.profiles.length === 0) return;
+    const { strings, language, projector } = settings;
+    const f = fonts(projector);
+    const line = projector ? 3 : 1.75;
+    const grid = { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 };
+    const depthUnit = scaledUnit(Math.max(...this.depths, 0), 'm');
+    const series: uPlot.Series[] = [{ label: `${strings.plotDepth} (${depthUnit.symbol})`, value: (_u, v) => (v === null ? '–' : formatQuantity(v, 'm', language, 3)) }];
+    const readout = (_u: uPlot, v: number | null) => (v === null ? '–' : formatQuantity(v * this.stressUnit.factor, 'Pa', language, 3));
+    this.profiles.forEach((p, k) => {
       const stroke = OKABE_ITO[k % OKABE_ITO.length];
-      series.push({ label: format(strings.seriesProfile, { name: p.name }), stroke, width: lineWidth, points: { show: true, size: 7 }, spanGaps: true });
-      if (p.reference) series.push({ label: format(strings.seriesProfileReference, { name: p.name, label: p.reference.label }), stroke, width: lineWidth, dash: [6, 4], spanGaps: true });
+      series.push({ label: format(strings.seriesProfile, { name: p.name }), stroke, width: line, points: { show: true, size: projector ? 10 : 7 }, spanGaps: true, value: readout });
+      if (p.reference) series.push({ label: format(strings.seriesProfileReference, { name: p.name, label: p.reference.label }), stroke, width: line, dash: [6, 4], spanGaps: true, value: readout });
     });
+    const stressTitle = `${strings.axisStress} (${this.stressUnit.symbol})`;
     this.chart = new uPlot({
-      width, height: 220,
+      width: this.width, height: this.height,
       scales: { x: { time: false } },
-      legend: { live: false },
+      legend: { live: true },
       series,
-      axes: [{ label: strings.plotDepth, size: 40 }, { size: 60 }],
+      axes: [
+        { label: series[0].label as string, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5, values: (_u, s) => tickLabels(s, depthUnit, language) },
+        { label: stressTitle, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 2.2, values: (_u, s) => tickLabels(s, { symbol: '', factor: 1 }, language) },
+      ],
     }, [this.depths, ...series.slice(1).map(() => this.depths.map(() => null))] as uPlot.AlignedData, this.host);
   }
 
-  update(measurements: readonly { name: string; stress: readonly number[] }[]): void {
-    if (!this.chart || measurements.length === 0) return;
+  update(measurements: Measured): void {
+    if (measurements.length === 0) return;
+    this.last = measurements;
+    if (!this.chart) return;
     const stress = new Map(measurements.map((m) => [m.name, m.stress]));
+    const factor = this.stressUnit.factor;
     const columns: (number | null)[][] = [];
     for (const p of this.profiles) {
       const c = COMPONENT[p.stress];
@@ -149,77 +334,132 @@ class ProfilePlot {
         const names = p.points[k];
         let sum = 0;
         for (const n of names) { const s = stress.get(n); if (!s) return null; sum += s[c]; }
-        return sum / names.length / 1e3;
+        return sum / names.length / factor;
       })));
-      if (p.reference) columns.push(this.depths.map((depth) => at(depth, (k) => p.reference!.values[k] / 1e3)));
+      if (p.reference) columns.push(this.depths.map((depth) => at(depth, (k) => p.reference!.values[k] / factor)));
     }
     this.chart.setData([this.depths, ...columns] as uPlot.AlignedData);
+    showLatest(this.chart, this.depths.length);
   }
 
+  clear(): void { this.last = []; }
+
   resize(width: number): void {
-    this.chart?.setSize({ width, height: 220 });
+    this.width = width;
+    this.chart?.setSize({ width, height: this.height });
   }
+}
+
+/**
+ * A plot as a picture: its title, the chart's canvas (axes and lines) and its legend keys, on white, at the
+ * canvas's device resolution. Resolves null when the plot has no chart.
+ */
+export function plotPicture(title: string, chart: HTMLCanvasElement | null, legend: { label: string; colour: string }[]): Promise<Blob | null> {
+  if (!chart) return Promise.resolve(null);
+  const r = uPlot.pxRatio;
+  const pad = 10 * r, titleH = 26 * r, rowH = 22 * r;
+  const out = document.createElement('canvas');
+  const ctx0 = out.getContext('2d')!;
+  ctx0.font = `${14 * r}px system-ui, sans-serif`;
+  // legend keys flow in rows under the chart
+  let x = pad, rows = 1;
+  const placed = legend.map((l) => {
+    const w = 24 * r + ctx0.measureText(l.label).width + 16 * r;
+    if (x + w > chart.width + pad && x > pad) { x = pad; rows++; }
+    const at = { ...l, x, row: rows - 1 };
+    x += w;
+    return at;
+  });
+  out.width = chart.width + 2 * pad;
+  out.height = titleH + chart.height + rows * rowH + 2 * pad;
+  const ctx = out.getContext('2d')!;
+  ctx.fillStyle = '#fff';
+  ctx.fillRect(0, 0, out.width, out.height);
+  ctx.fillStyle = '#000';
+  ctx.textBaseline = 'top';
+  ctx.font = `600 ${16 * r}px system-ui, sans-serif`;
+  ctx.fillText(title, pad, pad);
+  ctx.drawImage(chart, pad, pad + titleH);
+  ctx.font = `${14 * r}px system-ui, sans-serif`;
+  for (const l of placed) {
+    const y = pad + titleH + chart.height + l.row * rowH + 4 * r;
+    ctx.fillStyle = l.colour;
+    ctx.fillRect(l.x, y + 4 * r, 18 * r, 4 * r);
+    ctx.fillStyle = '#000';
+    ctx.fillText(l.label, l.x + 24 * r, y);
+  }
+  return new Promise((resolve) => out.toBlob(resolve, 'image/png'));
 }
 
 export class Plots {
   frozen = false;
-  private readonly energy: Plot;
-  private readonly ratio: Plot;
-  private readonly walls: Plot;
-  private wallCount = 0;
-  private platenCount = 0;
-  private strings: Strings;
-  private lineWidth = 1.5;
-
+  private readonly plots: Record<Exclude<PlotId, 'profiles'>, Plot>;
   private readonly profiles: ProfilePlot;
-  private profileSpecs: ProfileSpec[] = [];
+  private settings: PlotSettings;
 
-  constructor(private readonly hosts: { energy: HTMLElement; ratio: HTMLElement; walls: HTMLElement; profiles: HTMLElement }, strings: Strings, private readonly widthOf: () => number) {
-    this.strings = strings;
-    this.profiles = new ProfilePlot(hosts.profiles);
-    this.energy = new Plot(hosts.energy, energySpec(strings), strings.plotTime, this.lineWidth);
-    this.ratio = new Plot(hosts.ratio, ratioSpec(strings), strings.plotTime, this.lineWidth);
-    this.walls = new Plot(hosts.walls, wallSpec(strings, 0), strings.plotTime, this.lineWidth);
+  constructor(private readonly hosts: Record<PlotId, HTMLElement>, settings: PlotSettings, private readonly widthOf: () => number) {
+    this.settings = settings;
+    const height = 150;
+    this.profiles = new ProfilePlot(hosts.profiles, 190);
+    this.plots = {
+      energy: new Plot(hosts.energy, energySpec(settings.strings), settings, height),
+      ratio: new Plot(hosts.ratio, ratioSpec(settings.strings), settings, height),
+      walls: new Plot(hosts.walls, wallSpec(settings.wallLabels, settings.wallCount), settings, height),
+    };
     this.rebuild();
   }
 
-  /** Rebuilds the three charts: a new language, a new wall count, projector line widths. */
-  configure(strings: Strings, wallCount: number, projector: boolean, platenCount = this.platenCount, profiles = this.profileSpecs): void {
-    this.strings = strings;
-    this.profileSpecs = profiles;
-    this.wallCount = wallCount;
-    this.platenCount = platenCount;
-    this.lineWidth = projector ? 3 : 1.5;
+  /** Rebuilds the charts: a new scene, a new language, new wall names, projector fonts and line widths. */
+  configure(settings: Partial<PlotSettings>): void {
+    this.settings = { ...this.settings, ...settings };
     this.rebuild();
   }
 
   private rebuild(): void {
     const w = this.widthOf();
-    const s = this.strings;
-    this.energy.reconfigure(energySpec(s), s.plotTime, this.lineWidth, w);
-    this.ratio.reconfigure(ratioSpec(s), s.plotTime, this.lineWidth, w);
-    this.walls.reconfigure(wallSpec(s, this.wallCount, this.platenCount), s.plotTime, this.lineWidth, w);
-    this.profiles.configure(s, this.profileSpecs, this.lineWidth, w);
+    const s = this.settings;
+    this.plots.energy.reconfigure(energySpec(s.strings), s, w);
+    this.plots.ratio.reconfigure(ratioSpec(s.strings), s, w);
+    this.plots.walls.reconfigure(wallSpec(s.wallLabels, s.wallCount), s, w);
+    this.profiles.configure(s, w);
   }
 
+  /** A new scene: the profiles' last values go. */
+  clear(): void { this.profiles.clear(); }
+
   /** The depth profiles from the latest frame's measurement circles. */
-  updateProfiles(measurements: readonly { name: string; stress: readonly number[] }[]): void {
-    if (this.frozen || this.profileSpecs.length === 0) return;
+  updateProfiles(measurements: Measured): void {
+    if (this.frozen || this.settings.profiles.length === 0) return;
     this.profiles.update(measurements);
   }
 
   update(rows: HistoryRow[], force = false): void {
     if (this.frozen && !force) return;
-    this.energy.update(rows);
-    this.ratio.update(rows);
-    if (this.wallCount + this.platenCount > 0) this.walls.update(rows);
+    this.plots.energy.update(rows);
+    this.plots.ratio.update(rows);
+    if (this.settings.wallLabels.length > 0) this.plots.walls.update(rows);
+  }
+
+  setEvents(events: readonly PlotEvent[]): void {
+    for (const p of Object.values(this.plots)) p.setEvents(events);
+  }
+
+  /** The chart canvas of a plot (for its PNG) and its axis titles (for the tests). */
+  canvasOf(id: PlotId): HTMLCanvasElement | null {
+    return id === 'profiles' ? this.profiles.canvas : this.plots[id].canvas;
+  }
+
+  ticksOf(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
+    return id === 'profiles' ? this.profiles.ticks : this.plots[id].ticks;
+  }
+
+  axisTitles(id: Exclude<PlotId, 'profiles'>): string[] {
+    return this.plots[id].axisTitles;
   }
 
   resize(): void {
     const w = this.widthOf();
-    this.energy.resize(w);
-    this.ratio.resize(w);
-    this.walls.resize(w);
+    for (const p of Object.values(this.plots)) p.resize(w);
     this.profiles.resize(w);
   }
 }

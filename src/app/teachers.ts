@@ -1,9 +1,13 @@
 /**
  * The teacher's notes of the page: the section of docs/teachers.md whose `<!-- scene: FILE -->` marker names the
  * preset on screen, parsed into paragraphs and lists with bold and italic spans (the small Markdown that file
- * uses), for the page to build with text nodes (no HTML is parsed). One source for the doc and the page.
+ * uses), for the page to build with text nodes (no HTML is parsed). One source for the doc and the page, per language.
  */
 import source from '../../docs/teachers.md?raw';
+import sourceHu from '../../docs/teachers.hu.md?raw';
+
+/** The notes' text in each page language (docs/teachers.hu.md mirrors docs/teachers.md section by section). */
+export const TEACHER_SOURCES = { en: source, hu: sourceHu } as const;
 
 export interface Span { text: string; bold: boolean; italic: boolean }
 export type Block = { kind: 'p'; spans: Span[] } | { kind: 'ul'; items: Span[][] };

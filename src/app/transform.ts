@@ -40,11 +40,11 @@ export function toModel(t: Transform, px: number, py: number): [number, number] 
 export function viewBounds(bounds: Bounds, hasWalls: boolean): Bounds {
   let [x0, y0, x1, y1] = bounds;
   if (!hasWalls) {
-    const pad = 0.25 * Math.max(x1 - x0, y1 - y0);
+    const pad = 0.08 * Math.max(x1 - x0, y1 - y0);
     x0 -= pad; x1 += pad; y0 -= pad; y1 += pad;
   }
   const w = x1 - x0, h = y1 - y0;
-  const minH = 0.35 * w, minW = 0.35 * h;
+  const minH = 0.2 * w, minW = 0.2 * h;
   if (h < minH) { const c = (y0 + y1) / 2; y0 = c - minH / 2; y1 = c + minH / 2; }
   if (w < minW) { const c = (x0 + x1) / 2; x0 = c - minW / 2; x1 = c + minW / 2; }
   return [x0, y0, x1, y1];

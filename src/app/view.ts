@@ -38,17 +38,32 @@ export interface Counts {
 
 /** Legend texts, already in the page's language. */
 export interface LegendText {
+  /** The colouring's title with its unit, e.g. "speed (m/s)" or "material". */
   title: string;
   materials: string[];
   chains: string;
   compression: string;
-  /** Null in a scene without bonds: only a bond carries tension, so the key shows none. */
-  tension: string | null;
+  tension: string;
   fixed: string;
-  /** One line per arrow kind shown, e.g. "velocity arrows: longest 0.2 m/s". */
-  arrows: string[];
+  wall: string;
+  circle: string;
+  breakTension: string;
+  breakShear: string;
+  load: string;
+  /** e.g. "velocity arrows: longest 0.2 m/s". */
+  velocity: string;
+  force: string;
+  /** A colour bar's end values in the scale's unit (the title says which). */
   number: (v: number) => string;
 }
+
+/**
+ * What a frame drew, by class (the legend keys exactly these; the page's inspection hook lists both, and a page
+ * test asserts that every class drawn has its key): `material:K` (material index K), `scale` (a colour map),
+ * `chain:compression`, `chain:tension`, `fixed`, `wall`, `circle`, `break:tension`, `break:shear`, `load`,
+ * `velocity`, `force`.
+ */
+export type Drawn = Set<string>;
 
 const TABLE_SIZE = 256;
 const TABLES = new Map<ColourMap, string[]>();
@@ -245,7 +260,8 @@ export interface Overlay {
 
 const NO_OVERLAY: Overlay = { cracks: [], crackCount: 0, circles: [], loads: [] };
 
-export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: FrameBuffers, counts: Counts, options: ViewOptions, scales: Scales, dragged = -1, overlay: Overlay = NO_OVERLAY): void {
+export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: FrameBuffers, counts: Counts, options: ViewOptions, scales: Scales, dragged = -1, overlay: Overlay = NO_OVERLAY, drawn: Drawn = new Set()): Drawn {
+  drawn.clear();
   const { width, height } = ctx.canvas;
   const th = options.theme;
   const dpr = options.dpr;
@@ -263,10 +279,17 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   grow(n);
   const colourBuckets = options.colourBy === 'material' ? OKABE_ITO.length : TABLE_SIZE;
   let small = 0;
+  let materials = 0, fixed = false;
   for (let i = 0; i < n; i++) {
     discKeys[i] = discColourKey(frame, i, options.colourBy, scales.colour);
     if (d[D * i + 2] * t.scale < SPLAT_RADIUS) small++;
+    if (d[D * i + 8] !== 0) fixed = true;
   }
+  if (options.colourBy === 'material') {
+    for (let i = 0; i < n; i++) materials |= 1 << discKeys[i];
+    for (let k = 0; k < OKABE_ITO.length; k++) if (materials & (1 << k)) drawn.add(`material:${k}`);
+  } else if (n > 0) drawn.add('scale');
+  if (fixed || dragged >= 0) drawn.add('fixed');
   const fillAlpha = options.chains ? th.discAlphaUnderChains : 1;
   // Splatting pays once there are many small discs (it writes every pixel of the canvas once).
   const splat = small > 500;
@@ -339,6 +362,8 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
       chainKeys[k] = f === 0 || !Number.isFinite(f) ? none : (f > 0 ? 0 : CHAIN_BUCKETS) + chainBucket(f, scales.chain);
     }
     sortByKey(chainKeys, m, none + 1, chainBucketStart, chainOrder);
+    if (chainBucketStart[CHAIN_BUCKETS] > 0) drawn.add('chain:compression');
+    if (chainBucketStart[none] > chainBucketStart[CHAIN_BUCKETS]) drawn.add('chain:tension');
     for (let b = 0; b < none; b++) {
       const first = chainBucketStart[b], last = chainBucketStart[b + 1];
       if (first === last) continue;
@@ -370,6 +395,7 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   }
   ctx.stroke();
   ctx.lineCap = 'butt';
+  if (counts.walls > 0) drawn.add('wall');
 
   // Broken bonds: a cross at each break point (tension and shear in the chains' colours), where the crack runs.
   if (overlay.crackCount > 0) {
@@ -380,6 +406,7 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
       ctx.beginPath();
       for (let k = 0; k < overlay.crackCount; k++) {
         if (overlay.cracks[3 * k + 2] !== mode) continue;
+        drawn.add(mode === 0 ? 'break:tension' : 'break:shear');
         const px = t.offsetX + overlay.cracks[3 * k] * t.scale, py = t.offsetY - overlay.cracks[3 * k + 1] * t.scale;
         ctx.moveTo(px - size, py - size); ctx.lineTo(px + size, py + size);
         ctx.moveTo(px - size, py + size); ctx.lineTo(px + size, py - size);
@@ -401,6 +428,7 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
     }
     ctx.stroke();
     ctx.setLineDash([]);
+    drawn.add('circle');
   }
 
   // Applied loads: an arrow along each load, two radii long, its head on the disc's edge (a tyre's pressure).
@@ -418,6 +446,7 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
       const ux = fx / f, uy = -fy / f; // canvas y points down
       const tipX = t.offsetX + d[o] * t.scale - ux * r, tipY = t.offsetY - d[o + 1] * t.scale - uy * r;
       arrow(ctx, tipX - 2 * ux * r, tipY - 2 * uy * r, 2 * ux * r, 2 * uy * r, 5 * dpr * th.weight);
+      drawn.add('load');
     }
     ctx.stroke();
   }
@@ -425,7 +454,8 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   // Arrows: the largest of the scale is three mean radii long.
   const head = 5 * dpr * th.weight;
   const vectors = (enabled: boolean, colour: string, field: number, scaleMax: number) => {
-    if (!enabled || !(scaleMax > 0)) return;
+    if (!enabled || !(scaleMax > 0) || counts.discs === 0) return;
+    drawn.add(field === 4 ? 'velocity' : 'force');
     const k = (3 * Math.max(meanR, 4 * dpr)) / scaleMax;
     ctx.strokeStyle = colour;
     ctx.lineWidth = 1.5 * dpr * th.weight;
@@ -438,103 +468,168 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   };
   vectors(options.velocity, th.velocity, 4, scales.velocity);
   vectors(options.force, th.force, 10, scales.force);
+  return drawn;
 }
 
-/** Height in device pixels of the legend's band across the top of the view (the transform leaves it free). */
-export function legendBand(options: ViewOptions): number {
-  return 64 * options.dpr * options.theme.weight;
+/** Font size of the legend in CSS pixels: readable on a screen, and from the back row in projector mode. */
+export function legendFont(options: ViewOptions): number {
+  return (options.theme.weight > 1 ? 18 : 14) * options.dpr;
+}
+
+/** Height in device pixels of a legend band of `rows` rows (the transform leaves it free). */
+export function legendBand(options: ViewOptions, rows = 1): number {
+  const font = legendFont(options);
+  return rows * 1.7 * font + 0.8 * font;
+}
+
+interface LegendEntry {
+  /** The Drawn class this entry keys. */
+  key: string;
+  label: string;
+  /** Width of the graphic before the label, in font sizes. */
+  mark: number;
+  draw: (x: number, y: number, font: number) => void;
 }
 
 /**
- * The legend, one band across the top, drawn on the canvas so a PNG of the view carries it: the disc colouring
- * (a colour bar with ticks, or the material swatches), the force-chain scale and colours, and the arrow scales.
+ * The legend, drawn on the canvas (a PNG of the view carries it): one entry for each class of thing the frame drew
+ * (`drawn`), and nothing else: a colour bar or the materials present (swatches in the colour the discs are drawn
+ * in, force chains' paleness included), force chains by sign, fixed and driven discs, walls, measurement circles,
+ * broken bonds by mode, applied loads, velocity and force arrows. Entries flow left to right in rows across the top
+ * of the view. Returns the keys drawn and the rows used (the caller fits the view below them).
  */
-/** Draws the legend band; returns the force chains' keys it drew (none with chains off). */
-export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText): string[] {
+export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText, drawn: Drawn): { keys: string[]; rows: number } {
   const th = options.theme;
-  const s = options.dpr * th.weight;
-  const font = 12 * s;
-  const pad = 8 * s;
-  const barW = 150 * s, barH = 12 * s;
+  const font = legendFont(options);
+  const s = font / 14;
+  const line = 1.5 * options.dpr * th.weight;
   const textColour = rgb(th.text);
+  const entries: LegendEntry[] = [];
+  const fillAlpha = options.chains ? th.discAlphaUnderChains : 1;
+  const stroke = (colour: string, width: number, dash: number[] = []) => { ctx.strokeStyle = colour; ctx.lineWidth = width; ctx.setLineDash(dash); };
+
+  const map = mapFor(options.colourBy);
+  if (map && drawn.has('scale')) {
+    const [lo, hi] = colourRange(options.colourBy, scales.colour);
+    const barW = 9;
+    entries.push({
+      key: 'scale', label: `${text.title}: ${text.number(lo)} … ${text.number(hi)}`, mark: barW,
+      draw: (x, y, f) => {
+        const colours = table(map);
+        const w = barW * f - 0.4 * f, h = 0.8 * f;
+        for (let k = 0; k < w; k++) {
+          ctx.fillStyle = colours[Math.round((k / Math.max(1, w - 1)) * (TABLE_SIZE - 1))];
+          ctx.fillRect(x + k, y + 0.1 * f, 1.5, h);
+        }
+        stroke(textColour, 1);
+        ctx.strokeRect(x, y + 0.1 * f, w, h);
+      },
+    });
+  } else {
+    text.materials.slice(0, OKABE_ITO.length).forEach((name, k) => {
+      if (!drawn.has(`material:${k}`)) return;
+      entries.push({
+        key: `material:${k}`, label: name, mark: 1.3,
+        draw: (x, y, f) => {
+          ctx.globalAlpha = fillAlpha;
+          ctx.fillStyle = materialColour(k);
+          ctx.beginPath();
+          ctx.arc(x + 0.5 * f, y + 0.5 * f, 0.5 * f, 0, 2 * Math.PI);
+          ctx.fill();
+          ctx.globalAlpha = 1;
+          stroke(th.discOutline, 1);
+          ctx.stroke();
+        },
+      });
+    });
+  }
+  const lineMark = (key: string, label: string, colour: string, width: number, dash: number[] = []) => entries.push({
+    key, label, mark: 2.2,
+    draw: (x, y, f) => {
+      stroke(colour, width, dash);
+      ctx.lineCap = dash.length ? 'butt' : 'round';
+      ctx.beginPath();
+      ctx.moveTo(x + 0.1 * f, y + 0.5 * f);
+      ctx.lineTo(x + 1.8 * f, y + 0.5 * f);
+      ctx.stroke();
+      ctx.lineCap = 'butt';
+    },
+  });
+  if (drawn.has('chain:compression')) lineMark('chain:compression', text.compression, rgb(th.compression), 4 * s * th.weight);
+  if (drawn.has('chain:tension')) lineMark('chain:tension', text.tension, rgb(th.tension), 4 * s * th.weight);
+  if (drawn.has('chain:compression') || drawn.has('chain:tension')) entries.push({ key: 'chain:scale', label: text.chains, mark: 0, draw: () => undefined });
+  if (drawn.has('wall')) lineMark('wall', text.wall, th.wall, 3 * options.dpr * th.weight);
+  if (drawn.has('fixed')) entries.push({
+    key: 'fixed', label: text.fixed, mark: 1.3,
+    draw: (x, y, f) => {
+      stroke(th.wall, 2 * line);
+      ctx.beginPath();
+      ctx.arc(x + 0.5 * f, y + 0.5 * f, 0.42 * f, 0, 2 * Math.PI);
+      ctx.stroke();
+    },
+  });
+  if (drawn.has('circle')) entries.push({
+    key: 'circle', label: text.circle, mark: 1.3,
+    draw: (x, y, f) => {
+      stroke(th.wall, line, [3 * options.dpr, 2 * options.dpr]);
+      ctx.beginPath();
+      ctx.arc(x + 0.5 * f, y + 0.5 * f, 0.45 * f, 0, 2 * Math.PI);
+      ctx.stroke();
+      ctx.setLineDash([]);
+    },
+  });
+  const cross = (key: string, label: string, colour: string) => entries.push({
+    key, label, mark: 1.3,
+    draw: (x, y, f) => {
+      stroke(colour, line);
+      ctx.beginPath();
+      ctx.moveTo(x + 0.15 * f, y + 0.15 * f); ctx.lineTo(x + 0.85 * f, y + 0.85 * f);
+      ctx.moveTo(x + 0.15 * f, y + 0.85 * f); ctx.lineTo(x + 0.85 * f, y + 0.15 * f);
+      ctx.stroke();
+    },
+  });
+  if (drawn.has('break:tension')) cross('break:tension', text.breakTension, rgb(th.tension));
+  if (drawn.has('break:shear')) cross('break:shear', text.breakShear, rgb(th.compression));
+  const arrowMark = (key: string, label: string, colour: string) => entries.push({
+    key, label, mark: 2.2,
+    draw: (x, y, f) => {
+      stroke(colour, 2 * options.dpr * th.weight);
+      ctx.beginPath();
+      arrow(ctx, x + 0.1 * f, y + 0.5 * f, 1.7 * f, 0, 0.5 * f);
+      ctx.stroke();
+    },
+  });
+  if (drawn.has('load')) arrowMark('load', text.load, th.force);
+  if (drawn.has('velocity')) arrowMark('velocity', text.velocity, th.velocity);
+  if (drawn.has('force')) arrowMark('force', text.force, th.force);
+
   ctx.save();
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   ctx.font = `${font}px system-ui, sans-serif`;
   ctx.textBaseline = 'top';
-  const [br, bg, bb] = th.background;
-  ctx.fillStyle = `rgba(${br}, ${bg}, ${bb}, 0.9)`;
-  ctx.fillRect(0, 0, ctx.canvas.width, legendBand(options));
-  const row1 = pad, row2 = pad + font * 1.4;
-  let x = pad;
-  const label = (t: string, px: number, py: number) => { ctx.fillStyle = textColour; ctx.fillText(t, px, py); return ctx.measureText(t).width; };
-
-  // 1. Disc colours.
-  let width = label(text.title, x, row1);
-  const map = mapFor(options.colourBy);
-  if (map) {
-    const [lo, hi] = colourRange(options.colourBy, scales.colour);
-    const colours = table(map);
-    for (let k = 0; k < barW; k++) {
-      ctx.fillStyle = colours[Math.round((k / (barW - 1)) * (TABLE_SIZE - 1))];
-      ctx.fillRect(x + k, row2, 1.5, barH);
-    }
-    ctx.strokeStyle = textColour;
-    ctx.lineWidth = 1;
-    ctx.strokeRect(x, row2, barW, barH);
-    const marks = hi > lo ? ticks(lo, hi, 3) : [0];
-    for (const v of marks) {
-      const px = x + (hi > lo ? ((v - lo) / (hi - lo)) * barW : 0);
-      ctx.fillStyle = textColour;
-      ctx.fillRect(px, row2 + barH, 1 * s, 3 * s);
-      const t = text.number(v);
-      const lw = ctx.measureText(t).width;
-      ctx.fillText(t, Math.min(Math.max(px - lw / 2, x), x + barW - lw), row2 + barH + 4 * s);
-    }
-    width = Math.max(width, barW);
-  } else {
-    let mx = x;
-    text.materials.slice(0, 8).forEach((name, k) => {
-      ctx.fillStyle = materialColour(k);
-      ctx.fillRect(mx, row2, font, font);
-      ctx.strokeStyle = th.discOutline;
-      ctx.lineWidth = 1;
-      ctx.strokeRect(mx, row2, font, font);
-      mx += font * 1.4 + label(name, mx + font * 1.4, row2) + font;
-    });
-    width = Math.max(width, mx - x);
-  }
-  x += width + 3 * pad;
-
-  // 2. Force chains.
-  const drawn: string[] = [];
-  if (options.chains) {
-    const w = label(text.chains, x, row1);
-    let sx = x;
-    const keys: [string, string][] = [[text.compression, rgb(th.compression)]];
-    if (text.tension !== null) keys.push([text.tension, rgb(th.tension)]);
-    for (const [t, colour] of keys) {
-      drawn.push(t);
-      ctx.strokeStyle = colour;
-      ctx.lineWidth = 4 * s;
-      ctx.beginPath();
-      ctx.moveTo(sx, row2 + font / 2);
-      ctx.lineTo(sx + 2 * font, row2 + font / 2);
-      ctx.stroke();
-      sx += 2.5 * font + label(t, sx + 2.5 * font, row2) + font;
-    }
-    x += Math.max(w, sx - x) + 3 * pad;
-  }
-
-  // 3. Arrow scales: bottom left, on their own background (the band may be full).
-  if (text.arrows.length > 0) {
-    const h = ctx.canvas.height;
-    const lineH = font * 1.4;
-    const boxH = lineH * text.arrows.length + pad;
-    const boxW = Math.max(...text.arrows.map((t) => ctx.measureText(t).width)) + 2 * pad;
+  const pad = 0.5 * font, gap = 1.1 * font, rowH = 1.7 * font;
+  // lay out: entries flow in rows across the canvas
+  const width = ctx.canvas.width;
+  let x = pad, row = 0;
+  const placed = entries.map((e) => {
+    const w = (e.mark > 0 ? (e.mark + 0.4) * font : 0) + ctx.measureText(e.label).width;
+    if (x + w > width - pad && x > pad) { x = pad; row++; }
+    const at = { e, x, row };
+    x += w + gap;
+    return at;
+  });
+  const rows = entries.length === 0 ? 0 : row + 1;
+  if (rows > 0) {
+    const [br, bg, bb] = th.background;
     ctx.fillStyle = `rgba(${br}, ${bg}, ${bb}, 0.9)`;
-    ctx.fillRect(0, h - boxH, boxW, boxH);
-    text.arrows.forEach((line, k) => label(line, pad, h - boxH + pad / 2 + k * lineH));
+    ctx.fillRect(0, 0, width, legendBand(options, rows));
+  }
+  for (const { e, x: ex, row: r } of placed) {
+    const y = pad + r * rowH;
+    e.draw(ex, y + 0.1 * font, font);
+    ctx.fillStyle = textColour;
+    ctx.fillText(e.label, ex + (e.mark > 0 ? (e.mark + 0.4) * font : 0), y + 0.1 * font);
   }
   ctx.restore();
-  return drawn;
+  return { keys: entries.map((e) => e.key), rows };
 }

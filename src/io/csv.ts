@@ -38,14 +38,20 @@ export interface HistoryRow extends Pick<Sample, 'step' | 'time' | 'dt' | 'dtCri
 
 export const ENERGY_KEYS = ['kinetic', 'gravitational', 'strain', 'dashpot', 'slip', 'localDamping', 'boundaryWork', 'residual'] as const;
 
-export function historyHeader(wallCount: number): string[] {
+/** Column names; with `names` (one per wall or platen, e.g. "floor", "upper platen") the force columns carry them
+ *  ("floor_fx"), else their index ("wall0_fx"). */
+export function historyHeader(wallCount: number, names: readonly string[] = []): string[] {
   const columns = ['step', 'time', 'dt', 'dt_critical', 'contacts', 'ratio', ...ENERGY_KEYS.map((k) => `energy_${k}`)];
-  for (let k = 0; k < wallCount; k++) columns.push(`wall${k}_fx`, `wall${k}_fy`);
+  for (let k = 0; k < wallCount; k++) {
+    const stem = names[k] ? names[k].toLowerCase().replace(/[^\p{L}\p{N}]+/gu, '_').replace(/^_|_$/g, '') : '';
+    const base = stem && names.indexOf(names[k]) === k ? stem : `wall${k}`;
+    columns.push(`${base}_fx`, `${base}_fy`);
+  }
   return columns;
 }
 
-export function historyCsv(rows: HistoryRow[], wallCount: number): string {
-  const lines = [historyHeader(wallCount).join(',')];
+export function historyCsv(rows: HistoryRow[], wallCount: number, names: readonly string[] = []): string {
+  const lines = [historyHeader(wallCount, names).map(csvText).join(',')];
   for (const r of rows) {
     const cells = [String(r.step), cell(r.time), cell(r.dt), cell(r.dtCritical), String(r.contacts), cell(r.ratio)];
     for (const k of ENERGY_KEYS) cells.push(cell(r.energy ? r.energy[k] : null));

@@ -89,8 +89,19 @@ describe('the page in Chromium', () => {
     const paused = await stepOf(page);
     await page.waitForTimeout(300);
     expect(await stepOf(page)).toBe(paused);
+    // Step by one time step
+    await page.selectOption('#step-size', 'step');
     await page.click('#step');
     expect(await waitForStep(page, paused)).toBe(paused + 1);
+    // Step by 1 ms of simulated time (the pile's dt is about 70 us: more than ten steps, the time 1 ms on)
+    const t0 = Number(await page.$eval('[data-stat="statTime"]', (e) => (e as HTMLElement).dataset.value));
+    await page.selectOption('#step-size', 'ms');
+    await page.click('#step');
+    const after = await waitForStep(page, paused + 1);
+    expect(after).toBeGreaterThan(paused + 10);
+    const t1 = Number(await page.$eval('[data-stat="statTime"]', (e) => (e as HTMLElement).dataset.value));
+    expect(t1 - t0).toBeGreaterThanOrEqual(1e-3 - 1e-12);
+    expect(t1 - t0).toBeLessThan(1e-3 + 2e-4);
     await page.click('#reset');
     await page.waitForFunction(() => document.getElementById('view')!.dataset.step === '0');
     expect(await stat(page, 'statTime')).toBe('0 s');
@@ -142,8 +153,8 @@ describe('the page in Chromium', () => {
     // the pile has landed and most grains touch (about 1,090 contacts once settled), and the landing's impacts are
     // over (unbalanced force ratio below 1e-2): while grains still land, one impact sets the widest chain and the
     // weight's chains are drawn hairline-thin (the red pixels then ranged from 996 to 3,700 between runs)
-    await page.waitForFunction(() => Number(document.querySelector('[data-stat="statContacts"]')!.textContent) > 1000
-      && Number(document.querySelector('[data-stat="statRatio"]')!.textContent) < 1e-2, undefined, { timeout: 20_000 });
+    await page.waitForFunction(() => Number((document.querySelector('[data-stat="statContacts"]') as HTMLElement).dataset.value) > 1000
+      && Number((document.querySelector('[data-stat="statRatio"]') as HTMLElement).dataset.value) < 1e-2, undefined, { timeout: 20_000 });
     await page.click('#play');
     await page.waitForTimeout(200);
     const withChains = await countChainRed(page);
@@ -298,7 +309,7 @@ describe('the page in Chromium', () => {
     expect(await page.isHidden('#profiles-figure')).toBe(true);
     expect(await page.textContent('#teacher-text')).toMatch(/pile/i);
     await page.selectOption('#scene-picker', 'preset:pavement.json');
-    await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '1875');
+    await page.waitForFunction(() => (document.querySelector('[data-stat="statDiscs"]') as HTMLElement).dataset.value === '1875');
     await page.waitForFunction(() => !document.getElementById('profiles-figure')!.hidden);
     // two profiles, each with its circles and its reference: four series in the legend
     const labels = await page.$$eval('#plot-profiles .u-legend .u-series th', (ths) => ths.map((t) => t.textContent ?? ''));

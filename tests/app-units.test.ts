@@ -1,0 +1,93 @@
+// The page's numbers as a reader reads them (src/app/units.ts) and its walls named by role (src/scenes/wall-roles.ts):
+// scaled units chosen from the range, tick labels that never repeat, log axes with at most six labels, the
+// language's number format, and the floor / lid / left / right / platen names the plots and exports use.
+import { describe, expect, it } from 'vitest';
+import { decimalsFor, formatFactor, formatPlain, formatQuantity, logTickLabels, powerOfTen, scaledUnit, tickLabels } from '../src/app/units.ts';
+import { platenRole, wallLabels } from '../src/scenes/wall-roles.ts';
+
+describe('scaled units and tick labels', () => {
+  it('picks the prefix that keeps the largest value at or above 1', () => {
+    expect(scaledUnit(4e-4, 's')).toEqual({ symbol: 'µs', factor: 1e-6 });
+    expect(scaledUnit(0.12, 's')).toEqual({ symbol: 'ms', factor: 1e-3 });
+    expect(scaledUnit(12, 's')).toEqual({ symbol: 's', factor: 1 });
+    expect(scaledUnit(3600, 's').symbol).toBe('s'); // no kiloseconds
+    expect(scaledUnit(5e4, 'N')).toEqual({ symbol: 'kN', factor: 1e3 });
+    expect(scaledUnit(8e5, 'Pa').symbol).toBe('kPa');
+    expect(scaledUnit(2.2e9, 'Pa').symbol).toBe('GPa');
+    expect(scaledUnit(0, 'J')).toEqual({ symbol: 'J', factor: 1 });
+    expect(scaledUnit(0.2, 'J').symbol).toBe('mJ');
+  });
+
+  it("the Brazilian test's time axis ticks in µs with distinct labels (was '0 0 0 0.001')", () => {
+    const splits = [0, 1e-4, 2e-4, 3e-4, 4e-4];
+    const unit = scaledUnit(4.1e-4, 's');
+    const labels = tickLabels(splits, unit, 'en');
+    expect(labels).toEqual(['0', '100', '200', '300', '400']);
+    expect(new Set(labels).size).toBe(labels.length);
+  });
+
+  it('gives ticks enough decimals to tell them apart, in the language of the page', () => {
+    expect(decimalsFor(0.25)).toBe(2);
+    expect(decimalsFor(20)).toBe(0);
+    expect(decimalsFor(0.5)).toBe(1);
+    const labels = tickLabels([0, 0.25, 0.5, 0.75], { symbol: 's', factor: 1 }, 'hu');
+    expect(labels).toEqual(['0,00', '0,25', '0,50', '0,75']);
+    // thousands are grouped: 12,500 in English, 12 500 in Hungarian (a no-break space)
+    expect(tickLabels([0, 12500], { symbol: 'N', factor: 1 }, 'en')[1]).toBe('12,500');
+    expect(tickLabels([0, 12500], { symbol: 'N', factor: 1 }, 'hu')[1].replace(/\s/g, ' ')).toBe('12 500');
+  });
+
+  it('labels a log axis by decades, at most six of them, never piled on each other', () => {
+    // the sandbox's ratio once spanned 1e+7 ... 1e-17: 25 decades
+    const splits: number[] = [];
+    for (let e = -17; e <= 7; e++) for (const m of [1, 2, 5]) splits.push(m * Math.pow(10, e));
+    const labels = logTickLabels(splits);
+    const shown = labels.filter((l) => l !== '');
+    expect(shown.length).toBeLessThanOrEqual(6);
+    expect(shown.length).toBeGreaterThanOrEqual(3);
+    expect(labels[splits.indexOf(2 * 1e-3)]).toBe(''); // no label between decades
+    expect(powerOfTen(-3)).toBe('10⁻³');
+    expect(powerOfTen(0)).toBe('1');
+    // a short range keeps every decade
+    expect(logTickLabels([1e-3, 1e-2, 1e-1, 1])).toEqual(['10⁻³', '10⁻²', '10⁻¹', '1']);
+  });
+
+  it('formats quantities, plain numbers and speed factors for the reader', () => {
+    expect(formatQuantity(7.704e-5, 's', 'en', 3)).toBe('77 µs');
+    expect(formatQuantity(1.541e-4, 's', 'hu', 3)).toBe('154 µs');
+    expect(formatQuantity(0.38801, 's', 'hu', 4)).toBe('388 ms');
+    expect(formatQuantity(52340, 'N', 'en', 3)).toBe('52.3 kN');
+    expect(formatQuantity(Number.NaN, 'N', 'en')).toBe('–');
+    expect(formatPlain(0.0556, 'hu', 3)).toBe('0,0556');
+    expect(formatPlain(1.44e-5, 'en', 3)).toBe('1.44·10⁻⁵');
+    expect(formatFactor(1 / 2000, 'en')).toBe('1/2,000');
+    expect(formatFactor(0.79, 'en')).toBe('1/1.3');
+    expect(formatFactor(1, 'en')).toBe('1×');
+  });
+});
+
+describe('walls and platens named by role', () => {
+  // the pile's box: floor, left and right walls around discs centred at (0.5, 0.3)
+  const box = [
+    { from: [0, 0], to: [1, 0] }, { from: [0, 1], to: [0, 0] }, { from: [1, 0], to: [1, 1] },
+  ];
+  it('names a box floor, left and right; a lid above the discs', () => {
+    expect(wallLabels(box, 0.5, 0.3).map((l) => l.role)).toEqual(['floor', 'left', 'right']);
+    const withLid = [...box, { from: [1, 0.8], to: [0, 0.8] }];
+    expect(wallLabels(withLid, 0.5, 0.3).map((l) => l.role)).toEqual(['floor', 'left', 'right', 'lid']);
+  });
+
+  it("numbers walls of one role left to right (a silo floor's two halves) and keeps a scene's own name", () => {
+    const silo = [{ from: [0.6, 0], to: [1, 0] }, { from: [0, 0], to: [0.4, 0] }, { from: [0, 0], to: [0.5, -0.4], name: 'hopper' }];
+    const labels = wallLabels(silo, 0.5, 0.5);
+    expect(labels.map((l) => [l.role, l.ordinal])).toEqual([['floor', 2], ['floor', 1], ['wall', 1]]);
+    expect(labels[2].name).toBe('hopper');
+    expect(labels[0].name).toBeNull();
+  });
+
+  it('names a platen by the side it presses on', () => {
+    expect(platenRole(0.05, 0.1, 0.05, 0.05)).toBe('top');
+    expect(platenRole(0.05, 0, 0.05, 0.05)).toBe('bottom');
+    expect(platenRole(0.2, 0.05, 0.05, 0.05)).toBe('right');
+  });
+});

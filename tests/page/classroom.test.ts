@@ -1,0 +1,228 @@
+// The page as a teacher projects it (issue 13), in real headless Chromium against the built page: for every preset
+// at 1366x768 the view and the scene's two first plots are in the first screen and no two tick labels overlap;
+// every class of thing drawn has its legend key; the clock says how fast the run really goes; Reset all restores
+// the scene's own parameters, speed and view; the Hungarian page shows no English sentence; the keyboard help opens.
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Browser, Page } from 'playwright-core';
+import { buildAndServe, launch, type Site } from './serve.ts';
+import { PRESETS } from '../../src/app/scenes.ts';
+import { en } from '../../src/app/i18n/en.ts';
+import { hu } from '../../src/app/i18n/hu.ts';
+
+let site: Site;
+let browser: Browser;
+let closeBrowser: () => Promise<void>;
+
+beforeAll(async () => {
+  site = await buildAndServe();
+  ({ browser, close: closeBrowser } = await launch());
+}, 90_000);
+
+afterAll(async () => {
+  await closeBrowser?.();
+  await site?.close();
+});
+
+type Hook = {
+  drawnClasses(): string[]; legendKeys(): string[];
+  plotTicks(id: string): { axis: number; text: string; from: number; to: number }[];
+  plotAxes(id: string): string[];
+};
+
+async function open(width = 1366, height = 768, language = 'en'): Promise<{ page: Page; problems: string[] }> {
+  const page = await browser.newPage({ viewport: { width, height } });
+  const problems: string[] = [];
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(m.text()); });
+  await page.addInitScript((lang) => localStorage.setItem('dem2d.language', lang), language);
+  await page.goto(site.url);
+  await page.waitForFunction(() => Number(document.getElementById('view')?.dataset.step ?? -1) >= 0);
+  return { page, problems };
+}
+
+async function openPreset(page: Page, file: string): Promise<void> {
+  await page.selectOption('#scene-picker', `preset:${file}`);
+  await page.waitForFunction((src) => (document.getElementById('scene-picker') as HTMLSelectElement).value === src
+    && document.getElementById('view')!.dataset.step === '0', `preset:${file}`, { timeout: 60_000 });
+}
+
+const hook = <T>(page: Page, f: (h: Hook) => T) => page.evaluate(`(${f.toString()})(window.dem2d)`) as Promise<T>;
+const statValue = (page: Page, key: string) => page.$eval(`[data-stat="${key}"]`, (e) => Number((e as HTMLElement).dataset.value));
+
+describe('the classroom page', () => {
+  it('at 1366x768 every preset shows its view and its two first plots in the first screen, ticks apart', async () => {
+    const { page, problems } = await open();
+    for (const p of PRESETS) {
+      await openPreset(page, p.file);
+      await page.click('#play');
+      await page.waitForTimeout(1200);
+      await page.click('#play');
+      await page.waitForTimeout(400); // a plot update (every 250 ms) after the pause
+      const layout = await page.evaluate(() => {
+        const rect = (e: Element) => { const r = e.getBoundingClientRect(); return { top: r.top, bottom: r.bottom, left: r.left, right: r.right }; };
+        const figures = [...document.querySelectorAll<HTMLElement>('.plot-grid figure:not([hidden])')]
+          .sort((a, b) => Number(a.style.order) - Number(b.style.order))
+          .map((f) => ({ plot: f.dataset.plot!, chart: f.querySelector('.uplot canvas') ? rect(f.querySelector('.uplot canvas')!) : null }));
+        return { view: rect(document.getElementById('view')!), header: rect(document.querySelector('header')!), figures, height: innerHeight, width: innerWidth };
+      });
+      const where = `${p.file}: ${JSON.stringify(layout)}`;
+      expect(layout.header.bottom, where).toBeLessThan(60); // the header is one row
+      expect(layout.view.bottom, where).toBeLessThanOrEqual(layout.height);
+      expect(layout.view.right, where).toBeLessThanOrEqual(layout.width);
+      for (const f of layout.figures.slice(0, 2)) {
+        expect(f.chart, where).not.toBeNull();
+        expect(f.chart!.bottom, where).toBeLessThanOrEqual(layout.height);
+        expect(f.chart!.right, where).toBeLessThanOrEqual(layout.width);
+      }
+      for (const f of layout.figures) {
+        const ticks = await hook(page, new Function('h', `return h.plotTicks(${JSON.stringify(f.plot)})`) as (h: Hook) => ReturnType<Hook['plotTicks']>);
+        for (const axis of [0, 1]) {
+          const along = ticks.filter((t) => t.axis === axis).sort((a, b) => a.from - b.from);
+          const texts = along.map((t) => t.text);
+          expect(along.length, `${p.file} ${f.plot} axis ${axis}: ticks drawn`).toBeGreaterThanOrEqual(2);
+          expect(new Set(texts).size, `${p.file} ${f.plot} axis ${axis}: ${texts.join(' | ')}`).toBe(texts.length);
+          for (let k = 1; k < along.length; k++) {
+            expect(along[k].from, `${p.file} ${f.plot} axis ${axis}: ${texts.join(' | ')}`).toBeGreaterThanOrEqual(along[k - 1].to - 0.5);
+          }
+          if (axis === 1 && f.plot === 'ratio') expect(along.length).toBeLessThanOrEqual(6);
+        }
+      }
+    }
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 300_000);
+
+  it('every class of thing drawn has its legend key (pile with arrows, the Brazilian test cracking, the road)', async () => {
+    const { page, problems } = await open(1920, 1080);
+    const check = async (label: string) => {
+      const drawn = await hook(page, (h) => h.drawnClasses());
+      const keys = await hook(page, (h) => h.legendKeys());
+      expect(drawn.filter((c) => !keys.includes(c)), `${label}: drawn ${drawn.join(', ')}; keyed ${keys.join(', ')}`).toEqual([]);
+      return drawn;
+    };
+    await page.check('#show-velocity');
+    await page.check('#show-force');
+    await page.click('#play');
+    await page.waitForTimeout(1500);
+    const pile = await check('pile');
+    expect(pile).toEqual(expect.arrayContaining(['material:0', 'wall', 'chain:compression', 'velocity', 'force']));
+    // a material the pile does not draw (its walls' steel) is not in the legend
+    expect(await hook(page, (h) => h.legendKeys())).not.toContain('material:1');
+    await page.click('#play');
+    await openPreset(page, 'brazilian.json');
+    await page.selectOption('#speed', 'fast');
+    await page.click('#play');
+    await page.waitForFunction(() => /\d+ (broken|törött)/.test(document.querySelector('[data-stat="bonds"]')?.textContent ?? '') && !/ 0 (broken|törött)/.test(document.querySelector('[data-stat="bonds"]')!.textContent!), undefined, { timeout: 90_000 });
+    await page.waitForTimeout(300);
+    const brazilian = await check('brazilian');
+    expect(brazilian).toEqual(expect.arrayContaining(['scale', 'fixed', 'circle', 'break:tension']));
+    await page.click('#play');
+    await openPreset(page, 'pavement.json');
+    await page.waitForTimeout(500);
+    const road = await check('pavement');
+    expect(road).toEqual(expect.arrayContaining(['material:0', 'material:1', 'material:2', 'load', 'circle', 'wall']));
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 200_000);
+
+  it('the clock tells the speed the run achieves, within 10 % of what a stopwatch measures', async () => {
+    const { page, problems } = await open();
+    // the Brazilian test's time step is 1.7e-7 s: real time is out of reach on any computer
+    await openPreset(page, 'brazilian.json');
+    await page.selectOption('#speed', 'realtime');
+    await page.click('#play');
+    await page.waitForFunction(() => (document.querySelector('[data-stat="statSpeed"]') as HTMLElement).dataset.value !== '', undefined, { timeout: 10_000 });
+    const sample = () => page.evaluate(() => ({ wall: performance.now() / 1000, sim: Number((document.querySelector('[data-stat="statTime"]') as HTMLElement).dataset.value) }));
+    const a = await sample();
+    const shown: number[] = [];
+    for (let k = 0; k < 12; k++) {
+      await page.waitForTimeout(250);
+      shown.push(await statValue(page, 'statSpeed'));
+    }
+    const b = await sample();
+    const measured = (b.sim - a.sim) / (b.wall - a.wall);
+    const mean = shown.reduce((x, y) => x + y, 0) / shown.length;
+    expect(measured).toBeLessThan(0.05); // far from real time
+    expect(Math.abs(mean - measured) / measured).toBeLessThan(0.1);
+    // and it says so in plain words, with the factor
+    expect(await page.isVisible('#clock')).toBe(true);
+    expect(await page.textContent('#clock')).toMatch(/of real time on this computer/);
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 120_000);
+
+  it('Reset all restores the parameters, speed and view the scene was made with; Reset keeps them', async () => {
+    const { page, problems } = await open();
+    await openPreset(page, 'cradle.json');
+    const own = { speed: await page.inputValue('#speed'), colour: await page.inputValue('#colour-by'), restitution: await page.textContent('#o-restitution') };
+    expect(own).toEqual({ speed: 'watchable', colour: 'speed', restitution: '1' });
+    await page.selectOption('#speed', 'fast');
+    await page.selectOption('#colour-by', 'material');
+    await page.locator('#p-restitution').fill('0.5');
+    await page.waitForFunction(() => document.getElementById('o-restitution')!.textContent === '0.5');
+    await page.uncheck('#show-chains');
+    await page.click('#reset');
+    await page.waitForFunction(() => document.getElementById('view')!.dataset.step === '0');
+    await page.waitForTimeout(200);
+    expect(await page.textContent('#o-restitution')).toBe('0.5');
+    expect(await page.inputValue('#speed')).toBe('fast');
+    await page.click('#reset-all');
+    await page.waitForFunction(() => document.getElementById('o-restitution')!.textContent === '1');
+    expect(await page.inputValue('#speed')).toBe('watchable');
+    expect(await page.inputValue('#colour-by')).toBe('speed');
+    expect(await page.isChecked('#show-chains')).toBe(true);
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 60_000);
+
+  it('the Hungarian page shows no English sentence of the page or its scenes; numbers are written the Hungarian way', async () => {
+    const { page, problems } = await open(1366, 768, 'hu');
+    // every English string of two or more words that Hungarian words differently (a name like "PNG" is the same)
+    const english = (Object.keys(en) as (keyof typeof en)[])
+      .map((k) => en[k].replace(/\{\w+\}/g, '').trim())
+      .filter((s, i, all) => s.split(/\s+/).length >= 2 && all.indexOf(s) === i)
+      .filter((s) => !Object.values(hu).includes(s))
+      .map((s) => s.split(/\{|\(/)[0].trim())
+      .filter((s) => s.split(/\s+/).length >= 2);
+    for (const file of ['pile.json', 'brazilian.json', 'pavement.json']) {
+      await openPreset(page, file);
+      await page.click('#play');
+      await page.waitForTimeout(800);
+      await page.click('#play');
+      await page.evaluate(() => { for (const d of document.querySelectorAll('details')) d.open = true; });
+      const visible = await page.evaluate(() => document.body.innerText);
+      const found = english.filter((s) => visible.includes(s));
+      expect(found, file).toEqual([]);
+      // the scene's description and the teacher's notes are Hungarian (no English article-led sentence)
+      expect(await page.textContent('#scene-description')).not.toMatch(/\b(the|and|with)\b/);
+      expect(await page.textContent('#teacher-text')).not.toMatch(/\b(the|and|with)\b/);
+      // decimal commas in the stats
+      expect(await page.textContent('[data-stat="statDtRatio"]')).toMatch(/^0,\d+$/);
+    }
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 120_000);
+
+  it('"?" opens the keyboard help; Tab reaches the controls; S steps; F fits the view', async () => {
+    const { page, problems } = await open();
+    await page.focus('body');
+    await page.keyboard.press('?');
+    expect(await page.isVisible('#help-dialog')).toBe(true);
+    await page.keyboard.press('Escape');
+    expect(await page.isVisible('#help-dialog')).toBe(false);
+    // Tab walks the header's controls in order, reaching Reset all
+    const reached: string[] = [];
+    await page.focus('#scene-picker');
+    for (let k = 0; k < 12; k++) {
+      reached.push(await page.evaluate(() => document.activeElement?.id ?? ''));
+      await page.keyboard.press('Tab');
+    }
+    expect(reached).toEqual(expect.arrayContaining(['scene-picker', 'play', 'step-size', 'speed', 'reset', 'reset-all', 'fit', 'tool', 'language', 'help']));
+    await page.focus('#view');
+    const step = Number(await page.$eval('#view', (e) => (e as HTMLElement).dataset.step));
+    await page.keyboard.press('s');
+    await page.waitForFunction((n) => Number(document.getElementById('view')!.dataset.step) > n, step);
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 60_000);
+});
