@@ -91,3 +91,61 @@ describe('walls and platens named by role', () => {
     expect(platenRole(0.2, 0.05, 0.05, 0.05)).toBe('right');
   });
 });
+
+describe('colour-blind-safe force chains', () => {
+  // Deuteranopia (the commonest colour blindness) simulated with Machado, Oliveira & Fernandes (2009), severity 1,
+  // in linear sRGB; the difference judged as CIE76 Delta E in L*a*b* (D65). Delta E above about 20 reads as
+  // "different colours" at a glance; compression and tension must stay that far apart in both themes.
+  const MACHADO = [[0.367322, 0.860646, -0.227968], [0.280085, 0.672501, 0.047413], [-0.01182, 0.04294, 0.968881]];
+  const lin = (v: number) => { const s = v / 255; return s <= 0.04045 ? s / 12.92 : Math.pow((s + 0.055) / 1.055, 2.4); };
+  function lab(rgb: readonly number[]): number[] {
+    const l = rgb.map(lin);
+    const d = MACHADO.map((row) => Math.min(1, Math.max(0, row[0] * l[0] + row[1] * l[1] + row[2] * l[2])));
+    const x = (0.4124 * d[0] + 0.3576 * d[1] + 0.1805 * d[2]) / 0.95047;
+    const y = 0.2126 * d[0] + 0.7152 * d[1] + 0.0722 * d[2];
+    const z = (0.0193 * d[0] + 0.1192 * d[1] + 0.9505 * d[2]) / 1.08883;
+    const f = (t: number) => (t > 216 / 24389 ? Math.cbrt(t) : (24389 / 27 * t + 16) / 116);
+    return [116 * f(y) - 16, 500 * (f(x) - f(y)), 200 * (f(y) - f(z))];
+  }
+  const deltaE = (a: readonly number[], b: readonly number[]) => Math.hypot(...lab(a).map((v, k) => v - lab(b)[k]));
+  it('compression and tension stay apart for a deuteranope, on screen and on the projector', async () => {
+    const { SCREEN, PROJECTOR } = await import('../src/app/colors.ts');
+    for (const theme of [SCREEN, PROJECTOR]) {
+      expect(deltaE(theme.compression, theme.tension)).toBeGreaterThan(20);
+      // and each stays visible against the field
+      expect(deltaE(theme.compression, theme.background)).toBeGreaterThan(20);
+      expect(deltaE(theme.tension, theme.background)).toBeGreaterThan(20);
+    }
+    // the check can fail: red against green, the classic confusion, does
+    expect(deltaE([200, 40, 40], [60, 160, 40])).toBeLessThan(20);
+  });
+});
+
+describe('JSON merge patch (RFC 7386), the share links\' changes', () => {
+  it('applying the patch from a to b gives b, for any JSON objects without nulls (fast-check)', async () => {
+    const fc = (await import('fast-check')).default;
+    const { applyMergePatch, mergePatch } = await import('../src/io/merge-patch.ts');
+    const value = fc.letrec((tie) => ({
+      leaf: fc.oneof(fc.integer(), fc.double({ noNaN: true, noDefaultInfinity: true }), fc.string(), fc.boolean()),
+      node: fc.oneof({ depthSize: 'small' }, tie('leaf'), fc.array(tie('node'), { maxLength: 3 }), fc.dictionary(fc.string({ maxLength: 3 }), tie('node'), { maxKeys: 4 })),
+    })).node;
+    const object = fc.dictionary(fc.string({ maxLength: 3 }), value, { maxKeys: 5 });
+    fc.assert(fc.property(object, object, (a, b) => {
+      const patch = mergePatch(a, b);
+      const out = patch === undefined ? a : applyMergePatch(a, patch);
+      expect(JSON.stringify(out, Object.keys(out as object).sort())).toBe(JSON.stringify(b, Object.keys(b).sort()));
+      expect(out).toEqual(b);
+    }), { numRuns: 500 });
+  });
+
+  it('carries only what changed, and never writes a prototype', async () => {
+    const { applyMergePatch, mergePatch } = await import('../src/io/merge-patch.ts');
+    const a = { materials: { sand: { friction: 0.5, density: 2650 } }, particles: [{ x: 1 }, { x: 2 }], gravity: [0, -9.81] };
+    const b = { materials: { sand: { friction: 0.37, density: 2650 } }, particles: [{ x: 1 }, { x: 2 }], gravity: [0, -9.81] };
+    expect(mergePatch(a, b)).toEqual({ materials: { sand: { friction: 0.37 } } });
+    expect(mergePatch(a, a)).toBeUndefined();
+    const polluted = applyMergePatch({}, JSON.parse('{"__proto__": {"polluted": true}}')) as Record<string, unknown>;
+    expect(({} as Record<string, unknown>).polluted).toBeUndefined();
+    expect(Object.getPrototypeOf(polluted)).toBe(Object.prototype);
+  });
+});

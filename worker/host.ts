@@ -19,6 +19,7 @@ import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
 import { measureCircles } from '../src/engine/measure.ts';
 import { sceneOfState } from '../src/scenes/save.ts';
 import { platenRole, wallLabels, type PlatenRole } from '../src/scenes/wall-roles.ts';
+import { applyMergePatch, mergePatch, type Json } from '../src/io/merge-patch.ts';
 import type { FrameBuffers, FromWorker, LiveParameters, ParameterChange, RunEvent, Speed, ToWorker } from './protocol.ts';
 
 export const SLICE_MS = 10;
@@ -45,6 +46,8 @@ export type Clock = () => number;
 export class EngineHost {
   private simulation: Simulation | null = null;
   private sceneText = '';
+  /** The file a share's patch is counted from: the scene as opened (a link's preset before its changes). */
+  private baseText = '';
   private source = '';
   private playing = false;
   private speed: Speed = 'realtime';
@@ -138,7 +141,13 @@ export class EngineHost {
 
   handle(message: ToWorker): void {
     switch (message.type) {
-      case 'init': this.load(message.sceneText, message.source, null); break;
+      case 'init': {
+        // a share link of a preset: the preset's file and its changes; the changes a later share carries are
+        // counted from the preset's file again
+        const text = message.patch === undefined ? message.sceneText : patched(message.sceneText, message.patch);
+        if (this.load(text, message.source, null)) this.baseText = message.sceneText;
+        break;
+      }
       case 'reset':
         // Back to the start of the scene, keeping the parameters set on the page.
         if (this.simulation) this.load(this.sceneText, this.source, this.simulation.parameters());
@@ -224,7 +233,8 @@ export class EngineHost {
   private timeOffset = 0;
   private stepOffset = 0;
 
-  private load(text: string, source: string, keep: LiveParameters | null, fresh = true): void {
+  /** Loads a scene in place of the running one; false (and the running one kept) when it does not load. */
+  private load(text: string, source: string, keep: LiveParameters | null, fresh = true): boolean {
     let next: Simulation;
     try {
       next = new Simulation(parseSceneText(text));
@@ -232,7 +242,7 @@ export class EngineHost {
     } catch (error) {
       // The running simulation (if any) is kept: a bad file never costs the state.
       this.post({ type: 'error', kind: 'scene', message: error instanceof Error ? error.message : String(error), issues: error instanceof SceneError ? error.issues : [] });
-      return;
+      return false;
     }
     this.simulation = next;
     if (fresh) { this.sceneText = text; this.timeOffset = 0; this.stepOffset = 0; }
@@ -299,6 +309,7 @@ export class EngineHost {
     this.dirty = true;
     this.maybeSendFrame();
     this.kick();
+    return true;
   }
 
   private stepCount(count: number): void {
@@ -502,7 +513,27 @@ export class EngineHost {
   private sendSceneText(purpose: 'save' | 'share'): void {
     const sim = this.simulation;
     if (!sim) return;
-    this.post({ type: 'sceneText', purpose, name: sim.scene.name, text: sceneWithParameters(sim) });
+    const text = sceneWithParameters(sim);
+    let patch: Json | undefined;
+    try {
+      patch = mergePatch(JSON.parse(JSON.stringify(parseSceneText(this.baseText || this.sceneText))) as Json, JSON.parse(text) as Json);
+    } catch {
+      patch = undefined; // the scene as loaded no longer parses (cannot happen: it loaded); share it whole
+    }
+    this.post({ type: 'sceneText', purpose, name: sim.scene.name, text, ...(patch !== undefined ? { patch } : {}) });
+  }
+}
+
+/**
+ * A scene file with a merge patch applied (a share link of a preset: the preset's file and the link's changes),
+ * both as the loader reads them (defaults filled in), so the patch is small and means what it meant when made.
+ * A text that does not parse is passed on unchanged: the loader then reports it.
+ */
+export function patched(text: string, patch: Json): string {
+  try {
+    return JSON.stringify(applyMergePatch(JSON.parse(JSON.stringify(parseSceneText(text))) as Json, patch));
+  } catch {
+    return text;
   }
 }
 

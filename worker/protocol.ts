@@ -56,7 +56,7 @@ export interface RunEvent { kind: 'firstBreak' | 'peak' | 'equilibrium' | 'remov
 /** Page -> worker. */
 export type ToWorker =
   /** Load a scene (a file's text, a preset, a shared link's payload). On failure the running scene is kept. */
-  | { type: 'init'; sceneText: string; source: string }
+  | { type: 'init'; sceneText: string; source: string; patch?: Json }
   | { type: 'play' }
   | { type: 'pause' }
   /** Advance `count` steps (1 to 100,000) while paused, then send a frame. */
@@ -84,6 +84,7 @@ export type ToWorker =
   | { type: 'hash' };
 
 import type { Measurement } from '../src/engine/measure.ts';
+import type { Json } from '../src/io/merge-patch.ts';
 import type { PlatenRole, WallLabel } from '../src/scenes/wall-roles.ts';
 
 export interface FrameStats {
@@ -160,7 +161,9 @@ export type FromWorker =
   }
   | { type: 'frame'; buffers: FrameBuffers; discCount: number; contactCount: number; wallCount: number; stats: FrameStats }
   | { type: 'params'; parameters: LiveParameters; dt: number; dtCritical: number }
-  | { type: 'sceneText'; purpose: 'save' | 'share'; name: string; text: string }
+  /** `patch`: the JSON merge patch from the scene as loaded to the scene with the page's changes (a share link of
+   *  a preset carries only it); absent when nothing changed. */
+  | { type: 'sceneText'; purpose: 'save' | 'share'; name: string; text: string; patch?: Json }
   /** The answer to `hash`: FNV-1a (32 bits, hex) over the bytes of the Float64Arrays posX, posY, velX, velY,
    *  angle and angVel, in that order, after `step` steps; equal hashes mean bit-identical states. */
   | { type: 'hash'; step: number; hash: string }

@@ -82,5 +82,5 @@ export const SCREEN: Theme = {
  *  at a contrast of at least 4.5 (WCAG AA; tests/app-view.test.ts). */
 export const PROJECTOR: Theme = {
   background: [255, 255, 255], text: [0, 0, 0], discOutline: '#000000', wall: '#000000',
-  compression: [180, 0, 0], tension: [0, 60, 200], velocity: '#006400', force: '#6a0dad', weight: 1.6, discAlphaUnderChains: 0.35,
+  compression: [180, 0, 0], tension: [0, 60, 200], velocity: '#006400', force: '#6a0dad', weight: 1.6, discAlphaUnderChains: 0.6,
 };

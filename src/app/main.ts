@@ -17,6 +17,7 @@ import { applyStrings, format, formatNumber, isLanguage, LANGUAGES, type Languag
 import { plotPicture, Plots, type PlotId, type PlotSettings } from './plots.ts';
 import { formatFactor, formatPlain, formatQuantity } from './units.ts';
 import type { RunEvent } from '../../worker/protocol.ts';
+import type { Json } from '../io/merge-patch.ts';
 import type { PlatenRole, WallRole } from '../scenes/wall-roles.ts';
 import { nextScaleMax } from './scale.ts';
 import { PRESETS } from './scenes.ts';
@@ -412,9 +413,27 @@ function materialName(key: string): string {
   return language === 'hu' ? MATERIALS_HU[key] ?? key : key;
 }
 
+/**
+ * A scene opened from a link says so: where it came from (its preset) and that it starts at the beginning (a link
+ * holds a scene and settings, not a run); the teacher's notes of its preset are opened beside it.
+ */
+function renderLinkNotice(source: string): void {
+  const notice = $('notice');
+  const fromLink = source.startsWith('link');
+  notice.hidden = !fromLink;
+  if (!fromLink) return;
+  const file = presetFile();
+  const label = file !== null ? (language === 'hu' ? SCENES_HU[file]?.name : undefined) ?? strings[PRESETS.find((p) => p.file === file)?.label ?? 'scene'] : null;
+  notice.textContent = label !== null ? format(strings.linkOpenedPreset, { name: label }) : strings.linkOpened;
+  if (file !== null && teacherNotes(file, TEACHER_SOURCES[language]) !== null) $<HTMLDetailsElement>('about').open = true;
+}
+
 /** The preset file on screen, or null for a scene from a file or a link. */
 function presetFile(): string | null {
-  return scene && scene.source.startsWith('preset:') ? scene.source.slice(7) : null;
+  if (!scene) return null;
+  if (scene.source.startsWith('preset:')) return scene.source.slice('preset:'.length);
+  if (scene.source.startsWith('link:')) return scene.source.slice('link:'.length);
+  return null;
 }
 
 /** The scene's description in the page's language (a preset's translation; a file's own text otherwise). */
@@ -449,6 +468,7 @@ function onAnimationFrame(now: number): void {
     lastPlotUpdate = now;
     plots.update(history.rows);
     if (held) plots.updateProfiles(held.stats.measurements);
+    summarisePlots();
   }
 }
 
@@ -462,13 +482,18 @@ worker.onmessage = (event: MessageEvent<FromWorker>) => {
       parameters = m.parameters;
       renderParameters();
       break;
-    case 'sceneText': void onSceneText(m.purpose, m.name, m.text); break;
+    case 'sceneText': void onSceneText(m.purpose, m.name, m.text, m.patch); break;
     case 'warning':
       warnings.push(m.message);
       renderWarnings();
       break;
     case 'error':
-      if (m.kind === 'scene') showError(strings.errorScene, m.message, m.issues);
+      if (m.kind === 'scene' && scene === null) {
+        // nothing runs yet (a bad link on a fresh page): open the default scene and say why
+        errorAfterReady = `${strings.errorSceneDefault} ${m.message}`;
+        showError(errorAfterReady, '', m.issues);
+        void loadPreset(PRESETS[0].file);
+      } else if (m.kind === 'scene') showError(strings.errorScene, m.message, m.issues);
       else if (m.kind === 'params') showError(strings.errorParams, m.message, m.issues);
       else {
         showError(strings.errorStep, m.message);
@@ -479,7 +504,11 @@ worker.onmessage = (event: MessageEvent<FromWorker>) => {
 };
 worker.onerror = (event) => showError(strings.errorStep, event.message || 'the worker failed');
 
+/** Scenes made ready so far (the inspection hook's `readyCount`: a test waits for a new one). */
+let readyCount = 0;
+
 function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
+  readyCount++;
   const edited = m.edited && scene !== null;
   scene = m;
   if (edited) {
@@ -504,6 +533,8 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
     resetZoom();
   }
   orderPlots(m.view.plots);
+  if (m.speed !== null && pendingView !== null) { applySharedView(pendingView); pendingView = null; }
+  renderLinkNotice(m.source);
   $<HTMLFieldSetElement>('pause-at').hidden = false;
   for (const label of document.querySelectorAll<HTMLElement>('#pause-at [data-event]')) {
     const kind = label.dataset.event;
@@ -556,6 +587,20 @@ function renderTeacherNotes(file: string | null): void {
     ul.append(...b.items.map((item) => { const li = document.createElement('li'); li.append(...inline(item)); return li; }));
     return ul;
   }));
+}
+
+/**
+ * A text for each plot, for screen readers (a figure's hidden summary): its title and every series' latest value,
+ * read from the legend uPlot keeps; refreshed with the plots, a few times a second, without being announced.
+ */
+function summarisePlots(): void {
+  for (const figure of document.querySelectorAll<HTMLElement>('.plot-grid figure:not([hidden])')) {
+    const values = [...figure.querySelectorAll<HTMLElement>('.u-legend .u-series')].slice(1)
+      .map((row) => `${row.querySelector('.u-label')?.textContent ?? ''} ${row.querySelector('.u-value')?.textContent ?? ''}`.trim());
+    const text = `${figure.querySelector('figcaption span')?.textContent ?? ''}: ${values.join('; ')}`;
+    const summary = figure.querySelector<HTMLElement>('.summary');
+    if (summary && summary.textContent !== text) summary.textContent = text;
+  }
 }
 
 /** The scene's plots in its order of importance (scene view.plots): the first two share the first screen. */
@@ -633,7 +678,9 @@ function renderPicker(): void {
   if (scene && !scene.source.startsWith('preset:')) {
     const o = document.createElement('option');
     o.value = scene.source;
-    o.textContent = format(scene.source === 'link' ? strings.sceneFromLink : strings.sceneFromFile, { name: scene.name });
+    const file = presetFile();
+    const name = file !== null ? (language === 'hu' ? SCENES_HU[file]?.name : undefined) ?? strings[PRESETS.find((p) => p.file === file)?.label ?? 'scene'] : scene.name;
+    o.textContent = format(scene.source.startsWith('link') ? strings.sceneFromLink : strings.sceneFromFile, { name });
     options.push(o);
   }
   picker.replaceChildren(...options);
@@ -650,11 +697,58 @@ async function loadPreset(file: string): Promise<void> {
   }
 }
 
+/**
+ * What a share link carries (docs/scene-format.md "Share links"): a preset's file name and the merge patch of the
+ * teacher's changes (so every preset fits a link), or a whole scene; and what the teacher sees: speed, colouring,
+ * chains and arrows, projector mode, the panels open. A link of the first format (a bare scene) still opens.
+ */
+interface SharedView { speed: string; colourBy: string; chains: boolean; velocity: boolean; force: boolean; projector: boolean; open: string[] }
+interface ShareDocument { v: 2; preset?: string; patch?: Json; scene?: Json; view?: SharedView }
+
+/** The view settings a share link carries, and applies when it is opened. */
+function sharedView(): SharedView {
+  return {
+    speed: speedSelect.value, colourBy: colourBy.value, chains: showChains.checked, velocity: showVelocity.checked, force: showForce.checked,
+    projector: projector.checked, open: [...document.querySelectorAll<HTMLDetailsElement>('aside details[id]')].filter((d) => d.open).map((d) => d.id),
+  };
+}
+
+/** A link's view, applied when its scene is ready. */
+let pendingView: SharedView | null = null;
+
+function applySharedView(v: SharedView): void {
+  const known = (select: HTMLSelectElement, value: string) => [...select.options].some((o) => o.value === value);
+  if (known(speedSelect, v.speed)) { speedSelect.value = v.speed; sendSpeed(); }
+  if (known(colourBy, v.colourBy)) colourBy.value = v.colourBy;
+  showChains.checked = v.chains === true;
+  showVelocity.checked = v.velocity === true;
+  showForce.checked = v.force === true;
+  if (projector.checked !== (v.projector === true)) { projector.checked = v.projector === true; projector.dispatchEvent(new Event('change')); }
+  for (const d of document.querySelectorAll<HTMLDetailsElement>('aside details[id]')) if (Array.isArray(v.open)) d.open = v.open.includes(d.id);
+  scales.colour = 0;
+  draw();
+}
+
 async function loadFromHash(): Promise<boolean> {
   try {
     const text = await decodeFragment(location.hash);
     if (text === null) return false;
-    send({ type: 'init', sceneText: text, source: 'link' });
+    let doc: ShareDocument | null = null;
+    try {
+      const parsed: unknown = JSON.parse(text);
+      if (typeof parsed === 'object' && parsed !== null && (parsed as { v?: unknown }).v === 2) doc = parsed as ShareDocument;
+    } catch { /* not JSON: the loader will say so */ }
+    if (doc === null) { send({ type: 'init', sceneText: text, source: 'link' }); return true; }
+    pendingView = doc.view ?? null;
+    if (typeof doc.preset === 'string') {
+      const preset = PRESETS.find((p) => p.file === doc.preset);
+      if (!preset) throw new ShareError('bad', `no preset named ${doc.preset}`);
+      const response = await fetch(`./scenes/${preset.file}`);
+      if (!response.ok) throw new ShareError('bad', `the preset ${preset.file} could not be read (HTTP ${response.status})`);
+      send({ type: 'init', sceneText: await response.text(), source: `link:${preset.file}`, ...(doc.patch !== undefined ? { patch: doc.patch } : {}) });
+    } else {
+      send({ type: 'init', sceneText: JSON.stringify(doc.scene ?? null), source: 'link' });
+    }
     return true;
   } catch (error) {
     const reason = error instanceof ShareError && error.code === 'tooLong'
@@ -666,13 +760,17 @@ async function loadFromHash(): Promise<boolean> {
   }
 }
 
-async function onSceneText(purpose: 'save' | 'share', name: string, text: string): Promise<void> {
+async function onSceneText(purpose: 'save' | 'share', name: string, text: string, patch: Json | undefined): Promise<void> {
   if (purpose === 'save') {
     download(`${fileStem(name)}.json`, text, 'application/json');
     return;
   }
   try {
-    const fragment = await encodeFragment(text);
+    const file = presetFile();
+    const doc: ShareDocument = file !== null
+      ? { v: 2, preset: file, ...(patch !== undefined ? { patch } : {}), view: sharedView() }
+      : { v: 2, scene: JSON.parse(text) as Json, view: sharedView() };
+    const fragment = await encodeFragment(JSON.stringify(doc));
     const link = `${location.origin}${location.pathname}${location.search}${fragment}`;
     history_replace(fragment);
     const input = $<HTMLInputElement>('share-link');
@@ -1084,6 +1182,9 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
     return chainKeys.slice();
   },
   /** The classes of things the last frame drew, and the legend's keys (every drawn class must have its key). */
+  readyCount(): number {
+    return readyCount;
+  },
   drawnClasses(): string[] {
     return [...drawn];
   },

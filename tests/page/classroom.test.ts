@@ -40,10 +40,13 @@ async function open(width = 1366, height = 768, language = 'en'): Promise<{ page
   return { page, problems };
 }
 
+/** Opens a preset from the picker and waits for its own `ready` (not an earlier scene's state that looks alike). */
 async function openPreset(page: Page, file: string): Promise<void> {
+  const before = await page.evaluate(() => (window as unknown as { dem2d: { readyCount(): number } }).dem2d.readyCount());
   await page.selectOption('#scene-picker', `preset:${file}`);
-  await page.waitForFunction((src) => (document.getElementById('scene-picker') as HTMLSelectElement).value === src
-    && document.getElementById('view')!.dataset.step === '0', `preset:${file}`, { timeout: 60_000 });
+  await page.waitForFunction(({ src, n }) => (window as unknown as { dem2d: { readyCount(): number } }).dem2d.readyCount() > n
+    && (document.getElementById('scene-picker') as HTMLSelectElement).value === src
+    && document.getElementById('view')!.dataset.step === '0', { src: `preset:${file}`, n: before }, { timeout: 60_000 });
 }
 
 const hook = <T>(page: Page, f: (h: Hook) => T) => page.evaluate(`(${f.toString()})(window.dem2d)`) as Promise<T>;
@@ -225,4 +228,48 @@ describe('the classroom page', () => {
     expect(problems).toEqual([]);
     await page.close();
   }, 60_000);
+});
+
+describe('share links', () => {
+  it('every preset shares within the limit and opens with its changes, speed and view; a bad link opens the default scene', async () => {
+    const { page, problems } = await open();
+    for (const p of PRESETS) {
+      await openPreset(page, p.file);
+      // a teacher's changes: the colouring, the speed, one material's friction, the force arrows
+      await page.selectOption('#colour-by', 'spin');
+      await page.selectOption('#speed', 'slow');
+      await page.check('#show-force');
+      await page.locator('#p-friction').fill('0.37');
+      await page.waitForFunction(() => document.getElementById('o-friction')!.textContent === '0.37');
+      await page.evaluate(() => { (document.getElementById('share-link') as HTMLInputElement).value = ''; }); // wait for this scene's link, not the last one's
+      await page.click('#share');
+      await page.waitForFunction(() => (document.getElementById('share-link') as HTMLInputElement).value.includes('#scene='));
+      const link = await page.inputValue('#share-link');
+      expect(link.length, p.file).toBeLessThan(32_000);
+      const other = await browser.newPage({ viewport: { width: 1366, height: 768 } });
+      await other.addInitScript(() => localStorage.setItem('dem2d.language', 'en'));
+      other.on('pageerror', (e) => problems.push(`${p.file} link: ${e.message}`));
+      await other.goto(link);
+      await other.waitForFunction((src) => (document.getElementById('scene-picker') as HTMLSelectElement).value === src
+        && Number(document.getElementById('view')!.dataset.step) >= 0, `link:${p.file}`, { timeout: 60_000 })
+        .catch(async (e: Error) => { throw new Error(`${p.file}: ${e.message}; picker ${await other.inputValue('#scene-picker')}; error ${await other.textContent('#error')}`); });
+      await other.waitForFunction(() => document.getElementById('o-friction')!.textContent === '0.37', undefined, { timeout: 10_000 });
+      expect(await other.inputValue('#colour-by'), p.file).toBe('spin');
+      expect(await other.inputValue('#speed'), p.file).toBe('slow');
+      expect(await other.isChecked('#show-force'), p.file).toBe(true);
+      expect(await other.textContent('#notice'), p.file).toMatch(/Opened from a link/);
+      await other.close();
+    }
+    // a link holding an invalid scene, on a fresh page: the default scene runs, and the page says why
+    const bad = await browser.newPage();
+    await bad.goto(`${site.url}#scene=j${Buffer.from(JSON.stringify({ v: 2, scene: { version: 1 } })).toString('base64url')}`);
+    await bad.waitForFunction(() => (window as unknown as { dem2d: { readyCount(): number } }).dem2d.readyCount() > 0
+      && (document.querySelector('[data-stat="statDiscs"]') as HTMLElement).dataset.value === '600', undefined, { timeout: 30_000 });
+    expect(await bad.inputValue('#scene-picker')).toBe('preset:pile.json');
+    expect(await bad.isVisible('#error')).toBe(true);
+    expect(await bad.textContent('#error')).toMatch(/default scene/);
+    await bad.close();
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 400_000);
 });

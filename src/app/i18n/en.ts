@@ -208,6 +208,9 @@ export const en = {
   helpFit: 'fit the view to the scene',
   helpHelp: 'this help',
   fit: 'Fit',
+  linkOpenedPreset: 'Opened from a link: the scene "{name}" with the settings of whoever shared it. It starts at the beginning; the notes for the teacher are under "About this scene".',
+  linkOpened: 'Opened from a link: a scene someone shared, with their settings. It starts at the beginning.',
+  errorSceneDefault: 'The scene was not loaded, so the default scene is shown:',
   fitTitle: 'Fit the view to the scene (wheel zooms, drag with the right button or two fingers pans)',
 };
 

@@ -206,5 +206,8 @@ export const hu: Strings = {
   helpFit: 'a nézet a jelenethez igazítva',
   helpHelp: 'ez a súgó',
   fit: 'Igazítás',
+  linkOpenedPreset: 'Hivatkozásból megnyitva: „{name}” jelenet a megosztó beállításaival. Az elejéről indul; a tanári jegyzetek „A jelenetről” alatt vannak.',
+  linkOpened: 'Hivatkozásból megnyitva: valaki által megosztott jelenet, az ő beállításaival. Az elejéről indul.',
+  errorSceneDefault: 'A jelenet nem töltődött be, ezért az alapjelenet látható:',
   fitTitle: 'A nézet a jelenethez igazítva (a görgő nagyít, jobb gombbal vagy két ujjal húzva mozgat)',
 };
