@@ -4,6 +4,7 @@
 import { describe, expect, it } from 'vitest';
 import { decimalsFor, formatFactor, formatPlain, formatQuantity, logTickLabels, powerOfTen, scaledUnit, tickLabels } from '../src/app/units.ts';
 import { platenRole, wallLabels } from '../src/scenes/wall-roles.ts';
+import type { Json } from '../src/io/merge-patch.ts';
 
 describe('scaled units and tick labels', () => {
   it('picks the prefix that keeps the largest value at or above 1', () => {
@@ -130,11 +131,14 @@ describe('JSON merge patch (RFC 7386), the share links\' changes', () => {
       node: fc.oneof({ depthSize: 'small' }, tie('leaf'), fc.array(tie('node'), { maxLength: 3 }), fc.dictionary(fc.string({ maxLength: 3 }), tie('node'), { maxKeys: 4 })),
     })).node;
     const object = fc.dictionary(fc.string({ maxLength: 3 }), value, { maxKeys: 5 });
+    // JSON's text is what a link carries: compare as canonical JSON (keys sorted; -0 and 0 write alike)
+    const canonical = (v: unknown): string => (Array.isArray(v) ? `[${v.map(canonical).join(',')}]`
+      : typeof v === 'object' && v !== null ? `{${Object.keys(v).sort().map((k) => `${JSON.stringify(k)}:${canonical((v as Record<string, unknown>)[k])}`).join(',')}}`
+        : JSON.stringify(v));
     fc.assert(fc.property(object, object, (a, b) => {
-      const patch = mergePatch(a, b);
-      const out = patch === undefined ? a : applyMergePatch(a, patch);
-      expect(JSON.stringify(out, Object.keys(out as object).sort())).toBe(JSON.stringify(b, Object.keys(b).sort()));
-      expect(out).toEqual(b);
+      const patch = mergePatch(a as Json, b as Json);
+      const out = patch === undefined ? a : applyMergePatch(a as Json, patch);
+      expect(canonical(out)).toBe(canonical(b));
     }), { numRuns: 500 });
   });
 

@@ -25,7 +25,7 @@ import { TEACHER_SOURCES, teacherNotes, type Span } from './teachers.ts';
 import { MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
 import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, ShareError } from './share.ts';
 import { fitTransform, toModel, viewBounds, type Bounds, type Transform } from './transform.ts';
-import { drawFrame, drawLegend, legendBand, type ColourBy, type Drawn, type Scales, type ViewOptions } from './view.ts';
+import { drawFrame, drawLegend, legendBand, legendFont, type ColourBy, type Drawn, type Scales, type ViewOptions } from './view.ts';
 
 // ---------------------------------------------------------------- elements
 const $ = <T extends HTMLElement>(id: string) => {
@@ -162,13 +162,44 @@ function clearError(): void {
   errorBox.replaceChildren();
 }
 
+/**
+ * The engine's warnings in plain words (what it means for the run), each with a one-click fix where there is one
+ * (a shorter time step) and the engine's own technical text behind "details". A warning the page does not know is
+ * shown as the engine wrote it.
+ */
+const PLAIN_WARNINGS: { match: RegExp; text: StringKey; fix: boolean }[] = [
+  { match: /exceeds the critical time step/, text: 'warnTimeStep', fix: false },
+  { match: /of its radius in one step/, text: 'warnTravel', fix: true },
+  { match: /overlaps? at t = 0/, text: 'warnOverlap', fix: false },
+  { match: /relax phase stopped/, text: 'warnRelax', fix: false },
+];
+
 function renderWarnings(): void {
   warningBox.hidden = warnings.length === 0;
   warningBox.replaceChildren(...warnings.slice(-4).map((w) => {
-    const p = document.createElement('p');
+    const known = PLAIN_WARNINGS.find((k) => k.match.test(w));
+    const p = document.createElement('div');
+    const lead = document.createElement('p');
     const strong = document.createElement('strong');
     strong.textContent = strings.warning;
-    p.append(strong, ' ', w);
+    lead.append(strong, ' ', known ? strings[known.text] : w);
+    p.append(lead);
+    if (known?.fix && parameters?.fraction !== null) {
+      const fix = document.createElement('button');
+      fix.type = 'button';
+      fix.textContent = strings.stabilityFix;
+      fix.addEventListener('click', () => send({ type: 'setParams', change: { fraction: Math.min(0.5, (parameters?.fraction ?? 1) / 2) } }));
+      p.append(fix);
+    }
+    if (known) {
+      const details = document.createElement('details');
+      const summary = document.createElement('summary');
+      summary.textContent = strings.details;
+      const technical = document.createElement('p');
+      technical.textContent = w;
+      details.append(summary, technical);
+      p.append(details);
+    }
     return p;
   }));
 }
@@ -235,7 +266,7 @@ function renderStats(s: FrameStats, discCount: number): void {
   put('statDtRatio', formatPlain(ratio, language, 3), ratio);
   put('statContacts', count(s.contacts), s.contacts);
   put('statRatio', s.ratio === null ? strings.undefinedValue : formatPlain(s.ratio, language, 3), s.ratio);
-  put('statRate', s.playing ? count(Math.round(s.stepsPerSecond)) : '–');
+  put('statRate', s.playing ? count(Math.round(s.stepsPerSecond)) : '–', s.playing ? s.stepsPerSecond : null);
   put('statDiscs', count(discCount), discCount);
   renderStability(ratio, s.dt, s.dtCritical);
   renderClock(s);
@@ -400,12 +431,55 @@ function draw(): void {
     number: scaleNumber,
   }, drawn);
   legendKeys = legend.keys;
+  drawMeasures(options.theme);
   chainKeys = legend.keys.filter((k) => k.startsWith('chain:') && k !== 'chain:scale').map((k) => (k === 'chain:compression' ? strings.legendCompression : strings.legendTension));
   if (legend.rows !== legendRows && legend.rows > 0) {
     // the legend wrapped to another number of rows: fit the view below it (next frame)
     legendRows = legend.rows;
     requestAnimationFrame(resize);
   }
+}
+
+/** The ruler (a line between two points, m) and the stopwatch (simulated time between two clicks, s). */
+let ruler: { pointer: number; from: [number, number]; to: [number, number] } | null = null;
+let stopwatch: { start: number; end: number | null } | null = null;
+
+/** The ruler's line with its length, and the stopwatch's reading, on the canvas (so a PNG of the view has them). */
+function drawMeasures(theme: Theme): void {
+  const font = legendFont(viewOptions());
+  ctx.save();
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.font = `600 ${font}px system-ui, sans-serif`;
+  const colour = `rgb(${theme.text.join(',')})`;
+  const label = (text: string, x: number, y: number) => {
+    const w = ctx.measureText(text).width;
+    ctx.fillStyle = `rgba(${theme.background.join(',')}, 0.85)`;
+    ctx.fillRect(x - 4, y - 2, w + 8, font * 1.3);
+    ctx.fillStyle = colour;
+    ctx.textBaseline = 'top';
+    ctx.fillText(text, x, y);
+  };
+  if (ruler) {
+    const [ax, ay] = [transform.offsetX + ruler.from[0] * transform.scale, transform.offsetY - ruler.from[1] * transform.scale];
+    const [bx, by] = [transform.offsetX + ruler.to[0] * transform.scale, transform.offsetY - ruler.to[1] * transform.scale];
+    ctx.strokeStyle = colour;
+    ctx.lineWidth = 2 * dpr;
+    ctx.setLineDash([8 * dpr, 4 * dpr]);
+    ctx.beginPath();
+    ctx.moveTo(ax, ay);
+    ctx.lineTo(bx, by);
+    ctx.stroke();
+    ctx.setLineDash([]);
+    for (const [px, py] of [[ax, ay], [bx, by]]) { ctx.beginPath(); ctx.arc(px, py, 4 * dpr, 0, 2 * Math.PI); ctx.stroke(); }
+    const d = Math.hypot(ruler.to[0] - ruler.from[0], ruler.to[1] - ruler.from[1]);
+    label(format(strings.rulerLabel, { d: formatQuantity(d, 'm', language, 3) }), (ax + bx) / 2 + 8 * dpr, (ay + by) / 2 + 8 * dpr);
+  }
+  if (stopwatch && held) {
+    const t = (stopwatch.end ?? held.stats.time) - stopwatch.start;
+    const text = format(stopwatch.end === null ? strings.stopwatchRunning : strings.stopwatchStopped, { t: formatQuantity(t, 's', language, 4) });
+    label(text, canvas.width - ctx.measureText(text).width - 16 * dpr, canvas.height - font * 1.8);
+  }
+  ctx.restore();
 }
 
 /** A material's name in the page's language (the scene's key where no translation is known). */
@@ -521,6 +595,8 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   }
   cracks.length = 0;
   events.length = 0;
+  ruler = null;
+  stopwatch = null;
   plots.clear();
   plots.setEvents([]);
   // "watchable" is offered where the scene says how long its event lasts
@@ -1023,6 +1099,20 @@ canvas.addEventListener('pointerdown', (e) => {
     canvas.setPointerCapture(e.pointerId);
     return;
   }
+  if (toolSelect.value === 'ruler') {
+    e.preventDefault();
+    ruler = { pointer: e.pointerId, from: [x, y], to: [x, y] };
+    canvas.setPointerCapture(e.pointerId);
+    draw();
+    return;
+  }
+  if (toolSelect.value === 'stopwatch') {
+    e.preventDefault();
+    const now = held.stats.time;
+    stopwatch = stopwatch === null || stopwatch.end !== null ? { start: now, end: null } : { start: stopwatch.start, end: now };
+    draw();
+    return;
+  }
   const d = held.buffers.discs;
   const tolerance = (8 * dpr) / transform.scale; // a finger is wider than a small disc
   let best = -1, bestGap = Infinity;
@@ -1039,6 +1129,11 @@ canvas.addEventListener('pointerdown', (e) => {
   send({ type: 'grab', index: best, target: [x, y] });
 });
 canvas.addEventListener('pointermove', (e) => {
+  if (ruler && ruler.pointer === e.pointerId) {
+    ruler.to = modelPoint(e);
+    draw();
+    return;
+  }
   if (panFrom && panFrom.pointer === e.pointerId) {
     panX = panFrom.panX + (e.clientX - panFrom.x);
     panY = panFrom.panY + (e.clientY - panFrom.y);
@@ -1050,6 +1145,7 @@ canvas.addEventListener('pointermove', (e) => {
 });
 const release = (e: PointerEvent) => {
   if (panFrom && panFrom.pointer === e.pointerId) { panFrom = null; return; }
+  if (ruler && ruler.pointer === e.pointerId) { ruler.pointer = -1; return; }
   if (wallStart && wallStart.pointer === e.pointerId) {
     const to = modelPoint(e);
     const from = wallStart.from;
@@ -1184,6 +1280,16 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
   /** The classes of things the last frame drew, and the legend's keys (every drawn class must have its key). */
   readyCount(): number {
     return readyCount;
+  },
+  /** Where a model point (m) is drawn, in CSS px of the canvas; the ruler's length (m) and the stopwatch's time (s). */
+  toScreen(x: number, y: number): [number, number] {
+    return [(transform.offsetX + x * transform.scale) / dpr, (transform.offsetY - y * transform.scale) / dpr];
+  },
+  ruler(): number | null {
+    return ruler ? Math.hypot(ruler.to[0] - ruler.from[0], ruler.to[1] - ruler.from[1]) : null;
+  },
+  stopwatch(): number | null {
+    return stopwatch && stopwatch.end !== null ? stopwatch.end - stopwatch.start : null;
   },
   drawnClasses(): string[] {
     return [...drawn];

@@ -230,6 +230,39 @@ describe('the classroom page', () => {
   }, 60_000);
 });
 
+describe('tools on the canvas', () => {
+  it('the ruler measures a distance in metres; the stopwatch times simulated seconds between two clicks', async () => {
+    const { page, problems } = await open();
+    type Tools = { toScreen(x: number, y: number): [number, number]; ruler(): number | null; stopwatch(): number | null };
+    const box = await page.locator('#view').boundingBox();
+    const at = (x: number, y: number) => page.evaluate(([mx, my]) => (window as unknown as { dem2d: Tools }).dem2d.toScreen(mx, my), [x, y]);
+    await page.selectOption('#tool', 'ruler');
+    const [ax, ay] = await at(0.05, 0.05), [bx, by] = await at(0.2, 0.25);
+    await page.mouse.move(box!.x + ax, box!.y + ay);
+    await page.mouse.down();
+    await page.mouse.move(box!.x + bx, box!.y + by, { steps: 5 });
+    await page.mouse.up();
+    const measured = await page.evaluate(() => (window as unknown as { dem2d: Tools }).dem2d.ruler());
+    // 0.25 m between the points, read to within the pixel the pointer lands on (the pile's view: about 2 mm a pixel)
+    const [px] = await at(1, 0), [p0] = await at(0, 0);
+    const metresPerPixel = 1 / (px - p0);
+    expect(Math.abs(measured! - 0.25)).toBeLessThan(2 * metresPerPixel);
+    await page.selectOption('#tool', 'stopwatch');
+    await page.click('#play');
+    await page.mouse.click(box!.x + 50, box!.y + 300);
+    const t0 = await page.$eval('[data-stat="statTime"]', (e) => Number((e as HTMLElement).dataset.value));
+    await page.waitForTimeout(800);
+    await page.mouse.click(box!.x + 50, box!.y + 300);
+    const t1 = await page.$eval('[data-stat="statTime"]', (e) => Number((e as HTMLElement).dataset.value));
+    const timed = await page.evaluate(() => (window as unknown as { dem2d: Tools }).dem2d.stopwatch());
+    // the clicks read the frame on screen; the stats a frame either side
+    expect(timed).toBeGreaterThan(0);
+    expect(Math.abs(timed! - (t1 - t0))).toBeLessThan(0.1 * (t1 - t0) + 0.05);
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 60_000);
+});
+
 describe('share links', () => {
   it('every preset shares within the limit and opens with its changes, speed and view; a bad link opens the default scene', async () => {
     const { page, problems } = await open();

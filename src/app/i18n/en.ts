@@ -211,6 +211,15 @@ export const en = {
   linkOpenedPreset: 'Opened from a link: the scene "{name}" with the settings of whoever shared it. It starts at the beginning; the notes for the teacher are under "About this scene".',
   linkOpened: 'Opened from a link: a scene someone shared, with their settings. It starts at the beginning.',
   errorSceneDefault: 'The scene was not loaded, so the default scene is shown:',
+  warnTimeStep: 'The time step is longer than the largest stable one: the run may blow up. Lower the time step in the scene file, or let the page choose it ("auto").',
+  warnTravel: 'Some discs move too far in one step: a collision can be missed or come too late. A shorter time step fixes it.',
+  warnOverlap: 'Some discs start overlapping: they push apart hard at the start, as if squeezed springs were let go.',
+  warnRelax: 'Overlapping discs could not all be pushed apart before the start: a few still overlap.',
+  toolRuler: 'measures distance',
+  toolStopwatch: 'times (stopwatch)',
+  rulerLabel: '{d}',
+  stopwatchRunning: 'stopwatch: {t} (click to stop)',
+  stopwatchStopped: 'stopwatch: {t}',
   fitTitle: 'Fit the view to the scene (wheel zooms, drag with the right button or two fingers pans)',
 };
 
