@@ -8,7 +8,7 @@ import { History } from '../src/app/history.ts';
 import { applyStrings, format, formatNumber, LANGUAGES } from '../src/app/i18n/index.ts';
 import { en } from '../src/app/i18n/en.ts';
 import { decodeFragment, encodeFragment, fromBase64Url, MAX_FRAGMENT_CHARS, ShareError, toBase64Url } from '../src/app/share.ts';
-import { CHAIN_BUCKETS, chainBucket, chainWidth, colourRange, discColour, drawFrame, SPLAT_RADIUS } from '../src/app/view.ts';
+import { CHAIN_BUCKETS, chainBucket, chainWidth, colourRange, discColour, drawFrame, parseColour, SPLAT_RADIUS } from '../src/app/view.ts';
 import { DISC_STRIDE } from '../worker/protocol.ts';
 import { readFileSync } from 'node:fs';
 
@@ -117,6 +117,35 @@ describe('colour maps and themes', () => {
     // disc 0's centre: (5, 5) in the model, pixel row 195
     expect(pixel(5, 195)).toEqual([0, 1, 2].map((k) => Math.round(bg[k] + (sand[k] - bg[k]) * a)).concat(255));
     expect(pixel(0, 190)).toEqual([...bg, 255]);
+  });
+  it('splatted discs wider than 2 px get their outline as a ring (the road: 1,875 discs of 5 to 8 px)', () => {
+    const n = 200;
+    const frame = { discs: new Float32Array(n * DISC_STRIDE), contacts: new Float32Array(0), walls: new Float32Array(0) };
+    for (let i = 0; i < n; i++) { frame.discs[DISC_STRIDE * i] = 20 * (i % 20) + 10; frame.discs[DISC_STRIDE * i + 1] = 20 * Math.floor(i / 20) + 10; frame.discs[DISC_STRIDE * i + 2] = 8; }
+    const width = 400, height = 200;
+    let put: ImageData | null = null;
+    const ctx = new Proxy({ canvas: { width, height } } as Record<string | symbol, unknown>, {
+      get(target, key) {
+        if (key in target) return target[key];
+        if (key === 'createImageData') return (w: number, h: number) => ({ width: w, height: h, data: new Uint8ClampedArray(4 * w * h) });
+        if (key === 'putImageData') return (image: ImageData) => { put = image; };
+        return () => undefined;
+      },
+      set(target, key, value) { target[key] = value; return true; },
+    }) as unknown as CanvasRenderingContext2D;
+    expect(SPLAT_RADIUS).toBeGreaterThan(8);
+    drawFrame(ctx, { scale: 1, offsetX: 0, offsetY: height }, frame, { discs: n, contacts: 0, walls: 0 }, { colourBy: 'material', chains: false, velocity: false, force: false, theme: SCREEN, dpr: 1 }, { colour: 0, chain: 0, velocity: 0, force: 0 });
+    expect(put).not.toBeNull();
+    const pixel = (x: number, y: number) => Array.from(put!.data.subarray(4 * (y * width + x), 4 * (y * width + x) + 4));
+    const sand = [0xe6, 0x9f, 0x00];
+    const [orr, org, orb, oa] = parseColour(SCREEN.discOutline);
+    // disc 0 at (10, 10), pixel row 190: its centre is the fill colour; a pixel just inside its rim is the fill with
+    // the outline blended over it at the outline's alpha (full ring coverage there)
+    expect(pixel(10, 190)).toEqual([...sand, 255]);
+    const rim = pixel(17, 189); // 7.5 px out from the centre (10, 190.5) along x: inside the rim, on the ring
+    const blended = [orr, org, orb].map((c, k) => sand[k] + (c - sand[k]) * oa);
+    for (let k = 0; k < 3; k++) expect(Math.abs(rim[k] - blended[k])).toBeLessThanOrEqual(Math.abs(sand[k] - blended[k]) * 0.5 + 1);
+    expect(rim).not.toEqual([...sand, 255]);
   });
 });
 

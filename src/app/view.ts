@@ -133,9 +133,21 @@ const DISCS_PER_PATH = 64;
  * than as one canvas path each: a software rasteriser (Chromium without a GPU) spent about 2 us on each tiny
  * anti-aliased circle, 20 ms for 10,000, more than a display frame. The splat keeps the look: the same colours
  * and alpha, the edge anti-aliased by the pixel centre's distance to the rim (coverage 0.5 - (distance - r),
- * clamped to [0, 1]). Larger discs, few by necessity, are drawn as paths on top.
+ * clamped to [0, 1]), the outline as a ring of the outline's width and colour by the same rule. Larger discs, few by
+ * necessity, are drawn as paths on top. Up to 16 px: the road's 1,875 discs of 5 to 8 px took Chromium's software
+ * canvas about 35 ms a frame to rasterise as paths (its commit, traced), where JS writes their pixels in about 2 ms.
  */
-export const SPLAT_RADIUS = 4;
+export const SPLAT_RADIUS = 16;
+/** Splatting writes every pixel of the canvas once: it pays from this many splattable discs. */
+const SPLAT_FROM = 150;
+
+/** An rgb(a) or #rrggbb colour as r, g, b (0-255) and alpha (0-1), for the splat. */
+export function parseColour(css: string): [number, number, number, number] {
+  const hex = /^#([0-9a-f]{6})$/i.exec(css);
+  if (hex) { const v = parseInt(hex[1], 16); return [(v >> 16) & 255, (v >> 8) & 255, v & 255, 1]; }
+  const m = /^rgba?\(\s*([\d.]+)\s*,\s*([\d.]+)\s*,\s*([\d.]+)\s*(?:,\s*([\d.]+)\s*)?\)$/.exec(css);
+  return m ? [Number(m[1]), Number(m[2]), Number(m[3]), m[4] === undefined ? 1 : Number(m[4])] : [0, 0, 0, 1];
+}
 
 /** Packed 0xAABBGGRR pixels (ImageData's byte order on little-endian machines, i.e. all that run the page). */
 const RGB_TABLES = new Map<string, Uint32Array>();
@@ -162,8 +174,11 @@ function hexRgb(hex: string): Rgb {
 let splatImage: ImageData | null = null;
 let splatPixels = new Uint32Array(0);
 
-/** Background and the discs below SPLAT_RADIUS (keys in discKeys), into the canvas's pixels. */
-function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array, n: number, colours: Uint32Array, background: Rgb, alpha: number): void {
+/** Background and the discs below SPLAT_RADIUS (keys in discKeys), into the canvas's pixels; discs wider than
+ *  `ringFrom` px get an outline ring `ringWidth` px wide in `ring` (r, g, b, alpha). */
+function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array, n: number, colours: Uint32Array, background: Rgb, alpha: number,
+  ring: readonly number[], ringWidth: number, ringFrom: number): void {
+  const rr = ring[0], rg = ring[1], rb = ring[2], ra = ring[3], half = ringWidth / 2;
   const { width, height } = ctx.canvas;
   if (!splatImage || splatImage.width !== width || splatImage.height !== height) {
     splatImage = ctx.createImageData(width, height);
@@ -181,18 +196,30 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
     if (x0 > x1 || y0 > y1) continue;
     const c = colours[discKeys[i]];
     const sr = c & 255, sg = (c >>> 8) & 255, sb = (c >>> 16) & 255;
+    const ringed = r > ringFrom;
+    const mid = r - half; // the ring's middle radius (inside the rim, as a stroke of the rim would half be)
     for (let y = y0; y <= y1; y++) {
       const dy = y + 0.5 - cy;
       const row = y * width;
       for (let x = x0; x <= x1; x++) {
         const dx = x + 0.5 - cx;
-        let cover = r + 0.5 - Math.sqrt(dx * dx + dy * dy);
+        const dist = Math.sqrt(dx * dx + dy * dy);
+        let cover = r + 0.5 - dist;
         if (cover <= 0) continue;
         if (cover > 1) cover = 1;
         const a = cover * alpha;
         const q = px32[row + x];
-        const qr = q & 255, qg = (q >>> 8) & 255, qb = (q >>> 16) & 255;
-        px32[row + x] = (255 << 24 | ((qb + (sb - qb) * a + 0.5) | 0) << 16 | ((qg + (sg - qg) * a + 0.5) | 0) << 8 | ((qr + (sr - qr) * a + 0.5) | 0)) >>> 0;
+        let qr = q & 255, qg = (q >>> 8) & 255, qb = (q >>> 16) & 255;
+        qr += (sr - qr) * a; qg += (sg - qg) * a; qb += (sb - qb) * a;
+        if (ringed) {
+          let rc = half + 0.5 - Math.abs(dist - mid);
+          if (rc > 0) {
+            if (rc > 1) rc = 1;
+            const b = rc * ra * (cover < 1 ? cover : 1);
+            qr += (rr - qr) * b; qg += (rg - qg) * b; qb += (rb - qb) * b;
+          }
+        }
+        px32[row + x] = (255 << 24 | ((qb + 0.5) | 0) << 16 | ((qg + 0.5) | 0) << 8 | ((qr + 0.5) | 0)) >>> 0;
       }
     }
   }
@@ -292,8 +319,8 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   if (fixed || dragged >= 0) drawn.add('fixed');
   const fillAlpha = options.chains ? th.discAlphaUnderChains : 1;
   // Splatting pays once there are many small discs (it writes every pixel of the canvas once).
-  const splat = small > 500;
-  if (splat) splatDiscs(ctx, t, d, n, packedColours(options.colourBy), th.background, fillAlpha);
+  const splat = small > SPLAT_FROM;
+  if (splat) splatDiscs(ctx, t, d, n, packedColours(options.colourBy), th.background, fillAlpha, parseColour(th.discOutline), outline, 2 * dpr);
   sortByKey(discKeys, n, colourBuckets, discBucketStart, discOrder);
   ctx.globalAlpha = fillAlpha;
   for (let b = 0; b < colourBuckets; b++) {
@@ -324,8 +351,11 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
       const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = d[o + 2] * t.scale;
       if (r <= 2 * dpr || px + r < 0 || px - r > width || py + r < 0 || py - r > height) continue;
       const a = d[o + 3];
-      ctx.moveTo(px + r, py);
-      ctx.arc(px, py, r, 0, 2 * Math.PI);
+      // a splatted disc has its ring already; it gets only the radius line
+      if (!(splat && r < SPLAT_RADIUS)) {
+        ctx.moveTo(px + r, py);
+        ctx.arc(px, py, r, 0, 2 * Math.PI);
+      }
       ctx.moveTo(px, py);
       ctx.lineTo(px + r * Math.cos(a), py - r * Math.sin(a));
       if (++inPath === DISCS_PER_PATH) { ctx.stroke(); ctx.beginPath(); inPath = 0; }
