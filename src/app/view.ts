@@ -198,12 +198,23 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
     const sr = c & 255, sg = (c >>> 8) & 255, sb = (c >>> 16) & 255;
     const ringed = r > ringFrom;
     const mid = r - half; // the ring's middle radius (inside the rim, as a stroke of the rim would half be)
+    // inside this radius a pixel is all fill (no rim, no ring): blended without a square root
+    const inner = Math.max(0, ringed ? Math.min(r - 0.5, mid - half - 0.5) : r - 0.5);
+    const inner2 = inner * inner, outer2 = (r + 0.5) * (r + 0.5);
     for (let y = y0; y <= y1; y++) {
       const dy = y + 0.5 - cy;
       const row = y * width;
       for (let x = x0; x <= x1; x++) {
         const dx = x + 0.5 - cx;
-        const dist = Math.sqrt(dx * dx + dy * dy);
+        const d2 = dx * dx + dy * dy;
+        if (d2 >= outer2) continue;
+        if (d2 < inner2) {
+          const q = px32[row + x];
+          const qr = q & 255, qg = (q >>> 8) & 255, qb = (q >>> 16) & 255;
+          px32[row + x] = (255 << 24 | ((qb + (sb - qb) * alpha + 0.5) | 0) << 16 | ((qg + (sg - qg) * alpha + 0.5) | 0) << 8 | ((qr + (sr - qr) * alpha + 0.5) | 0)) >>> 0;
+          continue;
+        }
+        const dist = Math.sqrt(d2);
         let cover = r + 0.5 - dist;
         if (cover <= 0) continue;
         if (cover > 1) cover = 1;
