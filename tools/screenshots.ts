@@ -6,10 +6,10 @@
  *   npx tsx tools/screenshots.ts [--out DIR] [--sizes 1366x768,1920x1080] [--presets pile,brazilian] [--seconds 3]
  *                                [--language hu] [--projector]
  *
- * The default writes docs/screenshots/ (1366x768 only, JPEG-free PNGs kept small by the view's size), so a reader
- * of the repository sees the page without running it.
+ * The default writes docs/screenshots/ (1366x768, JPEG at quality 72, under 3 MB for all presets) and its README,
+ * so a reader of the repository sees the page without running it; --png writes PNGs (to look at them closely).
  */
-import { mkdirSync, writeFileSync } from 'node:fs';
+import { mkdirSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { buildAndServe, launch } from '../tests/page/serve.ts';
 import { PRESETS } from '../src/app/scenes.ts';
@@ -47,8 +47,9 @@ try {
         && Number(document.getElementById('view')?.dataset.step ?? -1) === 0, `preset:${p.file}`, { timeout: 60_000 });
       await page.click('#play');
       await page.waitForTimeout(seconds * 1000);
-      const name = `${p.file.replace(/\.json$/, '')}-${width}x${height}${language === 'en' ? '' : `-${language}`}${flag('projector') ? '-projector' : ''}.png`;
-      await page.screenshot({ path: join(out, name) });
+      const png = flag('png') || out !== join(root, 'docs', 'screenshots');
+      const name = `${p.file.replace(/\.json$/, '')}-${width}x${height}${language === 'en' ? '' : `-${language}`}${flag('projector') ? '-projector' : ''}.${png ? 'png' : 'jpg'}`;
+      await page.screenshot({ path: join(out, name), ...(png ? {} : { type: 'jpeg' as const, quality: 72 }) });
       made.push(name);
       console.log(name);
       if (await page.getAttribute('#play', 'aria-pressed') === 'true') await page.click('#play');
@@ -59,6 +60,8 @@ try {
   await close();
   await site.close();
 }
+const bytes = made.reduce((sum, m) => sum + statSync(join(out, m)).size, 0);
+console.log(`${made.length} pictures, ${(bytes / 1e6).toFixed(2)} MB`);
 if (!wanted.length && out === join(root, 'docs', 'screenshots')) {
-  writeFileSync(join(out, 'README.md'), `# The page, preset by preset\n\nMade by \`npx tsx tools/screenshots.ts\` (headless Chromium, ${seconds} s of play each).\n\n${made.map((m) => `![${m}](${m})`).join('\n')}\n`);
+  writeFileSync(join(out, 'README.md'), `# The page, preset by preset\n\nMade by \`npx tsx tools/screenshots.ts\` (headless Chromium at 1366x768, ${seconds} s of play each at the scene's own speed; ${(bytes / 1e6).toFixed(1)} MB).\n\n${made.map((m) => `## ${m.replace(/-\d+x\d+.*$/, '')}\n\n![${m}](${m})\n`).join('\n')}`);
 }

@@ -217,7 +217,9 @@ class Plot {
 
   setEvents(events: readonly PlotEvent[]): void {
     this.events = events;
-    this.chart?.redraw(false, false);
+    if (!this.chart) return;
+    this.chart.redraw(false, false);
+    showLatest(this.chart, this.chart.data[0]?.length ?? 0);
   }
 
   update(rows: HistoryRow[]): void {
