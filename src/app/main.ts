@@ -21,6 +21,7 @@ import type { Json } from '../io/merge-patch.ts';
 import type { PlatenRole, WallRole } from '../scenes/wall-roles.ts';
 import { nextScaleMax } from './scale.ts';
 import { PRESETS } from './scenes.ts';
+import { keepOffline, plotImage, presetText, startEngineWorker } from './platform.ts';
 import { TEACHER_SOURCES, teacherNotes, type Span } from './teachers.ts';
 import { MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
 import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, ShareError } from './share.ts';
@@ -101,7 +102,7 @@ const warnings: string[] = [];
 /** An error to show after the next scene is ready (a bad link, replaced by the default scene). */
 let errorAfterReady: string | null = null;
 
-const worker = new Worker(new URL('../../worker/engine.worker.ts', import.meta.url), { type: 'module' });
+const worker = startEngineWorker();
 const send = (m: ToWorker) => worker.postMessage(m);
 
 /** The names of the walls, then of the platens, in the page's language: the scene's own, else by role. */
@@ -765,9 +766,7 @@ function renderPicker(): void {
 
 async function loadPreset(file: string): Promise<void> {
   try {
-    const response = await fetch(`./scenes/${file}`);
-    if (!response.ok) throw new Error(`HTTP ${response.status}`);
-    send({ type: 'init', sceneText: await response.text(), source: `preset:${file}` });
+    send({ type: 'init', sceneText: await presetText(file), source: `preset:${file}` });
   } catch (error) {
     showError(format(strings.errorFetch, { name: file, reason: String((error as Error).message ?? error) }), '');
   }
@@ -819,9 +818,9 @@ async function loadFromHash(): Promise<boolean> {
     if (typeof doc.preset === 'string') {
       const preset = PRESETS.find((p) => p.file === doc.preset);
       if (!preset) throw new ShareError('bad', `no preset named ${doc.preset}`);
-      const response = await fetch(`./scenes/${preset.file}`);
-      if (!response.ok) throw new ShareError('bad', `the preset ${preset.file} could not be read (HTTP ${response.status})`);
-      send({ type: 'init', sceneText: await response.text(), source: `link:${preset.file}`, ...(doc.patch !== undefined ? { patch: doc.patch } : {}) });
+      let text: string;
+      try { text = await presetText(preset.file); } catch (error) { throw new ShareError('bad', `the preset ${preset.file} could not be read (${(error as Error).message})`); }
+      send({ type: 'init', sceneText: text, source: `link:${preset.file}`, ...(doc.patch !== undefined ? { patch: doc.patch } : {}) });
     } else {
       send({ type: 'init', sceneText: JSON.stringify(doc.scene ?? null), source: 'link' });
     }
@@ -1313,6 +1312,8 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
 });
 
 // ---------------------------------------------------------------- start
+for (const img of document.querySelectorAll<HTMLImageElement>('img[data-plot-image]')) img.src = plotImage(img.dataset.plotImage!);
+keepOffline();
 window.addEventListener('resize', resize);
 new ResizeObserver(() => resize()).observe(canvas);
 window.addEventListener('hashchange', () => void loadFromHash());

@@ -1,0 +1,30 @@
+/**
+ * What the page needs from where it is served, in one place: the engine's worker, the preset scene files, the
+ * pictures of the speed-against-error study, and offline use. This is the served page's version (a static host or
+ * `npm start`): the worker is its own module file, presets are fetched from `./scenes/`, and a service worker
+ * (vite-plugin-pwa, generated at build time) caches the page, the worker and the presets after the first visit so
+ * the page runs with the network cut. `npm run build:single` swaps in `platform-single.ts` (vite.config.ts).
+ */
+import { registerSW } from 'virtual:pwa-register';
+
+export function startEngineWorker(): Worker {
+  return new Worker(new URL('../../worker/engine.worker.ts', import.meta.url), { type: 'module' });
+}
+
+export async function presetText(file: string): Promise<string> {
+  const response = await fetch(`./scenes/${file}`);
+  if (!response.ok) throw new Error(`HTTP ${response.status}`);
+  return response.text();
+}
+
+export function plotImage(name: string): string {
+  return `./plots/${name}`;
+}
+
+/** Registers the service worker that keeps the page usable offline (not under the dev server). */
+export function keepOffline(): void {
+  // import.meta.hot exists only under vite's dev server (import.meta.env.DEV follows NODE_ENV, which a build run
+  // from vitest sets to "test")
+  if (import.meta.hot || !('serviceWorker' in navigator)) return;
+  registerSW({ immediate: true });
+}
