@@ -22,6 +22,33 @@ function harness() {
 }
 
 describe('EngineHost', () => {
+  it('undoes and redoes sandbox edits: the run goes back to the moment before a disc was placed, then forward', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('sandbox.json'), source: 'preset:sandbox.json' });
+    const discs0 = of('ready')[0].discCount;
+    host.handle({ type: 'step', count: 20 });
+    host.handle({ type: 'add', disc: { x: 0.3, y: 0.3, radius: 0.01 } });
+    expect(of('ready').at(-1)!.discCount).toBe(discs0 + 1);
+    expect(of('edits').at(-1)).toEqual({ type: 'edits', undo: 1, redo: 0 });
+    host.handle({ type: 'step', count: 30 });
+    host.handle({ type: 'undo' });
+    expect(of('ready').at(-1)!.discCount).toBe(discs0);
+    expect(of('edits').at(-1)).toEqual({ type: 'edits', undo: 0, redo: 1 });
+    // the clock is back at the edit: step 20
+    host.handle({ type: 'next', buffers: null });
+    expect(of('frame').at(-1)!.stats.step).toBe(20);
+    host.handle({ type: 'redo' });
+    expect(of('ready').at(-1)!.discCount).toBe(discs0 + 1);
+    host.handle({ type: 'next', buffers: null });
+    expect(of('frame').at(-1)!.stats.step).toBe(50); // forward to where the undo was made
+    expect(of('edits').at(-1)).toEqual({ type: 'edits', undo: 1, redo: 0 });
+    // nothing more to redo: a redo changes nothing; a new scene forgets the edits
+    host.handle({ type: 'redo' });
+    expect(of('edits').at(-1)).toEqual({ type: 'edits', undo: 1, redo: 0 });
+    host.handle({ type: 'init', sceneText: sceneText('pile.json'), source: 'preset:pile.json' });
+    expect(of('edits').at(-1)).toEqual({ type: 'edits', undo: 0, redo: 0 });
+  });
+
   it('loads a scene: ready, then a frame only once the page asks (next), with transferable buffers', () => {
     const { host, of, posts } = harness();
     host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'preset:two-discs.json' });

@@ -39,6 +39,11 @@ const MAX_LAG = 0.25;
 export const DRAG_RELAX = 0.05;
 export const DRAG_MAX_SPEED = 2;
 export const MAX_STEP_COUNT = 100000;
+/** Sandbox edits kept for undo (each a small scene file). */
+export const MAX_UNDO = 50;
+
+/** A moment of the run to go back to: the state as a scene file, and the clock (simulated s, steps) at it. */
+interface Snapshot { text: string; time: number; step: number }
 
 export type Post = (message: FromWorker, transfer?: Transferable[]) => void;
 export type Clock = () => number;
@@ -46,6 +51,9 @@ export type Clock = () => number;
 export class EngineHost {
   private simulation: Simulation | null = null;
   private sceneText = '';
+  /** Sandbox edits to undo and to redo: the state before each (or after each undone one). */
+  private undoStack: Snapshot[] = [];
+  private redoStack: Snapshot[] = [];
   /** The file a share's patch is counted from: the scene as opened (a link's preset before its changes). */
   private baseText = '';
   private source = '';
@@ -166,6 +174,8 @@ export class EngineHost {
       case 'drag': if (this.grab) this.grab.target = message.target; break;
       case 'release': this.endDrag(); break;
       case 'add': this.add(message.disc, message.wall); break;
+      case 'undo': this.undoRedo(this.undoStack, this.redoStack); break;
+      case 'redo': this.undoRedo(this.redoStack, this.undoStack); break;
       case 'next':
         if (message.buffers) this.spare.push(message.buffers);
         if (this.spare.length > 2) this.spare.shift();
@@ -245,7 +255,10 @@ export class EngineHost {
       return false;
     }
     this.simulation = next;
-    if (fresh) { this.sceneText = text; this.timeOffset = 0; this.stepOffset = 0; }
+    if (fresh) {
+      this.sceneText = text; this.timeOffset = 0; this.stepOffset = 0;
+      if (this.undoStack.length + this.redoStack.length > 0) { this.undoStack = []; this.redoStack = []; this.postEdits(); }
+    }
     // A newly opened scene runs at its own speed (scene `view.speed`, default real time); a reset or an edit keeps
     // the one the page set.
     const opened = fresh && keep === null;
@@ -487,9 +500,43 @@ export class EngineHost {
    * the running one with its parameters kept and its clock going on. An overlapping new disc is pushed clear by the
    * relax phase (guards.initialOverlap "relax"); a bad position is refused with a message and nothing changes.
    */
+  /** The running state as a scene file and its clock, for undo and redo. */
+  private snapshot(sim: Simulation): Snapshot {
+    return { text: JSON.stringify({ ...sceneOfState(sim), name: sim.scene.name }), time: this.timeOffset + sim.time, step: this.stepOffset + sim.stepIndex };
+  }
+
+  /** Back to a snapshot: the same run goes on from there, its clock and the playing state kept. */
+  private restore(snap: Snapshot): boolean {
+    const sim = this.simulation;
+    if (!sim) return false;
+    const playing = this.playing;
+    if (!this.load(snap.text, this.source, sim.parameters(), false)) return false;
+    this.timeOffset = snap.time;
+    this.stepOffset = snap.step;
+    this.playing = playing;
+    if (playing) this.kick();
+    return true;
+  }
+
+  /** Undo (or redo) the last sandbox edit: the run goes back to the moment before it (or forward to after it). */
+  private undoRedo(from: Snapshot[], to: Snapshot[]): void {
+    const sim = this.simulation;
+    const snap = from.pop();
+    if (!sim || !snap) return;
+    const now = this.snapshot(sim);
+    if (this.restore(snap)) to.push(now);
+    else from.push(snap);
+    this.postEdits();
+  }
+
+  private postEdits(): void {
+    this.post({ type: 'edits', undo: this.undoStack.length, redo: this.redoStack.length });
+  }
+
   private add(disc?: { x: number; y: number; radius: number }, wall?: { from: [number, number]; to: [number, number] }): void {
     const sim = this.simulation;
     if (!sim) return;
+    const before = this.snapshot(sim);
     const scene = sceneOfState(sim);
     const material = Object.keys(sim.scene.materials)[0];
     if (disc) {
@@ -507,6 +554,10 @@ export class EngineHost {
       this.stepOffset = step;
       this.playing = playing;
       if (playing) this.kick();
+      this.undoStack.push(before);
+      if (this.undoStack.length > MAX_UNDO) this.undoStack.shift();
+      this.redoStack = [];
+      this.postEdits();
     }
   }
 

@@ -76,6 +76,9 @@ export type ToWorker =
   /** The sandbox: add a free disc (centre, radius in m) or a wall (end points in m), of the scene's first material.
    *  The scene goes on from its current state (contact histories restart). */
   | { type: 'add'; disc?: { x: number; y: number; radius: number }; wall?: { from: [number, number]; to: [number, number] } }
+  /** Undo or redo the last sandbox edit (`add`): the run goes back to the moment before it, or forward again. */
+  | { type: 'undo' }
+  | { type: 'redo' }
   /** The page is ready for the next frame; `buffers` are an old frame's, for reuse. */
   | { type: 'next'; buffers: FrameBuffers | null }
   /** Ask for the running scene as a scene file with the current parameters (for save and share). */
@@ -159,6 +162,8 @@ export type FromWorker =
     /** The scene settles (no platen, moving or servo wall loads it), so it can reach equilibrium. */
     settling: boolean;
   }
+  /** After a sandbox edit, an undo or a redo, or a new scene: how many edits can be undone and redone. */
+  | { type: 'edits'; undo: number; redo: number }
   | { type: 'frame'; buffers: FrameBuffers; discCount: number; contactCount: number; wallCount: number; stats: FrameStats }
   | { type: 'params'; parameters: LiveParameters; dt: number; dtCritical: number }
   /** `patch`: the JSON merge patch from the scene as loaded to the scene with the page's changes (a share link of

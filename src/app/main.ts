@@ -558,6 +558,7 @@ worker.onmessage = (event: MessageEvent<FromWorker>) => {
       renderParameters();
       break;
     case 'sceneText': void onSceneText(m.purpose, m.name, m.text, m.patch); break;
+    case 'edits': renderEdits(m.undo, m.redo); break;
     case 'warning':
       warnings.push(m.message);
       renderWarnings();
@@ -1031,7 +1032,27 @@ picker.addEventListener('change', () => {
   if (v.startsWith('preset:')) void loadPreset(v.slice('preset:'.length));
 });
 
+/** Undo and redo of sandbox edits: shown once there is something to undo or a placing tool is chosen. */
+let edits = { undo: 0, redo: 0 };
+function renderEdits(undo = edits.undo, redo = edits.redo): void {
+  edits = { undo, redo };
+  const shown = undo + redo > 0 || toolSelect.value === 'disc' || toolSelect.value === 'wall';
+  const undoButton = $<HTMLButtonElement>('undo'), redoButton = $<HTMLButtonElement>('redo');
+  undoButton.hidden = redoButton.hidden = !shown;
+  undoButton.disabled = undo === 0;
+  redoButton.disabled = redo === 0;
+}
+$('undo').addEventListener('click', () => send({ type: 'undo' }));
+$('redo').addEventListener('click', () => send({ type: 'redo' }));
+
 document.addEventListener('keydown', (e) => {
+  if ((e.ctrlKey || e.metaKey) && !e.altKey && e.key.toLowerCase() === 'z') {
+    if ((e.target as HTMLElement).closest('input, textarea')) return;
+    e.preventDefault();
+    send({ type: e.shiftKey ? 'redo' : 'undo' });
+    return;
+  }
+  if ((e.ctrlKey || e.metaKey) && !e.altKey && e.key.toLowerCase() === 'y') { e.preventDefault(); send({ type: 'redo' }); return; }
   if (e.ctrlKey || e.metaKey || e.altKey) return;
   const target = e.target as HTMLElement;
   if (target.closest('input, select, textarea, button, summary')) return;
@@ -1067,6 +1088,7 @@ function modelPoint(e: PointerEvent): [number, number] {
 }
 
 const toolSelect = $<HTMLSelectElement>('tool');
+toolSelect.addEventListener('change', () => renderEdits());
 /** A wall being drawn with the mouse (the sandbox): its first point and the pointer. */
 let wallStart: { pointer: number; from: [number, number] } | null = null;
 

@@ -220,6 +220,10 @@ export const en = {
   rulerLabel: '{d}',
   stopwatchRunning: 'stopwatch: {t} (click to stop)',
   stopwatchStopped: 'stopwatch: {t}',
+  undo: 'Undo',
+  undoTitle: 'Undo the last disc or wall placed (Ctrl+Z): the run goes back to the moment before it',
+  redo: 'Redo',
+  redoTitle: 'Redo what was undone (Ctrl+Shift+Z)',
   fitTitle: 'Fit the view to the scene (wheel zooms, drag with the right button or two fingers pans)',
 };
 

@@ -218,5 +218,9 @@ export const hu: Strings = {
   rulerLabel: '{d}',
   stopwatchRunning: 'stopper: {t} (kattintásra megáll)',
   stopwatchStopped: 'stopper: {t}',
+  undo: 'Visszavonás',
+  undoTitle: 'Az utoljára elhelyezett korong vagy fal visszavonása (Ctrl+Z): a futás visszatér az előtte lévő pillanathoz',
+  redo: 'Újra végrehajt',
+  redoTitle: 'A visszavont lépés újra végrehajtása (Ctrl+Shift+Z)',
   fitTitle: 'A nézet a jelenethez igazítva (a görgő nagyít, jobb gombbal vagy két ujjal húzva mozgat)',
 };
