@@ -28,6 +28,7 @@ if (!(particleSteps > 0) || !(ROUNDS >= 1)) throw new Error('--particle-steps: a
 
 console.log(`\nLAMMPS (22 Jul 2025, PyPI) against dem2d on the same bed, one fixed dt = 0.2 dt_crit at load in both, skin 0.2 R, one core, best of ${ROUNDS} alternating runs of ${particleSteps.toExponential(0)} particle-steps`);
 console.log('The bed\'s discs are listed in spatial order (serpentine strips, as --save-scene FILE --spatial-order writes them), the file both engines read; LAMMPS also sorts its atoms itself (atom_modify sort, on by default). Last column: ours on the same bed listed in the order it was poured (a group of 4,096 discs or more is numbered in spatial order at load, so the 10,000-disc bed was poured from that order).');
+console.log('The LAMMPS deck is the export (npm run export:lammps), walls as a LAMMPS user writes them: the floor one fix wall/gran yplane, the two side walls one fix wall/gran xplane lo hi (one loop over the discs for both); the hooke/history deck swaps pair_style granular for gran/hooke/history with the same K_n, K_s, damping and friction.');
 console.log('discs      steps   dem2d particle-steps/s   LAMMPS granular   dem2d / granular   LAMMPS gran/hooke/history   dem2d / hooke   dem2d, as poured / hooke');
 for (const count of sizes) {
   const steps = Math.max(200, Math.round(particleSteps / count));

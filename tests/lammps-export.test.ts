@@ -15,6 +15,22 @@ describe('LAMMPS export', () => {
     // glass-steel: K_n in series 2e6 * 4e6 / 6e6, e = min(0.6, 0.8), mu = min(0.4, 0.3), x_gamma_t = sqrt(K_s/K_n)
     expect(deck.input).toMatch(/pair_coeff 1 2 hooke 1333333.333\d* 0.6\d* tangential linear_history 666666.666\d* 0.7071\d* 0.3 damping coeff_restitution limit_damping/);
     expect(deck.input).toContain('yplane 0 NULL');
+  });
+
+  it('writes two opposite walls of one material on one axis as one plane pair (xplane lo hi), as a LAMMPS user does', () => {
+    // a box: floor, left and right walls; the side walls share one fix, the floor has its own
+    const box = structuredClone(drops);
+    box.walls = [
+      { from: [-0.1, 0], to: [0.3, 0], material: 'steel' },
+      { from: [-0.05, 0.4], to: [-0.05, 0], material: 'steel' },
+      { from: [0.25, 0], to: [0.25, 0.4], material: 'steel' },
+    ];
+    const deck = lammpsDeck(simulate(box), 10, 10);
+    const walls = deck.input.split('\n').filter((l) => l.startsWith('fix wall'));
+    const types = Number(/(\d+) atom types/.exec(deck.data)![1]);
+    expect(walls).toHaveLength(2 * types); // one fix per axis and disc type, not one per wall
+    expect(walls.some((l) => / xplane -0\.05 0\.25$/.test(l))).toBe(true);
+    expect(walls.some((l) => / yplane 0 NULL$/.test(l))).toBe(true);
     expect(deck.input).toContain('fix integrate free nve/sphere disc');
     expect(deck.input).toContain('set type 1 density/disc 2500');
   });

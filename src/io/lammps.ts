@@ -125,18 +125,32 @@ export function lammpsDeck(sim: Simulation, steps: number, every: number): Lammp
     g++;
   }
   for (let a = 0; a < m; a++) input.push(`group type${a + 1} type ${a + 1}`);
-  scene.walls.forEach((w, k) => {
+  // Walls as planes, written as a LAMMPS user writes them: two opposite walls of one material on one axis (a box's
+  // side walls, its floor and lid) are one `fix wall/gran ... xplane lo hi`, so LAMMPS loops over the discs once for
+  // both (the exported deck had one fix per wall: 28 % slower on the 10,000-disc bed, issue 17).
+  interface Plane { k: number; axis: 'xplane' | 'yplane'; at: number; lower: boolean; material: number }
+  const planes: Plane[] = scene.walls.map((w, k) => {
     const horizontal = w.from[1] === w.to[1];
     const c = horizontal ? w.from[1] : w.from[0];
     let below = 0, above = 0;
     for (let i = 0; i < d.count; i++) ((horizontal ? d.posY[i] : d.posX[i]) > c ? above++ : below++);
     if (above > 0 && below > 0) refuse(`walls.${k}`, 'discs on both sides of a wall: a LAMMPS plane has one');
-    const bounds = above > 0 ? `${num(c)} NULL` : `NULL ${num(c)}`;
-    const wallMaterial = names.indexOf(w.material);
-    for (let a = 0; a < m; a++) {
-      input.push(`fix wall${k}_${a + 1} type${a + 1} wall/gran granular ${pairLaw(sim.wallMaterials, a, wallMaterial)} ${horizontal ? 'yplane' : 'xplane'} ${bounds}`);
-    }
+    return { k, axis: horizontal ? 'yplane' : 'xplane', at: c, lower: above > 0, material: names.indexOf(w.material) };
   });
+  const used = new Set<number>();
+  for (const p of planes) {
+    if (used.has(p.k)) continue;
+    used.add(p.k);
+    const partner = planes.find((q) => !used.has(q.k) && q.axis === p.axis && q.material === p.material && q.lower !== p.lower
+      && (p.lower ? q.at > p.at : q.at < p.at));
+    if (partner) used.add(partner.k);
+    const lo = p.lower ? p : partner, hi = p.lower ? partner : p;
+    const bounds = `${lo ? num(lo.at) : 'NULL'} ${hi ? num(hi.at) : 'NULL'}`;
+    const name = partner ? `wall${Math.min(p.k, partner.k)}_${Math.max(p.k, partner.k)}` : `wall${p.k}`;
+    for (let a = 0; a < m; a++) {
+      input.push(`fix ${name}_${a + 1} type${a + 1} wall/gran granular ${pairLaw(sim.wallMaterials, a, p.material)} ${p.axis} ${bounds}`);
+    }
+  }
   const [gx, gy] = scene.gravity;
   const gmag = Math.hypot(gx, gy);
   if (gmag > 0) input.push(`fix gravity free gravity ${num(gmag)} vector ${num(gx / gmag)} ${num(gy / gmag)} 0`);
