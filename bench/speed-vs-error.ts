@@ -15,7 +15,7 @@ import { Simulation } from '../src/engine/simulation.ts';
 import { SimulationError } from '../src/engine/errors.ts';
 import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
 import { GLASS, discOnFloor, headOnPair, pileInBox } from '../src/scenes/library.ts';
-import { springDashpotImpact } from '../tests/support/analytic.ts';
+import { springDashpotImpact } from '../src/verify/closed-forms.ts';
 import { flag, option } from './options.ts';
 
 const once = flag('--once');
@@ -64,7 +64,7 @@ const CASES: Case[] = [
   {
     name: 'head-on impact',
     what: 'two discs, e = 0.5, viscous dashpot with the no-pull clip: the restitution coefficient',
-    expected: 'the exact clipped spring-dashpot oscillator: 0.55028 (tests/support/analytic.ts)',
+    expected: 'the exact clipped spring-dashpot oscillator: 0.55028 (src/verify/closed-forms.ts)',
     run: (f) => {
       const sim = new Simulation(parseScene(withFraction(headOnPair({ restitution: 0.5 }), f)));
       throughImpact(sim);

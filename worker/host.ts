@@ -20,6 +20,7 @@ import { measureCircles } from '../src/engine/measure.ts';
 import { sceneOfState } from '../src/scenes/save.ts';
 import { platenRole, wallLabels, type PlatenRole } from '../src/scenes/wall-roles.ts';
 import { applyMergePatch, mergePatch, type Json } from '../src/io/merge-patch.ts';
+import { CHECK_LIST, runCheck } from '../src/verify/checks.ts';
 import type { FrameBuffers, FromWorker, LiveParameters, ParameterChange, RunEvent, Speed, ToWorker } from './protocol.ts';
 
 export const SLICE_MS = 10;
@@ -51,6 +52,22 @@ export type Clock = () => number;
 export class EngineHost {
   private simulation: Simulation | null = null;
   private sceneText = '';
+  /** Verification checks still to run (`verify`): one a slice, so the page's messages are answered between. */
+  private verifying: string[] = [];
+
+  private verifyOne(): void {
+    const id = this.verifying.shift()!;
+    const index = CHECK_LIST.length - this.verifying.length - 1;
+    try {
+      this.post({ type: 'check', result: runCheck(id, this.now), index, of: CHECK_LIST.length });
+    } catch (error) {
+      this.post({ type: 'error', kind: 'step', message: `check ${id}: ${error instanceof Error ? error.message : String(error)}`, issues: [] });
+    }
+    this.scheduled = true;
+    if (this.verifying.length > 0) this.schedule();
+    else { this.scheduled = false; this.kick(); }
+  }
+
   /** Sandbox edits to undo and to redo: the state before each (or after each undone one). */
   private undoStack: Snapshot[] = [];
   private redoStack: Snapshot[] = [];
@@ -184,6 +201,7 @@ export class EngineHost {
         if (this.playing) this.kick();
         break;
       case 'sceneText': this.sendSceneText(message.purpose); break;
+      case 'verify': this.verifying = CHECK_LIST.map((c) => c.id); this.scheduled = true; this.schedule(); break;
       case 'hash': if (this.simulation) this.post({ type: 'hash', step: this.simulation.stepIndex, hash: stateHash(this.simulation) }); break;
     }
   }
@@ -191,6 +209,7 @@ export class EngineHost {
   /** One slice of stepping; the binding calls it when `schedule` or `later` fires. */
   slice(): void {
     this.scheduled = false;
+    if (this.verifying.length > 0) { this.verifyOne(); return; }
     const sim = this.simulation;
     if (!sim || !this.playing) return;
     const rate = this.rateOf();

@@ -83,11 +83,14 @@ export type ToWorker =
   | { type: 'next'; buffers: FrameBuffers | null }
   /** Ask for the running scene as a scene file with the current parameters (for save and share). */
   | { type: 'sceneText'; purpose: 'save' | 'share' }
+  /** Run the verification checks (src/verify/checks.ts) one by one; each result comes back as a `check`. */
+  | { type: 'verify' }
   /** Ask for a hash of the state (the determinism test, Chromium against Node; the page never sends it). */
   | { type: 'hash' };
 
 import type { Measurement } from '../src/engine/measure.ts';
 import type { Json } from '../src/io/merge-patch.ts';
+import type { CheckResult } from '../src/verify/checks.ts';
 import type { PlatenRole, WallLabel } from '../src/scenes/wall-roles.ts';
 
 export interface FrameStats {
@@ -162,6 +165,8 @@ export type FromWorker =
     /** The scene settles (no platen, moving or servo wall loads it), so it can reach equilibrium. */
     settling: boolean;
   }
+  /** One verification check's result (`verify`); `of` checks in all, this one the `index`-th. */
+  | { type: 'check'; result: CheckResult; index: number; of: number }
   /** After a sandbox edit, an undo or a redo, or a new scene: how many edits can be undone and redone. */
   | { type: 'edits'; undo: number; redo: number }
   | { type: 'frame'; buffers: FrameBuffers; discCount: number; contactCount: number; wallCount: number; stats: FrameStats }

@@ -18,6 +18,7 @@ import { plotPicture, Plots, type PlotId, type PlotSettings } from './plots.ts';
 import { formatFactor, formatPlain, formatQuantity } from './units.ts';
 import type { RunEvent } from '../../worker/protocol.ts';
 import type { Json } from '../io/merge-patch.ts';
+import type { CheckResult } from '../verify/checks.ts';
 import type { PlatenRole, WallRole } from '../scenes/wall-roles.ts';
 import { nextScaleMax } from './scale.ts';
 import { PRESETS } from './scenes.ts';
@@ -559,6 +560,7 @@ worker.onmessage = (event: MessageEvent<FromWorker>) => {
       break;
     case 'sceneText': void onSceneText(m.purpose, m.name, m.text, m.patch); break;
     case 'edits': renderEdits(m.undo, m.redo); break;
+    case 'check': onCheck(m.result, m.index, m.of); break;
     case 'warning':
       warnings.push(m.message);
       renderWarnings();
@@ -1032,6 +1034,50 @@ picker.addEventListener('change', () => {
   if (v.startsWith('preset:')) void loadPreset(v.slice('preset:'.length));
 });
 
+/**
+ * The Checks panel: the verification checks (src/verify/checks.ts, Chung & Ooi's benchmark tests in 2D) run in the
+ * engine's worker, one row each as it comes: what is checked (its source on hover), the expected and the measured
+ * value, the relative error against its tolerance.
+ */
+const checkResults: CheckResult[] = [];
+function onCheck(r: CheckResult, index: number, of: number): void {
+  checkResults[index] = r;
+  renderChecks(of);
+}
+
+function renderChecks(of = checkResults.length): void {
+  const table = $<HTMLTableElement>('checks-table');
+  table.hidden = checkResults.length === 0;
+  const value = (v: number, unit: string) => (unit ? formatQuantity(v, unit as 's' | 'm/s', language, 6) : formatPlain(v, language, 6));
+  table.tBodies[0].replaceChildren(...checkResults.filter(Boolean).map((r) => {
+    const tr = document.createElement('tr');
+    const cells = [language === 'hu' ? r.titleHu : r.title, r.unit === 'rad/s' ? `${formatPlain(r.expected, language, 6)} rad/s` : value(r.expected, r.unit),
+      r.unit === 'rad/s' ? `${formatPlain(r.measured, language, 6)} rad/s` : value(r.measured, r.unit),
+      `${formatPlain(r.error, language, 2)} / ${formatPlain(r.tolerance, language, 1)}`, r.pass ? '✓' : '✗'];
+    cells.forEach((text, k) => {
+      const td = document.createElement('td');
+      td.textContent = text;
+      if (k === 0) td.title = r.source;
+      if (k === 4) { td.className = r.pass ? 'pass' : 'fail'; td.setAttribute('aria-label', r.pass ? strings.checksYes : strings.checksNo); }
+      tr.append(td);
+    });
+    return tr;
+  }));
+  const done = checkResults.filter(Boolean);
+  const passed = done.filter((r) => r.pass).length;
+  const seconds = done.reduce((sum, r) => sum + r.seconds, 0);
+  setText($('checks-summary'), done.length === 0 ? '' : format(done.length < of ? strings.checksRunning : strings.checksDone, {
+    passed: String(passed), n: String(done.length), of: String(of), seconds: formatQuantity(seconds, 's', language, 2),
+  }));
+  $('checks-summary').className = done.length === of && passed === of ? 'ok' : done.some((r) => !r.pass) ? 'danger' : '';
+}
+
+$('run-checks').addEventListener('click', () => {
+  checkResults.length = 0;
+  renderChecks();
+  send({ type: 'verify' });
+});
+
 /** Undo and redo of sandbox edits: shown once there is something to undo or a placing tool is chosen. */
 let edits = { undo: 0, redo: 0 };
 function renderEdits(undo = edits.undo, redo = edits.redo): void {
@@ -1278,6 +1324,7 @@ function applyLanguage(next: Language): void {
   renderParameters();
   renderWarnings();
   renderVtkCount();
+  renderChecks();
   plots.configure(plotSettings());
   plots.update(history.rows, true);
   onEvents([]);

@@ -230,6 +230,24 @@ describe('the classroom page', () => {
   }, 60_000);
 });
 
+describe('the Checks panel', () => {
+  it('runs every verification check in the browser\'s worker, all within tolerance, in under 60 s', async () => {
+    const { page, problems } = await open();
+    await page.click('#checks summary');
+    const t0 = Date.now();
+    await page.click('#run-checks');
+    await page.waitForFunction(() => /of \d+ checks within tolerance/.test(document.getElementById('checks-summary')!.textContent ?? ''), undefined, { timeout: 60_000 });
+    const seconds = (Date.now() - t0) / 1000;
+    expect(seconds).toBeLessThan(60);
+    const rows = await page.$$eval('#checks-table tbody tr', (trs) => trs.map((tr) => [...tr.querySelectorAll('td')].map((td) => td.textContent ?? '')));
+    expect(rows.length).toBeGreaterThanOrEqual(13);
+    expect(rows.filter((r) => r[4] !== '✓').map((r) => r[0])).toEqual([]);
+    expect(await page.getAttribute('#checks-summary', 'class')).toBe('ok');
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 90_000);
+});
+
 describe('tools on the canvas', () => {
   it('the ruler measures a distance in metres; the stopwatch times simulated seconds between two clicks', async () => {
     const { page, problems } = await open();

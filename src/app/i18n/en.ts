@@ -224,6 +224,18 @@ export const en = {
   undoTitle: 'Undo the last disc or wall placed (Ctrl+Z): the run goes back to the moment before it',
   redo: 'Redo',
   redoTitle: 'Redo what was undone (Ctrl+Shift+Z)',
+  checksHeading: 'Checks: the engine against closed forms',
+  checksNote: 'The benchmark tests of Chung and Ooi (2011) for DEM codes, in 2D: impacts of two discs and of a disc on a wall, at several restitutions and angles, discs of unequal size and material, a disc rolling and sliding down a slope. Each runs here, in this browser, and is compared with its exact answer (npm run verify prints the same table).',
+  checksRun: 'Run the checks',
+  checksCheck: 'check',
+  checksExpected: 'expected',
+  checksMeasured: 'measured',
+  checksError: 'error / tolerance',
+  checksPass: 'within',
+  checksYes: 'within tolerance',
+  checksNo: 'outside tolerance',
+  checksRunning: '{n} of {of} checks run, {passed} within tolerance…',
+  checksDone: '{passed} of {of} checks within tolerance, in {seconds}.',
   fitTitle: 'Fit the view to the scene (wheel zooms, drag with the right button or two fingers pans)',
 };
 
