@@ -60,11 +60,11 @@ for (const count of sizes) {
   // for the mean pair only; the bed is one material, so K_n, K_s and mu are the same for all pairs)
   const m = sim.materials;
   const mean = sim.discs.mass.reduce((a, b) => a + b, 0) / count;
-  const beta = m.pairDampingRatio[0];
-  const gamma = 2 * beta * Math.sqrt(m.pairNormalStiffness[0] / (mean / 2));
+  const beta = m.dampingRatio[0];
+  const gamma = 2 * beta * Math.sqrt(m.normalStiffness[0] / (mean / 2));
   const hooke = deck.input.split('\n').filter((line) => !line.startsWith('pair_coeff') && !line.startsWith('fix wall')).map((line) =>
     line === 'pair_style granular'
-      ? `pair_style gran/hooke/history ${m.pairNormalStiffness[0]} ${m.pairShearStiffness[0]} ${gamma} ${gamma * Math.sqrt(m.pairShearStiffness[0] / m.pairNormalStiffness[0])} ${m.pairFriction[0]} 1\npair_coeff * *`
+      ? `pair_style gran/hooke/history ${m.normalStiffness[0]} ${m.shearStiffness[0]} ${gamma} ${gamma * Math.sqrt(m.shearStiffness[0] / m.normalStiffness[0])} ${m.friction[0]} 1\npair_coeff * *`
       : line);
   // its walls: fix wall/gran granular as exported (the 2025 build's wall/gran hooke/history is wrong in shear)
   const walls = deck.input.split('\n').filter((line) => line.startsWith('fix wall'));

@@ -1,4 +1,5 @@
 // Burgers contacts (issue 3, item 5; seed eq. 66 and table 1; docs/model-decisions.md "Burgers contacts").
+import { normalBurgers } from '../src/laws/burgers.ts';
 import { describe, expect, it } from 'vitest';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { SceneError } from '../src/scenes/load.ts';
@@ -43,7 +44,7 @@ describe('Burgers contact', () => {
       expect(Math.abs(got[k] / expected - 1)).toBeLessThan(0.01);
     });
     // the contact holds the weight
-    expect(sim.neighbors.wallPairs.burgersForce[0]).toBeCloseTo(M * G, 3);
+    expect(sim.neighbors.wallPairs.historyValue(normalBurgers, 0)).toBeCloseTo(M * G, 3);
     // The ledger closes: the dashpots' work (the element's input minus its stored energy) is booked, and the
     // residual stays below 1 % of what the dashpots and local damping took.
     const e = sim.energy!;
@@ -73,7 +74,7 @@ describe('Burgers contact', () => {
       // the step's start time: the force of the step at t
       const t = sim.time;
       sim.step();
-      if (t >= times[got.length] - 1e-12) got.push(sim.neighbors.wallPairs.burgersForce[0]);
+      if (t >= times[got.length] - 1e-12) got.push(sim.neighbors.wallPairs.historyValue(normalBurgers, 0));
     }
     // held: the disc moves by less than 1e-5 of u0, which changes the force by less than 1e-5 of F(0)
     expect(Math.abs(R - sim.discs.posY[0] - u0)).toBeLessThan(1e-5 * u0);
@@ -93,8 +94,8 @@ describe('Burgers contact', () => {
       walls: [{ from: [-1, 0], to: [1, 0], material: 'steel' }],
     });
     const sim = simulate(scene);
-    expect(sim.materials.pairBurgers[0]).toBe(1); // asphalt-asphalt
-    expect(sim.materials.pairBurgers[1]).toBe(0); // asphalt-steel: linear
+    expect(sim.materials.burgers[0]).toBe(1); // asphalt-asphalt
+    expect(sim.materials.burgers[1]).toBe(0); // asphalt-steel: linear
     try {
       simulate(onFloor({ contactModel: { normal: 'hertz' } }));
       throw new Error('not refused');

@@ -1,10 +1,11 @@
 // Contact-law kernels against hand-computed values, and the sign conventions of physics.md.
 import { describe, expect, it } from 'vitest';
-import { linearNormalForce, seriesStiffness } from '../src/laws/normal-linear.ts';
-import { coulombCap, shearTrial } from '../src/laws/tangential-coulomb.ts';
+import { linearNormal, seriesStiffness } from '../src/laws/normal-linear.ts';
+import { normalForce } from '../src/laws/normal-force.ts';
+import { coulombCap, coulombShear } from '../src/laws/tangential-coulomb.ts';
 import { dampingRatioFromRestitution, dashpotCoefficient } from '../src/laws/damping-viscous.ts';
 import { localDampingForce } from '../src/laws/local-damping.ts';
-import { SUB_MODELS } from '../src/laws/registry.ts';
+import { activeContactLaws, contactLayout, LAWS } from '../src/laws/registry.ts';
 import { simulate } from './support/run.ts';
 import { GLASS } from '../src/scenes/library.ts';
 
@@ -13,12 +14,27 @@ describe('kernels (hand-computed)', () => {
     expect(seriesStiffness(1e6, 3e6)).toBeCloseTo(7.5e5, 6);
   });
   it('linear normal force: K delta - c v_n, compression positive, no pull', () => {
-    expect(linearNormalForce(1e6, 1e-4, 0, 0)).toBeCloseTo(100, 10); // 1e6 * 1e-4
-    expect(linearNormalForce(1e6, 1e-4, 50, -0.5)).toBeCloseTo(125, 10); // closing (v_n < 0) adds 50 * 0.5
-    expect(linearNormalForce(1e6, 1e-4, 50, 4)).toBe(0); // 100 - 200 < 0: clipped
+    const force = (kn: number, delta: number, cn: number, vn: number, pull = false) => {
+      const out = { elasticNormal: 0, fn: 0 };
+      linearNormal(kn, delta, out);
+      normalForce(out.elasticNormal, cn, vn, pull, out);
+      return out.fn;
+    };
+    expect(force(1e6, 1e-4, 0, 0)).toBeCloseTo(100, 10); // 1e6 * 1e-4
+    expect(force(1e6, 1e-4, 50, -0.5)).toBeCloseTo(125, 10); // closing (v_n < 0) adds 50 * 0.5
+    expect(force(1e6, 1e-4, 50, 4)).toBe(0); // 100 - 200 < 0: clipped
+    expect(force(1e6, 1e-4, 50, 4, true)).toBeCloseTo(-100, 10); // unclipped: 100 - 200
   });
-  it('Coulomb: F_s* = F_s - K_s v_s dt, capped at +-mu K_n delta', () => {
-    expect(shearTrial(2, 1e5, 1e-5)).toBeCloseTo(1, 12); // 2 - 1e5 * 1e-5
+  it('Coulomb: F_s* = F_s - K_s v_s dt, capped at +-mu K_n delta, stored in its history slot', () => {
+    const history = new Float64Array([9, 2, 9]);
+    const out = { elasticShear: 0, trialShear: 0, slides: 0, fs: 0 };
+    coulombShear(history, 1, 1e5, 1, 1e-5, 3, out);
+    expect(out.trialShear).toBeCloseTo(1, 12); // 2 - 1e5 * 1 * 1e-5
+    expect(out.slides).toBe(0);
+    expect(history[1]).toBe(out.elasticShear);
+    expect([history[0], history[2]]).toEqual([9, 9]); // only its own value
+    coulombShear(history, 1, 1e5, -5, 1e-5, 3, out); // 1 + 5 = 6 > 3: slides at the cap
+    expect([out.elasticShear, out.slides, history[1]]).toEqual([3, 1, 3]);
     expect(coulombCap(5, 3)).toBe(3);
     expect(coulombCap(-5, 3)).toBe(-3);
     expect(coulombCap(2, 3)).toBe(2);
@@ -37,10 +53,13 @@ describe('kernels (hand-computed)', () => {
     expect(localDampingForce(0.7, 10, -2)).toBeCloseTo(7, 12);
     expect(localDampingForce(0.7, 10, 0)).toBe(0);
   });
-  it('the registry has an explicit none for every optional role', () => {
-    for (const role of ['tangential', 'damping', 'local'] as const) {
-      expect(SUB_MODELS.some((m) => m.role === role && m.name === 'none')).toBe(true);
-    }
+  it('the registry lays out the active laws\' histories one after the other (stride = the sum of their sizes)', () => {
+    const all = { hertz: false, coulomb: true, viscous: true, rolling: true, pull: false };
+    expect(activeContactLaws(all, false).map((l) => `${l.role}/${l.name}`)).toEqual(['normal/linear', 'tangential/coulomb', 'damping/viscous', 'rolling/linear']);
+    expect(contactLayout(all, false)).toEqual({ stride: 2, offset: { 'tangential/coulomb': 0, 'rolling/linear': 1 } });
+    expect(contactLayout({ ...all, hertz: true }, true)).toEqual({ stride: 7, offset: { 'normal/hertz': 0, 'tangential/coulomb': 1, 'rolling/linear': 2, 'normal/burgers': 3 } });
+    expect(contactLayout({ ...all, coulomb: false, rolling: false }, false).stride).toBe(0);
+    for (const law of LAWS) expect(law.equation.length, law.name).toBeGreaterThan(0);
   });
 });
 

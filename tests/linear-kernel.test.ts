@@ -1,4 +1,4 @@
-// The linear kernel (src/engine/forces.ts discDiscLinear: the common case's disc-disc contacts, with per-slot
+// The linear kernel (src/engine/kernels.generated.ts discDiscLinear, generated from src/laws/: the common case's disc-disc contacts, with per-slot
 // constants filled at each rebuild) against the general contact loop: the same scene run both ways gives the same
 // bits at every step — positions, velocities, every slot's forces, shear history and flags, the energy ledger and
 // the unbalanced force ratio — through rebuilds, a change of materials, a disc driven and freed, and a radius
@@ -50,9 +50,10 @@ function expectSameContacts(a: Simulation, b: Simulation): void {
   const p = a.neighbors.discPairs, q = b.neighbors.discPairs;
   const slots = p.rowStart[a.discs.count];
   expect(q.rowStart[b.discs.count]).toBe(slots);
-  for (const field of ['partner', 'active', 'sliding', 'normalForce', 'shearForce', 'shear'] as const) {
+  for (const field of ['partner', 'active', 'sliding', 'normalForce', 'shearForce'] as const) {
     expect(Array.from(q[field].subarray(0, slots)), field).toEqual(Array.from(p[field].subarray(0, slots)));
   }
+  expect(Array.from(q.history.subarray(0, slots * q.layout.stride)), 'history').toEqual(Array.from(p.history.subarray(0, slots * p.layout.stride)));
   for (const field of ['forceX', 'forceY', 'torque'] as const) {
     expect(Array.from(b.discs[field]), field).toEqual(Array.from(a.discs[field]));
   }
@@ -61,16 +62,16 @@ function expectSameContacts(a: Simulation, b: Simulation): void {
 describe('the linear kernel', () => {
   it('applies to the common case only', () => {
     const plain = simulate(box(1, false));
-    expect((plain as unknown as { linearKernel: boolean }).linearKernel).toBe(true);
+    expect(plain.contactKernel).toBe('Linear');
     const general = simulate(box(1, false), { generalKernel: true });
-    expect((general as unknown as { linearKernel: boolean }).linearKernel).toBe(false);
+    expect(general.contactKernel).toBe('general');
     const hertz = box(1, false);
     hertz.contactModel = { normal: 'hertz', tangential: 'coulomb', damping: 'viscous' };
     hertz.materials = { glass: { density: 2500, shearModulus: 1e8, poissonRatio: 0.25, friction: 0.4, restitution: 0.6 }, rubber: { density: 1200, shearModulus: 1e7, poissonRatio: 0.3, friction: 0.9, restitution: 0.3 } };
-    expect((simulate(hertz) as unknown as { linearKernel: boolean }).linearKernel).toBe(false);
+    expect(simulate(hertz).contactKernel).toBe('general');
     const frictionless = box(1, false);
     frictionless.contactModel = { normal: 'linear', tangential: 'none', damping: 'viscous' };
-    expect((simulate(frictionless) as unknown as { linearKernel: boolean }).linearKernel).toBe(false);
+    expect(simulate(frictionless).contactKernel).toBe('general');
   });
 
   for (const grading of [false, true]) {

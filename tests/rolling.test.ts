@@ -1,4 +1,5 @@
 // Rolling resistance (issue 3, item 4; PFC's rrlinear, docs/model-decisions.md "Rolling resistance").
+import { rollingLinear } from '../src/laws/rolling-linear.ts';
 import { describe, expect, it } from 'vitest';
 import { SceneError } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
@@ -53,7 +54,7 @@ describe('rolling resistance', () => {
     const sim = simulate(scene);
     for (let n = 0; n < 200; n++) sim.step();
     const pairs = sim.neighbors.discPairs;
-    const moment = pairs.rolling[0];
+    const moment = pairs.historyValue(rollingLinear, 0);
     expect(moment).toBeLessThan(0); // opposing j's positive spin
     expect(Math.abs(moment)).toBeCloseTo(0.1 * (R / 2) * pairs.normalForce[0], 12);
     // The moment on j is M_r plus the shear force's moment -a_j F_s; on i, -M_r - a_i F_s (a = R - delta/2).

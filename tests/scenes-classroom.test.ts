@@ -28,7 +28,7 @@ describe('bouncing and restitution (bounce.json)', () => {
       }
     }
     const m = sim.discs.mass[0];
-    const K = sim.wallMaterials.pairNormalStiffness[0];
+    const K = sim.wallMaterials.normalStiffness[0];
     const w0 = Math.sqrt(K / m);
     for (let i = 0; i < n; i++) {
       const material = sim.scene.particles[0].kind === 'list' ? sim.scene.particles[0].discs[i].material! : '';
@@ -48,7 +48,7 @@ describe('wave in a chain (chain.json)', () => {
   it('carries a pulse at the long-wave speed d sqrt(k/m), less the lag of its dispersive peak', () => {
     const sim = load('chain.json');
     const d = 2 * sim.discs.radius[1];
-    const k = sim.materials.pairNormalStiffness[0];
+    const k = sim.materials.normalStiffness[0];
     const w = Math.sqrt(k / sim.discs.mass[1]);
     const c = d * w;
     // Peak velocity times of chain discs 10 and 40 (ids 11 and 41), before the pulse reaches the far end.
@@ -142,7 +142,7 @@ describe('two discs (two-discs.json)', () => {
     const sim = load('two-discs.json');
     const d = sim.discs;
     const m = d.mass[0];
-    const K = sim.materials.pairNormalStiffness[0];
+    const K = sim.materials.normalStiffness[0];
     const e = sim.scene.materials.glass.restitution;
     const beta = dampingRatioFromRestitution(e);
     const normalSpeed = () => {

@@ -25,7 +25,7 @@ export function makeBonds(scene: Scene, discs: DiscState, walls: WallState, mate
   let rmax = 0;
   for (let i = 0; i < discs.count; i++) rmax = Math.max(rmax, discs.radius[i]);
   // A little wider than the largest gap, so round-off in the squared test never drops a pair the exact test keeps.
-  const search = new NeighborSearch(discs, walls, gap * (1 + 1e-9) + 1e-12 * rmax, false);
+  const search = new NeighborSearch(discs, walls, gap * (1 + 1e-9) + 1e-12 * rmax, { stride: 0, offset: {} });
   search.rebuild();
   const list = search.discPairs;
   const { posX, posY, radius, material, motion } = discs;

@@ -10,6 +10,9 @@
  */
 import type { Bond } from '../scenes/schema.ts';
 import { dashpotCoefficient } from '../laws/damping-viscous.ts';
+import { BOND_BREAKS, BOND_DASHPOT, BOND_ENERGY, BOND_FN, BOND_FS, BOND_OLD_SHEAR, contactBondForces } from '../laws/bond-contact.ts';
+import { BOND_MOMENT, parallelBondForces } from '../laws/bond-parallel.ts';
+import { tangentialCoulomb } from '../laws/tangential-coulomb.ts';
 import { minimumImage, type DiscState } from './discs.ts';
 import type { MaterialTable } from './materials.ts';
 import type { PairList } from './contacts.ts';
@@ -154,12 +157,14 @@ export function markContactBonds(list: PairList, bonds: BondState): void {
         normalForce[k] = 0;
         shearForce[k] = 0;
         sliding[k] = 0;
-        if (list.hasShear) list.shear[k] = 0;
-        if (list.hasRolling) list.rolling[k] = 0;
+        list.clearHistory(k);
       }
     }
   }
 }
+
+/** Scratch of a bond law's results (src/laws/bond-contact.ts, bond-parallel.ts: the BOND_* indices). */
+const bondOut = new Float64Array(7);
 
 export function resetBondTotals(t: BondTotals): void {
   t.intact = 0;
@@ -188,12 +193,12 @@ export function bondForces(
 ): void {
   const { posX, posY, velX, velY, angVel, radius, invMass, material, forceX, forceY, torque } = discs;
   const { first, second, kind, intact, strengthN, strengthS, delta0, area, inertia, halfWidth, stiffN, stiffS, shear, normal, moment } = bonds;
-  const kTable = table.pairNormalStiffness;
-  const ksTable = table.pairShearStiffness;
-  const betaTable = table.pairDampingRatio;
-  const muTable = table.pairFriction;
+  const kTable = table.normalStiffness;
+  const ksTable = table.shearStiffness;
+  const betaTable = table.dampingRatio;
+  const frictionTable = table.friction;
   const m = table.count;
-  const hasShear = flags.shear;
+  const coulomb = flags.coulomb;
   const viscous = flags.viscous;
   let count = 0, forceMagnitude = 0, strainEnergy = 0, dashpotWork = 0, released = 0;
   for (let b = 0; b < bonds.count; b++) {
@@ -215,50 +220,26 @@ export function bondForces(
     const dvy = velY[j] - velY[i];
     const vn = dvx * nx + dvy * ny;
     const vs = -dvx * ny + dvy * nx - wi * ai - wj * aj;
-    let fn: number, fs: number, mb = 0, energy = 0, dashpot = 0;
-    let breaks = 0; // 1 tension, 2 shear
     let p = 0, kn = 0, ks = 0, old = 0;
     if (kind[b] === BOND_CONTACT) {
       p = material[i] * m + material[j];
       kn = kTable[p];
-      const stretch = delta - delta0[b];
-      const elastic = kn * stretch;
       let cn = 0, cs = 0;
       if (viscous) {
         const effectiveMass = 1 / inverse;
         cn = dashpotCoefficient(betaTable[p], kn, effectiveMass);
-        if (hasShear) cs = dashpotCoefficient(betaTable[p], ksTable[p], effectiveMass);
+        if (coulomb) cs = dashpotCoefficient(betaTable[p], ksTable[p], effectiveMass);
       }
-      fn = elastic - cn * vn;
-      fs = 0;
-      let stored = 0;
-      if (hasShear) {
-        ks = ksTable[p];
-        old = shear[b];
-        stored = old - ks * (vs * dt);
-        shear[b] = stored;
-        fs = stored - cs * vs;
-      }
-      if (ledger) {
-        energy = 0.5 * kn * stretch * stretch + (hasShear ? (stored * stored) / (2 * ks) : 0);
-        dashpot = ((elastic - fn) * vn + (stored - fs) * vs) * dt;
-      }
-      if (-elastic >= strengthN[b]) breaks = 1;
-      else if (hasShear && Math.abs(stored) >= strengthS[b]) breaks = 2;
+      if (coulomb) ks = ksTable[p];
+      contactBondForces(kn, ks, cn, cs, delta - delta0[b], vn, vs, dt, coulomb, ledger, shear, b, strengthN[b], strengthS[b], bondOut);
+      old = bondOut[BOND_OLD_SHEAR];
+      bondOut[BOND_MOMENT] = 0;
     } else {
-      const a = area[b], ib = inertia[b];
-      const kbn = stiffN[b], kbs = stiffS[b];
-      fn = normal[b] + kbn * a * (-vn * dt);
-      fs = shear[b] - kbs * a * (vs * dt);
-      mb = moment[b] - kbn * ib * ((wj - wi) * dt);
-      normal[b] = fn;
-      shear[b] = fs;
-      moment[b] = mb;
-      if (ledger) energy = (fn * fn) / (2 * kbn * a) + (fs * fs) / (2 * kbs * a) + (mb * mb) / (2 * kbn * ib);
-      const sigma = -fn / a + (Math.abs(mb) * halfWidth[b]) / ib;
-      if (sigma >= strengthN[b]) breaks = 1;
-      else if (Math.abs(fs) / a >= strengthS[b]) breaks = 2;
+      parallelBondForces(normal, shear, moment, b, area[b], inertia[b], halfWidth[b], stiffN[b], stiffS[b], strengthN[b], strengthS[b], vn, vs, wj - wi, dt, ledger, bondOut);
+      bondOut[BOND_DASHPOT] = 0;
     }
+    const fn = bondOut[BOND_FN], fs = bondOut[BOND_FS], mb = bondOut[BOND_MOMENT], energy = bondOut[BOND_ENERGY], dashpot = bondOut[BOND_DASHPOT];
+    const breaks = bondOut[BOND_BREAKS]; // 1 tension, 2 shear
     if (breaks !== 0) {
       // Broken at this step, before acting (as in PFC): nothing applied; a contact bond's pair is an ordinary
       // contact from this step on (the contact loop runs after the bonds).
@@ -267,7 +248,7 @@ export function bondForces(
       bonds.appliedN[b] = 0;
       bonds.appliedS[b] = 0;
       let left = 0;
-      if (kind[b] === BOND_CONTACT) left = handOver(pairs, i, j, delta, old, muTable[p] * kn * delta, kn, ks);
+      if (kind[b] === BOND_CONTACT) left = handOver(pairs, i, j, delta, old, frictionTable[p] * kn * delta, kn, ks);
       if (ledger) released += energy - left;
       bonds.breaks.push({ bond: b, i, j, step, time, mode: breaks === 1 ? 'tension' : 'shear', x: posX[i] + ai * nx, y: posY[i] + ai * ny });
       continue;
@@ -307,8 +288,10 @@ function handOver(pairs: PairList, i: number, j: number, delta: number, shearFor
   if (delta < 0) return 0;
   const kept = shearForce > cap ? cap : shearForce < -cap ? -cap : shearForce;
   if (k < end) {
-    if (pairs.hasShear) pairs.shear[k] = kept;
-    if (pairs.hasRolling) pairs.rolling[k] = 0;
+    // The slot's history starts from zero but for the shear force the contact takes over.
+    pairs.clearHistory(k);
+    const o = pairs.offsetOf(tangentialCoulomb);
+    if (o >= 0) pairs.history[k * pairs.layout.stride + o] = kept;
   }
   return 0.5 * kn * delta * delta + (ks > 0 ? (kept * kept) / (2 * ks) : 0);
 }

@@ -12,12 +12,14 @@
  * row i holds the partners j > i (or the walls) of disc i in ascending order. A slot's shear history persists
  * while the pair stays a candidate; at a rebuild it is carried over by merging the old and new sorted rows
  * (no hash map: the lookup costs a linear merge per rebuild, nothing per step). A slot whose pair is not in
- * contact has its history zeroed: an unbonded contact that opens is forgotten.
+ * contact has its history zeroed: an unbonded contact that opens is forgotten. The history is one array with a
+ * stride, the sum of the active laws' history sizes (docs/implementation-notes.md "Data layout").
  */
 import type { DiscState } from './discs.ts';
 import type { WallState } from './walls.ts';
 import { MOTION_FREE, MOTION_REMOVED } from '../scenes/build.ts';
 import { markContactBonds, type BondState } from './bonds.ts';
+import { historyOffset, type HistoryLayout, type Law } from '../laws/law.ts';
 
 /** Candidate pairs of one kind (disc-disc or disc-wall), CSR by disc, with per-slot contact data. */
 export class PairList {
@@ -25,85 +27,83 @@ export class PairList {
   rowStart: Int32Array;
   /** Partner index per slot: a disc j > i, or a wall index. */
   partner: Int32Array;
-  /** Stored elastic shear force F_s (N), the contact's history; length 0 when the scene has no shear law. */
-  shear: Float64Array;
+  /**
+   * The contacts' history, `layout.stride` values per slot (slot k from k * stride): each active law's values
+   * from its offset (src/laws/law.ts historyLayout), e.g. the Coulomb law's stored elastic shear force F_s (N),
+   * the rolling moment M_r (N m), the Hertz law's last overlap (m). Carried over at a rebuild, zeroed when a
+   * contact opens, without knowing which law a value belongs to.
+   */
+  history: Float64Array;
+  readonly layout: HistoryLayout;
   /** Applied normal force F_n (N, compression positive) of the last step; 0 when not in contact. */
   normalForce: Float64Array;
   /** Applied shear force (N, along t) of the last step, dashpot included; 0 when not in contact. */
   shearForce: Float64Array;
   /** 1 when the pair was in contact at the last step. */
   active: Uint8Array;
-  /** Overlap (m) of the last step, kept only for the Hertz law (its critical time step reads it); else length 0. */
-  overlap: Float64Array;
-  /** Stored rolling moment M_r (N m), the rolling resistance's history; length 0 without that law. */
-  rolling: Float64Array;
   /** 1 when the contact slid at the last step. */
   sliding: Uint8Array;
   /** 1 for the slot of an intact contact bond, which the contact loop skips; length 0 without contact bonds. */
   bonded: Uint8Array;
-  /** Burgers contacts' history (docs/model-decisions.md "Burgers contacts"): normal force F_n (N), Kelvin
-   *  displacements u_kn, u_ks (m) and the overlap of the last step (m); length 0 without Burgers materials. */
-  burgersForce: Float64Array;
-  kelvinN: Float64Array;
-  kelvinS: Float64Array;
-  lastOverlap: Float64Array;
   slotCount = 0;
   /** The discs whose rows are not empty, ascending, and how many (kept for the disc-wall list only). */
   rows: Int32Array = new Int32Array(0);
   rowCount = 0;
   capacity: number;
-  readonly hasShear: boolean;
-  readonly keepOverlap: boolean;
-  readonly hasRolling: boolean;
   readonly hasBondFlags: boolean;
-  readonly hasBurgers: boolean;
 
-  constructor(discCount: number, capacity: number, hasShear: boolean, keepOverlap = false, hasRolling = false, hasBondFlags = false, hasBurgers = false) {
+  constructor(discCount: number, capacity: number, layout: HistoryLayout, hasBondFlags = false) {
     this.hasBondFlags = hasBondFlags;
-    this.hasBurgers = hasBurgers;
-    const b = hasBurgers ? capacity : 0;
-    this.burgersForce = new Float64Array(b);
-    this.kelvinN = new Float64Array(b);
-    this.kelvinS = new Float64Array(b);
-    this.lastOverlap = new Float64Array(b);
+    this.layout = layout;
     this.bonded = new Uint8Array(hasBondFlags ? capacity : 0);
-    this.hasShear = hasShear;
-    this.keepOverlap = keepOverlap;
-    this.hasRolling = hasRolling;
-    this.rolling = new Float64Array(hasRolling ? capacity : 0);
-    this.overlap = new Float64Array(keepOverlap ? capacity : 0);
     this.capacity = capacity;
     this.rowStart = new Int32Array(discCount + 1);
     this.partner = new Int32Array(capacity);
-    this.shear = new Float64Array(hasShear ? capacity : 0);
+    this.history = new Float64Array(layout.stride * capacity);
     this.normalForce = new Float64Array(capacity);
     this.shearForce = new Float64Array(capacity);
     this.active = new Uint8Array(capacity);
     this.sliding = new Uint8Array(capacity);
   }
 
+  /** The offset of a law's history in a slot, -1 when the law is not active. */
+  offsetOf(law: Law): number {
+    return historyOffset(this.layout, law);
+  }
+
+  /** Value `index` of a law's history in slot k (tests and measurements; the loops index `history` directly). */
+  historyValue(law: Law, k: number, index = 0): number {
+    const o = this.offsetOf(law);
+    return o < 0 ? 0 : this.history[k * this.layout.stride + o + index];
+  }
+
+  /** Zeroes slot k's history (a contact that opens, a bonded pair). */
+  clearHistory(k: number): void {
+    const stride = this.layout.stride;
+    this.history.fill(0, k * stride, (k + 1) * stride);
+  }
+
   /** An empty list with the same shape and a capacity of at least `capacity`, for double buffering. */
   sibling(capacity: number): PairList {
-    return new PairList(this.rowStart.length - 1, Math.max(capacity, 16), this.hasShear, this.keepOverlap, this.hasRolling, this.hasBondFlags, this.hasBurgers);
+    return new PairList(this.rowStart.length - 1, Math.max(capacity, 16), this.layout, this.hasBondFlags);
   }
 }
 
 /**
  * Copies the history of each pair present in both `from` and `to` (rows sorted ascending) from `from` into `to`:
- * the shear force and whether it was in contact (so a carried contact that then opens is forgotten at once, as
- * it would be without a skin). Pairs new in `to` start with zero shear, not in contact.
+ * the `stride` history values and whether it was in contact (so a carried contact that then opens is forgotten
+ * at once, as it would be without a skin). Pairs new in `to` start with zero history, not in contact.
  */
 function carryHistory(from: PairList, to: PairList, discCount: number): void {
   const fromStart = from.rowStart;
   const toStart = to.rowStart;
   const fromPartner = from.partner;
   const toPartner = to.partner;
-  const fromShear = from.shear;
-  const toShear = to.shear;
+  const fromHistory = from.history;
+  const toHistory = to.history;
   const fromActive = from.active;
   const toActive = to.active;
-  const shear = to.hasShear;
-  const rolling = to.hasRolling;
+  const stride = to.layout.stride;
   for (let i = 0; i < discCount; i++) {
     let a = fromStart[i];
     const aEnd = fromStart[i + 1];
@@ -112,14 +112,7 @@ function carryHistory(from: PairList, to: PairList, discCount: number): void {
       while (a < aEnd && fromPartner[a] < j) a++;
       const found = a < aEnd && fromPartner[a] === j;
       toActive[b] = found ? fromActive[a] : 0;
-      if (shear) toShear[b] = found ? fromShear[a] : 0;
-      if (rolling) to.rolling[b] = found ? from.rolling[a] : 0;
-      if (to.hasBurgers) {
-        to.burgersForce[b] = found ? from.burgersForce[a] : 0;
-        to.kelvinN[b] = found ? from.kelvinN[a] : 0;
-        to.kelvinS[b] = found ? from.kelvinS[a] : 0;
-        to.lastOverlap[b] = found ? from.lastOverlap[a] : 0;
-      }
+      for (let s = 0; s < stride; s++) toHistory[b * stride + s] = found ? fromHistory[a * stride + s] : 0;
     }
   }
 }
@@ -297,13 +290,13 @@ export class NeighborSearch {
    * `classRadius`: the radii the size classes are made for (the largest each disc will have; default its radius
    * now), so that discs that grow stay within their class's cell size.
    */
-  constructor(private readonly discs: DiscState, private readonly walls: WallState, skin: number, hasShear: boolean, keepOverlap = false, hasRolling = false, bonds: BondState | null = null, classRadius: Float64Array = discs.radius, hasBurgers = false) {
+  constructor(private readonly discs: DiscState, private readonly walls: WallState, skin: number, layout: HistoryLayout, bonds: BondState | null = null, classRadius: Float64Array = discs.radius) {
     const n = discs.count;
     this.skin = skin;
     this.bonds = bonds !== null && bonds.hasContactBonds ? bonds : null;
-    this.discPairs = new PairList(n, Math.max(16, 4 * n), hasShear, keepOverlap, hasRolling, this.bonds !== null, hasBurgers);
+    this.discPairs = new PairList(n, Math.max(16, 4 * n), layout, this.bonds !== null);
     this.spareDiscPairs = this.discPairs.sibling(this.discPairs.capacity);
-    this.wallPairs = new PairList(n, Math.max(16, walls.count > 0 ? n : 0), hasShear, keepOverlap, hasRolling, false, hasBurgers);
+    this.wallPairs = new PairList(n, Math.max(16, walls.count > 0 ? n : 0), layout, false);
     this.spareWallPairs = this.wallPairs.sibling(this.wallPairs.capacity);
     this.wallTmpDisc = new Int32Array(this.wallPairs.capacity);
     this.wallTmpWall = new Int32Array(this.wallPairs.capacity);

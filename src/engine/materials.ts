@@ -11,20 +11,20 @@ import type { ContactType, Material } from '../scenes/schema.ts';
 export class MaterialTable {
   readonly count: number;
   readonly density: Float64Array;
-  readonly pairNormalStiffness: Float64Array;
-  readonly pairShearStiffness: Float64Array;
-  readonly pairFriction: Float64Array;
-  readonly pairDampingRatio: Float64Array;
+  readonly normalStiffness: Float64Array;
+  readonly shearStiffness: Float64Array;
+  readonly friction: Float64Array;
+  readonly dampingRatio: Float64Array;
   /** Hertz-Mindlin (with G and nu the means of the pair's): 2 G / (3 (1 - nu)), so that A = it * sqrt(2 R*),
    *  and 2 (3 G^2 (1 - nu))^(1/3) / (2 - nu), so that K_s = it * (R* F_el)^(1/3). NaN for the linear law. */
-  readonly pairHertz: Float64Array;
+  readonly hertzCoefficient: Float64Array;
   /** mu_r = min of the two bodies' rolling friction. */
-  readonly pairRollingFriction: Float64Array;
-  readonly pairMindlin: Float64Array;
+  readonly rollingFriction: Float64Array;
+  readonly mindlinCoefficient: Float64Array;
   /** 1 for a Burgers pair (both materials give `burgers`), and its parameters (the means of the two): per pair
-   *  8 values, normal K_m, C_m, K_k, C_k then shear K_m, C_m, K_k, C_k. Such a pair's pairNormalStiffness and
-   *  pairShearStiffness hold its Maxwell stiffnesses (the instantaneous ones, for dt_crit), its damping ratio 0. */
-  readonly pairBurgers: Uint8Array;
+   *  8 values, normal K_m, C_m, K_k, C_k then shear K_m, C_m, K_k, C_k. Such a pair's normalStiffness and
+   *  shearStiffness hold its Maxwell stiffnesses (the instantaneous ones, for dt_crit), its damping ratio 0. */
+  readonly burgers: Uint8Array;
   readonly burgersParameters: Float64Array;
   readonly hasBurgers: boolean;
 
@@ -33,14 +33,14 @@ export class MaterialTable {
     const m = materials.length;
     this.count = m;
     this.density = Float64Array.from(materials, (x) => x.density);
-    this.pairNormalStiffness = new Float64Array(m * m);
-    this.pairShearStiffness = new Float64Array(m * m);
-    this.pairFriction = new Float64Array(m * m);
-    this.pairDampingRatio = new Float64Array(m * m);
-    this.pairHertz = new Float64Array(m * m);
-    this.pairRollingFriction = new Float64Array(m * m);
-    this.pairMindlin = new Float64Array(m * m);
-    this.pairBurgers = new Uint8Array(m * m);
+    this.normalStiffness = new Float64Array(m * m);
+    this.shearStiffness = new Float64Array(m * m);
+    this.friction = new Float64Array(m * m);
+    this.dampingRatio = new Float64Array(m * m);
+    this.hertzCoefficient = new Float64Array(m * m);
+    this.rollingFriction = new Float64Array(m * m);
+    this.mindlinCoefficient = new Float64Array(m * m);
+    this.burgers = new Uint8Array(m * m);
     this.burgersParameters = new Float64Array(8 * m * m);
     let burgers = false;
     for (let a = 0; a < m; a++) {
@@ -49,26 +49,26 @@ export class MaterialTable {
         const A = materials[a];
         const B = materials[b];
         // A law's constants are validated present for the scene's law; the other law's may be absent (NaN).
-        this.pairNormalStiffness[k] = seriesStiffness(A.normalStiffness ?? NaN, B.normalStiffness ?? NaN);
-        this.pairShearStiffness[k] = seriesStiffness(A.shearStiffness ?? NaN, B.shearStiffness ?? NaN);
+        this.normalStiffness[k] = seriesStiffness(A.normalStiffness ?? NaN, B.normalStiffness ?? NaN);
+        this.shearStiffness[k] = seriesStiffness(A.shearStiffness ?? NaN, B.shearStiffness ?? NaN);
         const g = ((A.shearModulus ?? NaN) + (B.shearModulus ?? NaN)) / 2;
         const nu = ((A.poissonRatio ?? NaN) + (B.poissonRatio ?? NaN)) / 2;
-        this.pairHertz[k] = hertzCoefficient(g, nu);
-        this.pairMindlin[k] = mindlinCoefficient(g, nu);
-        if (override.normalStiffness !== undefined) this.pairNormalStiffness[k] = override.normalStiffness;
-        if (override.shearStiffness !== undefined) this.pairShearStiffness[k] = override.shearStiffness;
-        this.pairFriction[k] = override.friction ?? Math.min(A.friction, B.friction);
-        this.pairRollingFriction[k] = Math.min(A.rollingFriction, B.rollingFriction);
-        this.pairDampingRatio[k] = dampingRatioFromRestitution(override.restitution ?? Math.min(A.restitution, B.restitution));
+        this.hertzCoefficient[k] = hertzCoefficient(g, nu);
+        this.mindlinCoefficient[k] = mindlinCoefficient(g, nu);
+        if (override.normalStiffness !== undefined) this.normalStiffness[k] = override.normalStiffness;
+        if (override.shearStiffness !== undefined) this.shearStiffness[k] = override.shearStiffness;
+        this.friction[k] = override.friction ?? Math.min(A.friction, B.friction);
+        this.rollingFriction[k] = Math.min(A.rollingFriction, B.rollingFriction);
+        this.dampingRatio[k] = dampingRatioFromRestitution(override.restitution ?? Math.min(A.restitution, B.restitution));
         if (A.burgers && B.burgers) {
           burgers = true;
-          this.pairBurgers[k] = 1;
+          this.burgers[k] = 1;
           const values = (e: NonNullable<Material['burgers']>['normal']) => [e.maxwellStiffness, e.maxwellViscosity, e.kelvinStiffness, e.kelvinViscosity];
           const mean = [...values(A.burgers.normal), ...values(A.burgers.shear)].map((v, q) => (v + [...values(B.burgers!.normal), ...values(B.burgers!.shear)][q]) / 2);
           this.burgersParameters.set(mean, 8 * k);
-          this.pairNormalStiffness[k] = mean[0];
-          this.pairShearStiffness[k] = mean[4];
-          this.pairDampingRatio[k] = 0;
+          this.normalStiffness[k] = mean[0];
+          this.shearStiffness[k] = mean[4];
+          this.dampingRatio[k] = 0;
         }
       }
     }

@@ -21,7 +21,7 @@ const TOLERANCE = 1e-9;
 const CAP = 0.1;
 
 export function relaxOverlaps(discs: DiscState, walls: WallState, maxIterations: number): RelaxReport {
-  const search = new NeighborSearch(discs, walls, 0, false);
+  const search = new NeighborSearch(discs, walls, 0, { stride: 0, offset: {} });
   const n = discs.count;
   const moveX = new Float64Array(n), moveY = new Float64Array(n);
   const geometry = new Float64Array(3);

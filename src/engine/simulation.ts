@@ -10,7 +10,9 @@ import type { AssemblyReport } from '../scenes/grading.ts';
 import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { NeighborSearch } from './contacts.ts';
 import { DiscState, minimumImage } from './discs.ts';
-import { discDiscForces, discDiscLinear, discDiscLinearLedger, discWallForces, linearKernelApplies, PairConstants, resetTotals, type ContactTotals, type ModelFlags } from './forces.ts';
+import { discDiscGeneral, discWallGeneral, PairConstants, resetTotals, specialisedKernel, type ContactTotals, type ModelFlags, type SpecialisedKernel } from './forces.ts';
+import { contactLayout } from '../laws/registry.ts';
+import { normalHertz } from '../laws/hertz-mindlin.ts';
 import { integrateVelocities, integratePositions, preflight, type GuardLimits, type MotionTotals, type PreflightReport, resetMotionTotals } from './integrate.ts';
 import { SimulationError } from './errors.ts';
 import { MaterialTable } from './materials.ts';
@@ -125,8 +127,9 @@ export class Simulation {
   /** The scene's bonds (null without any). */
   readonly bonds: BondState | null;
   readonly flags: ModelFlags;
-  /** The scene's disc-disc contacts are the common case that discDiscLinear computes (fixed for the run). */
-  private readonly linearKernel: boolean;
+  /** The generated loops of the scene's combination of laws, when the presets' combinations include it (fixed
+   *  for the run); null: the general loop. */
+  private readonly specialised: SpecialisedKernel | null;
   /** Its per-slot constants (stale after a rebuild, a change of materials and while radii grow). */
   private readonly pairConstants = new PairConstants();
   gravityX: number;
@@ -196,7 +199,7 @@ export class Simulation {
     this.walls = new WallState(scene.walls, built.wallMaterial);
     const model = scene.contactModel;
     this.flags = {
-      shear: model.tangential === 'coulomb',
+      coulomb: model.tangential === 'coulomb',
       viscous: model.damping === 'viscous',
       pull: options.allowPull ?? false,
       overlapLimit: scene.guards.maxOverlap,
@@ -221,9 +224,10 @@ export class Simulation {
     this.growthEnd = built.growth.reduce((e, g) => Math.max(e, g.steps), 0);
     this.finalRadius = Float64Array.from(this.discs.radius);
     for (const g of built.growth) this.finalRadius.set(g.to, g.first);
-    this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, this.flags.shear, this.flags.hertz, this.flags.rolling, this.bonds, this.finalRadius, this.materials.hasBurgers || this.wallMaterials.hasBurgers);
+    const layout = contactLayout(this.flags, this.materials.hasBurgers || this.wallMaterials.hasBurgers);
+    this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, layout, this.bonds, this.finalRadius);
     if (this.growthEnd > 0) this.neighbors.trackGrowth(true);
-    this.linearKernel = !options.generalKernel && linearKernelApplies(this.flags, this.neighbors.discPairs, this.discs.periodX > 0 || this.discs.periodY > 0);
+    this.specialised = options.generalKernel ? null : specialisedKernel(this.flags, this.neighbors.discPairs, this.discs.periodX > 0 || this.discs.periodY > 0);
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags, this.wallMaterials);
     const n = this.discs.count;
     this.oldVelX = new Float64Array(n);
@@ -414,14 +418,14 @@ export class Simulation {
     // critical time step needs them.
     const { posX, posY, radius, count } = this.discs;
     const dp = this.neighbors.discPairs;
-    const keep = dp.keepOverlap;
+    const hertz = dp.offsetOf(normalHertz), stride = dp.layout.stride;
     for (let i = 0; i < count; i++) {
       for (let k = dp.rowStart[i]; k < dp.rowStart[i + 1]; k++) {
         const j = dp.partner[k];
         const dx = minimumImage(posX[j] - posX[i], this.discs.periodX), dy = minimumImage(posY[j] - posY[i], this.discs.periodY), s = radius[i] + radius[j];
         const d2 = dx * dx + dy * dy;
         dp.active[k] = d2 <= s * s ? 1 : 0;
-        if (keep) dp.overlap[k] = dp.active[k] ? s - Math.sqrt(d2) : 0;
+        if (hertz >= 0) dp.history[k * stride + hertz] = dp.active[k] ? s - Math.sqrt(d2) : 0;
       }
     }
     const wp = this.neighbors.wallPairs;
@@ -434,7 +438,7 @@ export class Simulation {
         const dx = ax + u * ex - posX[i], dy = ay + u * ey - posY[i];
         const d2 = dx * dx + dy * dy;
         wp.active[k] = d2 <= radius[i] * radius[i] ? 1 : 0;
-        if (wp.keepOverlap) wp.overlap[k] = wp.active[k] ? radius[i] - Math.sqrt(d2) : 0;
+        if (hertz >= 0) wp.history[k * stride + hertz] = wp.active[k] ? radius[i] - Math.sqrt(d2) : 0;
       }
     }
   }
@@ -486,17 +490,18 @@ export class Simulation {
       bondForces(discs, this.bonds, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, this.stepIndex, this.time, bondTotals);
     }
     // The linear kernel once the radii are final (growing discs change their masses and radii every step).
-    if (this.linearKernel && (this.growthEnd === 0 || this.stepIndex > this.growthEnd)) {
+    const kernel = this.specialised;
+    if (kernel !== null && (this.growthEnd === 0 || this.stepIndex > this.growthEnd)) {
       const constants = this.pairConstants;
       const build = this.neighbors.stats.builds;
-      if (constants.build !== build) constants.fill(discs, this.neighbors.discPairs, this.materials, this.flags.overlapLimit, build);
-      if (ledger || wantRatio) discDiscLinearLedger(discs, this.neighbors.discPairs, constants, dt, ledger, wantRatio, totals);
-      else discDiscLinear(discs, this.neighbors.discPairs, constants, dt, totals);
+      if (constants.build !== build) constants.fill(kernel, discs, this.neighbors.discPairs, this.materials, this.flags.overlapLimit, build);
+      if (ledger || wantRatio) kernel.stepLedger(discs, this.neighbors.discPairs, constants, dt, ledger, wantRatio, totals);
+      else kernel.step(discs, this.neighbors.discPairs, constants, dt, totals);
     } else {
       this.pairConstants.build = -1;
-      discDiscForces(discs, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, totals);
+      discDiscGeneral(discs, this.neighbors.discPairs, this.materials, this.flags, dt, ledger, totals);
     }
-    if (walls.count > 0) discWallForces(discs, walls, this.neighbors.wallPairs, this.wallMaterials, this.flags, dt, ledger, totals);
+    if (walls.count > 0) discWallGeneral(discs, walls, this.neighbors.wallPairs, this.wallMaterials, this.flags, dt, ledger, totals);
     this.lastContacts = totals.contacts;
     const motion = this.motionTotals;
     // The guards and stages 3-4 in one pass over the discs when no contact broke the overlap guard: it stops at
@@ -672,6 +677,11 @@ export class Simulation {
     }
     this.drivenIds = drivenOf(d.motion);
     this.neighbors.invalidate();
+  }
+
+  /** Which disc-disc loop runs: a combination's name (kernels.generated.ts SPECIALISED) or 'general'. */
+  get contactKernel(): string {
+    return this.specialised?.name ?? 'general';
   }
 
   /** The ledger of the last step (null before the first step or with the ledger off). */

@@ -14,7 +14,7 @@ import type { PairList } from './contacts.ts';
 import type { WallState } from './walls.ts';
 import type { ModelFlags } from './forces.ts';
 import { MOTION_FREE } from '../scenes/build.ts';
-import { hertzRadius } from '../laws/hertz-mindlin.ts';
+import { hertzRadius, normalHertz } from '../laws/hertz-mindlin.ts';
 import { BOND_CONTACT, type BondState } from './bonds.ts';
 
 /** The Hertz law's reference overlap for a disc with no contact, as a fraction of its radius. */
@@ -41,13 +41,13 @@ export class CriticalStep {
 
   constructor(discs: DiscState, walls: WallState, private readonly table: MaterialTable, flags: ModelFlags, wallTable: MaterialTable = table) {
     this.wallTable = wallTable;
-    this.shear = flags.shear;
+    this.shear = flags.coulomb;
     this.hertz = flags.hertz;
     this.rolling = flags.rolling;
-    const shear = flags.shear;
+    const shear = flags.coulomb;
     this.wallMaterials = [...new Set(Array.from(walls.material))];
     let beta = 0;
-    if (flags.viscous) for (const b of [...table.pairDampingRatio, ...wallTable.pairDampingRatio]) beta = Math.max(beta, b);
+    if (flags.viscous) for (const b of [...table.dampingRatio, ...wallTable.dampingRatio]) beta = Math.max(beta, b);
     this.dampingFactor = Math.sqrt(1 + beta * beta) - beta;
     this.kTran = new Float64Array(discs.count);
     this.kShear = new Float64Array(discs.count);
@@ -62,8 +62,8 @@ export class CriticalStep {
       const partners = [a, ...Array.from(walls.material)];
       partners.forEach((b, k) => {
         const pairs = k === 0 ? table : wallTable;
-        const kn = pairs.pairNormalStiffness[a * m + b];
-        const ks = shear ? pairs.pairShearStiffness[a * m + b] : 0;
+        const kn = pairs.normalStiffness[a * m + b];
+        const ks = shear ? pairs.shearStiffness[a * m + b] : 0;
         this.loneTran[a] = Math.max(this.loneTran[a], kn + ks);
         this.loneShear[a] = Math.max(this.loneShear[a], ks * (k === 0 ? likeFactor : wallFactor));
       });
@@ -75,10 +75,10 @@ export class CriticalStep {
    * writes the tangent normal K_t and the shear K_s (0 without a shear law) into `out`.
    */
   private hertzStiffness(p: number, rStar: number, delta: number): void {
-    const a = this.table.pairHertz[p] * Math.sqrt(2 * rStar);
+    const a = this.table.hertzCoefficient[p] * Math.sqrt(2 * rStar);
     const root = Math.sqrt(delta);
     this.out[0] = 1.5 * a * root;
-    this.out[1] = this.shear ? this.table.pairMindlin[p] * Math.cbrt(rStar * a * delta * root) : 0;
+    this.out[1] = this.shear ? this.table.mindlinCoefficient[p] * Math.cbrt(rStar * a * delta * root) : 0;
   }
 
   /** Scratch of the per-contact and lone-disc stiffnesses: [normal (K_n or K_t), K_s] or [k_tran, k_rot]. */
@@ -94,8 +94,8 @@ export class CriticalStep {
       this.hertzStiffness(p, wall ? 2 * ri : hertzRadius(ri, rj), delta > floor ? delta : floor);
     } else {
       const pairs = wall ? this.wallTable : this.table;
-      this.out[0] = pairs.pairNormalStiffness[p];
-      this.out[1] = this.shear ? pairs.pairShearStiffness[p] : 0;
+      this.out[0] = pairs.normalStiffness[p];
+      this.out[1] = this.shear ? pairs.shearStiffness[p] : 0;
     }
   }
 
@@ -143,8 +143,8 @@ export class CriticalStep {
       let tran: number, shear: number, bend = 0;
       if (bonds.kind[b] === BOND_CONTACT) {
         const p = material[i] * m + material[j];
-        shear = this.shear ? table.pairShearStiffness[p] : 0;
-        tran = table.pairNormalStiffness[p] + shear;
+        shear = this.shear ? table.shearStiffness[p] : 0;
+        tran = table.normalStiffness[p] + shear;
       } else {
         shear = bonds.stiffS[b] * bonds.area[b];
         tran = bonds.stiffN[b] * bonds.area[b] + shear;
@@ -166,8 +166,8 @@ export class CriticalStep {
     const m = table.count;
     const { material, count } = discs;
     const shear = this.shear;
-    const kn = table.pairNormalStiffness, ks = table.pairShearStiffness;
-    const wallKn = wallTable.pairNormalStiffness, wallKs = wallTable.pairShearStiffness;
+    const kn = table.normalStiffness, ks = table.shearStiffness;
+    const wallKn = wallTable.normalStiffness, wallKs = wallTable.shearStiffness;
     const wallMaterial = walls.material;
     const { rowStart, partner, active } = discPairs;
     const wallStart = wallPairs.rowStart, wallPartner = wallPairs.partner, wallActive = wallPairs.active;
@@ -202,7 +202,9 @@ export class CriticalStep {
     const { kTran, kShear, kRoll, rolling, table, out } = this;
     const m = table.count;
     const { material, radius } = discs;
-    const overlap = discPairs.overlap, wallOverlap = wallPairs.overlap;
+    // The Hertz law's history is the overlap of the last step (src/laws/hertz-mindlin.ts).
+    const overlap = discPairs.history, wallOverlap = wallPairs.history;
+    const stride = discPairs.layout.stride, hertz = discPairs.offsetOf(normalHertz);
     kTran.fill(0);
     kShear.fill(0);
     kRoll.fill(0);
@@ -215,7 +217,7 @@ export class CriticalStep {
         if (discPairs.active[k] === 0) continue;
         const j = discPairs.partner[k];
         const rj = radius[j];
-        this.contactStiffness(row + material[j], ri, rj, this.hertz ? overlap[k] : 0, false);
+        this.contactStiffness(row + material[j], ri, rj, this.hertz ? overlap[k * stride + hertz] : 0, false);
         kTran[i] += out[0] + out[1];
         kTran[j] += out[0] + out[1];
         kShear[i] += out[1];
@@ -228,7 +230,7 @@ export class CriticalStep {
       }
       for (let k = wallPairs.rowStart[i], e = wallPairs.rowStart[i + 1]; k < e; k++) {
         if (wallPairs.active[k] === 0) continue;
-        this.contactStiffness(row + walls.material[wallPairs.partner[k]], ri, ri, this.hertz ? wallOverlap[k] : 0, true);
+        this.contactStiffness(row + walls.material[wallPairs.partner[k]], ri, ri, this.hertz ? wallOverlap[k * stride + hertz] : 0, true);
         kTran[i] += out[0] + out[1];
         kShear[i] += out[1];
         if (rolling) kRoll[i] += out[1] * ri * ri;

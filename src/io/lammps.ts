@@ -77,13 +77,13 @@ export function lammpsDeck(sim: Simulation, steps: number, every: number): Lammp
   };
   const pairLaw = (table: Simulation['materials'], a: number, b: number) => {
     const p = a * m + b;
-    const kn = table.pairNormalStiffness[p];
+    const kn = table.normalStiffness[p];
     const shear = model.tangential === 'coulomb';
-    const ks = table.pairShearStiffness[p];
+    const ks = table.shearStiffness[p];
     // the pair's restitution (the same beta as ours: LAMMPS's coeff_restitution damping); 1 without damping
     const e = model.damping === 'viscous' ? restitution(table, a, b) : 1;
     const tangential = shear
-      ? `tangential linear_history ${num(ks)} ${num(Math.sqrt(ks / kn))} ${num(table.pairFriction[p])}`
+      ? `tangential linear_history ${num(ks)} ${num(Math.sqrt(ks / kn))} ${num(table.friction[p])}`
       : 'tangential linear_nohistory 0 0';
     return `hooke ${num(kn)} ${num(e)} ${tangential} damping coeff_restitution limit_damping`;
   };

@@ -1,8 +1,25 @@
 /**
  * The Burgers contact (physics.md "Burgers", seed eq. 66 and table 1; docs/model-decisions.md "Burgers contacts"):
  * per direction a Maxwell element (K_m, C_m) in series with a Kelvin element (K_k, C_k), the dashpots integrated
- * by the trapezoid rule as PFC's Burger's model does. Units: N/m, N s/m, m, N, s.
+ * by the trapezoid rule as PFC's Burger's model does. Units: N/m, N s/m, m, N, s. History: 4 values per contact
+ * (the normal force F_n, the Kelvin displacements u_kn and u_ks, the overlap of the last step), and the shear
+ * force in the Coulomb law's slot when the scene has one. A contact between two Burgers materials uses it in
+ * place of the normal, damping and rolling laws (docs/model-decisions.md "Burgers contacts").
  */
+import type { Law } from './law.ts';
+
+export const normalBurgers: Law = {
+  role: 'normal',
+  name: 'burgers',
+  equation: "per direction Maxwell (K_m, C_m) + Kelvin (K_k, C_k) in series, trapezoid dashpots: F' = (du + (1 - B/A) u_k + Dd F)/Cc  (seed eq. 66; PFC Burger's model; for the pairs of materials that both give `burgers`)",
+  parameters: [
+    { name: 'burgers.normal/shear.maxwellStiffness', unit: 'N/m', range: '> 0' },
+    { name: 'burgers.normal/shear.maxwellViscosity', unit: 'N s/m', range: '> 0' },
+    { name: 'burgers.normal/shear.kelvinStiffness', unit: 'N/m', range: '> 0' },
+    { name: 'burgers.normal/shear.kelvinViscosity', unit: 'N s/m', range: '> 0' },
+  ],
+  historySize: 4,
+};
 
 /** Creep displacement (m) under a constant force F (N) after time t (s): the inverse of seed eq. 66. */
 export function burgersCreep(force: number, t: number, km: number, cm: number, kk: number, ck: number): number {
@@ -13,7 +30,7 @@ export function burgersCreep(force: number, t: number, km: number, cm: number, k
  * One step of one direction: from the force F and Kelvin displacement u_k at the last step and the displacement
  * increment du, the new force (before any cap) F' = (du + (1 - B/A) u_k + Dd F) / Cc.
  */
-export function burgersForce(force: number, kelvin: number, du: number, h: number, km: number, cm: number, kk: number, ck: number): number {
+export function burgersForce(du: number, force: number, kelvin: number, h: number, km: number, cm: number, kk: number, ck: number): number {
   const a = 1 + (kk * h) / (2 * ck);
   const b = 1 - (kk * h) / (2 * ck);
   const cc = h / (2 * ck * a) + 1 / km + h / (2 * cm);
@@ -22,7 +39,7 @@ export function burgersForce(force: number, kelvin: number, du: number, h: numbe
 }
 
 /** The new Kelvin displacement u_k' = (B u_k + h/(2 C_k) (F' + F)) / A, with F' the force as finally kept. */
-export function burgersKelvin(force: number, next: number, kelvin: number, h: number, kk: number, ck: number): number {
+export function burgersKelvin(kelvin: number, next: number, force: number, h: number, kk: number, ck: number): number {
   const a = 1 + (kk * h) / (2 * ck);
   const b = 1 - (kk * h) / (2 * ck);
   return (b * kelvin + (h / (2 * ck)) * (next + force)) / a;
@@ -33,31 +50,23 @@ export function burgersEnergy(force: number, kelvin: number, km: number, kk: num
   return (force * force) / (2 * km) + 0.5 * kk * kelvin * kelvin;
 }
 
-/** The part of a contact store a Burgers step reads and writes (slot k). */
-interface BurgersHistory {
-  burgersForce: Float64Array;
-  kelvinN: Float64Array;
-  kelvinS: Float64Array;
-  lastOverlap: Float64Array;
-  shear: Float64Array;
-}
-
 /**
- * One step of Burgers contact k at overlap delta and slip velocity v_s: the normal direction (clipped at 0, no
- * pull), then with a shear law the shear direction (for G = -F_s, capped at mu F_n). Writes the histories and
- * into `out`: F_n, F_s (applied, N), strain energy (J), dissipated work of the step (J), 1 if it slid.
+ * One step of Burgers contact at overlap delta and slip velocity v_s: the normal direction (clipped at 0, no
+ * pull), then with a shear law the shear direction (for G = -F_s, capped at mu F_n). `history` from `h` holds
+ * F_n, u_kn, u_ks and the last overlap; `hs` is the Coulomb law's index (the stored shear force), -1 without one.
+ * Writes into `out`: F_n, F_s (applied, N), strain energy (J), dissipated work of the step (J), 1 if it slid.
  * `par` holds the pair's parameters from offset `o`: normal K_m, C_m, K_k, C_k, then shear.
  */
-export function burgersStep(h: BurgersHistory, k: number, par: Float64Array, o: number, delta: number, vs: number, dt: number, shear: boolean, mu: number, ledger: boolean, out: Float64Array): void {
+export function burgersStep(history: Float64Array, h: number, hs: number, par: Float64Array, o: number, delta: number, vs: number, dt: number, friction: number, ledger: boolean, out: Float64Array): void {
   const km = par[o], cm = par[o + 1], kk = par[o + 2], ck = par[o + 3];
-  const fOld = h.burgersForce[k], ukOld = h.kelvinN[k];
-  const du = delta - h.lastOverlap[k];
-  let fn = burgersForce(fOld, ukOld, du, dt, km, cm, kk, ck);
+  const fOld = history[h], ukOld = history[h + 1];
+  const du = delta - history[h + 3];
+  let fn = burgersForce(du, fOld, ukOld, dt, km, cm, kk, ck);
   if (fn < 0) fn = 0;
-  const uk = burgersKelvin(fOld, fn, ukOld, dt, kk, ck);
-  h.burgersForce[k] = fn;
-  h.kelvinN[k] = uk;
-  h.lastOverlap[k] = delta;
+  const uk = burgersKelvin(ukOld, fn, fOld, dt, kk, ck);
+  history[h] = fn;
+  history[h + 1] = uk;
+  history[h + 3] = delta;
   let strain = 0, dissipated = 0;
   if (ledger) {
     const before = burgersEnergy(fOld, ukOld, km, kk);
@@ -65,16 +74,16 @@ export function burgersStep(h: BurgersHistory, k: number, par: Float64Array, o: 
     dissipated = 0.5 * (fOld + fn) * du - (strain - before);
   }
   let fs = 0, slid = 0;
-  if (shear) {
+  if (hs >= 0) {
     const kms = par[o + 4], cms = par[o + 5], kks = par[o + 6], cks = par[o + 7];
-    const gOld = -h.shear[k], usOld = h.kelvinS[k];
+    const gOld = -history[hs], usOld = history[h + 2];
     const dus = vs * dt;
-    let g = burgersForce(gOld, usOld, dus, dt, kms, cms, kks, cks);
-    const cap = mu * fn;
+    let g = burgersForce(dus, gOld, usOld, dt, kms, cms, kks, cks);
+    const cap = friction * fn;
     if (g > cap) { g = cap; slid = 1; } else if (g < -cap) { g = -cap; slid = 1; }
-    const us = burgersKelvin(gOld, g, usOld, dt, kks, cks);
-    h.shear[k] = -g;
-    h.kelvinS[k] = us;
+    const us = burgersKelvin(usOld, g, gOld, dt, kks, cks);
+    history[hs] = -g;
+    history[h + 2] = us;
     fs = -g;
     if (ledger) {
       const before = burgersEnergy(gOld, usOld, kms, kks);
