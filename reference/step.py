@@ -535,7 +535,8 @@ def with_handover(scene: Scene, history: ContactHistory, bonds: BondForces) -> C
 def check_guards(scene: Scene, state: State, contacts: Contacts, loads: Loads) -> None:
     """The step guards, before anything moves (docs/model-decisions.md "Guards"); raises SimulationError.
 
-    Order: per disc in id order, a non-finite force, moment, predicted velocity or position; then the first
+    Order: per disc in id order, a non-finite force, moment, predicted velocity or spin, position or angle (a tiny
+    disc's moment of inertia can underflow, 1/I = inf, and 0 * inf is NaN); then the first
     contact (in contact order) deeper than max_overlap of the smaller radius; then the first disc whose predicted
     step (v + (F/m + g) dt for free discs, its velocity for driven ones) exceeds max_travel of its radius; then the
     first disc outside the domain.
@@ -545,13 +546,15 @@ def check_guards(scene: Scene, state: State, contacts: Contacts, loads: Loads) -
     free = scene.free
     predicted = state.velocity + np.where(free[:, None], loads.force * scene.inv_mass[:, None]
                                           + scene.gravity[None, :], 0.0) * dt
-    values = np.column_stack([loads.force, loads.moment, predicted, state.position])
+    with np.errstate(invalid="ignore"):
+        predicted_spin = state.spin + np.where(free, loads.moment * scene.inv_inertia, 0.0) * dt
+    values = np.column_stack([loads.force, loads.moment, predicted, predicted_spin, state.position, state.angle])
     active = ~scene.removed if scene.removed is not None else np.ones(scene.particle_count, dtype=bool)
     bad = np.flatnonzero(~np.all(np.isfinite(values), axis=1) & active)
     at = f"step {state.step} (t = {state.time:.6g} s)"
     if bad.size:
         raise SimulationError("non-finite", state.step, int(bad[0]),
-                              f"{at}: the force, velocity or position of disc {int(bad[0])} is not finite")
+                              f"{at}: the force, velocity, spin, position or angle of disc {int(bad[0])} is not finite")
     if contacts.count:
         partner_radius = np.where(contacts.j >= 0, scene.radius[np.where(contacts.j >= 0, contacts.j, 0)], np.inf)
         smaller = np.minimum(scene.radius[contacts.i], partner_radius)

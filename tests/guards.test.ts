@@ -96,6 +96,23 @@ describe('step guards stop the run with the state kept', () => {
     expect(Number.isNaN(sim.discs.posX[7])).toBe(false); // the NaN did not spread into a position
   });
 
+  it('a non-finite spin or angle is caught too (issue 19: a disc of radius 1e-80 m has 1/I = Infinity)', () => {
+    // I = m R^2/2 = 3.9e-317 kg m^2 (m = 2500 pi 1e-160 kg), so 1/I overflows and the spin 0 * Infinity is NaN.
+    const tiny = simulate({ ...pileInBox({ count: 1 }), particles: [{ kind: 'list', material: 'sand', discs: [{ x: 0.05, y: 0.05, radius: 1e-80 }] }] });
+    expect(tiny.discs.invInertia[0]).toBe(Infinity);
+    const stop = stopOf(tiny, 1);
+    expect(stop?.kind).toBe('non-finite');
+    expect(stop?.message).toMatch(/spin, position or angle of disc 0 is not finite/);
+    for (const field of ['angVel', 'angle'] as const) {
+      const sim = simulate(pileInBox({ count: 50 }));
+      for (let n = 0; n < 10; n++) sim.step();
+      sim.discs[field][3] = field === 'angle' ? Infinity : NaN;
+      const caught = stopOf(sim, 1);
+      expect(caught?.kind, field).toBe('non-finite');
+      expect(caught?.disc, field).toBe(3);
+    }
+  });
+
   it('an overlap deeper than guards.maxOverlap stops the run, naming both bodies and the time step', () => {
     // A soft disc shot into a floor at 5 m/s: peak overlap v sqrt(m/K) = 5 * 0.00125 = 0.0063 m, 0.63 R.
     const sim = simulate(discOnFloor({ speed: 5, fraction: 0.05 }));

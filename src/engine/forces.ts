@@ -14,6 +14,7 @@
  */
 import { discDiscGeneral, discWallGeneral, SPECIALISED } from './kernels.generated.ts';
 import type { LawSwitches } from '../laws/law.ts';
+import type { Scene } from '../scenes/schema.ts';
 import type { DiscState } from './discs.ts';
 import type { MaterialTable } from './materials.ts';
 import type { PairList } from './contacts.ts';
@@ -23,6 +24,19 @@ import type { WallState } from './walls.ts';
 export interface ModelFlags extends Omit<LawSwitches, 'ledger'> {
   /** The overlap guard: an overlap above this fraction of the smaller radius is reported (guards.maxOverlap). */
   overlapLimit: number;
+}
+
+/** The switches of a scene's contactModel; `pull` for the tests of the unclipped spring-dashpot only. */
+export function modelFlags(scene: Scene, pull: boolean): ModelFlags {
+  const model = scene.contactModel;
+  return {
+    coulomb: model.tangential === 'coulomb',
+    viscous: model.damping === 'viscous',
+    pull,
+    overlapLimit: scene.guards.maxOverlap,
+    hertz: model.normal === 'hertz',
+    rolling: model.rolling === 'linear',
+  };
 }
 
 /** Sums of one step's contact pass; reset by the caller. */

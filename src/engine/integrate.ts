@@ -7,6 +7,7 @@
  */
 import { localDampingForce } from '../laws/local-damping.ts';
 import type { DiscState } from './discs.ts';
+import type { GuardLimits } from './guards.ts';
 import { MOTION_FREE, MOTION_REMOVED } from '../scenes/build.ts';
 
 export interface MotionTotals {
@@ -32,15 +33,6 @@ export function resetMotionTotals(t: MotionTotals): void {
   t.unbalanced = 0;
 }
 
-/** The limits of the guards of `preflight`, for integrateVelocities to test in its own pass. */
-export interface GuardLimits {
-  maxTravel: number;
-  warnTravel: number;
-  domain: readonly number[] | null;
-  /** Whether a travel above warnTravel still matters (the warning is given once). */
-  warnOpen: boolean;
-}
-
 /**
  * With `guards`, the pass first tests each disc as `preflight` does (the same predicted velocity, the same
  * tests, a little wider: a sum of finite values that overflows counts too) and returns false at the first disc
@@ -59,7 +51,7 @@ export function integrateVelocities(
   totals: MotionTotals,
   guards: GuardLimits | null = null,
 ): boolean {
-  const { posX, posY, velX, velY, angVel, radius, mass, inertia, invMass, invInertia, forceX, forceY, torque, motion, count } = discs;
+  const { posX, posY, velX, velY, angVel, angle, radius, mass, inertia, invMass, invInertia, forceX, forceY, torque, motion, count } = discs;
   let kinetic = 0, gravitational = 0, localWork = 0, drivenWork = 0, loadWork = 0, unbalancedSum = 0;
   const loads = ledger && discs.hasLoads;
   const loadX = discs.loadX, loadY = discs.loadY;
@@ -85,8 +77,10 @@ export function integrateVelocities(
         px += (fx * invMass[i] + gx) * dt;
         py += (fy * invMass[i] + gy) * dt;
       }
+      // the spin and the angle too: a tiny disc's moment of inertia can underflow to 0 (issue 19: radius 1e-80)
+      const pw = mo === MOTION_FREE ? w + mz * invInertia[i] * dt : w;
       const x = posX[i], y = posY[i];
-      const sum = fx + fy + mz + px + py + x + y;
+      const sum = fx + fy + mz + px + py + x + y + pw + angle[i];
       const r = radius[i];
       const travel2 = (px * px + py * py) * dt2;
       const r2 = r * r;
@@ -138,85 +132,5 @@ export function integratePositions(discs: DiscState, dt: number): void {
     posX[i] += velX[i] * dt;
     posY[i] += velY[i] * dt;
     angle[i] += angVel[i] * dt;
-  }
-}
-
-/** What `preflight` found: the first disc that stops the step, and the first that deserves a warning. */
-export interface PreflightReport {
-  /** The first disc (in id order) with a non-finite force, moment, predicted velocity or position, or -1. */
-  nonFiniteDisc: number;
-  /** The first disc that would move more than maxTravel of its radius, and that distance over its radius. */
-  travelDisc: number;
-  travel: number;
-  /** The first disc outside the domain, or -1. */
-  domainDisc: number;
-  /** A disc moving more than the warning fraction of its radius this step, or -1. */
-  warnDisc: number;
-  warnTravel: number;
-}
-
-/**
- * The step's guards before anything moves (docs/model-decisions.md "Guards"): a force or
- * moment that is not finite, a disc that would move more than `maxTravel` of its radius (it could pass through a
- * wall or another disc), a disc outside the domain. The predicted velocity leaves out local damping, which only
- * lowers it. Cost: one pass over the discs.
- */
-export function preflight(
-  discs: DiscState,
-  gx: number,
-  gy: number,
-  dt: number,
-  maxTravel: number,
-  warnTravel: number,
-  domain: readonly number[] | null,
-  report: PreflightReport,
-): void {
-  const { posX, posY, velX, velY, radius, invMass, forceX, forceY, torque, motion, count } = discs;
-  report.nonFiniteDisc = -1;
-  report.travelDisc = -1;
-  report.travel = 0;
-  report.domainDisc = -1;
-  report.warnDisc = -1;
-  report.warnTravel = 0;
-  const stop2 = maxTravel * maxTravel;
-  const warn2 = warnTravel * warnTravel;
-  const dt2 = dt * dt;
-  const hasDomain = domain !== null;
-  const x0 = hasDomain ? domain[0] : 0, y0 = hasDomain ? domain[1] : 0;
-  const x1 = hasDomain ? domain[2] : 0, y1 = hasDomain ? domain[3] : 0;
-  for (let i = 0; i < count; i++) {
-    const m = motion[i];
-    if (m === MOTION_REMOVED) continue;
-    const fx = forceX[i], fy = forceY[i], mz = torque[i];
-    let vx = velX[i], vy = velY[i];
-    if (m === MOTION_FREE) {
-      vx += (fx * invMass[i] + gx) * dt;
-      vy += (fy * invMass[i] + gy) * dt;
-    }
-    const x = posX[i], y = posY[i];
-    // a - a is 0 for every finite a and NaN for NaN and +-Infinity; one sum covers all seven values (a sum of
-    // finite values that overflows is told apart by testing them one by one, only then).
-    const sum = fx + fy + mz + vx + vy + x + y;
-    if (sum - sum !== 0 && (fx - fx) + (fy - fy) + (mz - mz) + (vx - vx) + (vy - vy) + (x - x) + (y - y) !== 0) {
-      report.nonFiniteDisc = i;
-      return;
-    }
-    const r = radius[i];
-    const travel2 = (vx * vx + vy * vy) * dt2;
-    const r2 = r * r;
-    if (travel2 > warn2 * r2) {
-      if (travel2 > stop2 * r2) {
-        if (report.travelDisc < 0) {
-          report.travelDisc = i;
-          report.travel = Math.sqrt(travel2) / r;
-        }
-      } else if (report.warnDisc < 0) {
-        report.warnDisc = i;
-        report.warnTravel = Math.sqrt(travel2) / r;
-      }
-    }
-    if (hasDomain) {
-      if ((x < x0 || x > x1 || y < y0 || y > y1) && report.domainDisc < 0) report.domainDisc = i;
-    }
   }
 }

@@ -14,6 +14,8 @@ import type { PairList } from './contacts.ts';
 import type { WallState } from './walls.ts';
 import type { ModelFlags } from './forces.ts';
 import { MOTION_FREE } from '../scenes/build.ts';
+import { SceneError } from '../scenes/load.ts';
+import type { Scene } from '../scenes/schema.ts';
 import { hertzRadius, normalHertz } from '../laws/hertz-mindlin.ts';
 import { BOND_CONTACT, type BondState } from './bonds.ts';
 
@@ -261,4 +263,21 @@ export class CriticalStep {
     }
     return Math.sqrt(least) * this.dampingFactor;
   }
+}
+
+/**
+ * The first dt (s): fraction dt_crit in auto mode (a SceneError without a free disc), or the fixed dt, refused
+ * above dt_crit (physics.md eq. 65) or pushed to `warnings` as the scene says.
+ */
+export function firstTimeStep(step: Scene['timeStep'], dtCritical: number, warnings: string[]): number {
+  if (step.mode === 'auto') {
+    if (!Number.isFinite(dtCritical)) throw SceneError.at('timeStep', 'an automatic time step needs at least one free disc');
+    return step.fraction * dtCritical;
+  }
+  if (step.dt > dtCritical) {
+    const message = `fixed dt = ${step.dt} s exceeds the critical time step ${dtCritical} s (physics.md eq. 65): lower it, or use {"mode": "auto"}`;
+    if (step.aboveCritical === 'error') throw SceneError.at('timeStep.dt', message);
+    warnings.push(message);
+  }
+  return step.dt;
 }

@@ -140,3 +140,28 @@ def test_outside_remove_takes_discs_out_and_books_their_energy():
     assert abs(result.last.ledger.removed - 0.5 * m) < 1e-12
     assert abs(result.last.ledger.residual) < 1e-12
     assert result.final_state.position[0, 0] == pytest.approx(1.0, abs=2e-4)
+
+
+def test_non_finite_spin_of_a_tiny_disc_is_caught():
+    # Issue 19: radius 1e-80 m gives I = m R^2/2 = 3.9e-317 kg m^2 (m = 2500 pi 1e-160 kg), 1/I = inf and a spin of
+    # 0 * inf = NaN at the first step; the guard names the disc before anything moves.
+    with np.errstate(over="ignore"):  # the loader's 1/I overflows to inf, which is the point
+        scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
+            {"x": 0, "y": 0, "radius": 1e-80}]}]))
+    state = initial_state(scene)
+    with pytest.raises(SimulationError) as stop, np.errstate(all="ignore"):
+        step(scene, state)
+    assert stop.value.kind == "non-finite" and stop.value.disc == 0
+    assert "spin" in str(stop.value)
+
+
+def test_non_finite_angle_is_caught():
+    scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
+        {"x": 0.1 * k, "y": 0, "radius": 0.01} for k in range(3)]}]))
+    state = initial_state(scene)
+    angle = state.angle.copy()
+    angle[2] = np.inf
+    from dataclasses import replace
+    with pytest.raises(SimulationError) as stop:
+        step(scene, replace(state, angle=angle))
+    assert stop.value.kind == "non-finite" and stop.value.disc == 2
