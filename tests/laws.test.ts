@@ -28,12 +28,12 @@ describe('kernels (hand-computed)', () => {
   it('Coulomb: F_s* = F_s - K_s v_s dt, capped at +-mu K_n delta, stored in its history slot', () => {
     const history = new Float64Array([9, 2, 9]);
     const out = { elasticShear: 0, trialShear: 0, slides: 0, fs: 0 };
-    coulombShear(history, 1, 1e5, 1, 1e-5, 3, out);
+    coulombShear(1e5, 3, 1, history, 1, 1e-5, out);
     expect(out.trialShear).toBeCloseTo(1, 12); // 2 - 1e5 * 1 * 1e-5
     expect(out.slides).toBe(0);
     expect(history[1]).toBe(out.elasticShear);
     expect([history[0], history[2]]).toEqual([9, 9]); // only its own value
-    coulombShear(history, 1, 1e5, -5, 1e-5, 3, out); // 1 + 5 = 6 > 3: slides at the cap
+    coulombShear(1e5, 3, -5, history, 1, 1e-5, out); // 1 + 5 = 6 > 3: slides at the cap
     expect([out.elasticShear, out.slides, history[1]]).toEqual([3, 1, 3]);
     expect(coulombCap(5, 3)).toBe(3);
     expect(coulombCap(-5, 3)).toBe(-3);

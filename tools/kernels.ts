@@ -171,7 +171,6 @@ function plan(fixed: Partial<Record<Switch, boolean>>, hoist: boolean): Plan {
   return { contact, pair, stored };
 }
 
-const indent = (text: string, pad: string) => text.split('\n').map((l) => (l.trim() === '' ? '' : pad + l.trimStart().replace(/^/, '') )).join('\n');
 
 /** A kernel's body pasted in place: its history index and its table reads bound, `out.` dropped. */
 function paste(k: Kernel, cond: true | [Switch, boolean][], pad: string, tableMode: boolean, historyBase: (law: string) => string): string {
@@ -190,7 +189,6 @@ function reindent(body: string): string[] {
   const cut = Math.min(...widths);
   return lines.map((l) => l.slice(cut));
 }
-void indent;
 
 interface LoopSpec {
   name: string;

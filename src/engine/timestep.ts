@@ -34,7 +34,7 @@ export class CriticalStep {
   /** sqrt(1 + beta^2) - beta for the largest damping ratio of the scene (1 without viscous damping). */
   readonly dampingFactor: number;
 
-  private readonly shear: boolean;
+  private readonly coulomb: boolean;
   private readonly hertz: boolean;
   private readonly wallMaterials: number[];
 
@@ -43,7 +43,7 @@ export class CriticalStep {
 
   constructor(discs: DiscState, walls: WallState, private readonly table: MaterialTable, flags: ModelFlags, wallTable: MaterialTable = table) {
     this.wallTable = wallTable;
-    this.shear = flags.coulomb;
+    this.coulomb = flags.coulomb;
     this.hertz = flags.hertz;
     this.rolling = flags.rolling;
     const shear = flags.coulomb;
@@ -80,7 +80,7 @@ export class CriticalStep {
     const a = this.table.hertzCoefficient[p] * Math.sqrt(2 * rStar);
     const root = Math.sqrt(delta);
     this.out[0] = 1.5 * a * root;
-    this.out[1] = this.shear ? this.table.mindlinCoefficient[p] * Math.cbrt(rStar * a * delta * root) : 0;
+    this.out[1] = this.coulomb ? this.table.mindlinCoefficient[p] * Math.cbrt(rStar * a * delta * root) : 0;
   }
 
   /** Scratch of the per-contact and lone-disc stiffnesses: [normal (K_n or K_t), K_s] or [k_tran, k_rot]. */
@@ -97,7 +97,7 @@ export class CriticalStep {
     } else {
       const pairs = wall ? this.wallTable : this.table;
       this.out[0] = pairs.normalStiffness[p];
-      this.out[1] = this.shear ? pairs.shearStiffness[p] : 0;
+      this.out[1] = this.coulomb ? pairs.shearStiffness[p] : 0;
     }
   }
 
@@ -145,7 +145,7 @@ export class CriticalStep {
       let tran: number, shear: number, bend = 0;
       if (bonds.kind[b] === BOND_CONTACT) {
         const p = material[i] * m + material[j];
-        shear = this.shear ? table.shearStiffness[p] : 0;
+        shear = this.coulomb ? table.shearStiffness[p] : 0;
         tran = table.normalStiffness[p] + shear;
       } else {
         shear = bonds.stiffS[b] * bonds.area[b];
@@ -167,7 +167,7 @@ export class CriticalStep {
     const { kTran, kShear, table, wallTable } = this;
     const m = table.count;
     const { material, count } = discs;
-    const shear = this.shear;
+    const shear = this.coulomb;
     const kn = table.normalStiffness, ks = table.shearStiffness;
     const wallKn = wallTable.normalStiffness, wallKs = wallTable.shearStiffness;
     const wallMaterial = walls.material;

@@ -14,11 +14,12 @@ export const rollingLinear: Law = {
 };
 
 /**
- * The rolling moment on j, stored; its spring energy and the work of its slip (J).
+ * The rolling moment on j, stored; its spring energy and the work of its slip (J). Arguments in the order of
+ * reference/laws.py rolling_resistance (what makes k_r, the cap, the rotation, the stored moment).
  * @stage moment
  * @when rolling
  */
-export function rollingMoment(history: Float64Array, h: number, ks: number, rbar: number, dw: number, dt: number, rollingFriction: number, elasticNormal: number, ledger: boolean, out: { moment: number; strainEnergy: number; slipWork: number }): void {
+export function rollingMoment(ks: number, rbar: number, rollingFriction: number, elasticNormal: number, dw: number, dt: number, history: Float64Array, h: number, ledger: boolean, out: { moment: number; strainEnergy: number; slipWork: number }): void {
   const kr = ks * rbar * rbar;
   const trial = history[h] - kr * dw * dt;
   const cap = rollingFriction * rbar * elasticNormal;

@@ -24,11 +24,12 @@ export function coulombCap(trial: number, cap: number): number {
 }
 
 /**
- * The elastic shear force, stored; whether it slid; F_s before any dashpot.
+ * The elastic shear force, stored; whether it slid; F_s before any dashpot. Arguments in the order of
+ * reference/laws.py tangential_coulomb_capped (K_s, cap, v_s, the stored force, dt).
  * @stage tangential
  * @when coulomb
  */
-export function coulombShear(history: Float64Array, h: number, ks: number, vs: number, dt: number, cap: number, out: { elasticShear: number; trialShear: number; slides: number; fs: number }): void {
+export function coulombShear(ks: number, cap: number, vs: number, history: Float64Array, h: number, dt: number, out: { elasticShear: number; trialShear: number; slides: number; fs: number }): void {
   const trial = history[h] - ks * (vs * dt);
   const elastic = trial > cap ? cap : trial < -cap ? -cap : trial;
   history[h] = elastic;
