@@ -193,9 +193,9 @@ export function bondForces(
 ): void {
   const { posX, posY, velX, velY, angVel, radius, invMass, material, forceX, forceY, torque } = discs;
   const { first, second, kind, intact, strengthN, strengthS, delta0, area, inertia, halfWidth, stiffN, stiffS, shear, normal, moment } = bonds;
-  const kTable = table.normalStiffness;
-  const ksTable = table.shearStiffness;
-  const betaTable = table.dampingRatio;
+  const normalStiffness = table.normalStiffness;
+  const shearStiffness = table.shearStiffness;
+  const dampingRatio = table.dampingRatio;
   const frictionTable = table.friction;
   const m = table.count;
   const coulomb = flags.coulomb;
@@ -223,14 +223,14 @@ export function bondForces(
     let p = 0, kn = 0, ks = 0, old = 0;
     if (kind[b] === BOND_CONTACT) {
       p = material[i] * m + material[j];
-      kn = kTable[p];
+      kn = normalStiffness[p];
       let cn = 0, cs = 0;
       if (viscous) {
         const effectiveMass = 1 / inverse;
-        cn = dashpotCoefficient(betaTable[p], kn, effectiveMass);
-        if (coulomb) cs = dashpotCoefficient(betaTable[p], ksTable[p], effectiveMass);
+        cn = dashpotCoefficient(dampingRatio[p], kn, effectiveMass);
+        if (coulomb) cs = dashpotCoefficient(dampingRatio[p], shearStiffness[p], effectiveMass);
       }
-      if (coulomb) ks = ksTable[p];
+      if (coulomb) ks = shearStiffness[p];
       contactBondForces(kn, ks, cn, cs, delta - delta0[b], vn, vs, dt, coulomb, ledger, shear, b, strengthN[b], strengthS[b], bondOut);
       old = bondOut[BOND_OLD_SHEAR];
       bondOut[BOND_MOMENT] = 0;
