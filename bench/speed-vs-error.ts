@@ -3,7 +3,7 @@
  * swept from 0.02 to 1.0 of the critical one; for each run the error against the closed form and the cost (wall
  * time per simulated second, particle-steps per second). Writes docs/speed-vs-error.md with one SVG plot of error
  * against cost per scene, so a user reads off which time step to choose. A run a guard stops is marked unstable.
- * Options (for the smoke test, tests/bench-smoke.test.ts): --fractions 0.6,1,3 (a part of the sweep)  --once (one
+ * Options (for the smoke test, tests/validation/bench-smoke.test.ts): --fractions 0.6,1,3 (a part of the sweep)  --once (one
  * run per point, not repeats up to 0.2 s)  --out DIR (write DIR/speed-vs-error.md and DIR/plots/ only, not docs/
  * and the page's public/plots/).
  */

@@ -2,7 +2,9 @@
 // Runs every test: vitest (the engine, the scene loader, the CLI) and pytest (the NumPy reference and the
 // TypeScript-against-NumPy cross-checks). Creates the Python venv (.venv, numpy + pytest + jsonschema) when it
 // is missing or incomplete, so a fresh machine needs nothing but Node 20 and Python 3.11.
-import { spawnSync } from 'node:child_process';
+// `--fast` (npm run test:fast) leaves out the slow tier: tests/validation/ (the presets run long against their
+// published or analytic values), tests/page/ (Chromium), tests/lammps/ and the pytest tests marked `slow`.
+import { spawn, spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 
@@ -10,11 +12,21 @@ const root = new URL('..', import.meta.url).pathname;
 const venv = join(root, '.venv');
 const venvPython = join(venv, 'bin', 'python');
 const pythonOnly = process.argv.includes('--python-only');
+const fast = process.argv.includes('--fast');
 
 function run(cmd, args, opts = {}) {
   const result = spawnSync(cmd, args, { stdio: 'inherit', cwd: root, ...opts });
   if (result.error) throw result.error;
   return result.status ?? 1;
+}
+
+/** `run` without waiting: resolves to the exit status (output goes straight to the terminal, interleaved). */
+function runAsync(cmd, args) {
+  return new Promise((resolve) => {
+    const child = spawn(cmd, args, { stdio: 'inherit', cwd: root });
+    child.on('error', () => resolve(1));
+    child.on('exit', (code) => resolve(code ?? 1));
+  });
 }
 
 function ensureVenv() {
@@ -57,12 +69,22 @@ function ensureChromium() {
 }
 
 ensureVenv();
-ensureLammps();
-if (!pythonOnly) ensureChromium();
+if (!fast) ensureLammps();
+if (!pythonOnly && !fast) ensureChromium();
 let failed = 0;
-if (!pythonOnly) {
+if (fast) {
+  // The fast tier: the type check, then vitest and pytest side by side (one core each), the slow tier left out.
   if (run('npx', ['tsc', '--noEmit']) !== 0) { console.error('typecheck failed'); failed++; }
-  if (run('npx', ['vitest', 'run']) !== 0) failed++;
+  const both = await Promise.all([
+    runAsync('npx', ['vitest', 'run', '--exclude', 'tests/validation/**', '--exclude', 'tests/page/**']),
+    runAsync(venvPython, ['-m', 'pytest', '-q', 'tests/reference', 'tests/crosscheck', '-m', 'not slow']),
+  ]);
+  failed += both.filter((status) => status !== 0).length;
+} else {
+  if (!pythonOnly) {
+    if (run('npx', ['tsc', '--noEmit']) !== 0) { console.error('typecheck failed'); failed++; }
+    if (run('npx', ['vitest', 'run']) !== 0) failed++;
+  }
+  if (run(venvPython, ['-m', 'pytest', '-q', 'tests']) !== 0) failed++;
 }
-if (run(venvPython, ['-m', 'pytest', '-q', 'tests']) !== 0) failed++;
 process.exit(failed === 0 ? 0 : 1);

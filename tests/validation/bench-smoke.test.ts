@@ -6,7 +6,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
-const root = new URL('..', import.meta.url).pathname;
+const root = new URL('../..', import.meta.url).pathname;
 /** A bench script run from source as `npm run bench` runs it (tsx, in the project root). */
 const tsx = (args: string[]) => spawnSync(join(root, 'node_modules', '.bin', 'tsx'), args, { cwd: root, encoding: 'utf8' });
 

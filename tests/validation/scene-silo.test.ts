@@ -1,12 +1,12 @@
 // The silo (issue 7, scene 6): public/scenes/silo.json, built by src/scenes/builders/silo.ts.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { parseScene } from '../src/scenes/load.ts';
-import type { SceneInput } from '../src/scenes/schema.ts';
-import { Simulation } from '../src/engine/simulation.ts';
-import { SILO } from '../src/scenes/builders/silo.ts';
+import { parseScene } from '../../src/scenes/load.ts';
+import type { SceneInput } from '../../src/scenes/schema.ts';
+import { Simulation } from '../../src/engine/simulation.ts';
+import { SILO } from '../../src/scenes/builders/silo.ts';
 
-const base = JSON.parse(readFileSync(new URL('../public/scenes/silo.json', import.meta.url), 'utf8')) as SceneInput;
+const base = JSON.parse(readFileSync(new URL('../../public/scenes/silo.json', import.meta.url), 'utf8')) as SceneInput;
 const W = SILO.width, d = SILO.grainDiameter;
 
 /** The settled fill with the floor's orifice `D` grain diameters wide (0: closed). */

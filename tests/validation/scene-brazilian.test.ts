@@ -1,11 +1,11 @@
 // The Brazilian test (issue 7, scene 8): public/scenes/brazilian.json, built by src/scenes/builders/brazilian.ts.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { parseScene } from '../src/scenes/load.ts';
-import { BRAZILIAN } from '../src/scenes/builders/brazilian.ts';
-import { runScene } from '../src/engine/run.ts';
+import { parseScene } from '../../src/scenes/load.ts';
+import { BRAZILIAN } from '../../src/scenes/builders/brazilian.ts';
+import { runScene } from '../../src/engine/run.ts';
 
-const FILE = new URL('../public/scenes/brazilian.json', import.meta.url);
+const FILE = new URL('../../public/scenes/brazilian.json', import.meta.url);
 
 /**
  * Elastic stress (Pa, compression positive) averaged over a circle of radius rho at the centre of a disc of radius

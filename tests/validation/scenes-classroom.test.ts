@@ -1,12 +1,12 @@
 // The classroom scenes of public/scenes/ (issue 7), each run headless and checked against its physics.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { parseScene } from '../src/scenes/load.ts';
-import { Simulation } from '../src/engine/simulation.ts';
-import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
-import { springDashpotImpact } from './support/analytic.ts';
+import { parseScene } from '../../src/scenes/load.ts';
+import { Simulation } from '../../src/engine/simulation.ts';
+import { dampingRatioFromRestitution } from '../../src/laws/damping-viscous.ts';
+import { springDashpotImpact } from '../support/analytic.ts';
 
-const load = (file: string) => new Simulation(parseScene(JSON.parse(readFileSync(new URL(`../public/scenes/${file}`, import.meta.url), 'utf8'))));
+const load = (file: string) => new Simulation(parseScene(JSON.parse(readFileSync(new URL(`../../public/scenes/${file}`, import.meta.url), 'utf8'))));
 const G = 9.81;
 
 describe('bouncing and restitution (bounce.json)', () => {
@@ -102,7 +102,7 @@ describe('rolling and sliding down a slope (slope.json)', () => {
 describe('pile and angle of repose (heap.json)', () => {
   /** The heap's angle (degrees): lines fitted to the top of each 12 mm column between 20 % and 80 % of its height. */
   function reposeAngle(friction: number, rollingFriction: number): number {
-    const scene = JSON.parse(readFileSync(new URL('../public/scenes/heap.json', import.meta.url), 'utf8'));
+    const scene = JSON.parse(readFileSync(new URL('../../public/scenes/heap.json', import.meta.url), 'utf8'));
     for (const m of Object.values<{ friction: number; rollingFriction: number }>(scene.materials)) { m.friction = friction; m.rollingFriction = rollingFriction; }
     const sim = new Simulation(parseScene(scene));
     for (let n = 0; n < 40_000; n++) sim.step();

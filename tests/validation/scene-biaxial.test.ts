@@ -1,15 +1,15 @@
 // The biaxial test (issue 7, scene 7): public/scenes/biaxial-dense.json and biaxial-loose.json.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { parseScene } from '../src/scenes/load.ts';
-import { Simulation } from '../src/engine/simulation.ts';
+import { parseScene } from '../../src/scenes/load.ts';
+import { Simulation } from '../../src/engine/simulation.ts';
 
 interface Curve { strain: number[]; phi: number[]; volumetric: number[]; confining: number[] }
 
 /** Axial strain, mobilised friction angle asin((s1 - s3)/(s1 + s3)) (degrees) and volumetric strain (compression
  *  positive), from the lid's and the servo wall's positions and forces, 40 times over the run. */
 function shear(file: string): Curve {
-  const scene = parseScene(JSON.parse(readFileSync(new URL(`../public/scenes/${file}`, import.meta.url), 'utf8')));
+  const scene = parseScene(JSON.parse(readFileSync(new URL(`../../public/scenes/${file}`, import.meta.url), 'utf8')));
   const sim = new Simulation(scene);
   const w = sim.walls;
   const h0 = w.startY[2] - w.startY[0], w0 = w.startX[1] - w.startX[3];
