@@ -5,7 +5,7 @@ import { normalForce } from '../src/laws/normal-force.ts';
 import { coulombCap, coulombShear } from '../src/laws/tangential-coulomb.ts';
 import { dampingRatioFromRestitution, dashpotCoefficient } from '../src/laws/damping-viscous.ts';
 import { localDampingForce } from '../src/laws/local-damping.ts';
-import { activeContactLaws, contactLayout, LAWS } from '../src/laws/registry.ts';
+import { activeContactLaws, contactLayout, LAWS, switchesOf } from '../src/laws/registry.ts';
 import { simulate } from './support/run.ts';
 import { GLASS } from '../src/scenes/library.ts';
 
@@ -54,11 +54,14 @@ describe('kernels (hand-computed)', () => {
     expect(localDampingForce(0.7, 10, 0)).toBe(0);
   });
   it('the registry lays out the active laws\' histories one after the other (stride = the sum of their sizes)', () => {
-    const all = { hertz: false, coulomb: true, viscous: true, rolling: true, pull: false };
-    expect(activeContactLaws(all, false).map((l) => `${l.role}/${l.name}`)).toEqual(['normal/linear', 'tangential/coulomb', 'damping/viscous', 'rolling/linear']);
-    expect(contactLayout(all, false)).toEqual({ stride: 2, offset: { 'tangential/coulomb': 0, 'rolling/linear': 1 } });
-    expect(contactLayout({ ...all, hertz: true }, true)).toEqual({ stride: 7, offset: { 'normal/hertz': 0, 'tangential/coulomb': 1, 'rolling/linear': 2, 'normal/burgers': 3 } });
-    expect(contactLayout({ ...all, coulomb: false, rolling: false }, false).stride).toBe(0);
+    // the switches as a scene's contactModel gives them (each law's enabledBy)
+    const all = switchesOf({ normal: 'linear', tangential: 'coulomb', damping: 'viscous', rolling: 'linear' });
+    expect(all).toMatchObject({ linear: true, hertz: false, coulomb: true, viscous: true, rolling: true, burgers: false });
+    expect(activeContactLaws(all).map((l) => `${l.role}/${l.name}`)).toEqual(['damping/viscous', 'normal/linear', 'rolling/linear', 'tangential/coulomb']);
+    // in file order: rolling-linear.ts before tangential-coulomb.ts
+    expect(contactLayout(all)).toEqual({ stride: 2, offset: { 'rolling/linear': 0, 'tangential/coulomb': 1 } });
+    expect(contactLayout({ ...all, linear: false, hertz: true, burgers: true })).toEqual({ stride: 7, offset: { 'normal/burgers': 0, 'normal/hertz': 4, 'rolling/linear': 5, 'tangential/coulomb': 6 } });
+    expect(contactLayout({ ...all, coulomb: false, rolling: false }).stride).toBe(0);
     for (const law of LAWS) expect(law.equation.length, law.name).toBeGreaterThan(0);
   });
 });

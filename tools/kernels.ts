@@ -15,20 +15,42 @@ import { readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import ts from 'typescript';
-import { STAGES, type LawSwitches, type Stage } from '../src/laws/law.ts';
-import { MaterialTable } from '../src/engine/materials.ts';
+import { historyLayout, lawKey, STAGES, type Law, type Stage } from '../src/laws/law.ts';
 
 const root = join(import.meta.dirname, '..');
 const lawDir = join(root, 'src', 'laws');
 const outFile = join(root, 'src', 'engine', 'kernels.generated.ts');
+const lawsFile = join(root, 'src', 'laws', 'index.generated.ts');
+const LAW_FILES = readdirSync(lawDir).filter((f) => f.endsWith('.ts') && f !== 'law.ts' && f !== 'registry.ts' && !f.endsWith('.generated.ts')).sort();
 
-/** The combinations the presets use, each given its own flat loop. */
-const COMBINATIONS: { name: string; switches: Omit<LawSwitches, 'ledger'> }[] = [
-  { name: 'Linear', switches: { hertz: false, coulomb: true, viscous: true, rolling: false, pull: false } },
+/** Every Law exported by a file of src/laws/, in file order (the order of their histories in a slot). */
+const ALL: { file: string; name: string; law: Law }[] = [];
+for (const file of LAW_FILES) {
+  const module = (await import(pathToFileURL(join(lawDir, file)).href)) as Record<string, unknown>;
+  for (const [name, value] of Object.entries(module)) {
+    const v = value as Partial<Law>;
+    if (v !== null && typeof v === 'object' && typeof v.role === 'string' && typeof v.historySize === 'number') ALL.push({ file, name, law: v as Law });
+  }
+}
+const LAW_LIST = ALL.map((a) => a.law);
+const isMain = process.argv[1] !== undefined && import.meta.url === pathToFileURL(process.argv[1]).href;
+// The registry and the material tables read the law index: write it first (a new law's file is then in it).
+if (isMain && !process.argv.includes('--check')) writeFileSync(lawsFile, generateLawIndex());
+const { activeContactLaws } = await import('../src/laws/registry.ts');
+const { MaterialTable } = await import('../src/engine/materials.ts');
+
+/** The combinations the presets use, each given its own flat loop: the switches on (every other one off). */
+const COMBINATION_LIST: { name: string; on: string[] }[] = [
+  { name: 'Linear', on: ['linear', 'coulomb', 'viscous'] },
 ];
 
-const SWITCHES = ['hertz', 'coulomb', 'viscous', 'rolling', 'pull', 'ledger'] as const;
-type Switch = (typeof SWITCHES)[number];
+/** The switches: every law's, `pull` (tests only: unclipped contacts) and `ledger` (per step). */
+const SWITCHES = [...new Set(ALL.map((a) => a.law.switch).filter((s): s is string => s !== undefined)), 'pull', 'ledger'];
+type Switch = string;
+const COMBINATIONS = COMBINATION_LIST.map((c) => ({
+  name: c.name,
+  switches: Object.fromEntries(SWITCHES.filter((x) => x !== 'ledger').map((x) => [x, c.on.includes(x)])) as Record<string, boolean>,
+}));
 const usesHistory = (k: { params: string[] }) => k.params.includes('h');
 const ACCUMULATORS = new Set(['strainEnergy', 'dashpotWork', 'slipWork']);
 /** Per-contact quantities the loops compute (the template's), always in scope at the kernels. */
@@ -40,12 +62,16 @@ const LAZY: Record<string, { disc: string; wall: string; pairLevel: boolean }> =
   dw: { disc: 'angVel[j] - wi', wall: 'ws - angVel[i]', pairLevel: false },
 };
 
-/** The pair tables (index a*M + b) of MaterialTable, found by building one for two materials. */
+/** The pair tables (index a*M + b) of MaterialTable, found by building one for two materials, and the laws' own
+ *  (MaterialTable.lawTables, from their parameters with a `pair` rule). */
+const LAW_TABLES = new Set(LAW_LIST.flatMap((l) => l.parameters.filter((q) => q.pair !== undefined).map((q) => q.name)));
 const PAIR_TABLES = (() => {
   const m = { density: 1, normalStiffness: 1, shearStiffness: 1, friction: 0.5, restitution: 0.5, rollingFriction: 0 };
   const table = new MaterialTable([m, m] as never);
-  return new Set(Object.entries(table).filter(([, v]) => v instanceof Float64Array && v.length === 4).map(([k]) => k));
+  return new Set([...Object.entries(table).filter(([, v]) => v instanceof Float64Array && v.length === 4).map(([k]) => k), ...LAW_TABLES]);
 })();
+/** How the loops reach a pair table. */
+const tableRef = (t: string) => (LAW_TABLES.has(t) ? `table.lawTables.${t}` : `table.${t}`);
 
 interface Kernel {
   name: string;
@@ -61,6 +87,8 @@ interface Kernel {
   locals: string[];
   body: string;
   helpers: string[];
+  /** `@after K`: placed after kernel K of the same stage. */
+  after: string;
 }
 
 /** Every kernel of src/laws/, in stage order, then file order. */
@@ -90,6 +118,7 @@ function readKernels(): { kernels: Kernel[]; helperFiles: Map<string, string> } 
       const stageName = String(stage.comment ?? '').trim() as Stage;
       if (!STAGES.includes(stageName)) throw new Error(`${file} ${name}: unknown @stage ${stageName}`);
       const whenText = String(tags.find((t) => t.tagName.text === 'when')?.comment ?? '').trim();
+      const after = String(tags.find((t) => t.tagName.text === 'after')?.comment ?? '').trim();
       const when: [Switch, boolean][] = whenText === '' ? [] : whenText.split('&&').map((term) => {
         const t = term.trim();
         const negated = t.startsWith('!');
@@ -104,7 +133,7 @@ function readKernels(): { kernels: Kernel[]; helperFiles: Map<string, string> } 
       const locals = [...body.matchAll(/\b(?:const|let)\s+(\w+)/g)].map((m) => m[1]);
       for (const l of locals) if (outputs.includes(l)) throw new Error(`${file} ${name}: the local ${l} shadows an output of the same name`);
       if (/\breturn\b/.test(body)) throw new Error(`${file} ${name}: a kernel does not return (it writes out.*)`);
-      kernels.push({ name, file, law, stage: stageName, when, params: params.slice(0, -1), outputs, locals, body, helpers: [] });
+      kernels.push({ name, file, law, stage: stageName, when, params: params.slice(0, -1), outputs, locals, body, helpers: [], after });
     }
     for (const k of kernels) {
       if (k.file !== file) continue;
@@ -119,6 +148,11 @@ function readKernels(): { kernels: Kernel[]; helperFiles: Map<string, string> } 
     }
   }
   kernels.sort((a, b) => STAGES.indexOf(a.stage) - STAGES.indexOf(b.stage));
+  for (const k of kernels.filter((x) => x.after !== '')) {
+    const to = kernels.findIndex((x) => x.name === k.after);
+    if (to < 0 || kernels[to].stage !== k.stage) throw new Error(`${k.file} ${k.name}: @after ${k.after} names no kernel of stage ${k.stage}`);
+    if (kernels.indexOf(k) < to) { kernels.splice(kernels.indexOf(k), 1); kernels.splice(kernels.findIndex((x) => x.name === k.after) + 1, 0, k); }
+  }
   return { kernels, helperFiles };
 }
 
@@ -236,7 +270,7 @@ function loop(spec: LoopSpec, combination?: string): string {
     out.push(`  const stride = pairs.layout.stride;`);
     for (const law of lawsUsed) out.push(`  const ${offsetName(law)} = pairs.offsetOf(${law.split(':')[1]});`);
     out.push(`  const m = table.count;`);
-    for (const t of tables) out.push(`  const ${t}Table = table.${t};`);
+    for (const t of tables) out.push(`  const ${t}Table = ${tableRef(t)};`);
     for (const s of switchesRead) out.push(`  const ${s} = flags.${s};`);
     out.push(`  const overlapLimit = flags.overlapLimit;`);
     out.push(`  const burgers = pairs.offsetOf(normalBurgers) >= 0;`);
@@ -441,20 +475,18 @@ ${pad}}`);
   return out.join('\n');
 }
 
-/** A combination's history layout: the laws with history among its kernels, in KERNELS order. */
-function combinationLaws(name: string): string[] {
+/** A combination's history layout, as the engine lays it out (src/laws/registry.ts contactLayout). */
+function combinationLayout(name: string) {
   const combo = COMBINATIONS.find((c) => c.name === name)!;
-  const laws: string[] = [];
-  for (const k of KERNELS) if (usesHistory(k) && condition(k, combo.switches) !== false && !laws.includes(k.law)) laws.push(k.law);
-  return laws;
+  return historyLayout(activeContactLaws(combo.switches, LAW_LIST));
 }
 function combinationOffsets(name: string): Record<string, number> {
+  const layout = combinationLayout(name);
   const o: Record<string, number> = {};
-  let s = 0;
-  for (const law of combinationLaws(name)) { o[law] = s; s += 1; }
+  for (const a of ALL) if (layout.offset[lawKey(a.law)] !== undefined) o[`${a.file}:${a.name}`] = layout.offset[lawKey(a.law)];
   return o;
 }
-const combinationStride = (name: string) => combinationLaws(name).length;
+const combinationStride = (name: string) => combinationLayout(name).stride;
 
 /** The per-slot constants of a combination: its pair-level kernels run per slot, then R_j, R_i + R_j, the guard. */
 function fill(name: string): string {
@@ -469,7 +501,7 @@ function fill(name: string): string {
   lines.push(`  const { radius, ${lazy.includes('effectiveMass') ? 'invMass, ' : ''}material, count } = discs;`);
   lines.push(`  const { rowStart, partner } = pairs;`);
   lines.push(`  const m = table.count;`);
-  for (const t of tables) lines.push(`  const ${t}Table = table.${t};`);
+  for (const t of tables) lines.push(`  const ${t}Table = ${tableRef(t)};`);
   for (const s of SWITCHES) if (s !== 'ledger' && p.pair.some((k) => k.params.includes(s))) lines.push(`  const ${s} = ${combo.switches[s]};`);
   lines.push(`  for (let i = 0; i < count; i++) {
     const ri = radius[i];
@@ -550,7 +582,7 @@ export const ${combo.name.toLowerCase()}Kernel = {
   constantsPerSlot: ${n},
   stride: ${combinationStride(combo.name)},
   applies: (flags: ModelFlags, pairs: PairList, periodic: boolean): boolean =>
-    ${SWITCHES.filter((x) => x !== 'ledger').map((x) => `${s[x as keyof typeof s] ? '' : '!'}flags.${x}`).join(' && ')} && pairs.layout.stride === ${combinationStride(combo.name)} && !pairs.hasBondFlags && !periodic,
+    ${SWITCHES.filter((x) => x !== 'ledger').map((x) => (s[x] ? `flags.${x} === true` : `!flags.${x}`)).join(' && ')} && pairs.layout.stride === ${combinationStride(combo.name)} && !pairs.hasBondFlags && !periodic,
   fill: fill${combo.name},
   step: discDisc${combo.name},
   stepLedger: discDisc${combo.name}Ledger,
@@ -562,21 +594,32 @@ export const SPECIALISED = [${COMBINATIONS.map((c) => `${c.name.toLowerCase()}Ke
   return parts.join('\n\n');
 }
 
-function describe(s: Omit<LawSwitches, 'ledger'>): string {
+function describe(s: Record<string, boolean>): string {
   return Object.entries(s).filter(([, v]) => v).map(([k]) => k).join(', ') || 'nothing';
 }
 
-/** The committed file's path and whether it is what `generate` writes now. */
-export function generatedFile(): { path: string; stale: boolean } {
-  return { path: outFile, stale: readFileSync(outFile, 'utf8') !== generate() };
+/** src/laws/index.generated.ts: every law of src/laws/, in file order (the registry's list). */
+export function generateLawIndex(): string {
+  const lines = ['// Generated by `npm run kernels` (tools/kernels.ts): every Law exported by a file of src/laws/, in file order.'];
+  lines.push("import type { Law } from './law.ts';");
+  for (const file of LAW_FILES) {
+    const names = ALL.filter((a) => a.file === file).map((a) => a.name);
+    if (names.length > 0) lines.push(`import { ${names.join(', ')} } from './${file}';`);
+  }
+  lines.push('', `export const ALL_LAWS: readonly Law[] = [${ALL.map((a) => a.name).join(', ')}];`, '');
+  return lines.join('\n');
 }
 
-if (process.argv[1] !== undefined && import.meta.url === pathToFileURL(process.argv[1]).href) {
-  const text = generate();
+/** The committed files' paths and whether they are what `generate` and `generateLawIndex` write now. */
+export function generatedFile(): { path: string; stale: boolean } {
+  return { path: outFile, stale: readFileSync(outFile, 'utf8') !== generate() || readFileSync(lawsFile, 'utf8') !== generateLawIndex() };
+}
+
+if (isMain) {
   if (process.argv.includes('--check')) {
-    if (readFileSync(outFile, 'utf8') !== text) { console.error(`${outFile} is stale: run npm run kernels`); process.exit(1); }
+    if (generatedFile().stale) { console.error(`${outFile} or ${lawsFile} is stale: run npm run kernels`); process.exit(1); }
   } else {
-    writeFileSync(outFile, text);
-    console.log(`wrote ${outFile}`);
+    writeFileSync(outFile, generate());
+    console.log(`wrote ${lawsFile} and ${outFile}`);
   }
 }

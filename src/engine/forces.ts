@@ -13,30 +13,35 @@
  * own flat loop over per-slot constants; every other scene runs the general loop, each law behind its switch.
  */
 import { discDiscGeneral, discWallGeneral, SPECIALISED } from './kernels.generated.ts';
-import type { LawSwitches } from '../laws/law.ts';
+import { switchesOf } from '../laws/registry.ts';
 import type { Scene } from '../scenes/schema.ts';
 import type { DiscState } from './discs.ts';
 import type { MaterialTable } from './materials.ts';
 import type { PairList } from './contacts.ts';
 import type { WallState } from './walls.ts';
 
-/** What the scene's contact model turns on (src/laws/law.ts LawSwitches, constant in a run), and the guard. */
-export interface ModelFlags extends Omit<LawSwitches, 'ledger'> {
+/** What the scene's contact model turns on (each law's switch, constant in a run), and the guard. */
+export interface ModelFlags {
+  hertz: boolean;
+  coulomb: boolean;
+  viscous: boolean;
+  rolling: boolean;
+  /** Unbonded contacts may pull (no clip at F_n = 0). Not a scene option: only tests that measure the unclipped
+   *  spring-dashpot of physics.md's restitution check use it. */
+  pull: boolean;
   /** The overlap guard: an overlap above this fraction of the smaller radius is reported (guards.maxOverlap). */
   overlapLimit: number;
+  /** Any other law's switch (Law.switch). */
+  [law: string]: boolean | number;
 }
 
-/** The switches of a scene's contactModel; `pull` for the tests of the unclipped spring-dashpot only. */
-export function modelFlags(scene: Scene, pull: boolean): ModelFlags {
-  const model = scene.contactModel;
-  return {
-    coulomb: model.tangential === 'coulomb',
-    viscous: model.damping === 'viscous',
-    pull,
-    overlapLimit: scene.guards.maxOverlap,
-    hertz: model.normal === 'hertz',
-    rolling: model.rolling === 'linear',
-  };
+/**
+ * The switches of a scene's contactModel (src/laws/registry.ts switchesOf: each law's option), `burgers` when the
+ * scene has Burgers materials, `pull` for the tests of the unclipped spring-dashpot only.
+ */
+export function modelFlags(scene: Scene, pull: boolean, burgers: boolean): ModelFlags {
+  const on = switchesOf(scene.contactModel);
+  return { ...on, hertz: on.hertz, coulomb: on.coulomb, viscous: on.viscous, rolling: on.rolling, burgers, pull, overlapLimit: scene.guards.maxOverlap };
 }
 
 /** Sums of one step's contact pass; reset by the caller. */

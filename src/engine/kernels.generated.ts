@@ -39,10 +39,10 @@ export function discDiscGeneral(discs: DiscState, pairs: PairList, table: Materi
   const shearStiffnessTable = table.shearStiffness;
   const dampingRatioTable = table.dampingRatio;
   const rollingFrictionTable = table.rollingFriction;
-  const hertz = flags.hertz;
-  const coulomb = flags.coulomb;
   const viscous = flags.viscous;
+  const hertz = flags.hertz;
   const rolling = flags.rolling;
+  const coulomb = flags.coulomb;
   const pull = flags.pull;
   const overlapLimit = flags.overlapLimit;
   const burgers = pairs.offsetOf(normalBurgers) >= 0;
@@ -258,10 +258,10 @@ export function discWallGeneral(discs: DiscState, walls: WallState, pairs: PairL
   const shearStiffnessTable = table.shearStiffness;
   const dampingRatioTable = table.dampingRatio;
   const rollingFrictionTable = table.rollingFriction;
-  const hertz = flags.hertz;
-  const coulomb = flags.coulomb;
   const viscous = flags.viscous;
+  const hertz = flags.hertz;
   const rolling = flags.rolling;
+  const coulomb = flags.coulomb;
   const pull = flags.pull;
   const overlapLimit = flags.overlapLimit;
   const burgers = pairs.offsetOf(normalBurgers) >= 0;
@@ -507,7 +507,7 @@ function fillLinear(discs: DiscState, pairs: PairList, table: MaterialTable, ove
   }
 }
 
-/** Linear (coulomb, viscous) disc-disc contacts without the ledger or the |F| sum, from per-slot constants. */
+/** Linear (viscous, linear, coulomb) disc-disc contacts without the ledger or the |F| sum, from per-slot constants. */
 export function discDiscLinear(discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, totals: ContactTotals): void {
   const { posX, posY, velX, velY, angVel, radius, forceX, forceY, torque, count } = discs;
   const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
@@ -720,7 +720,7 @@ export const linearKernel = {
   constantsPerSlot: 8,
   stride: 1,
   applies: (flags: ModelFlags, pairs: PairList, periodic: boolean): boolean =>
-    !flags.hertz && flags.coulomb && flags.viscous && !flags.rolling && !flags.pull && pairs.layout.stride === 1 && !pairs.hasBondFlags && !periodic,
+    !flags.burgers && flags.viscous === true && !flags.hertz && flags.linear === true && !flags.rolling && flags.coulomb === true && !flags.pull && pairs.layout.stride === 1 && !pairs.hasBondFlags && !periodic,
   fill: fillLinear,
   step: discDiscLinear,
   stepLedger: discDiscLinearLedger,

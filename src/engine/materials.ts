@@ -7,6 +7,7 @@ import { dampingRatioFromRestitution } from '../laws/damping-viscous.ts';
 import { seriesStiffness } from '../laws/normal-linear.ts';
 import { hertzCoefficient, mindlinCoefficient } from '../laws/hertz-mindlin.ts';
 import type { ContactType, Material } from '../scenes/schema.ts';
+import { LAWS } from '../laws/registry.ts';
 
 export class MaterialTable {
   readonly count: number;
@@ -27,6 +28,8 @@ export class MaterialTable {
   readonly burgers: Uint8Array;
   readonly burgersParameters: Float64Array;
   readonly hasBurgers: boolean;
+  /** The pair tables that laws declare with their parameters (LawParameter.pair), by parameter name. */
+  readonly lawTables: Record<string, Float64Array> = {};
 
   /** `override`: the scene's parameters for this table's contact type (contactTypes.discDisc or .discWall). */
   constructor(materials: readonly Material[], override: ContactType = {}) {
@@ -73,5 +76,20 @@ export class MaterialTable {
       }
     }
     this.hasBurgers = burgers;
+    for (const law of LAWS) {
+      for (const parameter of law.parameters) {
+        if (parameter.pair === undefined) continue;
+        const { combine, missing } = parameter.pair;
+        const value = (x: Material) => ((x as unknown as Record<string, number | undefined>)[parameter.name] ?? missing);
+        const table = new Float64Array(m * m);
+        for (let a = 0; a < m; a++) {
+          for (let b = 0; b < m; b++) {
+            const va = value(materials[a]), vb = value(materials[b]);
+            table[a * m + b] = combine === 'min' ? Math.min(va, vb) : combine === 'mean' ? (va + vb) / 2 : seriesStiffness(va, vb);
+          }
+        }
+        this.lawTables[parameter.name] = table;
+      }
+    }
   }
 }

@@ -107,7 +107,7 @@ export class Simulation {
     this.wallMaterials = new MaterialTable(this.materialList, scene.contactTypes.discWall);
     this.discs = new DiscState(built.discs, this.materials.density, scene.massModel, scene.thickness);
     this.walls = new WallState(scene.walls, built.wallMaterial);
-    this.flags = modelFlags(scene, options.allowPull ?? false);
+    this.flags = modelFlags(scene, options.allowPull ?? false, this.materials.hasBurgers || this.wallMaterials.hasBurgers);
     this.localDamping = scene.contactModel.localDamping;
     this.gravityX = scene.gravity[0];
     this.gravityY = scene.gravity[1];
@@ -124,7 +124,7 @@ export class Simulation {
     this.growthEnd = built.growth.reduce((e, g) => Math.max(e, g.steps), 0);
     this.finalRadius = Float64Array.from(this.discs.radius);
     for (const g of built.growth) this.finalRadius.set(g.to, g.first);
-    const layout = contactLayout(this.flags, this.materials.hasBurgers || this.wallMaterials.hasBurgers);
+    const layout = contactLayout(this.flags);
     this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, layout, this.bonds, this.finalRadius);
     if (this.growthEnd > 0) this.neighbors.trackGrowth(true);
     this.specialised = options.generalKernel ? null : specialisedKernel(this.flags, this.neighbors.discPairs, this.discs.periodX > 0 || this.discs.periodY > 0);

@@ -19,6 +19,8 @@ export const normalBurgers: Law = {
     { name: 'burgers.normal/shear.kelvinViscosity', unit: 'N s/m', range: '> 0' },
   ],
   historySize: 4,
+  // on for a scene with Burgers materials (a pair of two of them uses it): the engine sets the switch
+  switch: 'burgers',
 };
 
 /** Creep displacement (m) under a constant force F (N) after time t (s): the inverse of seed eq. 66. */

@@ -12,6 +12,8 @@ export const dampingViscous: Law = {
   equation: 'c = 2 beta sqrt(K m), beta = -ln e/sqrt(ln^2 e + pi^2)  (physics.md eq. 19-24)',
   parameters: [{ name: 'restitution', unit: '-', range: '(0, 1]' }],
   historySize: 0,
+  switch: 'viscous',
+  enabledBy: { option: 'damping', value: 'viscous' },
 };
 
 export function dampingRatioFromRestitution(restitution: number): number {

@@ -19,6 +19,8 @@ export const normalHertz: Law = {
     { name: 'poissonRatio', unit: '-', range: '[0, 0.5)' },
   ],
   historySize: 1,
+  switch: 'hertz',
+  enabledBy: { option: 'normal', value: 'hertz' },
 };
 
 /** 2 G / (3 (1 - nu)) (Pa), so that A = it * sqrt(2 R*). */

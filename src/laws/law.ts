@@ -4,8 +4,9 @@
  * compose them into flat loops (src/engine/kernels.generated.ts). docs/implementation-notes.md "Adding a law".
  *
  * A kernel is an exported function of a law file tagged `@stage S` (where in a contact it acts: the stages run in
- * the order of `STAGES`) and optionally `@when a && !b` (the scene's switches it needs, a conjunction of the names
- * of `LawSwitches`). Its parameters are read by name from the contact's vocabulary (docs/implementation-notes.md):
+ * the order of `STAGES`, kernels of one stage in file order unless `@after K` puts one after kernel K) and
+ * optionally `@when a && !b` (the scene's switches it needs, a conjunction of the laws' `switch` names, `pull`
+ * and `ledger`). Its parameters are read by name from the contact's vocabulary (docs/implementation-notes.md):
  * the geometry (delta, vn, vs, dw, rbar, effectiveMass, dt), the switches, the pair tables of MaterialTable
  * (`friction` is table.friction[p]), the outputs of earlier kernels, and `history` with `h`, the index of this
  * law's first history value in the contact's slot. It writes only `history[h + i]` (i < historySize) and
@@ -17,7 +18,7 @@
 export const STAGES = ['normal', 'damping', 'force', 'tangential', 'shearDamping', 'tangentialLedger', 'moment', 'ledger'] as const;
 export type Stage = (typeof STAGES)[number];
 
-/** The scene's switches a kernel's `@when` may name (constant in a run). */
+/** The scene's switches a kernel's `@when` may name (constant in a run): each law's `switch`, and two more. */
 export interface LawSwitches {
   hertz: boolean;
   coulomb: boolean;
@@ -27,6 +28,8 @@ export interface LawSwitches {
   pull: boolean;
   /** The energy ledger is kept at this step. */
   ledger: boolean;
+  /** A law added later: its switch (Law.switch). */
+  [law: string]: boolean;
 }
 
 export interface LawParameter {
@@ -34,6 +37,11 @@ export interface LawParameter {
   name: string;
   unit: string;
   range: string;
+  /**
+   * For a law's own pair table (MaterialTable.lawTables.NAME, built from every material's NAME): how a pair's
+   * value comes from its two materials', and the value of a material that does not give it.
+   */
+  pair?: { combine: 'min' | 'mean' | 'series'; missing: number };
 }
 
 export interface Law {
@@ -44,6 +52,9 @@ export interface Law {
   parameters: LawParameter[];
   /** Values this law keeps per contact between steps (its slice of the contact's history). */
   historySize: number;
+  /** The name its kernels' `@when` use, and the scene's contactModel option that turns it on. */
+  switch?: string;
+  enabledBy?: { option: string; value: string };
 }
 
 /** The history layout of a contact store: stride = the sum of the active laws' sizes, each law an offset. */

@@ -11,6 +11,8 @@ export const normalLinear: Law = {
   equation: 'F_el = K_n delta; K_n = k_ni k_nj/(k_ni + k_nj)  (physics.md eq. 17, seed 4-7)',
   parameters: [{ name: 'normalStiffness', unit: 'N/m', range: '> 0' }],
   historySize: 0,
+  switch: 'linear',
+  enabledBy: { option: 'normal', value: 'linear' },
 };
 
 /** Series combination of two bodies' stiffnesses (seed eq. 6-7): K = k_i k_j / (k_i + k_j), N/m. */

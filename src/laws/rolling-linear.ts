@@ -11,6 +11,8 @@ export const rollingLinear: Law = {
   equation: 'M_r = clip(M_r,old - K_s Rbar^2 (w_j - w_i) dt, +-mu_r Rbar F_el)  (PFC rrlinear; docs/model-decisions.md)',
   parameters: [{ name: 'rollingFriction', unit: '-', range: '>= 0' }],
   historySize: 1,
+  switch: 'rolling',
+  enabledBy: { option: 'rolling', value: 'linear' },
 };
 
 /**

@@ -14,6 +14,8 @@ export const tangentialCoulomb: Law = {
     { name: 'friction', unit: '-', range: '>= 0' },
   ],
   historySize: 1,
+  switch: 'coulomb',
+  enabledBy: { option: 'tangential', value: 'coulomb' },
 };
 
 /** The trial force capped at +-cap (cap >= 0). The contact slides when the result differs. */
