@@ -15,7 +15,7 @@ describe('kernels (hand-computed)', () => {
   });
   it('linear normal force: K delta - c v_n, compression positive, no pull', () => {
     const force = (kn: number, delta: number, cn: number, vn: number, pull = false) => {
-      const out = { elasticNormal: 0, fn: 0 };
+      const out = { elasticNormal: 0, fn: 0, springDashpot: 0 };
       linearNormal(kn, delta, out);
       normalForce(out.elasticNormal, cn, vn, pull, out);
       return out.fn;

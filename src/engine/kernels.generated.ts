@@ -121,7 +121,7 @@ export function discDiscGeneral(discs: DiscState, pairs: PairList, table: Materi
       const rbar = (hertz) || (rolling) ? (ri * rj) / (ri + rj) : 0;
       const effectiveMass = (viscous) || (viscous && coulomb) ? 1 / (invMass[i] + invMass[j]) : 0;
       const dw = rolling ? angVel[j] - wi : 0;
-      let elasticNormal = 0, dampStiffness = 0, ks = 0, cap = 0, kn = 0, capPerOverlap = 0, cn = 0, cs = 0, fn = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0, moment = 0;
+      let elasticNormal = 0, dampStiffness = 0, ks = 0, cap = 0, kn = 0, capPerOverlap = 0, cn = 0, cs = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0, moment = 0;
       if (hertz) { // hertzNormal (src/laws/hertz-mindlin.ts)
         const h = q + offset_normalHertz;
         const hertzCoefficient = hertzCoefficientTable[p];
@@ -163,7 +163,9 @@ export function discDiscGeneral(discs: DiscState, pairs: PairList, table: Materi
         cs = dashpotCoefficient(dampingRatio, ks, effectiveMass);
       }
       { // normalForce (src/laws/normal-force.ts)
-        fn = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
       }
       if (coulomb) { // coulombShear (src/laws/tangential-coulomb.ts)
         const h = q + offset_tangentialCoulomb;
@@ -218,7 +220,7 @@ export function discDiscGeneral(discs: DiscState, pairs: PairList, table: Materi
         strainEnergy += 0.4 * elasticNormal * delta;
       }
       if (ledger) { // normalDashpotWork (src/laws/normal-force.ts)
-        dashpotWork += (elasticNormal - fn) * vn * dt;
+        dashpotWork += (elasticNormal - springDashpot) * vn * dt;
       }
       if (!hertz && ledger) { // linearStrain (src/laws/normal-linear.ts)
         strainEnergy += 0.5 * elasticNormal * delta;
@@ -342,7 +344,7 @@ export function discWallGeneral(discs: DiscState, walls: WallState, pairs: PairL
       const rbar = (hertz) || (rolling) ? ri : 0;
       const effectiveMass = (viscous) || (viscous && coulomb) ? mass[i] : 0;
       const dw = rolling ? ws - angVel[i] : 0;
-      let elasticNormal = 0, dampStiffness = 0, ks = 0, cap = 0, kn = 0, capPerOverlap = 0, cn = 0, cs = 0, fn = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0, moment = 0;
+      let elasticNormal = 0, dampStiffness = 0, ks = 0, cap = 0, kn = 0, capPerOverlap = 0, cn = 0, cs = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0, moment = 0;
       if (hertz) { // hertzNormal (src/laws/hertz-mindlin.ts)
         const h = q + offset_normalHertz;
         const hertzCoefficient = hertzCoefficientTable[p];
@@ -384,7 +386,9 @@ export function discWallGeneral(discs: DiscState, walls: WallState, pairs: PairL
         cs = dashpotCoefficient(dampingRatio, ks, effectiveMass);
       }
       { // normalForce (src/laws/normal-force.ts)
-        fn = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
       }
       if (coulomb) { // coulombShear (src/laws/tangential-coulomb.ts)
         const h = q + offset_tangentialCoulomb;
@@ -439,7 +443,7 @@ export function discWallGeneral(discs: DiscState, walls: WallState, pairs: PairL
         strainEnergy += 0.4 * elasticNormal * delta;
       }
       if (ledger) { // normalDashpotWork (src/laws/normal-force.ts)
-        dashpotWork += (elasticNormal - fn) * vn * dt;
+        dashpotWork += (elasticNormal - springDashpot) * vn * dt;
       }
       if (!hertz && ledger) { // linearStrain (src/laws/normal-linear.ts)
         strainEnergy += 0.5 * elasticNormal * delta;
@@ -555,7 +559,7 @@ export function discDiscLinear(discs: DiscState, pairs: PairList, constants: Pai
       const vn = dvx * nx + dvy * ny;
       const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
       const q = k;
-      let elasticNormal = 0, cap = 0, fn = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0;
+      let elasticNormal = 0, cap = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0;
       { // linearNormal (src/laws/normal-linear.ts)
         elasticNormal = kn * delta;
       }
@@ -563,7 +567,9 @@ export function discDiscLinear(discs: DiscState, pairs: PairList, constants: Pai
         cap = capPerOverlap * delta;
       }
       { // normalForce (src/laws/normal-force.ts)
-        fn = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
       }
       { // coulombShear (src/laws/tangential-coulomb.ts)
         const h = q;
@@ -649,7 +655,7 @@ export function discDiscLinearLedger(discs: DiscState, pairs: PairList, constant
       const vn = dvx * nx + dvy * ny;
       const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
       const q = k;
-      let elasticNormal = 0, cap = 0, fn = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0;
+      let elasticNormal = 0, cap = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0;
       { // linearNormal (src/laws/normal-linear.ts)
         elasticNormal = kn * delta;
       }
@@ -657,7 +663,9 @@ export function discDiscLinearLedger(discs: DiscState, pairs: PairList, constant
         cap = capPerOverlap * delta;
       }
       { // normalForce (src/laws/normal-force.ts)
-        fn = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
       }
       { // coulombShear (src/laws/tangential-coulomb.ts)
         const h = q;
@@ -691,7 +699,7 @@ export function discDiscLinearLedger(discs: DiscState, pairs: PairList, constant
       forceY[j] += fy;
       torque[j] -= aj * fs;
       if (ledger) { // normalDashpotWork (src/laws/normal-force.ts)
-        dashpotWork += (elasticNormal - fn) * vn * dt;
+        dashpotWork += (elasticNormal - springDashpot) * vn * dt;
       }
       if (ledger) { // linearStrain (src/laws/normal-linear.ts)
         strainEnergy += 0.5 * elasticNormal * delta;

@@ -11,11 +11,14 @@ export function clippedNormalForce(elastic: number, cn: number, vn: number): num
 }
 
 /**
- * F_n; with `pull` (tests of the unclipped spring-dashpot only) F_el - c_n v_n unclipped.
+ * F_n; with `pull` (tests of the unclipped spring-dashpot only) F_el - c_n v_n unclipped. `springDashpot` keeps
+ * this force for the dashpot's work when a later kernel of the stage adds to F_n (a cohesion's pull).
  * @stage force
  */
-export function normalForce(elasticNormal: number, cn: number, vn: number, pull: boolean, out: { fn: number }): void {
-  out.fn = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+export function normalForce(elasticNormal: number, cn: number, vn: number, pull: boolean, out: { fn: number; springDashpot: number }): void {
+  const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+  out.fn = force;
+  out.springDashpot = force;
 }
 
 /**
@@ -23,6 +26,6 @@ export function normalForce(elasticNormal: number, cn: number, vn: number, pull:
  * @stage ledger
  * @when ledger
  */
-export function normalDashpotWork(elasticNormal: number, fn: number, vn: number, dt: number, out: { dashpotWork: number }): void {
-  out.dashpotWork += (elasticNormal - fn) * vn * dt;
+export function normalDashpotWork(elasticNormal: number, springDashpot: number, vn: number, dt: number, out: { dashpotWork: number }): void {
+  out.dashpotWork += (elasticNormal - springDashpot) * vn * dt;
 }
