@@ -45,7 +45,8 @@ export interface LawParameter {
 }
 
 export interface Law {
-  role: 'normal' | 'tangential' | 'damping' | 'rolling' | 'local' | 'bond';
+  /** normal, tangential, damping, rolling, local, bond, or a new law's own (e.g. cohesion). */
+  role: string;
   name: string;
   /** The equation in the kernel's symbols, and where it comes from. */
   equation: string;
