@@ -30,6 +30,7 @@ class Materials:
     # C_k then the shear K_m, C_m, K_k, C_k (N/m, N s/m); a row of NaN for a material without `burgers`. None when
     # no material of the scene gives `burgers`.
     burgers: np.ndarray | None = None
+    cohesion: np.ndarray | None = None  # F_c (N) >= 0 of contactModel.cohesion "constant"; None: all 0
 
     @property
     def has_burgers(self) -> np.ndarray:
@@ -232,6 +233,7 @@ class Scene:
     guards: GuardSettings = GuardSettings()
     removed: np.ndarray | None = None  # (N,) bool, set only on a step's effective scene: discs out of the run
     rolling: str = "none"  # "none" | "linear" (rolling resistance, PFC's rrlinear; needs tangential "coulomb")
+    cohesion: str = "none"  # "none" | "constant" (docs/model-decisions.md "Cohesion"; reference/cohesion.py)
     # servo-controlled walls (docs/model-decisions.md "Servo-controlled walls"); None: no servo wall in the scene.
     # Per wall (W,): servo or not, and its target stress s (Pa), gain G (m/s per Pa), max speed (m/s); 0 if not servo
     wall_servo: np.ndarray | None = None

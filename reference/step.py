@@ -37,6 +37,7 @@ import numpy as np
 
 from .bonds import BondForces, bond_break_records, bond_forces, contact_bond_keys, initial_bond_state
 from .contacts import Contacts, find_contacts, rolling_parameters, sum_per_disc
+from .cohesion import cohesion_energy, cohesion_pull, contact_cohesion
 from .laws import (burgers_coefficients, burgers_energy, burgers_force, burgers_kelvin, damping_ratio_from_restitution,
                    dashpot_coefficient, normal_force, normal_linear, rolling_resistance, rolling_stiffness,
                    tangential_coulomb, tangential_coulomb_capped, tangential_none)
@@ -71,6 +72,8 @@ class ContactForces:
     rolling_moment: np.ndarray | None = None  # stored M_r, N m
     rolling_trial: np.ndarray | None = None  # M_r*
     rolling_slipping: np.ndarray | None = None  # bool
+    # contactModel.cohesion "constant": F_c per contact (N); normal_force is then the spring-dashpot's minus it
+    cohesion: np.ndarray | None = None
     # Burgers contacts (docs/model-decisions.md "Burgers contacts"; None without a Burgers material in the scene), per
     # contact (rows of 0 for the other contacts): the new history (C, 4) F_n, u_kn, delta_prev (= delta), u_ks; the
     # energy stored in the springs at t; the dissipation of this step ((F_old + F_new)/2 du - (E_new - E_old), summed
@@ -204,6 +207,14 @@ def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool
     else:
         shear, applied, sliding, trial = tangential_none(contacts.count)
 
+    cohesive = {}
+    if scene.cohesion == "constant":  # reference/cohesion.py; a wall's material counts as the disc's partner
+        material_i = scene.disc_material[i]
+        material_j = np.concatenate([scene.disc_material[j_disc], scene.wall_material[wall]])
+        pull = contact_cohesion(scene, material_i, material_j)
+        fn = cohesion_pull(fn, pull)
+        cohesive = dict(cohesion=pull)
+
     burgers_fields = {}
     if contacts.burgers is not None:
         old_rows = previous_history(scene, state.history, state.history.pair_burgers, state.history.wall_burgers,
@@ -246,7 +257,7 @@ def contact_forces(scene: Scene, state: State, contacts: Contacts, no_pull: bool
                        rolling_trial=moment_trial, rolling_slipping=slipping)
     return ContactForces(contacts=contacts, velocity_i=velocity_i, velocity_j=velocity_j, normal_velocity=vn,
                          shear_velocity=vs, normal_force=fn, shear=shear, shear_trial=trial,
-                         shear_applied=applied, sliding=sliding, force=force, **rolling, **burgers_fields)
+                         shear_applied=applied, sliding=sliding, force=force, **rolling, **burgers_fields, **cohesive)
 
 
 def burgers_update(scene: Scene, contacts: Contacts, chosen: np.ndarray, old_rows: np.ndarray,
@@ -455,7 +466,9 @@ def step_work(scene: Scene, forces: ContactForces, damping_force, damping_moment
     # F_el = K_n delta (linear; the same floating-point product as K_n * delta) or A delta^(3/2) (hertz)
     elastic = contacts.elastic
     vn, vs = forces.normal_velocity, forces.shear_velocity
-    dashpot_each = ((elastic - forces.normal_force) * vn + (forces.shear - forces.shear_applied) * vs) * dt
+    # the dashpot's work is the spring-dashpot force's: with cohesion, F_n + F_c (docs "Cohesion")
+    spring_dashpot = forces.normal_force if forces.cohesion is None else forces.normal_force + forces.cohesion
+    dashpot_each = ((elastic - spring_dashpot) * vn + (forces.shear - forces.shear_applied) * vs) * dt
     with np.errstate(divide="ignore", invalid="ignore"):
         slip_each = np.abs(forces.shear) * np.abs(forces.shear_trial - forces.shear) / contacts.ks
     # K_s = 0 (a Hertz contact at zero overlap) caps F_s at 0: no slip energy is stored or lost there
@@ -696,6 +709,8 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
     # term is 0 and nothing is booked, the removed energy included)
     strain = strain_energy(scene, contacts.kn, contacts.ks, contacts.overlap, forces.shear, contacts.elastic,
                            forces.rolling_moment, forces.rolling_stiffness, contacts.burgers, forces.burgers_strain)
+    if forces.cohesion is not None:  # the pull's potential -F_c delta (docs "Cohesion")
+        strain = strain + cohesion_energy(forces.cohesion, contacts.overlap)
     totals = state.ledger
     if bonded:  # the bonds that acted (intact after this step's breaks)
         strain = strain + float(np.sum(bonds.acting_values("strain")))

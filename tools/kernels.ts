@@ -44,9 +44,16 @@ const COMBINATION_LIST: { name: string; on: string[] }[] = [
   { name: 'Linear', on: ['linear', 'coulomb', 'viscous'] },
 ];
 
+/** The names of the pair tables the laws declare, and MaterialTable's own (checked against the switches). */
+function PAIR_TABLE_NAMES(): Set<string> {
+  const own = ['normalStiffness', 'shearStiffness', 'friction', 'dampingRatio', 'hertzCoefficient', 'mindlinCoefficient', 'rollingFriction'];
+  return new Set([...own, ...LAW_LIST.flatMap((l) => l.parameters.filter((q) => q.pair !== undefined).map((q) => q.name))]);
+}
+
 /** The switches: every law's, `pull` (tests only: unclipped contacts) and `ledger` (per step). */
 const SWITCHES = [...new Set(ALL.map((a) => a.law.switch).filter((s): s is string => s !== undefined)), 'pull', 'ledger'];
 type Switch = string;
+for (const s of SWITCHES) if (PAIR_TABLE_NAMES().has(s)) throw new Error(`the switch ${s} has a pair table's name: rename the switch (Law.switch)`);
 const COMBINATIONS = COMBINATION_LIST.map((c) => ({
   name: c.name,
   switches: Object.fromEntries(SWITCHES.filter((x) => x !== 'ledger').map((x) => [x, c.on.includes(x)])) as Record<string, boolean>,
@@ -556,8 +563,6 @@ import type { ContactTotals, ModelFlags, PairConstants } from './forces.ts';
 /** Scratch of a Burgers step's results (F_n, F_s, strain, dissipated, slid): see burgersStep. */
 const burgersOut = new Float64Array(5);
 
-/** Every law with kernels, for the contact store's history layout (in this order). */
-export const CONTACT_LAWS = [${LAWS.map((l) => l.split(':')[1]).join(', ')}, normalBurgers];
 `);
   // frictionOf: the Burgers hook's friction (the table) — bound per loop.
   const general = (partner: 'disc' | 'wall') => loop({

@@ -2,6 +2,7 @@
 // run it again (tests/kernels.test.ts fails when this file is stale). docs/implementation-notes.md "Contact loops".
 /* eslint-disable */
 import { normalBurgers, burgersStep } from '../laws/burgers.ts';
+import { cohesionConstant } from '../laws/cohesion-constant.ts';
 import { dampingViscous, dashpotCoefficient } from '../laws/damping-viscous.ts';
 import { normalHertz } from '../laws/hertz-mindlin.ts';
 import { clippedNormalForce } from '../laws/normal-force.ts';
@@ -18,8 +19,6 @@ import type { ContactTotals, ModelFlags, PairConstants } from './forces.ts';
 /** Scratch of a Burgers step's results (F_n, F_s, strain, dissipated, slid): see burgersStep. */
 const burgersOut = new Float64Array(5);
 
-/** Every law with kernels, for the contact store's history layout (in this order). */
-export const CONTACT_LAWS = [normalHertz, normalLinear, dampingViscous, tangentialCoulomb, rollingLinear, normalBurgers];
 
 
 /** Every disc-disc contact of any scene: each law behind the scene's switches (read once per call). */
@@ -38,7 +37,9 @@ export function discDiscGeneral(discs: DiscState, pairs: PairList, table: Materi
   const normalStiffnessTable = table.normalStiffness;
   const shearStiffnessTable = table.shearStiffness;
   const dampingRatioTable = table.dampingRatio;
+  const cohesionTable = table.lawTables.cohesion;
   const rollingFrictionTable = table.rollingFriction;
+  const constantCohesion = flags.constantCohesion;
   const viscous = flags.viscous;
   const hertz = flags.hertz;
   const rolling = flags.rolling;
@@ -167,6 +168,11 @@ export function discDiscGeneral(discs: DiscState, pairs: PairList, table: Materi
         fn = force;
         springDashpot = force;
       }
+      if (constantCohesion) { // cohesionPull (src/laws/cohesion-constant.ts)
+        const cohesion = cohesionTable[p];
+        fn -= cohesion;
+        if (ledger) strainEnergy -= cohesion * delta;
+      }
       if (coulomb) { // coulombShear (src/laws/tangential-coulomb.ts)
         const h = q + offset_tangentialCoulomb;
         const trial = history[h] - ks * (vs * dt);
@@ -259,7 +265,9 @@ export function discWallGeneral(discs: DiscState, walls: WallState, pairs: PairL
   const normalStiffnessTable = table.normalStiffness;
   const shearStiffnessTable = table.shearStiffness;
   const dampingRatioTable = table.dampingRatio;
+  const cohesionTable = table.lawTables.cohesion;
   const rollingFrictionTable = table.rollingFriction;
+  const constantCohesion = flags.constantCohesion;
   const viscous = flags.viscous;
   const hertz = flags.hertz;
   const rolling = flags.rolling;
@@ -389,6 +397,11 @@ export function discWallGeneral(discs: DiscState, walls: WallState, pairs: PairL
         const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
         fn = force;
         springDashpot = force;
+      }
+      if (constantCohesion) { // cohesionPull (src/laws/cohesion-constant.ts)
+        const cohesion = cohesionTable[p];
+        fn -= cohesion;
+        if (ledger) strainEnergy -= cohesion * delta;
       }
       if (coulomb) { // coulombShear (src/laws/tangential-coulomb.ts)
         const h = q + offset_tangentialCoulomb;
@@ -728,7 +741,7 @@ export const linearKernel = {
   constantsPerSlot: 8,
   stride: 1,
   applies: (flags: ModelFlags, pairs: PairList, periodic: boolean): boolean =>
-    !flags.burgers && flags.viscous === true && !flags.hertz && flags.linear === true && !flags.rolling && flags.coulomb === true && !flags.pull && pairs.layout.stride === 1 && !pairs.hasBondFlags && !periodic,
+    !flags.burgers && !flags.constantCohesion && flags.viscous === true && !flags.hertz && flags.linear === true && !flags.rolling && flags.coulomb === true && !flags.pull && pairs.layout.stride === 1 && !pairs.hasBondFlags && !periodic,
   fill: fillLinear,
   step: discDiscLinear,
   stepLedger: discDiscLinearLedger,

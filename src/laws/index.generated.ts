@@ -3,6 +3,7 @@ import type { Law } from './law.ts';
 import { contactBond } from './bond-contact.ts';
 import { parallelBond } from './bond-parallel.ts';
 import { normalBurgers } from './burgers.ts';
+import { cohesionConstant } from './cohesion-constant.ts';
 import { dampingViscous } from './damping-viscous.ts';
 import { normalHertz } from './hertz-mindlin.ts';
 import { localDamping } from './local-damping.ts';
@@ -10,4 +11,4 @@ import { normalLinear } from './normal-linear.ts';
 import { rollingLinear } from './rolling-linear.ts';
 import { tangentialCoulomb } from './tangential-coulomb.ts';
 
-export const ALL_LAWS: readonly Law[] = [contactBond, parallelBond, normalBurgers, dampingViscous, normalHertz, localDamping, normalLinear, rollingLinear, tangentialCoulomb];
+export const ALL_LAWS: readonly Law[] = [contactBond, parallelBond, normalBurgers, cohesionConstant, dampingViscous, normalHertz, localDamping, normalLinear, rollingLinear, tangentialCoulomb];

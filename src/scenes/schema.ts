@@ -42,6 +42,7 @@ export const materialSchema = z.strictObject({
   friction: nonNegative('Coulomb coefficient mu (-); a contact takes the smaller of its two bodies'),
   restitution: z.number().gt(0).gte(MIN_POSITIVE).lte(1).default(1).describe('e in (0, 1]; a contact takes the smaller'),
   rollingFriction: nonNegative('mu_r of the rolling resistance (-); a contact takes the smaller').default(0),
+  cohesion: nonNegative('F_c of contactModel.cohesion "constant" (N): the pull on a contact while it overlaps; a contact takes the smaller; absent: 0').optional(),
   shearModulus: positive('Pa; G of the Hertz-Mindlin law (required there)').optional(),
   poissonRatio: z.number().gte(0).lt(0.5).optional().describe('nu in [0, 0.5) of the Hertz-Mindlin law (required there)'),
   burgers: z
@@ -56,6 +57,7 @@ export const contactModelSchema = z.strictObject({
   damping: z.enum(['none', 'viscous']).default('none'),
   localDamping: z.number().gte(0).lt(1).default(0).describe('alpha of local damping, [0, 1)'),
   rolling: z.enum(['none', 'linear']).default('none').describe('rolling resistance (PFC rrlinear); needs tangential coulomb'),
+  cohesion: z.enum(['none', 'constant']).optional().describe('cohesion: "constant" pulls every overlapping contact with its materials\' cohesion F_c (N); absent: none'),
 });
 
 const contactTypeSchema = z.strictObject({
