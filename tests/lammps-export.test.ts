@@ -33,6 +33,8 @@ describe('LAMMPS export', () => {
   it('refuses what LAMMPS cannot express the same way', () => {
     refused((s) => { s.contactModel = { ...s.contactModel, rolling: 'linear' }; }, 'contactModel.rolling');
     refused((s) => { s.contactModel = { ...s.contactModel, localDamping: 0.7 }; }, 'contactModel.localDamping');
+    // a law the export does not write is refused by its option, not dropped (constant cohesion here)
+    refused((s) => { s.contactModel = { ...s.contactModel, cohesion: 'constant' }; }, 'contactModel.cohesion');
     refused((s) => { s.walls![0].velocity = [0.1, 0]; }, 'walls.0.velocity');
     refused((s) => { s.walls![0].to = [0.3, 0.1]; }, 'walls.0');
     refused((s) => { s.walls!.push({ from: [-0.1, 0.05], to: [0.3, 0.05], material: 'steel' }); }, 'walls.1');

@@ -5,6 +5,7 @@
  * 2D discs (`set density/disc`, `fix nve/sphere disc`, `fix enforce2d`), walls as `fix wall/gran granular` planes.
  * What LAMMPS cannot express the same way is refused with the field and the reason.
  */
+import { activeContactLaws } from '../laws/registry.ts';
 import type { Simulation } from '../engine/simulation.ts';
 import { MOTION_FIXED, MOTION_FREE, MOTION_PRESCRIBED } from '../scenes/build.ts';
 
@@ -24,6 +25,9 @@ export interface LammpsDeck {
   every: number;
 }
 
+/** The laws the deck writes (pair gran/hooke/history or granular: linear normal, Coulomb shear, viscous damping). */
+const EXPORTED_LAWS = new Set(['normal/linear', 'tangential/coulomb', 'damping/viscous', 'normal/burgers']);
+
 const num = (v: number) => (Object.is(v, -0) ? '0' : String(v));
 
 /** The deck for `sim` as loaded (its discs placed, its dt chosen): `steps` and `every` as the scene's run and record. */
@@ -36,6 +40,10 @@ export function lammpsDeck(sim: Simulation, steps: number, every: number): Lammp
   if (model.localDamping > 0) refuse('contactModel.localDamping', "LAMMPS has no PFC local damping");
   if (scene.bonds.length > 0) refuse('bonds', 'bonds are not exported (LAMMPS BPM bonds are a different model)');
   if (sim.materials.hasBurgers || sim.wallMaterials.hasBurgers) refuse('materials', 'Burgers contacts have no LAMMPS pair style');
+  // Any other law the scene turns on has no LAMMPS counterpart written here (a law added later is refused, not dropped).
+  for (const law of activeContactLaws(sim.flags)) {
+    if (!EXPORTED_LAWS.has(`${law.role}/${law.name}`)) refuse(`contactModel.${law.enabledBy?.option ?? law.role}`, `the ${law.role} law "${law.name}" has no LAMMPS counterpart in the export`);
+  }
   if (sim.growthEnd > 0) refuse('particles', 'a radius expansion is a phase of our run: relax the assembly, save it with --save-scene, export the saved scene');
   scene.walls.forEach((w, k) => {
     if (w.servo) refuse(`walls.${k}.servo`, 'servo walls are not exported');
