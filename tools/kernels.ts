@@ -231,6 +231,25 @@ function reindent(body: string): string[] {
   return lines.map((l) => l.slice(cut));
 }
 
+/** A disc-disc contact in touch: the normal, the overlap and its guard (`limit`, m), the kinematics at the point. */
+function discKinematics(limit: string): string {
+  return `      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > ${limit}) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;`;
+}
+
 interface LoopSpec {
   name: string;
   partner: 'disc' | 'wall';
@@ -367,21 +386,7 @@ function loop(spec: LoopSpec, combination?: string): string {
         ${reset}
       }
       const ${p.stored.map((n, s) => `${n} = c[qc${s ? ` + ${s}` : ''}]`).join(', ')}, limit = c[qc + ${p.stored.length}], rj = c[qc + ${p.stored.length + 1}];
-      active[k] = 1;
-      contacts++;
-      const d = Math.sqrt(d2);
-      let nx = 1, ny = 0;
-      if (d > 0) { nx = dx / d; ny = dy / d; }
-      const delta = sum - d;
-      if (delta > limit) {
-        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
-      }
-      const ai = ri - 0.5 * delta;
-      const aj = rj - 0.5 * delta;
-      const dvx = velX[j] - vxi;
-      const dvy = velY[j] - vyi;
-      const vn = dvx * nx + dvy * ny;
-      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+${discKinematics('limit')}
       const q = ${stride === 1 ? 'k' : `${stride} * k`};`);
   } else {
     out.push(`  for (let i = 0; i < count; i++) {
@@ -403,21 +408,7 @@ function loop(spec: LoopSpec, combination?: string): string {
       if (d2 > sum * sum) {
         ${reset}
       }
-      active[k] = 1;
-      contacts++;
-      const d = Math.sqrt(d2);
-      let nx = 1, ny = 0;
-      if (d > 0) { nx = dx / d; ny = dy / d; }
-      const delta = sum - d;
-      if (delta > overlapLimit * (ri < rj ? ri : rj)) {
-        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
-      }
-      const ai = ri - 0.5 * delta;
-      const aj = rj - 0.5 * delta;
-      const dvx = velX[j] - vxi;
-      const dvy = velY[j] - vyi;
-      const vn = dvx * nx + dvy * ny;
-      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+${discKinematics('overlapLimit * (ri < rj ? ri : rj)')}
       const p = rowMaterial + material[j];
       const q = k * stride;`);
   }
