@@ -29,12 +29,15 @@ describe('generated contact loops', () => {
         return { sim, hash: stateHash(sim), seen };
       };
       const a = run(false), b = run(true);
+      // every combination of laws the presets use has its loop; only bonded and Burgers scenes run the general one
+      const plain = a.sim.bonds === null && !a.sim.flags.burgers;
+      expect(a.sim.contactKernel === 'general', `${file}: ${a.sim.contactKernel}`).toBe(!plain);
       if (a.sim.contactKernel !== 'general') specialised++;
       expect(a.hash).toBe(b.hash);
       expect(a.seen).toEqual(b.seen);
     });
   }
-  it('most presets run a specialised loop', () => {
-    expect(specialised).toBeGreaterThanOrEqual(presets.length / 2);
+  it('all but the bonded and Burgers presets run a specialised loop', () => {
+    expect(specialised).toBe(presets.length - 2); // the Brazilian disc (bonds), the pavement (bonds, Burgers)
   });
 });

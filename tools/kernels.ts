@@ -41,7 +41,9 @@ const { MaterialTable } = await import('../src/engine/materials.ts');
 
 /** The combinations the presets use, each given its own flat loop: the switches on (every other one off). */
 const COMBINATION_LIST: { name: string; on: string[] }[] = [
-  { name: 'Linear', on: ['linear', 'coulomb', 'viscous'] },
+  { name: 'Linear', on: ['linear', 'coulomb', 'viscous'] }, // the pile, the silo, the biaxial samples, ...
+  { name: 'LinearRolling', on: ['linear', 'coulomb', 'viscous', 'rolling'] }, // the heap, the sandbox
+  { name: 'LinearElastic', on: ['linear'] }, // the chain, the cradle
 ];
 
 /** The names of the pair tables the laws declare, and MaterialTable's own (checked against the switches). */
@@ -208,7 +210,8 @@ function plan(fixed: Partial<Record<Switch, boolean>>, hoist: boolean): Plan {
   }
   const produced = new Set(pair.flatMap((k) => k.outputs));
   const stored: string[] = [];
-  for (const { k } of contact) for (const p of k.params) if ((produced.has(p) || (hoist && PAIR_TABLES.has(p))) && !stored.includes(p)) stored.push(p);
+  const pairLazy = (p: string) => hoist && LAZY[p] !== undefined && LAZY[p].pairLevel;
+  for (const { k } of contact) for (const p of k.params) if ((produced.has(p) || (hoist && PAIR_TABLES.has(p)) || pairLazy(p)) && !stored.includes(p)) stored.push(p);
   return { contact, pair, stored };
 }
 
@@ -315,7 +318,8 @@ function loop(spec: LoopSpec, combination?: string): string {
     out.push(`  const bonded = pairs.bonded;`);
     out.push(`  const skipBonded = bonded.length > 0;`);
   }
-  out.push(`  let contacts = 0${spec.magnitude !== 'never' ? ', forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0' : ''};`);
+  const sums = p.contact.some(({ k }) => k.outputs.some((o) => ACCUMULATORS.has(o)));
+  out.push(`  let contacts = 0${spec.magnitude !== 'never' ? ', forceMagnitude = 0' : ''}${spec.magnitude !== 'never' || sums ? ', dashpotWork = 0, slipWork = 0, strainEnergy = 0' : ''};`);
   out.push(`  let badDisc = -1, badPartner = -1, badDepth = 0;`);
   out.push('');
   const zeroHistory = spec.slots
@@ -386,8 +390,7 @@ function loop(spec: LoopSpec, combination?: string): string {
         ${reset}
       }
       const ${p.stored.map((n, s) => `${n} = c[qc${s ? ` + ${s}` : ''}]`).join(', ')}, limit = c[qc + ${p.stored.length}], rj = c[qc + ${p.stored.length + 1}];
-${discKinematics('limit')}
-      const q = ${stride === 1 ? 'k' : `${stride} * k`};`);
+${discKinematics('limit')}${stride === 0 ? '' : `\n      const q = ${stride === 1 ? 'k' : `${stride} * k`};`}`);
   } else {
     out.push(`  for (let i = 0; i < count; i++) {
     const xi = posX[i], yi = posY[i], ri = radius[i];
@@ -446,6 +449,11 @@ ${pad}}`);
   }
   const declared = declareOutputs(p.contact, new Set(p.stored));
   if (declared) out.push(pad + declared);
+  // What no included kernel gives (a law the combination leaves out): its neutral value, 0 (c_n without damping,
+  // F_s and the slip flag without a shear law).
+  const given = new Set<string>([...CONTACT, ...SWITCHES, ...PAIR_TABLES, ...Object.keys(LAZY), ...p.stored, 'history', 'h', ...p.contact.flatMap(({ k }) => k.outputs)]);
+  const absent = [...new Set([...p.contact.flatMap(({ k }) => k.params), 'fn', 'fs', 'slides'])].filter((n) => !given.has(n));
+  if (absent.length > 0) out.push(`${pad}const ${absent.map((n) => `${n} = 0`).join(', ')};`);
   const pasteAll = (list: Plan['contact']) => { for (const { k, cond } of list) out.push(paste(k, cond, pad, !spec.slots, historyBase)); };
   pasteAll(stages(['normal', 'damping', 'force', 'tangential', 'shearDamping', 'tangentialLedger']));
   out.push(`${pad}normalForce[k] = fn;\n${pad}shearForce[k] = fs;\n${pad}sliding[k] = slides;`);
@@ -490,8 +498,8 @@ const combinationStride = (name: string) => combinationLayout(name).stride;
 function fill(name: string): string {
   const combo = COMBINATIONS.find((c) => c.name === name)!;
   const p = plan(combo.switches, true);
-  const lazy = Object.keys(LAZY).filter((n) => LAZY[n].pairLevel && p.pair.some((k) => k.params.includes(n)));
-  const tables = [...new Set(p.pair.flatMap((k) => k.params.filter((x) => PAIR_TABLES.has(x))))];
+  const lazy = Object.keys(LAZY).filter((n) => LAZY[n].pairLevel && (p.pair.some((k) => k.params.includes(n)) || p.stored.includes(n)));
+  const tables = [...new Set([...p.pair.flatMap((k) => k.params), ...p.stored].filter((x) => PAIR_TABLES.has(x)))];
   const n = p.stored.length + 3;
   const lines: string[] = [];
   lines.push(`/** The per-slot constants of ${name}: ${p.stored.join(', ')}, the overlap guard's limit, R_j, R_i + R_j (${n} per slot). */`);

@@ -747,5 +747,534 @@ export const linearKernel = {
   stepLedger: discDiscLinearLedger,
 };
 
+/** The per-slot constants of LinearRolling: kn, capPerOverlap, cn, ks, cs, rbar, rollingFriction, the overlap guard's limit, R_j, R_i + R_j (10 per slot). */
+function fillLinearRolling(discs: DiscState, pairs: PairList, table: MaterialTable, overlapLimit: number, c: Float64Array): void {
+  const { radius, invMass, material, count } = discs;
+  const { rowStart, partner } = pairs;
+  const m = table.count;
+  const normalStiffnessTable = table.normalStiffness;
+  const shearStiffnessTable = table.shearStiffness;
+  const frictionTable = table.friction;
+  const dampingRatioTable = table.dampingRatio;
+  const rollingFrictionTable = table.rollingFriction;
+  for (let i = 0; i < count; i++) {
+    const ri = radius[i];
+    const rowMaterial = material[i] * m;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const rj = radius[j];
+      const p = rowMaterial + material[j];
+      const rbar = (ri * rj) / (ri + rj);
+      const effectiveMass = 1 / (invMass[i] + invMass[j]);
+      let kn = 0, dampStiffness = 0, ks = 0, capPerOverlap = 0, cn = 0, cs = 0;
+      { // linearStiffness (src/laws/normal-linear.ts)
+        const normalStiffness = normalStiffnessTable[p];
+        const shearStiffness = shearStiffnessTable[p];
+        const friction = frictionTable[p];
+        kn = normalStiffness;
+        dampStiffness = normalStiffness;
+        ks = shearStiffness;
+        capPerOverlap = friction * normalStiffness;
+      }
+      { // normalDashpot (src/laws/damping-viscous.ts)
+        const dampingRatio = dampingRatioTable[p];
+        cn = dashpotCoefficient(dampingRatio, dampStiffness, effectiveMass);
+      }
+      { // shearDashpot (src/laws/damping-viscous.ts)
+        const dampingRatio = dampingRatioTable[p];
+        cs = dashpotCoefficient(dampingRatio, ks, effectiveMass);
+      }
+      const qc = 10 * k;
+      c[qc] = kn;
+      c[qc + 1] = capPerOverlap;
+      c[qc + 2] = cn;
+      c[qc + 3] = ks;
+      c[qc + 4] = cs;
+      c[qc + 5] = rbar;
+      c[qc + 6] = rollingFrictionTable[p];
+      c[qc + 7] = overlapLimit * (ri < rj ? ri : rj);
+      c[qc + 8] = rj;
+      c[qc + 9] = ri + rj;
+    }
+  }
+}
+
+/** LinearRolling (viscous, linear, rolling, coulomb) disc-disc contacts without the ledger or the |F| sum, from per-slot constants. */
+export function discDiscLinearRolling(discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, totals: ContactTotals): void {
+  const { posX, posY, velX, velY, angVel, radius, forceX, forceY, torque, count } = discs;
+  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
+  const c = constants.values;
+  const ledger = false;
+  const pull = false;
+  let contacts = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = 0; i < count; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const qc = 10 * k;
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const sum = c[qc + 9];
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          history[2 * k] = 0; history[2 * k + 1] = 0;
+        }
+        continue;
+      }
+      const kn = c[qc], capPerOverlap = c[qc + 1], cn = c[qc + 2], ks = c[qc + 3], cs = c[qc + 4], rbar = c[qc + 5], rollingFriction = c[qc + 6], limit = c[qc + 7], rj = c[qc + 8];
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > limit) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      const q = 2 * k;
+      const dw = angVel[j] - wi;
+      let elasticNormal = 0, cap = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0, moment = 0;
+      { // linearNormal (src/laws/normal-linear.ts)
+        elasticNormal = kn * delta;
+      }
+      { // linearCap (src/laws/normal-linear.ts)
+        cap = capPerOverlap * delta;
+      }
+      { // normalForce (src/laws/normal-force.ts)
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
+      }
+      { // coulombShear (src/laws/tangential-coulomb.ts)
+        const h = q + 1;
+        const trial = history[h] - ks * (vs * dt);
+        const elastic = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = elastic;
+        trialShear = trial;
+        elasticShear = elastic;
+        slides = elastic !== trial ? 1 : 0;
+        fs = elastic;
+      }
+      { // shearDashpotForce (src/laws/damping-viscous.ts)
+        fs = slides !== 0 ? elasticShear : elasticShear - cs * vs;
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      sliding[k] = slides;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      forceX[j] += fx;
+      forceY[j] += fy;
+      torque[j] -= aj * fs;
+      { // rollingMoment (src/laws/rolling-linear.ts)
+        const h = q;
+        const kr = ks * rbar * rbar;
+        const trial = history[h] - kr * dw * dt;
+        const cap = rollingFriction * rbar * elasticNormal;
+        const capped = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = capped;
+        moment = capped;
+        if (ledger && kr > 0) {
+          strainEnergy += (capped * capped) / (2 * kr);
+          if (capped !== trial) slipWork += (Math.abs(capped) * Math.abs(trial - capped)) / kr;
+        }
+      }
+      {
+        torque[j] += moment;
+        mi -= moment;
+      }
+    }
+    forceX[i] += fxi;
+    forceY[i] += fyi;
+    torque[i] += mi;
+  }
+  totals.contacts += contacts;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
+/** discDiscLinearRolling with the energy ledger and, when `magnitude`, the sum of |F_c|. */
+export function discDiscLinearRollingLedger(discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, ledger: boolean, magnitude: boolean, totals: ContactTotals): void {
+  const { posX, posY, velX, velY, angVel, radius, forceX, forceY, torque, count } = discs;
+  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
+  const c = constants.values;
+  const pull = false;
+  let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = 0; i < count; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const qc = 10 * k;
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const sum = c[qc + 9];
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          history[2 * k] = 0; history[2 * k + 1] = 0;
+        }
+        continue;
+      }
+      const kn = c[qc], capPerOverlap = c[qc + 1], cn = c[qc + 2], ks = c[qc + 3], cs = c[qc + 4], rbar = c[qc + 5], rollingFriction = c[qc + 6], limit = c[qc + 7], rj = c[qc + 8];
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > limit) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      const q = 2 * k;
+      const dw = angVel[j] - wi;
+      let elasticNormal = 0, cap = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0, moment = 0;
+      { // linearNormal (src/laws/normal-linear.ts)
+        elasticNormal = kn * delta;
+      }
+      { // linearCap (src/laws/normal-linear.ts)
+        cap = capPerOverlap * delta;
+      }
+      { // normalForce (src/laws/normal-force.ts)
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
+      }
+      { // coulombShear (src/laws/tangential-coulomb.ts)
+        const h = q + 1;
+        const trial = history[h] - ks * (vs * dt);
+        const elastic = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = elastic;
+        trialShear = trial;
+        elasticShear = elastic;
+        slides = elastic !== trial ? 1 : 0;
+        fs = elastic;
+      }
+      { // shearDashpotForce (src/laws/damping-viscous.ts)
+        fs = slides !== 0 ? elasticShear : elasticShear - cs * vs;
+      }
+      if (ledger) { // coulombLedger (src/laws/tangential-coulomb.ts)
+        if (ks > 0) {
+          strainEnergy += (elasticShear * elasticShear) / (2 * ks);
+          dashpotWork += (elasticShear - fs) * vs * dt;
+          if (slides !== 0) slipWork += (Math.abs(elasticShear) * Math.abs(trialShear - elasticShear)) / ks;
+        }
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      sliding[k] = slides;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      forceX[j] += fx;
+      forceY[j] += fy;
+      torque[j] -= aj * fs;
+      { // rollingMoment (src/laws/rolling-linear.ts)
+        const h = q;
+        const kr = ks * rbar * rbar;
+        const trial = history[h] - kr * dw * dt;
+        const cap = rollingFriction * rbar * elasticNormal;
+        const capped = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = capped;
+        moment = capped;
+        if (ledger && kr > 0) {
+          strainEnergy += (capped * capped) / (2 * kr);
+          if (capped !== trial) slipWork += (Math.abs(capped) * Math.abs(trial - capped)) / kr;
+        }
+      }
+      {
+        torque[j] += moment;
+        mi -= moment;
+      }
+      if (ledger) { // normalDashpotWork (src/laws/normal-force.ts)
+        dashpotWork += (elasticNormal - springDashpot) * vn * dt;
+      }
+      if (ledger) { // linearStrain (src/laws/normal-linear.ts)
+        strainEnergy += 0.5 * elasticNormal * delta;
+      }
+      if (magnitude) forceMagnitude += Math.sqrt(fx * fx + fy * fy);
+    }
+    forceX[i] += fxi;
+    forceY[i] += fyi;
+    torque[i] += mi;
+  }
+  totals.contacts += contacts;
+  totals.forceMagnitude += forceMagnitude;
+  totals.dashpotWork += dashpotWork;
+  totals.slipWork += slipWork;
+  totals.strainEnergy += strainEnergy;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
+/** LinearRolling: whether its loops compute a scene's disc-disc contacts (no bonds, Burgers pairs or periodic boundaries). */
+export const linearrollingKernel = {
+  name: 'LinearRolling',
+  constantsPerSlot: 10,
+  stride: 2,
+  applies: (flags: ModelFlags, pairs: PairList, periodic: boolean): boolean =>
+    !flags.burgers && !flags.constantCohesion && flags.viscous === true && !flags.hertz && flags.linear === true && flags.rolling === true && flags.coulomb === true && !flags.pull && pairs.layout.stride === 2 && !pairs.hasBondFlags && !periodic,
+  fill: fillLinearRolling,
+  step: discDiscLinearRolling,
+  stepLedger: discDiscLinearRollingLedger,
+};
+
+/** The per-slot constants of LinearElastic: kn, the overlap guard's limit, R_j, R_i + R_j (4 per slot). */
+function fillLinearElastic(discs: DiscState, pairs: PairList, table: MaterialTable, overlapLimit: number, c: Float64Array): void {
+  const { radius, material, count } = discs;
+  const { rowStart, partner } = pairs;
+  const m = table.count;
+  const normalStiffnessTable = table.normalStiffness;
+  const shearStiffnessTable = table.shearStiffness;
+  const frictionTable = table.friction;
+  for (let i = 0; i < count; i++) {
+    const ri = radius[i];
+    const rowMaterial = material[i] * m;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const rj = radius[j];
+      const p = rowMaterial + material[j];
+      let kn = 0, dampStiffness = 0, ks = 0, capPerOverlap = 0;
+      { // linearStiffness (src/laws/normal-linear.ts)
+        const normalStiffness = normalStiffnessTable[p];
+        const shearStiffness = shearStiffnessTable[p];
+        const friction = frictionTable[p];
+        kn = normalStiffness;
+        dampStiffness = normalStiffness;
+        ks = shearStiffness;
+        capPerOverlap = friction * normalStiffness;
+      }
+      const qc = 4 * k;
+      c[qc] = kn;
+      c[qc + 1] = overlapLimit * (ri < rj ? ri : rj);
+      c[qc + 2] = rj;
+      c[qc + 3] = ri + rj;
+    }
+  }
+}
+
+/** LinearElastic (linear) disc-disc contacts without the ledger or the |F| sum, from per-slot constants. */
+export function discDiscLinearElastic(discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, totals: ContactTotals): void {
+  const { posX, posY, velX, velY, angVel, radius, forceX, forceY, torque, count } = discs;
+  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
+  const c = constants.values;
+  const ledger = false;
+  const pull = false;
+  let contacts = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = 0; i < count; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const qc = 4 * k;
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const sum = c[qc + 3];
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          
+        }
+        continue;
+      }
+      const kn = c[qc], limit = c[qc + 1], rj = c[qc + 2];
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > limit) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      let elasticNormal = 0, fn = 0, springDashpot = 0;
+      const cn = 0, fs = 0, slides = 0;
+      { // linearNormal (src/laws/normal-linear.ts)
+        elasticNormal = kn * delta;
+      }
+      { // normalForce (src/laws/normal-force.ts)
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      sliding[k] = slides;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      forceX[j] += fx;
+      forceY[j] += fy;
+      torque[j] -= aj * fs;
+    }
+    forceX[i] += fxi;
+    forceY[i] += fyi;
+    torque[i] += mi;
+  }
+  totals.contacts += contacts;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
+/** discDiscLinearElastic with the energy ledger and, when `magnitude`, the sum of |F_c|. */
+export function discDiscLinearElasticLedger(discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, ledger: boolean, magnitude: boolean, totals: ContactTotals): void {
+  const { posX, posY, velX, velY, angVel, radius, forceX, forceY, torque, count } = discs;
+  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
+  const c = constants.values;
+  const pull = false;
+  let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = 0; i < count; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const qc = 4 * k;
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const sum = c[qc + 3];
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          
+        }
+        continue;
+      }
+      const kn = c[qc], limit = c[qc + 1], rj = c[qc + 2];
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > limit) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      let elasticNormal = 0, fn = 0, springDashpot = 0;
+      const cn = 0, fs = 0, slides = 0;
+      { // linearNormal (src/laws/normal-linear.ts)
+        elasticNormal = kn * delta;
+      }
+      { // normalForce (src/laws/normal-force.ts)
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      sliding[k] = slides;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      forceX[j] += fx;
+      forceY[j] += fy;
+      torque[j] -= aj * fs;
+      if (ledger) { // normalDashpotWork (src/laws/normal-force.ts)
+        dashpotWork += (elasticNormal - springDashpot) * vn * dt;
+      }
+      if (ledger) { // linearStrain (src/laws/normal-linear.ts)
+        strainEnergy += 0.5 * elasticNormal * delta;
+      }
+      if (magnitude) forceMagnitude += Math.sqrt(fx * fx + fy * fy);
+    }
+    forceX[i] += fxi;
+    forceY[i] += fyi;
+    torque[i] += mi;
+  }
+  totals.contacts += contacts;
+  totals.forceMagnitude += forceMagnitude;
+  totals.dashpotWork += dashpotWork;
+  totals.slipWork += slipWork;
+  totals.strainEnergy += strainEnergy;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
+/** LinearElastic: whether its loops compute a scene's disc-disc contacts (no bonds, Burgers pairs or periodic boundaries). */
+export const linearelasticKernel = {
+  name: 'LinearElastic',
+  constantsPerSlot: 4,
+  stride: 0,
+  applies: (flags: ModelFlags, pairs: PairList, periodic: boolean): boolean =>
+    !flags.burgers && !flags.constantCohesion && !flags.viscous && !flags.hertz && flags.linear === true && !flags.rolling && !flags.coulomb && !flags.pull && pairs.layout.stride === 0 && !pairs.hasBondFlags && !periodic,
+  fill: fillLinearElastic,
+  step: discDiscLinearElastic,
+  stepLedger: discDiscLinearElasticLedger,
+};
+
 /** The combinations with their own loops, tried in order. */
-export const SPECIALISED = [linearKernel];
+export const SPECIALISED = [linearKernel, linearrollingKernel, linearelasticKernel];
