@@ -2,16 +2,17 @@
 // Runs every test: vitest (the engine, the scene loader, the CLI) and pytest (the NumPy reference and the
 // TypeScript-against-NumPy cross-checks). Creates the Python venv (.venv, numpy + pytest + jsonschema) when it
 // is missing or incomplete, so a fresh machine needs nothing but Node 20 and Python 3.11.
-// `--fast` (npm run test:fast) leaves out the slow tier: tests/validation/ (the presets run long against their
-// published or analytic values), tests/page/ (Chromium), tests/lammps/ and the pytest tests marked `slow`.
-import { spawn, spawnSync } from 'node:child_process';
+import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
+import { spawn } from 'node:child_process';
 
 const root = new URL('..', import.meta.url).pathname;
 const venv = join(root, '.venv');
 const venvPython = join(venv, 'bin', 'python');
 const pythonOnly = process.argv.includes('--python-only');
+// `--fast` (npm run test:fast) leaves out the slow tier: tests/validation/ (the presets run long against their
+// published or analytic values), tests/page/ (Chromium), tests/lammps/ and the pytest tests marked `slow`.
 const fast = process.argv.includes('--fast');
 
 function run(cmd, args, opts = {}) {
