@@ -9,8 +9,9 @@
  * -a_k F_s (the general cross(x_c - x_k, F_k) of eq. 36 written out for this geometry).
  *
  * The loops themselves are generated from the laws (src/engine/kernels.generated.ts, `npm run kernels`): this
- * file chooses one. A combination the presets use (the linear law with Coulomb shear and viscous dashpots) has its
- * own flat loop over per-slot constants; every other scene runs the general loop, each law behind its switch.
+ * file chooses one. Each combination the presets use (linear with Coulomb shear and viscous dashpots; the same with
+ * rolling resistance; the linear spring alone) has its own flat loop over per-slot constants; every other scene
+ * (bonds, Burgers pairs, Hertz, periodic boundaries, cohesion, ...) runs the general loop, each law behind its switch.
  */
 import { discDiscGeneral, discWallGeneral, SPECIALISED } from './kernels.generated.ts';
 import { switchesOf } from '../laws/registry.ts';
