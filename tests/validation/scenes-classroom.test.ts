@@ -1,12 +1,12 @@
 // The classroom scenes of public/scenes/ (issue 7), each run headless and checked against its physics.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { parseScene } from '../src/scenes/load.ts';
-import { Simulation } from '../src/engine/simulation.ts';
-import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
-import { springDashpotImpact } from './support/analytic.ts';
+import { parseScene } from '../../src/scenes/load.ts';
+import { Simulation } from '../../src/engine/simulation.ts';
+import { dampingRatioFromRestitution } from '../../src/laws/damping-viscous.ts';
+import { springDashpotImpact } from '../support/analytic.ts';
 
-const load = (file: string) => new Simulation(parseScene(JSON.parse(readFileSync(new URL(`../public/scenes/${file}`, import.meta.url), 'utf8'))));
+const load = (file: string) => new Simulation(parseScene(JSON.parse(readFileSync(new URL(`../../public/scenes/${file}`, import.meta.url), 'utf8'))));
 const G = 9.81;
 
 describe('bouncing and restitution (bounce.json)', () => {
@@ -28,7 +28,7 @@ describe('bouncing and restitution (bounce.json)', () => {
       }
     }
     const m = sim.discs.mass[0];
-    const K = sim.wallMaterials.pairNormalStiffness[0];
+    const K = sim.wallMaterials.normalStiffness[0];
     const w0 = Math.sqrt(K / m);
     for (let i = 0; i < n; i++) {
       const material = sim.scene.particles[0].kind === 'list' ? sim.scene.particles[0].discs[i].material! : '';
@@ -48,7 +48,7 @@ describe('wave in a chain (chain.json)', () => {
   it('carries a pulse at the long-wave speed d sqrt(k/m), less the lag of its dispersive peak', () => {
     const sim = load('chain.json');
     const d = 2 * sim.discs.radius[1];
-    const k = sim.materials.pairNormalStiffness[0];
+    const k = sim.materials.normalStiffness[0];
     const w = Math.sqrt(k / sim.discs.mass[1]);
     const c = d * w;
     // Peak velocity times of chain discs 10 and 40 (ids 11 and 41), before the pulse reaches the far end.
@@ -102,7 +102,7 @@ describe('rolling and sliding down a slope (slope.json)', () => {
 describe('pile and angle of repose (heap.json)', () => {
   /** The heap's angle (degrees): lines fitted to the top of each 12 mm column between 20 % and 80 % of its height. */
   function reposeAngle(friction: number, rollingFriction: number): number {
-    const scene = JSON.parse(readFileSync(new URL('../public/scenes/heap.json', import.meta.url), 'utf8'));
+    const scene = JSON.parse(readFileSync(new URL('../../public/scenes/heap.json', import.meta.url), 'utf8'));
     for (const m of Object.values<{ friction: number; rollingFriction: number }>(scene.materials)) { m.friction = friction; m.rollingFriction = rollingFriction; }
     const sim = new Simulation(parseScene(scene));
     for (let n = 0; n < 40_000; n++) sim.step();
@@ -142,7 +142,7 @@ describe('two discs (two-discs.json)', () => {
     const sim = load('two-discs.json');
     const d = sim.discs;
     const m = d.mass[0];
-    const K = sim.materials.pairNormalStiffness[0];
+    const K = sim.materials.normalStiffness[0];
     const e = sim.scene.materials.glass.restitution;
     const beta = dampingRatioFromRestitution(e);
     const normalSpeed = () => {
