@@ -14,7 +14,7 @@ import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { SimulationError } from '../src/engine/errors.ts';
 import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
-import { GLASS, discOnFloor, headOnPair, pileInBox } from '../src/scenes/library.ts';
+import { discOnFloor, discOnIncline, headOnPair, pileInBox } from '../src/scenes/library.ts';
 import { springDashpotImpact } from '../src/verify/closed-forms.ts';
 import { flag, option } from './options.ts';
 
@@ -92,17 +92,7 @@ const CASES: Case[] = [
     expected: 'v = 2/3 g sin(theta) t for rolling without slip (disc inertia m R^2/2)',
     run: (f) => {
       const theta = (20 * Math.PI) / 180;
-      const r = 0.01;
-      const stiff = { ...GLASS, normalStiffness: 1e9, shearStiffness: 1e9 / 3, friction: 0.5 };
-      // the slope through the origin, the disc touching it (overlap m g cos / K_n: 1e-7 R, negligible)
-      const nx = Math.sin(theta), ny = Math.cos(theta);
-      const scene: SceneInput = {
-        version: 1, name: 'incline', gravity: [0, -9.81],
-        materials: { glass: stiff },
-        contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous' },
-        particles: [{ kind: 'list', material: 'glass', discs: [{ x: nx * r, y: ny * r, radius: r }] }],
-        walls: [{ from: [-2 * Math.cos(theta), 2 * Math.sin(theta)], to: [2 * Math.cos(theta), -2 * Math.sin(theta)], material: 'glass' }],
-      };
+      const scene = discOnIncline(theta, 0.5);
       const sim = new Simulation(parseScene(withFraction(scene, f, 10)));
       while (sim.time < 0.2) sim.step();
       const speed = Math.hypot(sim.discs.velX[0], sim.discs.velY[0]);

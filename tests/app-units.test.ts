@@ -51,6 +51,17 @@ describe('scaled units and tick labels', () => {
     expect(powerOfTen(0)).toBe('1');
     // a short range keeps every decade
     expect(logTickLabels([1e-3, 1e-2, 1e-1, 1])).toEqual(['10⁻³', '10⁻²', '10⁻¹', '1']);
+    // less than a decade in view: the 1, 2, 5 multiples, in the page's language
+    expect(logTickLabels([0.02, 0.03, 0.04, 0.05, 0.06], 6, 'hu')).toEqual(['0,02', '', '', '0,05', '']);
+  });
+
+  it('a log axis spans whole decades, one at least, so it has decades to label', async () => {
+    const { decadeRange } = await import('../src/app/plots.ts');
+    expect(decadeRange(0.0021, 0.0034)).toEqual([1e-3, 1e-2]);
+    expect(decadeRange(0.05, 0.05)).toEqual([1e-2, 1e-1]);
+    expect(decadeRange(1e-7, 0.3)).toEqual([1e-7, 1]);
+    expect(decadeRange(0.01, 0.01)).toEqual([1e-2, 1e-1]);
+    expect(decadeRange(null, null)).toEqual([1e-3, 1]);
   });
 
   it('formats quantities, plain numbers and speed factors for the reader', () => {

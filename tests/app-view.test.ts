@@ -12,6 +12,21 @@ import { CHAIN_BUCKETS, chainBucket, chainWidth, colourRange, discColour, drawFr
 import { DISC_STRIDE } from '../worker/protocol.ts';
 import { readFileSync } from 'node:fs';
 
+/** A stand-in 2D context that keeps the ImageData the view puts (the splat) and ignores every other call. */
+function splatCanvas(width: number, height: number): { ctx: CanvasRenderingContext2D; put: () => ImageData | null } {
+  let put: ImageData | null = null;
+  const ctx = new Proxy({ canvas: { width, height } } as Record<string | symbol, unknown>, {
+    get(target, key) {
+      if (key in target) return target[key];
+      if (key === 'createImageData') return (w: number, h: number) => ({ width: w, height: h, data: new Uint8ClampedArray(4 * w * h) });
+      if (key === 'putImageData') return (image: ImageData) => { put = image; };
+      return () => undefined;
+    },
+    set(target, key, value) { target[key] = value; return true; },
+  }) as unknown as CanvasRenderingContext2D;
+  return { ctx, put: () => put };
+}
+
 describe('transform (model in metres, y up; pixels y down)', () => {
   it('maps the bounds inside the canvas, centred, y flipped, and inverts exactly', () => {
     const t = fitTransform([0, 0, 2, 1], 400, 400, 0);
@@ -99,18 +114,10 @@ describe('colour maps and themes', () => {
     const frame = { discs: new Float32Array(n * DISC_STRIDE), contacts: new Float32Array(0), walls: new Float32Array(0) };
     for (let i = 0; i < n; i++) { frame.discs[DISC_STRIDE * i] = 10 * (i % 30) + 5; frame.discs[DISC_STRIDE * i + 1] = 10 * Math.floor(i / 30) + 5; frame.discs[DISC_STRIDE * i + 2] = 2; }
     const width = 300, height = 200;
-    let put: ImageData | null = null;
-    const ctx = new Proxy({ canvas: { width, height } } as Record<string | symbol, unknown>, {
-      get(target, key) {
-        if (key in target) return target[key];
-        if (key === 'createImageData') return (w: number, h: number) => ({ width: w, height: h, data: new Uint8ClampedArray(4 * w * h) });
-        if (key === 'putImageData') return (image: ImageData) => { put = image; };
-        return () => undefined;
-      },
-      set(target, key, value) { target[key] = value; return true; },
-    }) as unknown as CanvasRenderingContext2D;
+    const { ctx, put: image } = splatCanvas(width, height);
     expect(SPLAT_RADIUS).toBeGreaterThan(2); // discs of radius 2 px are splatted
     drawFrame(ctx, { scale: 1, offsetX: 0, offsetY: height }, frame, { discs: n, contacts: 0, walls: 0 }, { colourBy: 'material', chains: true, velocity: false, force: false, theme: SCREEN, dpr: 1 }, { colour: 0, chain: 0, velocity: 0, force: 0 });
+    const put = image();
     expect(put).not.toBeNull();
     const pixel = (x: number, y: number) => Array.from(put!.data.subarray(4 * (y * width + x), 4 * (y * width + x) + 4));
     const a = SCREEN.discAlphaUnderChains, bg = SCREEN.background, sand = [0xe6, 0x9f, 0x00];
@@ -123,18 +130,10 @@ describe('colour maps and themes', () => {
     const frame = { discs: new Float32Array(n * DISC_STRIDE), contacts: new Float32Array(0), walls: new Float32Array(0) };
     for (let i = 0; i < n; i++) { frame.discs[DISC_STRIDE * i] = 20 * (i % 20) + 10; frame.discs[DISC_STRIDE * i + 1] = 20 * Math.floor(i / 20) + 10; frame.discs[DISC_STRIDE * i + 2] = 8; }
     const width = 400, height = 200;
-    let put: ImageData | null = null;
-    const ctx = new Proxy({ canvas: { width, height } } as Record<string | symbol, unknown>, {
-      get(target, key) {
-        if (key in target) return target[key];
-        if (key === 'createImageData') return (w: number, h: number) => ({ width: w, height: h, data: new Uint8ClampedArray(4 * w * h) });
-        if (key === 'putImageData') return (image: ImageData) => { put = image; };
-        return () => undefined;
-      },
-      set(target, key, value) { target[key] = value; return true; },
-    }) as unknown as CanvasRenderingContext2D;
+    const { ctx, put: image } = splatCanvas(width, height);
     expect(SPLAT_RADIUS).toBeGreaterThan(8);
     drawFrame(ctx, { scale: 1, offsetX: 0, offsetY: height }, frame, { discs: n, contacts: 0, walls: 0 }, { colourBy: 'material', chains: false, velocity: false, force: false, theme: SCREEN, dpr: 1 }, { colour: 0, chain: 0, velocity: 0, force: 0 });
+    const put = image();
     expect(put).not.toBeNull();
     const pixel = (x: number, y: number) => Array.from(put!.data.subarray(4 * (y * width + x), 4 * (y * width + x) + 4));
     const sand = [0xe6, 0x9f, 0x00];

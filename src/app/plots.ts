@@ -146,6 +146,15 @@ function drawnTicks(u: uPlot | null): { axis: number; text: string; from: number
   return out;
 }
 
+/** The whole decades around [min, max] (positive data), one decade at least; 1e-3 to 1 without data. */
+export function decadeRange(min: number | null, max: number | null): [number, number] {
+  if (min === null || max === null || !(min > 0) || !(max > 0) || !Number.isFinite(min) || !Number.isFinite(max)) return [1e-3, 1];
+  const lo = Math.floor(Math.log10(min) + 1e-9);
+  let hi = Math.ceil(Math.log10(max) - 1e-9);
+  if (hi <= lo) hi = lo + 1;
+  return [Math.pow(10, lo), Math.pow(10, hi)];
+}
+
 /** The legend shows the latest values while the pointer is off the plot (a live readout where it is on it): the
  *  numbers a reader wants without hovering, and the plot's text for a screen reader. */
 function showLatest(u: uPlot, n: number): void {
@@ -182,7 +191,8 @@ class Plot {
     const readout = (v: number | null) => (v === null || !Number.isFinite(v) ? '–' : this.spec.log ? formatQuantity(v, '', language, 2) : formatQuantity(v, this.spec.unit, language, 3));
     const opts: uPlot.Options = {
       width: this.width, height: this.height,
-      scales: { x: { time: false }, y: this.spec.log ? { distr: 3 } : {} },
+      // a log axis spans whole decades (at least one), so it always has decade ticks to label, however narrow the data
+      scales: { x: { time: false }, y: this.spec.log ? { distr: 3, range: (_u, min, max) => decadeRange(min, max) } : {} },
       legend: { live: true },
       cursor: { drag: { x: true, y: false }, points: { size: projector ? 9 : 7 } },
       series: [
@@ -195,10 +205,12 @@ class Plot {
       axes: [
         { label: this.xTitle(), font: f.tick, labelFont: f.label, stroke: axisColour, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5,
           values: (_u, splits) => tickLabels(splits, this.xUnit, language) },
-        { label: this.yTitle(), font: f.tick, labelFont: f.label, stroke: axisColour, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 2.2,
-          values: (_u, splits) => (this.spec.log ? logTickLabels(splits) : tickLabels(splits, this.yUnit, language)) },
+        // y ticks at least a line of text apart (1.8 font sizes), so a short plot still shows two or more
+        { label: this.yTitle(), font: f.tick, labelFont: f.label, stroke: axisColour, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8,
+          values: (_u, splits) => (this.spec.log ? logTickLabels(splits, 6, language) : tickLabels(splits, this.yUnit, language)) },
       ],
-      hooks: { draw: [(u) => drawEvents(u, this.events, f.tick, projector ? '#000' : '#555')] },
+      // the legend's latest values are set after uPlot's own draw, which resets it to the (absent) pointer's
+      hooks: { draw: [(u) => drawEvents(u, this.events, f.tick, projector ? '#000' : '#555'), (u) => showLatest(u, u.data[0]?.length ?? 0)] },
     };
     this.chart = new uPlot(opts, [[], ...this.shown.map(() => [])] as uPlot.AlignedData, this.host);
     this.host.dataset.series = String(this.shown.length);
@@ -314,8 +326,9 @@ class ProfilePlot {
       series,
       axes: [
         { label: series[0].label as string, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5, values: (_u, s) => tickLabels(s, depthUnit, language) },
-        { label: stressTitle, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 2.2, values: (_u, s) => tickLabels(s, { symbol: '', factor: 1 }, language) },
+        { label: stressTitle, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8, values: (_u, s) => tickLabels(s, { symbol: '', factor: 1 }, language) },
       ],
+      hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
     }, [this.depths, ...series.slice(1).map(() => this.depths.map(() => null))] as uPlot.AlignedData, this.host);
   }
 

@@ -89,9 +89,19 @@ export function powerOfTen(exponent: number): string {
  * Labels of a log axis (base 10): decades only, and of those at most `most` (every second, fifth, ... decade when
  * the range is wide), so labels never pile on each other; the other ticks get ''.
  */
-export function logTickLabels(splits: readonly number[], most = 6): string[] {
+export function logTickLabels(splits: readonly number[], most = 6, language: Language = 'en'): string[] {
   const exponents = splits.map((v) => (v > 0 ? Math.log10(v) : NaN));
   const decades = exponents.filter((e) => Number.isFinite(e) && Math.abs(e - Math.round(e)) < 1e-9).map(Math.round);
+  if (decades.length < 2) {
+    // less than a decade in view: label the 1, 2 and 5 multiples, so the axis still reads (0.02 0.05 0.1)
+    const all = splits.map((v) => (v > 0 ? formatPlain(v, language, 2) : ''));
+    const nice = splits.map((v, k) => {
+      const mantissa = v > 0 ? Number((v / Math.pow(10, Math.floor(Math.log10(v) + 1e-9))).toPrecision(6)) : 0;
+      return mantissa === 1 || mantissa === 2 || mantissa === 5 ? all[k] : '';
+    });
+    // two labels at least: every tick when fewer of them fall on 1, 2 or 5
+    return nice.filter((t) => t !== '').length >= 2 ? nice : all;
+  }
   const span = decades.length > 0 ? Math.max(...decades) - Math.min(...decades) + 1 : 0;
   const every = [1, 2, 3, 5, 10, 20, 50].find((k) => Math.ceil(span / k) <= most) ?? 100;
   return exponents.map((e) => {

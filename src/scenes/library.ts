@@ -147,3 +147,19 @@ export function discGas(o: BoxOptions & { speed?: number } = {}): SceneInput {
     record: { every: o.every ?? 100, particles: true, energy: true, walls: true },
   };
 }
+
+/**
+ * A disc at rest on a straight slope of angle theta (rad) through the origin, touching it (the overlap
+ * m g cos(theta) / K_n is 1e-7 R with these stiff bodies, negligible): the rolling-and-sliding benchmark.
+ */
+export function discOnIncline(theta: number, friction: number, radius = 0.01): SceneInput {
+  const stiff = { ...GLASS, normalStiffness: 1e9, shearStiffness: 1e9 / 3, friction };
+  const nx = Math.sin(theta), ny = Math.cos(theta);
+  return {
+    version: 1, name: 'incline', gravity: [0, -9.81],
+    materials: { glass: stiff },
+    contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous' },
+    particles: [{ kind: 'list', material: 'glass', discs: [{ x: nx * radius, y: ny * radius, radius }] }],
+    walls: [{ from: [-2 * Math.cos(theta), 2 * Math.sin(theta)], to: [2 * Math.cos(theta), -2 * Math.sin(theta)], material: 'glass' }],
+  };
+}

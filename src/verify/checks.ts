@@ -13,10 +13,11 @@
 import { parseScene } from '../scenes/load.ts';
 import type { SceneInput } from '../scenes/schema.ts';
 import { Simulation } from '../engine/simulation.ts';
-import { GLASS, discOnFloor, headOnPair } from '../scenes/library.ts';
+import { GLASS, discOnFloor, discOnIncline, headOnPair } from '../scenes/library.ts';
 import { inclineSpeed, obliqueRebound, springDashpotImpact } from './closed-forms.ts';
 
-export interface CheckResult {
+/** What a check is: its id, what it checks (English and Hungarian), the closed form's source, the quantity. */
+interface CheckInfo {
   id: string;
   /** What is checked, in a sentence (English), and in Hungarian for the page. */
   title: string;
@@ -25,24 +26,20 @@ export interface CheckResult {
   source: string;
   quantity: string;
   unit: string;
+  tolerance: number;
+}
+
+export interface CheckResult extends CheckInfo {
   expected: number;
   measured: number;
   /** |measured - expected| / |expected| (or the absolute error where expected is 0). */
   error: number;
-  tolerance: number;
   pass: boolean;
   /** Wall seconds the check took. */
   seconds: number;
 }
 
-interface Check {
-  id: string;
-  title: string;
-  titleHu: string;
-  source: string;
-  quantity: string;
-  unit: string;
-  tolerance: number;
+interface Check extends CheckInfo {
   /** Runs the engine; returns the expected and the measured value. */
   run: () => { expected: number; measured: number };
 }
@@ -159,16 +156,8 @@ const CHECKS: Check[] = [
     source: mu >= Math.tan((20 * Math.PI) / 180) / 3 ? 'rolling without slip: v = 2/3 g sin(theta) t (disc, I = m R^2/2)' : 'sliding: v = g (sin(theta) - mu cos(theta)) t',
     quantity: 'speed', unit: 'm/s', tolerance: 5e-3,
     run: () => {
-      const theta = (20 * Math.PI) / 180, r = 0.01;
-      const stiff = { ...GLASS, normalStiffness: 1e9, shearStiffness: 1e9 / 3, friction: mu };
-      const nx = Math.sin(theta), ny = Math.cos(theta);
-      const scene: SceneInput = {
-        version: 1, name: 'incline', gravity: [0, -9.81],
-        materials: { glass: stiff },
-        contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous' },
-        particles: [{ kind: 'list', material: 'glass', discs: [{ x: nx * r, y: ny * r, radius: r }] }],
-        walls: [{ from: [-2 * Math.cos(theta), 2 * Math.sin(theta)], to: [2 * Math.cos(theta), -2 * Math.sin(theta)], material: 'glass' }],
-      };
+      const theta = (20 * Math.PI) / 180;
+      const scene = discOnIncline(theta, mu);
       const sim = new Simulation(parseScene({ ...scene, timeStep: { mode: 'auto', fraction: 0.2, every: 10 } }), { ledger: false });
       while (sim.time < 0.2) sim.step();
       // the velocities are at t - dt/2 (leapfrog)

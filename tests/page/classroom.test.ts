@@ -2,26 +2,14 @@
 // at 1366x768 the view and the scene's two first plots are in the first screen and no two tick labels overlap;
 // every class of thing drawn has its legend key; the clock says how fast the run really goes; Reset all restores
 // the scene's own parameters, speed and view; the Hungarian page shows no English sentence; the keyboard help opens.
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { Browser, Page } from 'playwright-core';
-import { buildAndServe, launch, type Site } from './serve.ts';
+import { describe, expect, it } from 'vitest';
+import type { Page } from 'playwright-core';
+import { usePage } from './fixture.ts';
 import { PRESETS } from '../../src/app/scenes.ts';
 import { en } from '../../src/app/i18n/en.ts';
 import { hu } from '../../src/app/i18n/hu.ts';
 
-let site: Site;
-let browser: Browser;
-let closeBrowser: () => Promise<void>;
-
-beforeAll(async () => {
-  site = await buildAndServe();
-  ({ browser, close: closeBrowser } = await launch());
-}, 90_000);
-
-afterAll(async () => {
-  await closeBrowser?.();
-  await site?.close();
-});
+const fixture = usePage();
 
 type Hook = {
   drawnClasses(): string[]; legendKeys(): string[];
@@ -30,12 +18,12 @@ type Hook = {
 };
 
 async function open(width = 1366, height = 768, language = 'en'): Promise<{ page: Page; problems: string[] }> {
-  const page = await browser.newPage({ viewport: { width, height } });
+  const page = await fixture.browser.newPage({ viewport: { width, height } });
   const problems: string[] = [];
   page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
   page.on('console', (m) => { if (m.type() === 'error') problems.push(m.text()); });
   await page.addInitScript((lang) => localStorage.setItem('dem2d.language', lang), language);
-  await page.goto(site.url);
+  await page.goto(fixture.site.url);
   await page.waitForFunction(() => Number(document.getElementById('view')?.dataset.step ?? -1) >= 0);
   return { page, problems };
 }
@@ -297,7 +285,7 @@ describe('share links', () => {
       await page.waitForFunction(() => (document.getElementById('share-link') as HTMLInputElement).value.includes('#scene='));
       const link = await page.inputValue('#share-link');
       expect(link.length, p.file).toBeLessThan(32_000);
-      const other = await browser.newPage({ viewport: { width: 1366, height: 768 } });
+      const other = await fixture.browser.newPage({ viewport: { width: 1366, height: 768 } });
       await other.addInitScript(() => localStorage.setItem('dem2d.language', 'en'));
       other.on('pageerror', (e) => problems.push(`${p.file} link: ${e.message}`));
       await other.goto(link);
@@ -312,8 +300,8 @@ describe('share links', () => {
       await other.close();
     }
     // a link holding an invalid scene, on a fresh page: the default scene runs, and the page says why
-    const bad = await browser.newPage();
-    await bad.goto(`${site.url}#scene=j${Buffer.from(JSON.stringify({ v: 2, scene: { version: 1 } })).toString('base64url')}`);
+    const bad = await fixture.browser.newPage();
+    await bad.goto(`${fixture.site.url}#scene=j${Buffer.from(JSON.stringify({ v: 2, scene: { version: 1 } })).toString('base64url')}`);
     await bad.waitForFunction(() => (window as unknown as { dem2d: { readyCount(): number } }).dem2d.readyCount() > 0
       && (document.querySelector('[data-stat="statDiscs"]') as HTMLElement).dataset.value === '600', undefined, { timeout: 30_000 });
     expect(await bad.inputValue('#scene-picker')).toBe('preset:pile.json');

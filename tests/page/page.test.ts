@@ -5,31 +5,19 @@
 // to Node's.
 import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { Browser, Page } from 'playwright-core';
-import { buildAndServe, launch, type Site } from './serve.ts';
+import { describe, expect, it } from 'vitest';
+import type { Page } from 'playwright-core';
+import { usePage } from './fixture.ts';
 import { parseSceneText } from '../../src/scenes/load.ts';
 import { Simulation } from '../../src/engine/simulation.ts';
 import { stateHash } from '../support/run.ts';
 
-let site: Site;
-let browser: Browser;
-let closeBrowser: () => Promise<void>;
-
-beforeAll(async () => {
-  site = await buildAndServe();
-  ({ browser, close: closeBrowser } = await launch());
-}, 90_000);
-
-afterAll(async () => {
-  await closeBrowser?.();
-  await site?.close();
-});
+const fixture = usePage();
 
 interface Opened { page: Page; problems: string[]; requests: string[] }
 
-async function open(url = site.url): Promise<Opened> {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
+async function open(url = fixture.site.url): Promise<Opened> {
+  const page = await fixture.browser.newPage({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
   const problems: string[] = [];
   const requests: string[] = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`${m.type()}: ${m.text()}`); });
@@ -67,7 +55,7 @@ function chainKeys(page: Page): Promise<string[]> {
 
 describe('the page in Chromium', () => {
   it('the built page has a CSP without unsafe-eval or inline scripts', () => {
-    const html = readFileSync(join(site.dir, 'index.html'), 'utf8');
+    const html = readFileSync(join(fixture.site.dir, 'index.html'), 'utf8');
     const csp = html.match(/http-equiv="Content-Security-Policy" content="([^"]+)"/)?.[1] ?? '';
     expect(csp).toContain("script-src 'self'");
     expect(csp).not.toContain('unsafe-eval');
@@ -107,7 +95,7 @@ describe('the page in Chromium', () => {
     expect(await stat(page, 'statTime')).toBe('0 s');
     expect(problems).toEqual([]);
     // only the page's own origin was asked for anything
-    expect(requests.filter((u) => !u.startsWith(site.url) && !u.startsWith('data:') && !u.startsWith('blob:'))).toEqual([]);
+    expect(requests.filter((u) => !u.startsWith(fixture.site.url) && !u.startsWith('data:') && !u.startsWith('blob:'))).toEqual([]);
     await page.close();
   });
 
@@ -201,17 +189,17 @@ describe('the page in Chromium', () => {
     await first.page.click('#share');
     await first.page.waitForSelector('#share-row:not([hidden])');
     const link = await first.page.inputValue('#share-link');
-    expect(link.startsWith(site.url)).toBe(true);
+    expect(link.startsWith(fixture.site.url)).toBe(true);
     expect(link).toMatch(/#scene=z[A-Za-z0-9_-]+$/);
     await first.page.close();
     const second = await open(link);
     await second.page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '154');
     expect(await second.page.textContent('#o-gy')).toBe('-3 m/s²');
-    expect(await second.page.textContent('#scene-picker option:checked')).toMatch(/hexagonal packing under load/);
+    expect(await second.page.textContent('#scene-picker option:checked')).toMatch(/hexagonal packing under load/i);
     expect(await second.page.textContent('#scene-description')).toMatch(/hexagonal packing/);
     expect(second.problems).toEqual([]);
     await second.page.close();
-    const third = await open(`${site.url}#scene=zNOTDEFLATE`);
+    const third = await open(`${fixture.site.url}#scene=zNOTDEFLATE`);
     await third.page.waitForSelector('#error:not([hidden])');
     expect(await third.page.textContent('#error')).toMatch(/link/);
     await third.page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '600'); // the default scene instead
@@ -335,7 +323,7 @@ describe('the page in Chromium', () => {
   it('determinism: the pile after 2,000 steps in Chromium\'s worker has the state hash of the same run in Node', async () => {
     const { page, problems } = await open();
     const text = readFileSync(new URL('../../public/scenes/pile.json', import.meta.url), 'utf8');
-    const bundle = readdirSync(join(site.dir, 'assets')).find((f) => /^engine\.worker-.*\.js$/.test(f));
+    const bundle = readdirSync(join(fixture.site.dir, 'assets')).find((f) => /^engine\.worker-.*\.js$/.test(f));
     expect(bundle).toBeDefined();
     // The built worker, driven with the protocol's own messages: load, step exactly 2,000 steps, ask for the hash.
     const browserRun = await page.evaluate(async ({ url, sceneText, steps }) => {
@@ -352,7 +340,7 @@ describe('the page in Chromium', () => {
       const result = await answer;
       worker.terminate();
       return result;
-    }, { url: `${site.url}assets/${bundle}`, sceneText: text, steps: 2000 });
+    }, { url: `${fixture.site.url}assets/${bundle}`, sceneText: text, steps: 2000 });
     const sim = new Simulation(parseSceneText(text));
     for (let k = 0; k < 2000; k++) sim.step();
     expect(browserRun).toEqual({ type: 'hash', step: 2000, hash: stateHash(sim) });
