@@ -1,4 +1,9 @@
-"""A run: steps until the scene's stopping rule, with trace samples at steps n % every == 0 and the last one."""
+"""A run: steps until the scene's stopping rule, with trace samples at steps n % every == 0 and the last one.
+
+A caller that writes the samples out as they come (the CLI's streamed trace, docs/trace-format.md) passes
+`on_sample` and `keep_samples=False`, so the run holds one sample at a time; `stop_requested` (asked between
+steps: the CLI's SIGINT and SIGTERM) ends the run with stopped_by "interrupted".
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -14,8 +19,8 @@ class RunResult:
     final_state: State  # after the last step
     steps: int  # steps done
     time: float  # t after the last step, s
-    stopped_by: str  # "steps" | "equilibrium" | "guard"
-    error: str | None = None  # why a guard stopped the run (its samples up to then are kept)
+    stopped_by: str  # "steps" | "equilibrium" | "guard" | "interrupted"
+    error: str | None = None  # why a guard or a signal stopped the run (its samples up to then are kept)
     removals: tuple[tuple[int, int, float], ...] = ()  # discs taken out of the run: (disc, step, time)
     # bond breaks in order of breaking: (bond, i, j, step, time, mode, x, y); a guard stop keeps those of its step
     bond_breaks: tuple = ()
@@ -24,10 +29,13 @@ class RunResult:
 
 
 def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
-              state: State | None = None, no_pull: bool = True) -> RunResult:
+              state: State | None = None, no_pull: bool = True, on_sample=None, keep_samples: bool = True,
+              stop_requested=None) -> RunResult:
     """Run `scene` from its initial state (or `state`).
 
     steps: overrides the scene's run with a plain run of that many steps; every: overrides record.every.
+    on_sample(result): called with each sample as it is taken; keep_samples False keeps none in the result.
+    stop_requested(): asked before each step; a non-empty answer (e.g. "SIGINT") ends the run there.
     """
     if steps is None and scene.run.until_equilibrium:
         limit, threshold = scene.run.steps, scene.run.ratio
@@ -43,6 +51,10 @@ def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
     result = None
     late_breaks = ()
     for n in range(limit):
+        reason = stop_requested() if stop_requested is not None else None
+        if reason:
+            stopped_by, error = "interrupted", f"interrupted at step {state.step} ({reason})"
+            break
         try:
             state, result = step(scene, state, no_pull=no_pull)
         except SimulationError as stop:
@@ -54,7 +66,10 @@ def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
                           and ledger_started(scene, result.step))
         last = in_equilibrium or n == limit - 1
         if n % every == 0 or last:
-            samples.append(result)
+            if keep_samples:
+                samples.append(result)
+            if on_sample is not None:
+                on_sample(result)
         if in_equilibrium:
             stopped_by = "equilibrium"
         if last:

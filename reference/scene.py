@@ -1033,9 +1033,10 @@ def parse_scene_text(text: str) -> Any:
         raise SceneError("(scene): invalid JSON: nested too deeply") from None
 
 
-def load_scene(source: str | Path | Any) -> Scene:
-    """Load a scene from a file path (str or Path) or an already parsed JSON value; raises SceneError when it is
-    invalid (including unreadable, oversize or non-UTF-8 files)."""
+def read_scene(source: str | Path | Any) -> dict:
+    """Read and validate a scene from a file path (str or Path) or an already parsed JSON value: the checked spec
+    with every default filled in; raises SceneError when it is invalid (including unreadable, oversize or
+    non-UTF-8 files)."""
     if isinstance(source, (str, Path)):
         path = Path(source)
         try:
@@ -1049,8 +1050,13 @@ def load_scene(source: str | Path | Any) -> Scene:
         try:
             text = data.decode("utf-8")
         except UnicodeDecodeError as error:
-            raise SceneError(f"(scene): not UTF-8 text: {error.reason} at byte {error.start}") from None
-        raw = parse_scene_text(text)
+            raise SceneError(f"(scene): not UTF-8: invalid byte 0x{data[error.start]:02x} at byte offset {error.start}") from None
+        raw = parse_scene_text(text.removeprefix("\ufeff"))
     else:
         raw = source
-    return build_scene(validate_scene(raw))
+    return validate_scene(raw)
+
+
+def load_scene(source: str | Path | Any) -> Scene:
+    """read_scene, then build_scene."""
+    return build_scene(read_scene(source))

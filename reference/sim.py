@@ -1,16 +1,20 @@
 """Command line: python -m reference.sim SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE]
 
-Runs a scene with the NumPy reference, prints a summary, writes the trace. Exit code 2 for a bad scene, 3 when a
-guard stopped the run (the trace up to it is written).
+Runs a scene with the NumPy reference, prints a summary, writes the trace as the run goes (docs/trace-format.md).
+Every output is opened before the scene is built. SIGINT and SIGTERM end the run between steps and close the
+trace (a complete document up to the last sample). Exit codes: 0 done, 1 an internal error (one line), 2 a bad
+scene, option or output path, 3 a guard stopped the run (the trace up to it is written), 130 SIGINT, 143 SIGTERM.
 """
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
+from pathlib import Path
 
 from .run import run_scene
-from .scene import SceneError, load_scene
-from .trace import write_trace_csv, write_trace_json
+from .scene import SceneError, build_scene, read_scene
+from .trace import CSV_HEADER, TraceWriter, sample_csv_rows
 
 
 def _fmt(value) -> str:
@@ -47,6 +51,13 @@ def summary_lines(scene, result) -> list[str]:
     return lines
 
 
+def _open_output(flag: str, path: str):
+    try:
+        return open(path, "w", encoding="utf-8")  # noqa: SIM115 (closed at the end of main)
+    except (OSError, ValueError) as error:
+        raise SceneError(f"{flag} {path}: cannot write there ({getattr(error, 'strerror', None) or error})") from None
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m reference.sim", description=__doc__.splitlines()[0])
     parser.add_argument("scene", help="scene file (JSON, version 1)")
@@ -59,25 +70,74 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--steps must be >= 1")
     if args.every is not None and args.every < 1:
         parser.error("--every must be >= 1")
+    opened = []
     try:
-        scene = load_scene(args.scene)
+        spec = read_scene(args.scene)
+        out = _open_output("--out", args.out) if args.out else None
+        if out is not None:
+            opened.append((args.out, out))
+        csv = _open_output("--csv", args.csv) if args.csv else None
+        if csv is not None:
+            opened.append((args.csv, csv))
+        scene = build_scene(spec)
     except SceneError as error:
+        for path, file in opened:  # nothing was run: no output file is left behind
+            file.close()
+            Path(path).unlink(missing_ok=True)
         print(f"error: {error}", file=sys.stderr)
         return 2
     for warning in scene.warnings:
         print(f"warning: {warning}", file=sys.stderr)
-    result = run_scene(scene, steps=args.steps, every=args.every)
+    trace = TraceWriter(out, scene) if out is not None else None
+    if csv is not None:
+        csv.write(CSV_HEADER + "\n")
+
+    def on_sample(sample) -> None:
+        if trace is not None:
+            trace.sample(sample)
+        if csv is not None:
+            csv.write(sample_csv_rows(scene, sample))
+
+    received: list[str] = []
+
+    def on_signal(number, _frame) -> None:
+        received.append(signal.Signals(number).name)
+
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        result = run_scene(scene, steps=args.steps, every=args.every, on_sample=on_sample, keep_samples=False,
+                           stop_requested=lambda: received[0] if received else None)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    if trace is not None:
+        trace.close(result)
+    for _, file in opened:
+        file.close()
     if result.last is not None:
         print("\n".join(summary_lines(scene, result)))
-    if args.out:
-        write_trace_json(args.out, scene, result)
-    if args.csv:
-        write_trace_csv(args.csv, scene, result)
+    if result.stopped_by == "interrupted":
+        print(f"stopped: {result.error}; the outputs hold the samples up to it", file=sys.stderr)
+        return 143 if received[0] == "SIGTERM" else 130
     if result.error is not None:
         print(f"stopped: {result.error}", file=sys.stderr)
         return 3
     return 0
 
 
+def run(argv: list[str] | None = None) -> int:
+    """main() under the one top-level handler: whatever happens, one line on stderr, never a traceback."""
+    try:
+        return main(argv)
+    except KeyboardInterrupt:  # before or after the run's own handler
+        print("interrupted", file=sys.stderr)
+        return 130
+    except SystemExit:
+        raise
+    except BaseException as error:  # noqa: BLE001 (the documented exit code 1 for anything unforeseen)
+        print(f"internal error: {type(error).__name__}: {error}", file=sys.stderr)
+        return 1
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run())

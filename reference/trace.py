@@ -1,6 +1,9 @@
-"""Trace writers: the JSON trace of docs/model-decisions.md ("The trace") and the per-disc CSV.
+"""Trace writers: the JSON trace of docs/trace-format.md and the per-disc CSV.
 
 JSON never holds NaN or Infinity: an undefined ratio or an infinite critical step is written as null.
+`TraceWriter` writes the trace as the run goes (the header and the opening of `samples` when it is made, one
+sample at a time, the summary at the stop), so a run of any length holds one sample; `trace_document` is the
+same document built whole in memory (tests).
 """
 from __future__ import annotations
 
@@ -64,7 +67,7 @@ def assembly_to_trace(report: dict) -> dict:
                         for d, p, a in report["grading"]]}
 
 
-def trace_document(scene: Scene, result: RunResult) -> dict:
+def trace_header(scene: Scene) -> dict:
     return {
         "format": "dem2d-trace",
         "version": 1,
@@ -76,35 +79,68 @@ def trace_document(scene: Scene, result: RunResult) -> dict:
         "radius": _list(scene.growth.final if scene.growth is not None else scene.radius),
         "driven": [int(k) for k in np.flatnonzero(scene.driven)],
         **({"assemblies": [assembly_to_trace(a) for a in scene.assemblies]} if scene.assemblies else {}),
-        "samples": [sample_to_trace(scene, s) for s in result.samples],
-        "summary": {"steps": result.steps, "time": finite_or_none(result.time), "stoppedBy": result.stopped_by,
-                    **({"error": result.error} if result.error is not None else {}),
-                    "removed": [{"id": i, "step": n, "time": t} for i, n, t in result.removals],
-                    # guards.initialOverlap "relax" (docs/model-decisions.md "Relaxing initial overlaps")
-                    **({"relax": {"iterations": scene.relax["iterations"], "before": finite_or_none(scene.relax["before"]),
-                                  "after": finite_or_none(scene.relax["after"])}}
-                       if scene.relax is not None else {}),
-                    **({"bondBreaks": [{"bond": k, "i": i, "j": j, "step": n, "time": finite_or_none(t), "mode": mode,
-                                        "x": finite_or_none(x), "y": finite_or_none(y)}
-                                       for k, i, j, n, t, mode, x, y in result.bond_breaks]}
-                       if scene.has_bonds else {}),
-                    # periodic boundaries (docs/model-decisions.md "Periodic boundaries"): [n_x, n_y] per disc
-                    **({"images": [[int(nx), int(ny)] for nx, ny in result.images]}
-                       if scene.periodic is not None else {})},
     }
 
 
+def trace_summary(scene: Scene, result: RunResult) -> dict:
+    return {"steps": result.steps, "time": finite_or_none(result.time), "stoppedBy": result.stopped_by,
+            **({"error": result.error} if result.error is not None else {}),
+            "removed": [{"id": i, "step": n, "time": t} for i, n, t in result.removals],
+            # guards.initialOverlap "relax" (docs/model-decisions.md "Relaxing initial overlaps")
+            **({"relax": {"iterations": scene.relax["iterations"], "before": finite_or_none(scene.relax["before"]),
+                          "after": finite_or_none(scene.relax["after"])}}
+               if scene.relax is not None else {}),
+            **({"bondBreaks": [{"bond": k, "i": i, "j": j, "step": n, "time": finite_or_none(t), "mode": mode,
+                                "x": finite_or_none(x), "y": finite_or_none(y)}
+                               for k, i, j, n, t, mode, x, y in result.bond_breaks]}
+               if scene.has_bonds else {}),
+            # periodic boundaries (docs/model-decisions.md "Periodic boundaries"): [n_x, n_y] per disc
+            **({"images": [[int(nx), int(ny)] for nx, ny in result.images]}
+               if scene.periodic is not None else {})}
+
+
+def trace_document(scene: Scene, result: RunResult) -> dict:
+    return {**trace_header(scene), "samples": [sample_to_trace(scene, s) for s in result.samples],
+            "summary": trace_summary(scene, result)}
+
+
+def _dumps(value) -> str:
+    return json.dumps(value, allow_nan=False, separators=(",", ":"))
+
+
+class TraceWriter:
+    """The trace written as the run goes to an open text file (the CLI opens it before the build, so a bad path
+    is found before the first step): `sample` writes one sample; `close` ends `samples` and writes the summary."""
+
+    def __init__(self, file, scene: Scene):
+        self.scene = scene
+        self.file = file
+        self.count = 0
+        self.file.write(_dumps(trace_header(scene))[:-1] + ',"samples":[')
+
+    def sample(self, sample: StepResult) -> None:
+        self.file.write(("\n" if self.count == 0 else "\n,") + _dumps(sample_to_trace(self.scene, sample)))
+        self.count += 1
+
+    def close(self, result: RunResult) -> None:
+        self.file.write('\n],"summary":' + _dumps(trace_summary(self.scene, result)) + "}\n")
+
+
 def write_trace_json(path: str | Path, scene: Scene, result: RunResult) -> None:
-    text = json.dumps(trace_document(scene, result), allow_nan=False, separators=(",", ":"))
-    Path(path).write_text(text + "\n", encoding="utf-8")
+    Path(path).write_text(_dumps(trace_document(scene, result)) + "\n", encoding="utf-8")
+
+
+CSV_HEADER = "step,time,id,x,y,angle,vx,vy,spin"
+
+
+def sample_csv_rows(scene: Scene, s: StepResult) -> str:
+    """One sample's rows of the per-disc CSV (repr of float64: round-trips), each ending in a line break."""
+    columns = (s.position[:, 0], s.position[:, 1], s.angle, s.velocity[:, 0], s.velocity[:, 1], s.spin)
+    return "".join(f"{s.step},{float(s.time)!r},{disc},{','.join(repr(float(c[disc])) for c in columns)}\n"
+                   for disc in range(scene.particle_count))
 
 
 def write_trace_csv(path: str | Path, scene: Scene, result: RunResult) -> None:
-    """One row per sample and disc: step,time,id,x,y,angle,vx,vy,spin (repr of float64: round-trips)."""
-    lines = ["step,time,id,x,y,angle,vx,vy,spin"]
-    for s in result.samples:
-        columns = (s.position[:, 0], s.position[:, 1], s.angle, s.velocity[:, 0], s.velocity[:, 1], s.spin)
-        for disc in range(scene.particle_count):
-            values = ",".join(repr(float(c[disc])) for c in columns)
-            lines.append(f"{s.step},{float(s.time)!r},{disc},{values}")
-    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    """One row per sample and disc: step,time,id,x,y,angle,vx,vy,spin."""
+    Path(path).write_text(CSV_HEADER + "\n" + "".join(sample_csv_rows(scene, s) for s in result.samples),
+                          encoding="utf-8")

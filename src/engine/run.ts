@@ -1,6 +1,11 @@
 /**
  * Running a scene to its end (its `run`: N steps, or until equilibrium) and collecting the trace that
- * docs/model-decisions.md "The trace" describes: samples every `record.every` steps and at the last step.
+ * docs/trace-format.md describes: samples every `record.every` steps and at the last step.
+ *
+ * `RunLoop` is the run as a stepper: `advance(k)` does up to k steps and hands each sample to `onSample` as it is
+ * taken, keeping none, so a caller that writes them out (the CLI's streamed trace) holds one sample at a time
+ * whatever the run's length; `stop()` ends it between steps (the CLI's SIGINT). `runSimulation` keeps every
+ * sample in memory and returns the whole trace (tests, builders).
  */
 import type { Scene } from '../scenes/schema.ts';
 import { Simulation, type Sample, type SampleRequest } from './simulation.ts';
@@ -8,7 +13,8 @@ import { SimulationError } from './errors.ts';
 import type { BondBreak } from './bonds.ts';
 import type { AssemblyReport } from '../scenes/grading.ts';
 
-export interface Trace {
+/** What the trace says before its samples (docs/trace-format.md "Header"). */
+export interface TraceHeader {
   format: 'dem2d-trace';
   version: 1;
   engine: 'typescript';
@@ -16,25 +22,33 @@ export interface Trace {
   particleCount: number;
   wallCount: number;
   radius: Float64Array;
+  /** The driven (fixed or prescribed) discs at t = 0. */
   driven: Int32Array;
   /** Only with grading groups: what each achieved beside its targets. */
   assemblies?: AssemblyReport[];
+}
+
+export type StoppedBy = 'steps' | 'equilibrium' | 'guard' | 'interrupted';
+
+/** stoppedBy "guard": a guard stopped the run; "interrupted": a signal did (`error` says which and when). */
+export interface TraceSummary {
+  steps: number;
+  time: number;
+  stoppedBy: StoppedBy;
+  error?: string;
+  /** Discs taken out of the run (guards.outside "remove"): id, step, time. */
+  removed: { id: number; step: number; time: number }[];
+  /** Bonds that broke, in order (only in a scene with bonds). */
+  bondBreaks?: BondBreak[];
+  /** Periodic scenes: per disc how many periods it crossed, in x and y. */
+  images?: [number, number][];
+  /** The relax phase before t = 0 (guards.initialOverlap "relax"). */
+  relax?: { iterations: number; before: number; after: number };
+}
+
+export interface Trace extends TraceHeader {
   samples: Sample[];
-  /** stoppedBy "guard": a guard stopped the run (`error` says why); the samples up to it are kept. */
-  summary: {
-    steps: number;
-    time: number;
-    stoppedBy: 'steps' | 'equilibrium' | 'guard';
-    error?: string;
-    /** Discs taken out of the run (guards.outside "remove"): id, step, time. */
-    removed: { id: number; step: number; time: number }[];
-    /** Bonds that broke, in order (only in a scene with bonds). */
-    bondBreaks?: BondBreak[];
-    /** Periodic scenes: per disc how many periods it crossed, in x and y. */
-    images?: [number, number][];
-    /** The relax phase before t = 0 (guards.initialOverlap "relax"). */
-    relax?: { iterations: number; before: number; after: number };
-  };
+  summary: TraceSummary;
 }
 
 export interface RunOptions {
@@ -46,56 +60,107 @@ export interface RunOptions {
   onSample?: (sample: Sample, simulation: Simulation) => void;
 }
 
+export function traceHeader(simulation: Simulation): TraceHeader {
+  return {
+    format: 'dem2d-trace',
+    version: 1,
+    engine: 'typescript',
+    scene: simulation.scene.name,
+    particleCount: simulation.discs.count,
+    wallCount: simulation.walls.count,
+    radius: Float64Array.from(simulation.finalRadius),
+    driven: Int32Array.from(simulation.drivenIds),
+    ...(simulation.assemblies.length > 0 ? { assemblies: simulation.assemblies } : {}),
+  };
+}
+
+export class RunLoop {
+  readonly simulation: Simulation;
+  private readonly request: SampleRequest;
+  private readonly every: number;
+  private readonly maxSteps: number;
+  private readonly threshold: number;
+  private readonly equilibrium: boolean;
+  private readonly onSample?: RunOptions['onSample'];
+  private n = 0;
+  private stoppedBy: StoppedBy | null = null;
+  private error: string | undefined;
+
+  constructor(simulation: Simulation, options: RunOptions = {}) {
+    const scene = simulation.scene;
+    const run = options.steps !== undefined ? { steps: options.steps } : scene.run;
+    this.simulation = simulation;
+    this.every = options.every ?? scene.record.every;
+    this.request = { particles: scene.record.particles, energy: scene.record.energy, walls: scene.record.walls };
+    this.equilibrium = 'untilEquilibrium' in run;
+    this.maxSteps = 'untilEquilibrium' in run ? run.maxSteps : run.steps;
+    this.threshold = 'untilEquilibrium' in run ? run.ratio : 0;
+    this.onSample = options.onSample;
+  }
+
+  get done(): boolean {
+    return this.stoppedBy !== null;
+  }
+
+  /** Does up to `count` steps; false once the run has ended (its steps done, equilibrium, a guard, `stop`). */
+  advance(count: number): boolean {
+    const simulation = this.simulation;
+    try {
+      for (let k = 0; k < count && this.stoppedBy === null; k++) {
+        const n = this.n;
+        const last = n === this.maxSteps - 1;
+        const sample = simulation.step(this.request, n % this.every === 0 || last, this.threshold);
+        this.n = n + 1;
+        if (sample) this.onSample?.(sample, simulation);
+        if (this.equilibrium && simulation.ratio !== null && simulation.ratio < this.threshold && n >= simulation.growthEnd) this.stoppedBy = 'equilibrium';
+        else if (last) this.stoppedBy = 'steps';
+      }
+    } catch (e) {
+      if (!(e instanceof SimulationError)) throw e;
+      this.stoppedBy = 'guard';
+      this.error = e.message;
+    }
+    return this.stoppedBy === null;
+  }
+
+  /** Ends the run between steps: `reason` (e.g. "SIGINT") goes into the summary's message. */
+  stop(reason: string): void {
+    if (this.stoppedBy !== null) return;
+    this.stoppedBy = 'interrupted';
+    this.error = `interrupted at step ${this.simulation.stepIndex} (${reason})`;
+  }
+
+  summary(): TraceSummary {
+    const simulation = this.simulation;
+    return {
+      steps: simulation.stepIndex, time: simulation.time, stoppedBy: this.stoppedBy ?? 'interrupted',
+      ...(this.error === undefined ? {} : { error: this.error }), removed: [...simulation.removed],
+      ...(simulation.bonds !== null ? { bondBreaks: simulation.bonds.breaks } : {}),
+      ...(simulation.relax !== null ? { relax: { ...simulation.relax } } : {}),
+      ...(simulation.scene.periodic ? { images: Array.from(simulation.discs.imageX, (n, i) => [n, simulation.discs.imageY[i]] as [number, number]) } : {}),
+    };
+  }
+}
+
 export function runScene(scene: Scene, options: RunOptions = {}): { simulation: Simulation; trace: Trace } {
   const simulation = new Simulation(scene);
   const trace = runSimulation(simulation, options);
   return { simulation, trace };
 }
 
+/** The whole run, every sample kept in memory. */
 export function runSimulation(simulation: Simulation, options: RunOptions = {}): Trace {
-  const scene = simulation.scene;
-  const run = options.steps !== undefined ? { steps: options.steps } : scene.run;
-  const every = options.every ?? scene.record.every;
-  const request: SampleRequest = { particles: scene.record.particles, energy: scene.record.energy, walls: scene.record.walls };
-  const equilibrium = 'untilEquilibrium' in run;
-  const maxSteps = equilibrium ? run.maxSteps : run.steps;
-  const threshold = equilibrium ? run.ratio : 0;
   const samples: Sample[] = [];
-  let stoppedBy: 'steps' | 'equilibrium' | 'guard' = 'steps';
-  let error: string | undefined;
-  try {
-    for (let n = 0; n < maxSteps; n++) {
-      const last = n === maxSteps - 1;
-      const wantSample = n % every === 0 || last;
-      const sample = simulation.step(request, wantSample, threshold);
-      if (sample) {
-        samples.push(sample);
-        options.onSample?.(sample, simulation);
-      }
-      if (equilibrium && simulation.ratio !== null && simulation.ratio < threshold && n >= simulation.growthEnd) {
-        stoppedBy = 'equilibrium';
-        break;
-      }
-    }
-  } catch (e) {
-    if (!(e instanceof SimulationError)) throw e;
-    stoppedBy = 'guard';
-    error = e.message;
-  }
-  return {
-    format: 'dem2d-trace',
-    version: 1,
-    engine: 'typescript',
-    scene: scene.name,
-    particleCount: simulation.discs.count,
-    wallCount: simulation.walls.count,
-    radius: Float64Array.from(simulation.finalRadius),
-    driven: simulation.drivenIds,
-    ...(simulation.assemblies.length > 0 ? { assemblies: simulation.assemblies } : {}),
-    samples,
-    summary: { steps: simulation.stepIndex, time: simulation.time, stoppedBy, ...(error === undefined ? {} : { error }), removed: [...simulation.removed],
-      ...(simulation.bonds !== null ? { bondBreaks: [...simulation.bonds.breaks] } : {}),
-      ...(simulation.relax !== null ? { relax: { ...simulation.relax } } : {}),
-      ...(simulation.scene.periodic ? { images: Array.from(simulation.discs.imageX, (n, i) => [n, simulation.discs.imageY[i]] as [number, number]) } : {}) },
-  };
+  const header = traceHeader(simulation);
+  const loop = new RunLoop(simulation, {
+    ...options,
+    onSample: (sample, sim) => {
+      samples.push(sample);
+      options.onSample?.(sample, sim);
+    },
+  });
+  while (loop.advance(Number.POSITIVE_INFINITY));
+  const summary = loop.summary();
+  if (summary.bondBreaks) summary.bondBreaks = [...summary.bondBreaks];
+  return { ...header, samples, summary };
 }

@@ -44,13 +44,16 @@ export function historyHeader(wallCount: number): string[] {
   return columns;
 }
 
+/** One row of the histories' CSV (no line break): the CLI writes them as the run goes. */
+export function historyRow(r: HistoryRow, wallCount: number): string {
+  const cells = [String(r.step), cell(r.time), cell(r.dt), cell(r.dtCritical), String(r.contacts), cell(r.ratio)];
+  for (const k of ENERGY_KEYS) cells.push(cell(r.energy ? r.energy[k] : null));
+  for (let k = 0; k < 2 * wallCount; k++) cells.push(cell(r.wallForces[k]));
+  return cells.join(',');
+}
+
 export function historyCsv(rows: HistoryRow[], wallCount: number): string {
   const lines = [historyHeader(wallCount).join(',')];
-  for (const r of rows) {
-    const cells = [String(r.step), cell(r.time), cell(r.dt), cell(r.dtCritical), String(r.contacts), cell(r.ratio)];
-    for (const k of ENERGY_KEYS) cells.push(cell(r.energy ? r.energy[k] : null));
-    for (let k = 0; k < 2 * wallCount; k++) cells.push(cell(r.wallForces[k]));
-    lines.push(cells.join(','));
-  }
+  for (const r of rows) lines.push(historyRow(r, wallCount));
   return lines.join('\n') + '\n';
 }

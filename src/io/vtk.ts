@@ -118,11 +118,16 @@ export function vtkSeries(frames: FrameSnapshot[], collectionName = 'dem2d.pvd')
   const files: VtkFile[] = [];
   const entries: { time: number; files: string[] }[] = [];
   frames.forEach((f, k) => {
-    const tag = String(k).padStart(digits, '0');
-    const names = [`discs_${tag}.vtp`, `contacts_${tag}.vtp`, `walls_${tag}.vtp`];
-    files.push({ name: names[0], text: discsVtp(f.discs) }, { name: names[1], text: contactsVtp(f.contacts) }, { name: names[2], text: wallsVtp(f.walls) });
-    entries.push({ time: f.time, files: names });
+    const frame = vtkFrame(f, k, digits);
+    files.push(...frame);
+    entries.push({ time: f.time, files: frame.map((file) => file.name) });
   });
   files.unshift({ name: collectionName, text: pvd(entries) });
   return files;
+}
+
+/** Frame k's three files (discs, contacts, walls), k zero-padded to `digits` (the CLI writes them as the run goes). */
+export function vtkFrame(f: FrameSnapshot, k: number, digits = 4): VtkFile[] {
+  const tag = String(k).padStart(digits, '0');
+  return [{ name: `discs_${tag}.vtp`, text: discsVtp(f.discs) }, { name: `contacts_${tag}.vtp`, text: contactsVtp(f.contacts) }, { name: `walls_${tag}.vtp`, text: wallsVtp(f.walls) }];
 }
