@@ -17,6 +17,7 @@ import numpy as np
 
 from .assemblies import (SPATIAL_ORDER_MIN_COUNT, PlacementError, graded_assembly, grading_bin_caps,
                          hexagonal_packing, random_placement, spatial_order, square_packing)
+from .bounds import MIN_TIME_STEP, BoundError, check_physical_bounds
 from .bonds import MAX_BONDS, BondLimitError, initial_bond_state, contact_bond_keys, make_bonds
 from .contacts import find_contacts
 from .laws import mass_and_inertia
@@ -732,9 +733,9 @@ def _guards(value, path: str) -> dict:
     g = _object(value, path, (), ("maxOverlap", "maxTravel", "warnTravel", "initialOverlap", "relaxIterations",
                                   "domain", "outside"))
     out = {
-        "maxOverlap": _number(g.get("maxOverlap", 0.5), _join(path, "maxOverlap"), gt=0, le=100),
-        "maxTravel": _number(g.get("maxTravel", 0.5), _join(path, "maxTravel"), gt=0, le=100),
-        "warnTravel": _number(g.get("warnTravel", 0.1), _join(path, "warnTravel"), gt=0, le=100),
+        "maxOverlap": _number(g.get("maxOverlap", 0.5), _join(path, "maxOverlap"), gt=0, lt=1),
+        "maxTravel": _number(g.get("maxTravel", 0.5), _join(path, "maxTravel"), gt=0, lt=1),
+        "warnTravel": _number(g.get("warnTravel", 0.1), _join(path, "warnTravel"), gt=0, lt=1),
         "initialOverlap": _choice(g.get("initialOverlap", "allow"), _join(path, "initialOverlap"),
                                   ("allow", "error", "relax", "settled")),
         # docs/model-decisions.md "Relaxing initial overlaps": at most this many iterations (default 1000)
@@ -882,7 +883,12 @@ def _contact_type_settings(types: dict) -> ContactTypes:
 
 
 def build_scene(spec: dict) -> Scene:
-    """Build the Scene (constants and initial kinematics) from a validated spec; checks the fixed dt."""
+    """Build the Scene (constants and initial kinematics) from a validated spec; checks the physical bounds
+    (reference/bounds.py) before anything is placed, and the time step once estimated."""
+    try:
+        check_physical_bounds(spec)
+    except BoundError as error:
+        _fail(error.path, str(error).removeprefix(error.path + ": "))
     names = tuple(spec["materials"])
     material_id = {name: k for k, name in enumerate(names)}
     table = spec["materials"]
@@ -1011,6 +1017,10 @@ def build_scene(spec: dict) -> Scene:
             warnings.append(message)  # "settled": a settled assembly's contacts, never warned of
     if ts["mode"] == "auto" and not math.isfinite(dt_critical):
         _fail("timeStep.mode", "auto needs at least one free disc (the critical time step is infinite)")
+    dt = ts["fraction"] * dt_critical if ts["mode"] == "auto" else ts["dt"]
+    if not (dt >= MIN_TIME_STEP and math.isfinite(dt)):  # docs/scene-format.md "Physical bounds" (m / K underflows)
+        _fail("timeStep", f"the time step would be {dt:.6g} s (dt_crit {dt_critical:.6g} s): at least {MIN_TIME_STEP} s "
+                          "and finite; the masses are too small for the stiffnesses (change the units)")
     if ts["mode"] == "fixed" and ts["dt"] > dt_critical:
         message = (f"dt = {ts['dt']:.6g} s exceeds the critical time step {dt_critical:.6g} s estimated at load")
         if ts["aboveCritical"] == "error":

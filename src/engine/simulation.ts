@@ -6,6 +6,7 @@
  */
 import { buildScene, MOTION_FIXED, MOTION_PRESCRIBED, MOTION_REMOVED, type Growth } from '../scenes/build.ts';
 import { SceneError } from '../scenes/load.ts';
+import { MIN_TIME_STEP } from '../scenes/bounds.ts';
 import type { AssemblyReport } from '../scenes/grading.ts';
 import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { NeighborSearch } from './contacts.ts';
@@ -259,6 +260,8 @@ export class Simulation {
         this.warnings.push(message);
       }
     }
+    // docs/scene-format.md "Physical bounds": a step float64 can take (m / K may underflow to 0)
+    if (!(this.dt >= MIN_TIME_STEP && this.dt < Infinity)) throw SceneError.at('timeStep', `the time step would be ${this.dt} s (dt_crit ${this.dtCritical} s): at least ${MIN_TIME_STEP} s and finite; the masses are too small for the stiffnesses (change the units)`);
   }
 
   /**

@@ -235,9 +235,9 @@ export const sceneSchema = z
     neighbor: z.strictObject({ skin: nonNegative('m, Verlet skin; 0 rebuilds every step').default(0) }).default({ skin: 0 }),
     guards: z
       .strictObject({
-        maxOverlap: z.number().gt(0).gte(MIN_POSITIVE).lte(100).default(0.5).describe('stop when an overlap exceeds this fraction of the smaller radius'),
-        maxTravel: z.number().gt(0).gte(MIN_POSITIVE).lte(100).default(0.5).describe('stop when a disc would move more than this fraction of its radius in one step'),
-        warnTravel: z.number().gt(0).gte(MIN_POSITIVE).lte(100).default(0.1).describe('warn (once) when a disc moves more than this fraction of its radius in one step'),
+        maxOverlap: z.number().gt(0).gte(MIN_POSITIVE).lt(1).default(0.5).describe('stop when an overlap exceeds this fraction of the smaller radius, below 1 (docs/scene-format.md "Physical bounds")'),
+        maxTravel: z.number().gt(0).gte(MIN_POSITIVE).lt(1).default(0.5).describe('stop when a disc would move more than this fraction of its radius in one step, below 1 (no tunnelling)'),
+        warnTravel: z.number().gt(0).gte(MIN_POSITIVE).lt(1).default(0.1).describe('warn (once) when a disc moves more than this fraction of its radius in one step'),
         initialOverlap: z.enum(['allow', 'error', 'relax', 'settled']).default('allow').describe('discs overlapping at t = 0: run anyway (warned of when one is deeper than 0.01 of the smaller radius), refuse the scene, push them apart first (capped moves, velocities kept), or run them as a settled assembly\'s contacts (never warned of; what --save-scene writes)'),
         relaxIterations: z.number().int().gte(1).lte(1_000_000).default(1000).describe('most iterations of the "relax" phase'),
         domain: z.tuple([finite(), finite(), finite(), finite()]).optional().describe('[xmin, ymin, xmax, ymax] in m: a disc leaving it stops the run'),

@@ -21,7 +21,6 @@ import numpy as np
 import pytest
 
 from ref_helpers import ROOT, SCENES, make_scene, states_of
-from reference.bonds import MAX_BONDS
 from reference.run import run_scene
 from reference.scene import SceneError, load_scene
 from reference.trace import trace_document
@@ -425,7 +424,7 @@ def test_bond_specs_that_bond_nothing_leave_the_trace_unchanged():
     raw = json.loads((SCENES / "two-discs.json").read_text())  # discs 2 mm apart, colliding head on
     plain_scene = load_scene(raw)
     raw["bonds"] = [{"kind": "contact", "gap": 1e-3, "normalStrength": 1, "shearStrength": 1},
-                    {"kind": "parallel", "gap": 1, "normalStiffness": 1, "shearStiffness": 1, "tensileStrength": 1,
+                    {"kind": "parallel", "gap": 0.01, "normalStiffness": 1, "shearStiffness": 1, "tensileStrength": 1,
                      "shearStrength": 1, "materials": ["glass"]}]
     raw["materials"]["rubber"] = dict(raw["materials"]["glass"])
     raw["bonds"][1]["materials"] = ["rubber"]  # no rubber disc
@@ -577,10 +576,11 @@ def test_an_empty_bond_list_is_no_bonds_whatever_the_contact_model():
     assert load_scene(scene).bonds is None
 
 
-def test_more_than_six_million_bonds_are_refused():
-    # 3600 discs all within the gap of each other: 3600 * 3599 / 2 = 6,478,200 pairs > 6,000,000
+def test_a_gap_wider_than_the_largest_radius_is_refused_before_any_bond_is_made():
+    # docs/scene-format.md "Physical bounds": a gap of 10 m over 3600 discs of 1 mm would bond all 6,478,200 pairs
+    # (above MAX_BONDS, which a gap of at most the largest radius can no longer reach under MAX_PARTICLES).
     raw = pair_scene([], [{"kind": "contact", "gap": 10, "normalStrength": 1, "shearStrength": 1}],
                      particles=[{"kind": "square", "material": "glass", "origin": [0, 0], "rows": 60, "columns": 60,
                                  "radius": 0.001}])
-    with pytest.raises(SceneError, match=rf"^bonds: more than {MAX_BONDS} bonds"):
+    with pytest.raises(SceneError, match=r"^bonds\.0\.gap: 10 m is more than the largest radius 0\.001 m"):
         load_scene(raw)

@@ -3,8 +3,20 @@ import { parseScene } from '../../src/scenes/load.ts';
 import type { SceneInput } from '../../src/scenes/schema.ts';
 import { Simulation, type SimulationOptions } from '../../src/engine/simulation.ts';
 
+/**
+ * The loader bounds guards.maxOverlap, maxTravel and warnTravel below 1 radius (docs/scene-format.md "Physical
+ * bounds"). Engine tests of deep overlaps turn the guards off on purpose with values of 1 or more: those are set
+ * on the validated scene, past the loader, everything else validated as usual.
+ */
 export function simulate(scene: SceneInput, options: SimulationOptions = {}): Simulation {
-  return new Simulation(parseScene(scene), options);
+  const guards: Record<string, unknown> = { ...(scene.guards ?? {}) };
+  const past: Record<string, number> = {};
+  for (const key of ['maxOverlap', 'maxTravel', 'warnTravel']) {
+    const v = guards[key];
+    if (typeof v === 'number' && v >= 1) { past[key] = v; delete guards[key]; }
+  }
+  const parsed = parseScene({ ...scene, guards });
+  return new Simulation({ ...parsed, guards: { ...parsed.guards, ...past } }, options);
 }
 
 export interface ImpactRecord {
