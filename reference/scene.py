@@ -1,8 +1,10 @@
-"""Scene files (docs/scene-format.md, version 1): parse, validate by hand, apply defaults, build the Scene.
+"""Scene files (docs/scene-format.md, version 1): parse, validate, apply defaults, build the Scene.
 
 Every object is strict (an unknown key is an error), every number finite; an invalid file raises `SceneError`
 whose message starts with the path of the offending field, e.g. `materials.glass.density: must be > 0`.
-The checks are written from scene-format.md and stand on their own (no JSON Schema needed).
+The checks are written from scene-format.md, each with its own message; the engine's JSON Schema
+(public/scene.schema.json, the `jsonschema` package) is the last gate, and the physical bounds
+(reference/bounds.py) are checked before anything is built, so both loaders refuse the same files.
 """
 from __future__ import annotations
 
@@ -501,8 +503,39 @@ def _group_size(group: dict) -> float:
     return group["rows"] * group["columns"]
 
 
+SCHEMA_FILE = Path(__file__).resolve().parents[1] / "public" / "scene.schema.json"
+_validator = None
+
+
+def _schema_validator():
+    """The engine's JSON Schema (generated from its zod schema by `npm run schema`): one refusal rule per field."""
+    global _validator  # noqa: PLW0603 (read once: the file does not change while the program runs)
+    if _validator is None:
+        import jsonschema  # noqa: PLC0415 (only the loader needs it)
+
+        schema = json.loads(SCHEMA_FILE.read_text(encoding="utf-8"))
+        _validator = jsonschema.validators.validator_for(schema)(schema)
+    return _validator
+
+
+def _schema_path(error) -> str:
+    return ".".join(str(p) for p in error.absolute_path)
+
+
+def check_schema(raw: Any) -> None:
+    """Refuse what public/scene.schema.json refuses, naming the field of the most relevant error (for a value that
+    matches none of a union's forms: the form it came nearest to, as the TypeScript loader does)."""
+    import jsonschema  # noqa: PLC0415
+
+    error = jsonschema.exceptions.best_match(_schema_validator().iter_errors(raw))
+    if error is not None:
+        _fail(_schema_path(error), error.message)
+
+
 def validate_scene(raw: Any) -> dict:
-    """Check a parsed scene file and return it with every default filled in (a plain dict)."""
+    """Check a parsed scene file and return it with every default filled in (a plain dict). The checks below,
+    written from scene-format.md, give each field's message; the JSON Schema is the last gate, so that the
+    reference refuses every file the TypeScript loader's schema refuses (one refusal rule for both)."""
     bad = _first_non_finite(raw, "")
     if bad is not None:
         _fail(bad, "must be a finite number")
@@ -568,6 +601,7 @@ def validate_scene(raw: Any) -> dict:
     _profiles(raw.get("profiles", []), "profiles", {c["name"] for c in spec["measure"]})
     if "view" in raw:
         _view(raw["view"], "view")
+    check_schema(raw)
     return spec
 
 
@@ -1032,15 +1066,58 @@ def build_scene(spec: dict) -> Scene:
 MAX_SCENE_BYTES = 128 * 1024 * 1024  # as the TypeScript loader
 
 
+MAX_JSON_DEPTH = 64  # as the TypeScript loader: a scene is at most 6 deep
+LONGEST_INTEGER = 4000  # digits: longer integer literals are read as floats (Python's int() stops at 4,300)
+LONE_SURROGATE = re.compile(r"[\ud800-\udbff](?![\udc00-\udfff])|(?<![\ud800-\udbff])[\udc00-\udfff]")
+
+
+def _unique_keys(pairs: list) -> dict:
+    """json's object hook: a key given twice in one object, or the key "__proto__", is refused (json would keep
+    the last one; a JavaScript object built from it would drop "__proto__")."""
+    seen = {}
+    for key, value in pairs:
+        if key == "__proto__":
+            raise SceneError(f"{key}: a reserved name (__proto__, constructor, prototype)")
+        if key in seen:
+            raise SceneError(f"{key}: duplicate key \"{key}\" (a key is given once per object)")
+        seen[key] = value
+    return seen
+
+
+def _check_strings(value: Any) -> None:
+    """No string (key or value) holds a lone surrogate, nothing is nested more than MAX_JSON_DEPTH deep."""
+    stack = [(value, "", 1)]
+    while stack:
+        item, path, depth = stack.pop()
+        if isinstance(item, (dict, list)) and depth > MAX_JSON_DEPTH:
+            raise SceneError(f"(scene): nested more than {MAX_JSON_DEPTH} deep")
+        if isinstance(item, str) and LONE_SURROGATE.search(item):
+            raise SceneError(f"{path or '(scene)'}: a string holding a lone surrogate (\\ud800-\\udfff without its "
+                             "pair) is not Unicode text")
+        if isinstance(item, dict):
+            for key, child in item.items():
+                if LONE_SURROGATE.search(key):
+                    raise SceneError(f"{path or '(scene)'}: a key holding a lone surrogate is not Unicode text")
+                stack.append((child, _join(path, key), depth + 1))
+        elif isinstance(item, list):
+            stack.extend((child, f"{path}.{k}" if path else str(k), depth + 1) for k, child in enumerate(item))
+
+
 def parse_scene_text(text: str) -> Any:
+    """JSON text -> a value, refusing what json.loads lets through (docs/scene-format.md, top): duplicate keys,
+    "__proto__", lone surrogates, nesting deeper than 64; an integer literal too long for int() is a float (inf
+    once past 1e308, refused as non-finite)."""
     if len(text) > MAX_SCENE_BYTES:
         raise SceneError(f"(scene): {len(text)} characters, more than the cap of {MAX_SCENE_BYTES}")
     try:
-        return json.loads(text)
+        value = json.loads(text, object_pairs_hook=_unique_keys,
+                           parse_int=lambda digits: int(digits) if len(digits) <= LONGEST_INTEGER else float(digits))
     except json.JSONDecodeError as error:
         raise SceneError(f"(scene): invalid JSON: {error}") from None
     except RecursionError:
-        raise SceneError("(scene): invalid JSON: nested too deeply") from None
+        raise SceneError(f"(scene): nested more than {MAX_JSON_DEPTH} deep") from None
+    _check_strings(value)
+    return value
 
 
 def read_scene(source: str | Path | Any) -> dict:
