@@ -528,6 +528,12 @@ def check_schema(raw: Any) -> None:
     import jsonschema  # noqa: PLC0415
 
     error = jsonschema.exceptions.best_match(_schema_validator().iter_errors(raw))
+    while error is not None and error.context:  # a union: the branch whose discriminant matched, else the nearest
+        branches: dict = {}
+        for inner in error.context:
+            branches.setdefault(inner.relative_schema_path[0], []).append(inner)
+        matched = [b for b in branches.values() if not any(e.validator == "const" for e in b)]
+        error = jsonschema.exceptions.best_match(min(matched or list(branches.values()), key=len))
     if error is not None:
         _fail(_schema_path(error), error.message)
 

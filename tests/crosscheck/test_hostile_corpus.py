@@ -1,0 +1,128 @@
+"""Both loaders over one corpus of hostile scene files (issue 19's probe, one case per class), in one process each:
+the same outcome (accepted or refused) for every file, and never a crash. The TypeScript side runs
+tests/support/load-corpus.ts once over the whole corpus; the reference's read_scene + build_scene run here.
+
+Each case is a small change to the two-discs preset (or raw bytes), named by what it probes; the expected outcome
+is stated with it, from docs/scene-format.md (top: what JSON text is refused; "Physical bounds").
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+from reference.scene import SceneError, build_scene, read_scene  # noqa: E402
+
+BASE = json.loads((ROOT / "public" / "scenes" / "two-discs.json").read_text())
+
+
+def scene(**changes) -> bytes:
+    raw = json.loads(json.dumps(BASE))
+    for dotted, value in changes.items():
+        *parents, last = dotted.split("__")
+        node = raw
+        for key in parents:
+            node = node[int(key)] if isinstance(node, list) else node.setdefault(key, {})
+        node[int(last) if isinstance(node, list) else last] = value
+    return json.dumps(raw).encode()
+
+
+def text_of(raw: dict) -> str:
+    return json.dumps(raw)
+
+
+def two_discs_text() -> str:
+    return text_of(BASE)
+
+
+def random_group(**fields) -> dict:
+    group = {"kind": "random", "material": "glass", "count": 50, "seed": 1, "box": [-0.2, -0.2, 0.2, 0.2],
+             "radius": [0.004, 0.006]}
+    group.update(fields)
+    return group
+
+
+BIG_INTEGER = two_discs_text().replace('"version": 1', '"version": 1, "thickness": 1' + "0" * 5000).encode()
+
+CORPUS: dict[str, tuple[bytes, str]] = {
+    # the presets' own file: a baseline that both accept
+    "valid two discs": (two_discs_text().encode(), "accepted"),
+    "valid skin of the largest radius": (scene(neighbor={"skin": 0.01}), "accepted"),
+    # JSON text (docs/scene-format.md, top)
+    "not JSON": (b"{ not json", "refused"),
+    "empty file": (b"", "refused"),
+    "top level an array": (b"[1, 2]", "refused"),
+    "invalid UTF-8": (two_discs_text().replace("two-discs", "two-\udcff").encode("utf-8", "surrogateescape"), "refused"),
+    "truncated UTF-8 sequence": (two_discs_text().encode()[:-1] + b'"\xe2\x82', "refused"),
+    "duplicate key": (two_discs_text().replace('"version": 1', '"version": 1, "version": 1').encode(), "refused"),
+    "materials.__proto__": (two_discs_text().replace('"materials": {', '"materials": {"__proto__": '
+                                                     '{"density": 1, "normalStiffness": 1, "shearStiffness": 1, '
+                                                     '"friction": 0}, ').encode(), "refused"),
+    "lone surrogate in name": (two_discs_text().replace('"name": "two-discs"', '"name": "a\\ud800b"').encode(), "refused"),
+    "integer literal of 5,000 digits": (BIG_INTEGER, "refused"),
+    "nested 100,000 deep": (b"[" * 100_000 + b"]" * 100_000, "refused"),
+    "NaN literal": (two_discs_text().replace('"radius": 0.01', '"radius": NaN', 1).encode(), "refused"),
+    "version 2": (scene(version=2), "refused"),
+    # per-field bounds the reference used to accept (the schema's)
+    "steps as a string": (scene(run={"steps": "400"}), "refused"),
+    "maxAttempts 2e6": (scene(particles=[random_group(maxAttempts=2_000_000)]), "refused"),
+    "record.every 5e12": (scene(record={"every": 5e12}), "refused"),
+    "restitution 1e-320": (scene(materials__glass__restitution=1e-320), "refused"),
+    # physical bounds (docs/scene-format.md "Physical bounds")
+    "radius 1e-100 (I underflows, dt = 0)": (scene(particles__0__discs__0__radius=1e-100), "refused"),
+    "radius 1e-80 (I subnormal)": (scene(particles__0__discs__0__radius=1e-80), "refused"),
+    "radii [1e-100, 1e99]": (scene(particles=[random_group(radius=[1e-100, 1e99], box=[-1e100, -1e100, 1e100, 1e100])]),
+                             "refused"),
+    "radii spread 2e4": (scene(particles__0__discs__0__radius=5e-7), "refused"),
+    "a disc 1e10 m out": (scene(particles__0__discs__0__x=1e10), "refused"),
+    "skin 1e100": (scene(neighbor={"skin": 1e100}), "refused"),
+    "bond gap 1e100": (scene(bonds=[{"kind": "contact", "gap": 1e100, "normalStrength": 1, "shearStrength": 1}]),
+                       "refused"),
+    "a million discs bonded at a radius (memory)": (scene(particles=[random_group(
+        count=1_000_000, box=[0, 0, 20, 20], radius=[0.005, 0.005])], bonds=[
+        {"kind": "contact", "gap": 0.005, "normalStrength": 1, "shearStrength": 1}], neighbor={"skin": 0.005}),
+        "refused"),
+    "maxTravel 100 (tunnelling)": (scene(guards={"maxTravel": 100}), "refused"),
+    "maxOverlap 1": (scene(guards={"maxOverlap": 1}), "refused"),
+}
+
+
+def reference_outcome(path: Path) -> tuple[str, str]:
+    try:
+        build_scene(read_scene(path))
+    except SceneError as error:
+        return "refused", str(error).split("\n")[0]
+    except Exception as error:  # noqa: BLE001 (a crash is the outcome under test)
+        return "crash", f"{type(error).__name__}: {error}"
+    return "accepted", ""
+
+
+@pytest.fixture(scope="module")
+def outcomes(tmp_path_factory) -> dict[str, tuple[dict, tuple[str, str]]]:
+    folder = tmp_path_factory.mktemp("hostile")
+    files = {}
+    for k, (name, (data, _)) in enumerate(CORPUS.items()):
+        files[name] = folder / f"case-{k:02d}.json"
+        files[name].write_bytes(data)
+    done = subprocess.run(["node", "--import", "tsx", str(ROOT / "tests" / "support" / "load-corpus.ts"),
+                           *map(str, files.values())], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    typescript = {Path(line["file"]).name: line for line in map(json.loads, done.stdout.splitlines())}
+    return {name: (typescript[path.name], reference_outcome(path)) for name, path in files.items()}
+
+
+@pytest.mark.parametrize("name", list(CORPUS))
+def test_both_loaders_give_the_same_outcome(name: str, outcomes) -> None:
+    ts, (py_outcome, py_message) = outcomes[name]
+    expected = CORPUS[name][1]
+    print(name, "| TS:", ts.get("path"), ts.get("message"), "| NumPy:", py_message)
+    assert ts["outcome"] != "crash", f"TypeScript crashed: {ts['message']}"
+    assert py_outcome != "crash", f"the reference crashed: {py_message}"
+    assert (ts["outcome"], py_outcome) == (expected, expected)
+    if expected == "refused":  # a refusal names a field (or says what in the text is wrong)
+        assert ts["message"] and py_message
