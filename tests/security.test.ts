@@ -35,3 +35,17 @@ describe('no code evaluation in the shipped sources', () => {
     expect(offenders).toEqual([]);
   });
 });
+
+describe('the built page\'s Content-Security-Policy', () => {
+  it('drops the dev server\'s socket from connect-src and keeps the rest of index.html\'s policy', async () => {
+    const { builtPageCsp } = await import('../vite.config.ts');
+    const html = readFileSync(join(root, 'index.html'), 'utf8');
+    expect(html).toMatch(/connect-src 'self' ws:\/\/127\.0\.0\.1:\*/); // the dev page's (hot reload)
+    const built = builtPageCsp(html);
+    const policy = /Content-Security-Policy" content="([^"]*)"/.exec(built)?.[1] ?? '';
+    expect(policy).toContain("connect-src 'self';");
+    expect(policy).not.toMatch(/ws:/);
+    expect(policy).toContain("script-src 'self'");
+    expect(built.length).toBe(html.length - ' ws://127.0.0.1:*'.length);
+  });
+});
