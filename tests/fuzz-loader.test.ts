@@ -2,10 +2,13 @@
 // give a Scene or a SceneError naming a field; nothing else is thrown, nothing hangs, nothing pollutes prototypes.
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { parseScene, parseSceneText, SceneError } from '../src/scenes/load.ts';
+import { decodeSceneBytes, parseScene, parseSceneText, SceneError } from '../src/scenes/load.ts';
 import { countParticles } from '../src/scenes/build.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { headOnPair, pileInBox } from '../src/scenes/library.ts';
+
+/** 1,300 cases in all in CI; DEM2D_FUZZ_SCALE=10 (bench/robustness-bench.ts) runs ten times as many. */
+const cases = (n: number) => Math.round(n * Number(process.env.DEM2D_FUZZ_SCALE ?? '1'));
 
 /** Loads and builds; returns 'ok' or 'scene-error'; anything else escapes and fails the property. */
 function outcome(load: () => ReturnType<typeof parseScene>): 'ok' | 'scene-error' {
@@ -56,7 +59,7 @@ describe('fuzzing the scene loader (fast-check)', () => {
         const path = all[pick % all.length];
         outcome(() => parseScene(replaced(base, path, value)));
       }),
-      { numRuns: 600, seed: 20261213 },
+      { numRuns: cases(600), seed: 20261213 },
     );
     expect(({} as Record<string, unknown>).polluted).toBeUndefined();
   });
@@ -76,7 +79,7 @@ describe('fuzzing the scene loader (fast-check)', () => {
         const spliced = text.replace(target, target.replace(/^\{/, `{"${key}":1,`));
         expect(outcome(() => parseSceneText(spliced))).toBe('scene-error');
       }),
-      { numRuns: 200, seed: 7 },
+      { numRuns: cases(200), seed: 7 },
     );
   });
 
@@ -88,13 +91,14 @@ describe('fuzzing the scene loader (fast-check)', () => {
           fc.jsonValue().map((v) => JSON.stringify(v)),
           fc.string({ maxLength: 200 }),
           fc.nat({ max: valid.length - 1 }).map((n) => valid.slice(0, n)),
-          fc.uint8Array({ maxLength: 200 }).map((bytes) => Buffer.from(bytes).toString('utf8')),
+          fc.uint8Array({ maxLength: 200 }),
         ),
-        (text) => {
-          expect(outcome(() => parseSceneText(text))).toBe('scene-error');
+        (input) => {
+          // bytes go the CLI's way: decoded strictly (invalid UTF-8 is refused, not replaced)
+          expect(outcome(() => parseSceneText(typeof input === 'string' ? input : decodeSceneBytes(input)))).toBe('scene-error');
         },
       ),
-      { numRuns: 500, seed: 99 },
+      { numRuns: cases(500), seed: 99 },
     );
   });
 

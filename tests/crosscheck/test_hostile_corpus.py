@@ -7,7 +7,10 @@ is stated with it, from docs/scene-format.md (top: what JSON text is refused; "P
 """
 from __future__ import annotations
 
+import copy
 import json
+import os
+import random
 import subprocess
 import sys
 from pathlib import Path
@@ -126,3 +129,77 @@ def test_both_loaders_give_the_same_outcome(name: str, outcomes) -> None:
     assert (ts["outcome"], py_outcome) == (expected, expected)
     if expected == "refused":  # a refusal names a field (or says what in the text is wrong)
         assert ts["message"] and py_message
+
+
+# ------------------------------------------------------------------ fuzzed mutations of the presets, both loaders
+# Each case takes one of the small presets and changes one thing at random (seeded): a value replaced by a hostile
+# one, a key removed, an unknown key added. Both loaders must agree on every case (accepted or refused) and never
+# crash. 1,000 cases here; DEM2D_FUZZ_SCALE=10 (bench/fuzz-bench.ts) runs 10,000.
+PRESETS = ["two-discs", "pile", "sandbox", "heap", "cradle", "bounce", "hex-load", "slope", "chain"]
+HOSTILE = [0, -1, -0.0, 1, 0.5, 2, 1e-300, 1e-320, 1e-100, 1e100, 1e101, 1e308, 2 ** 53 + 1, 4_294_967_296, 1e9,
+           1e12, 0.999999, 1.5, "", "x", "__proto__", "auto", "fixed", "linear", None, True, False, [], {}, [0],
+           [0, 0], [0, 0, 1, 1], [1, 0], {"x": 0}, [[0, 0], [1, 100]], "1", -1e100, 3.5e-7, 7]
+FUZZ_CASES = int(1000 * float(os.environ.get("DEM2D_FUZZ_SCALE", "1")))
+
+
+def leaves(value, prefix=()):
+    """Every path into a JSON value (objects' keys and arrays' indices), the value's own first."""
+    yield prefix
+    if isinstance(value, dict):
+        for key, child in value.items():
+            yield from leaves(child, prefix + (key,))
+    elif isinstance(value, list):
+        for k, child in enumerate(value[:6]):  # long disc lists: their first six
+            yield from leaves(child, prefix + (k,))
+
+
+def mutate(raw: dict, rng: random.Random) -> dict:
+    raw = copy.deepcopy(raw)
+    path = rng.choice(list(leaves(raw))[1:])
+    parent = raw
+    for key in path[:-1]:
+        parent = parent[key]
+    last = path[-1]
+    action = rng.random()
+    if action < 0.75:
+        parent[last] = copy.deepcopy(rng.choice(HOSTILE))
+    elif action < 0.9 and isinstance(parent, dict):
+        del parent[last]
+    elif isinstance(parent, dict):
+        parent["colour"] = 1
+    else:
+        parent.append(copy.deepcopy(parent[last]))
+    return raw
+
+
+@pytest.fixture(scope="module")
+def fuzzed(tmp_path_factory) -> list[tuple[str, dict, tuple[str, str]]]:
+    folder = tmp_path_factory.mktemp("fuzzed")
+    rng = random.Random(20261221)
+    presets = {name: json.loads((ROOT / "public" / "scenes" / f"{name}.json").read_text()) for name in PRESETS}
+    files = []
+    for k in range(FUZZ_CASES):
+        name = rng.choice(PRESETS)
+        path = folder / f"fuzz-{k:05d}-{name}.json"
+        path.write_text(json.dumps(mutate(presets[name], rng)))
+        files.append(path)
+    typescript = {}
+    for start in range(0, len(files), 500):  # one Node process per 500 files (a command line has its limit)
+        done = subprocess.run(["node", "--import", "tsx", str(ROOT / "tests" / "support" / "load-corpus.ts"),
+                               *map(str, files[start:start + 500])], cwd=ROOT, capture_output=True, text=True,
+                              timeout=1200)
+        assert done.returncode == 0, done.stderr
+        typescript.update({Path(line["file"]).name: line for line in map(json.loads, done.stdout.splitlines())})
+    return [(path.name, typescript[path.name], reference_outcome(path)) for path in files]
+
+
+def test_fuzzed_presets_get_the_same_outcome_in_both_loaders(fuzzed) -> None:
+    crashes = [(name, ts, py) for name, ts, py in fuzzed if ts["outcome"] == "crash" or py[0] == "crash"]
+    differ = [(name, ts.get("message"), py[1]) for name, ts, py in fuzzed if ts["outcome"] != py[0]]
+    accepted = sum(ts["outcome"] == "accepted" for _, ts, _ in fuzzed)
+    print(f"{len(fuzzed)} fuzzed presets: {accepted} accepted by both, {len(differ)} disagreements, {len(crashes)} crashes")
+    for case in differ[:20]:
+        print("DIFFER", case)
+    assert not crashes, crashes[:5]
+    assert not differ, differ[:10]
+    assert 0.1 * len(fuzzed) < accepted < 0.9 * len(fuzzed)  # the mutations test both sides of the rules

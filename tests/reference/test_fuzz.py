@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import json
+import os
 import tempfile
 from pathlib import Path
 
@@ -12,6 +13,11 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from reference.scene import SceneError, load_scene
 
 from ref_helpers import make_scene
+
+
+def cases(n: int) -> int:
+    """1,000 cases in all in CI; DEM2D_FUZZ_SCALE=10 (bench/robustness-bench.ts) runs ten times as many."""
+    return round(n * float(os.environ.get("DEM2D_FUZZ_SCALE", "1")))
 
 BASE = make_scene(
     gravity=[0, -9.81],
@@ -63,13 +69,13 @@ def outcome(source) -> str:
 ALL_PATHS = list(paths(BASE))
 
 
-@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=cases(400), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(min_value=0, max_value=len(ALL_PATHS) - 1), hostile)
 def test_one_value_replaced_gives_a_scene_or_a_scene_error(pick, value):
     outcome(replaced(BASE, ALL_PATHS[pick], value))
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=cases(300), deadline=None)
 @given(json_values)
 def test_arbitrary_json_is_refused_with_a_scene_error(value):
     assert outcome(value) == "scene-error"
@@ -78,14 +84,14 @@ def test_arbitrary_json_is_refused_with_a_scene_error(value):
 SCRATCH = Path(tempfile.mkdtemp(prefix="dem2d-fuzz-")) / "scene.json"
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=cases(200), deadline=None)
 @given(st.integers(min_value=0, max_value=len(json.dumps(BASE)) - 1))
 def test_truncated_files_are_refused(cut):
     SCRATCH.write_text(json.dumps(BASE)[:cut])
     assert outcome(SCRATCH) == "scene-error"
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=cases(100), deadline=None)
 @given(st.binary(max_size=200))
 def test_invalid_utf8_and_random_bytes_are_refused(data):
     SCRATCH.write_bytes(data)
