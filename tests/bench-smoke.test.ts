@@ -95,3 +95,16 @@ describe('bench/lammps-bench.ts (smoke)', () => {
     for (const v of cells.slice(2)) expect(v).toBeGreaterThan(0);
   }, 120_000);
 });
+
+describe('bench/robustness-bench.ts (smoke)', () => {
+  // issue 19's bars at CI size: a small rain recorded by both CLIs, each trace complete and under the RSS bar.
+  it('records a small rain in both engines and checks each streamed trace', () => {
+    const r = tsx(['bench/robustness-bench.ts', '--discs', '500', '--steps', '200', '--reference-steps', '30', '--no-fuzz']);
+    expect(r.status).toBe(0);
+    const ts = r.stdout.split('\n').find((l) => l.startsWith('typescript '))!.trim().split(/\s+/);
+    expect(ts.slice(1, 3)).toEqual(['200', '21']); // steps, samples (0, 10, ..., 190 and the last, 199)
+    expect(Number(ts[4])).toBeGreaterThan(0); // peak RSS, MB
+    expect(r.stdout).toMatch(/typescript .* complete, under the 500 MB bar/);
+    expect(r.stdout).toMatch(/numpy +30 +4 .* complete/);
+  }, 120_000);
+});

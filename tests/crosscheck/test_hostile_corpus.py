@@ -15,6 +15,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -93,6 +94,9 @@ CORPUS: dict[str, tuple[bytes, str]] = {
     "maxTravel 100 (tunnelling)": (scene(guards={"maxTravel": 100}), "refused"),
     "maxOverlap 1": (scene(guards={"maxOverlap": 1}), "refused"),
 }
+
+
+RUN_STEPS = 20  # each fuzzed scene both loaders accept is run this many steps, a sample each
 
 
 def reference_outcome(path: Path) -> tuple[str, str]:
@@ -186,20 +190,41 @@ def fuzzed(tmp_path_factory) -> list[tuple[str, dict, tuple[str, str]]]:
     typescript = {}
     for start in range(0, len(files), 500):  # one Node process per 500 files (a command line has its limit)
         done = subprocess.run(["node", "--import", "tsx", str(ROOT / "tests" / "support" / "load-corpus.ts"),
-                               *map(str, files[start:start + 500])], cwd=ROOT, capture_output=True, text=True,
-                              timeout=1200)
+                               "--steps", str(RUN_STEPS), *map(str, files[start:start + 500])], cwd=ROOT,
+                              capture_output=True, text=True, timeout=1200)
         assert done.returncode == 0, done.stderr
         typescript.update({Path(line["file"]).name: line for line in map(json.loads, done.stdout.splitlines())})
-    return [(path.name, typescript[path.name], reference_outcome(path)) for path in files]
+    return [(path.name, typescript[path.name], reference_outcome(path), path) for path in files]
 
 
 def test_fuzzed_presets_get_the_same_outcome_in_both_loaders(fuzzed) -> None:
-    crashes = [(name, ts, py) for name, ts, py in fuzzed if ts["outcome"] == "crash" or py[0] == "crash"]
-    differ = [(name, ts.get("message"), py[1]) for name, ts, py in fuzzed if ts["outcome"] != py[0]]
-    accepted = sum(ts["outcome"] == "accepted" for _, ts, _ in fuzzed)
+    crashes = [(name, ts, py) for name, ts, py, _ in fuzzed if ts["outcome"] == "crash" or py[0] == "crash"]
+    differ = [(name, ts.get("message"), py[1]) for name, ts, py, _ in fuzzed if ts["outcome"] != py[0]]
+    accepted = sum(ts["outcome"] == "accepted" for _, ts, _, _ in fuzzed)
     print(f"{len(fuzzed)} fuzzed presets: {accepted} accepted by both, {len(differ)} disagreements, {len(crashes)} crashes")
     for case in differ[:20]:
         print("DIFFER", case)
     assert not crashes, crashes[:5]
     assert not differ, differ[:10]
     assert 0.1 * len(fuzzed) < accepted < 0.9 * len(fuzzed)  # the mutations test both sides of the rules
+
+
+def test_no_accepted_scene_runs_to_its_end_with_a_non_finite_value_or_dt_0(fuzzed) -> None:
+    """Issue 19's bar: a scene the loader accepts either runs (every sample's dt > 0 and finite, every disc's
+    position, angle, velocity and spin finite) or a guard stops it; it never ends "steps" with NaN or dt = 0. Both
+    engines, RUN_STEPS steps of every fuzzed scene that both accept."""
+    from reference.run import run_scene
+    from reference.scene import load_scene
+
+    accepted = [(name, ts, path) for name, ts, py, path in fuzzed if ts["outcome"] == "accepted" and py[0] == "accepted"]
+    bad_ts = [name for name, ts, _ in accepted if ts["stoppedBy"] != "guard" and not ts["finite"]]
+    bad_py, guarded = [], 0
+    for name, _, path in accepted:
+        result = run_scene(load_scene(path), steps=RUN_STEPS, every=1)
+        guarded += result.stopped_by == "guard"
+        fields = [np.concatenate([s.position.ravel(), s.velocity.ravel(), s.angle, s.spin, [s.dt]]) for s in result.samples]
+        if result.stopped_by != "guard" and not all(np.all(np.isfinite(f)) and s.dt > 0 for f, s in zip(fields, result.samples)):
+            bad_py.append(name)
+    print(f"{len(accepted)} accepted scenes run {RUN_STEPS} steps: {guarded} stopped by a guard in NumPy, "
+          f"{sum(ts['stoppedBy'] == 'guard' for _, ts, _ in accepted)} in TypeScript")
+    assert not bad_ts and not bad_py, (bad_ts[:5], bad_py[:5])
