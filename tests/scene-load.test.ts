@@ -2,7 +2,7 @@
 // Schema is the one generated from the zod schema.
 import { readFileSync, readdirSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { parseScene, parseSceneText, SceneError } from '../src/scenes/load.ts';
+import { decodeSceneBytes, parseScene, parseSceneText, SceneError } from '../src/scenes/load.ts';
 import { sceneJsonSchema } from '../src/scenes/json-schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { headOnPair } from '../src/scenes/library.ts';
@@ -119,6 +119,47 @@ describe('defaults and the JSON Schema', () => {
     expect(files.length).toBeGreaterThan(0);
     for (const f of files) {
       expect(() => new Simulation(parseSceneText(readFileSync(new URL(f, dir), 'utf8')))).not.toThrow();
+    }
+  });
+});
+
+describe('what JSON.parse lets through, and zod\'s bare "Invalid input" (docs/scene-format.md, top)', () => {
+  const text = () => JSON.stringify(base());
+
+  it('a key given twice, "__proto__", a lone surrogate and deep nesting are refused naming where', () => {
+    expect(errorOf(() => parseSceneText(text().replace('"version":1', '"version":1,"version":1'))).message).toBe('version: duplicate key "version" (a key is given once per object)');
+    const twice = text().replace(/"discs":\[\{/, '"discs":[{"radius":1,');
+    expect(errorOf(() => parseSceneText(twice)).issues[0].path).toBe('particles.0.discs.0.radius');
+    expect(errorOf(() => parseSceneText(text().replace('"materials":{', '"materials":{"__proto__":{},'))).issues[0].path).toBe('materials.__proto__');
+    expect(errorOf(() => parseSceneText(text().replace(/"name":"[^"]*"/, '"name":"a\\udc00"'))).message).toMatch(/^name: a string holding a lone surrogate/);
+    expect(parseSceneText(text().replace(/"name":"[^"]*"/, '"name":"a\\ud83d\\ude00"')).name).toBe('a\u{1F600}'); // a pair is fine
+    expect(errorOf(() => parseSceneText('['.repeat(65) + ']'.repeat(65))).message).toMatch(/nested more than 64 deep/);
+  });
+
+  it('bytes that are not UTF-8 are refused with the offset of the first bad sequence, never replaced', () => {
+    const bytes = new TextEncoder().encode(text());
+    const at = bytes.indexOf(0x22, 10); // a quote: replace it with a lone continuation byte, then a truncated sequence
+    for (const [bad, shown] of [[[0x80], '0x80'], [[0xc0, 0xaf], '0xc0'], [[0xed, 0xa0, 0x80], '0xed'], [[0xf4, 0x90, 0x80, 0x80], '0xf4']] as const) {
+      const broken = Uint8Array.from([...bytes.slice(0, at), ...bad, ...bytes.slice(at + 1)]);
+      expect(errorOf(() => decodeSceneBytes(broken)).message).toBe(`not UTF-8: invalid byte ${shown} at byte offset ${at}`);
+    }
+    expect(decodeSceneBytes(Uint8Array.from([0xef, 0xbb, 0xbf, ...bytes]))).toBe(text()); // a byte-order mark dropped
+  });
+
+  it('every refusal names the field and the reason: a union no form matches says what its nearest form lacks', () => {
+    const s = base();
+    s.run = { steps: '400' };
+    expect(errorOf(() => parseScene(s)).message).toBe('run.steps: expected number, received string (numbers must be finite)');
+    s.run = { untilEquilibrium: true };
+    expect(errorOf(() => parseScene(s)).message).toBe('run.maxSteps: required (a number), missing');
+    s.run = 5;
+    expect(errorOf(() => parseScene(s)).message).toBe('run: expected object, received number');
+    for (const mutate of [(t: any) => { t.particles[0].kind = 'grid'; }, (t: any) => { t.walls = null; }, (t: any) => { t.gravity = [0]; }]) {
+      const t = base();
+      mutate(t);
+      const e = errorOf(() => parseScene(t));
+      expect(e.message).not.toMatch(/Invalid input/);
+      expect(e.issues[0].path).not.toBe('');
     }
   });
 });

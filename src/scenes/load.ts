@@ -40,6 +40,7 @@ function plain(message: string): string {
 
 function describe(issue: z.core.$ZodIssue): string {
   if (issue.code === 'unrecognized_keys') return `unknown key${issue.keys.length > 1 ? 's' : ''} ${issue.keys.map((k) => `"${k}"`).join(', ')}`;
+  if (issue.code === 'invalid_type' && / received undefined$/.test(issue.message)) return `required (a ${issue.expected}), missing`;
   if (issue.code === 'invalid_type' && issue.expected === 'number') return `${plain(issue.message)} (numbers must be finite)`;
   return plain(issue.message);
 }
