@@ -61,7 +61,8 @@ def group_radii(spec: dict, g: int) -> dict:
     if kind == "grading":  # its bound on the count, radii between the curve's ends' halves
         return _uniform(group["count"], group["curve"][0][0] / 2, group["curve"][-1][0] / 2, rho, f"{at}.curve")
     n, r = group["rows"] * group["columns"], group["radius"]
-    return {"count": n, "sum": n * r, "sum_squares": n * r * r, "min": r, "max": r, "bodies": [(r, rho, f"{at}.radius")]}
+    return {"count": n, "sum": n * r, "sum_squares": n * r * r, "min": r, "max": r,
+            "bodies": [(r, rho, f"{at}.radius")]}
 
 
 def body_mass(spec: dict, r: float, rho: float) -> tuple[float, float]:

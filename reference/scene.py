@@ -2,9 +2,10 @@
 
 Every object is strict (an unknown key is an error), every number finite; an invalid file raises `SceneError`
 whose message starts with the path of the offending field, e.g. `materials.glass.density: must be > 0`.
-The checks are written from scene-format.md, each with its own message; the engine's JSON Schema
-(public/scene.schema.json, the `jsonschema` package) is the last gate, and the physical bounds
-(reference/bounds.py) are checked before anything is built, so both loaders refuse the same files.
+Each field's type, range and default come from the engine's JSON Schema (reference/schema.py reads
+public/scene.schema.json, generated from the TypeScript zod schema); the rules between fields are written out
+here from scene-format.md; the physical bounds (reference/bounds.py) are checked before anything is built. So
+the two loaders refuse the same files.
 """
 from __future__ import annotations
 
@@ -23,30 +24,21 @@ from .bounds import MIN_TIME_STEP, BoundError, check_physical_bounds
 from .bonds import MAX_BONDS, BondLimitError, initial_bond_state, contact_bond_keys, make_bonds
 from .contacts import find_contacts
 from .laws import mass_and_inertia
+from . import schema
 from .relax import relax_overlaps
 from .state import (BURGERS_KEYS, ContactType, ContactTypes, GuardSettings, Growth, Materials, Periodic,
                     RecordSettings, RunSettings, Scene, TimeStepSettings)
 from .timestep import critical_time_step
 
-MAX_PARTICLES = 1_000_000
-MAX_WALLS = 10_000
-MAX_RUN_STEPS = 1_000_000_000
-MATERIAL_NAME = re.compile(r"[A-Za-z0-9_-]{1,64}")
+MAX_PARTICLES = 1_000_000  # a sum over the groups (each group's own bounds are the schema's)
 RESERVED_NAMES = ("__proto__", "constructor", "prototype")
-MAX_MAGNITUDE = 1e100
-MIN_POSITIVE = 1e-100
 MIN_WALL_LENGTH = 1e-40  # its squared length stays a normal float64
-MAX_BOND_SPECS = 100  # public/scene.schema.json: bonds maxItems
-MAX_BOND_MATERIALS = 1000  # and bonds[k].materials maxItems
-MAX_CIRCLES = 100  # docs/model-decisions.md "Measurement circles": at most 100
-MAX_RELAX_ITERATIONS = 1_000_000  # public/scene.schema.json: guards.relaxIterations maximum
+GENERATED_VELOCITY = ("vx", "vy", "spin")  # a generated group's velocity, given to each of its discs
 
 
 class SceneError(ValueError):
     """An invalid scene file; the message names the field path."""
 
-
-# ---------------------------------------------------------------- primitive checks
 
 def _fail(path: str, message: str):
     raise SceneError(f"{path or '(scene)'}: {message}")
@@ -58,93 +50,6 @@ def _join(path: str, key: str) -> str:
 
 def _is_number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
-def _object(value, path: str, required: tuple[str, ...], optional: tuple[str, ...]) -> dict:
-    if not isinstance(value, dict):
-        _fail(path, "must be an object")
-    allowed = set(required) | set(optional)
-    for key in value:
-        if key not in allowed:
-            _fail(_join(path, key), "unknown key")
-    for key in required:
-        if key not in value:
-            _fail(_join(path, key), "is required")
-    return value
-
-
-def _number(value, path: str, *, gt=None, ge=None, lt=None, le=None) -> float:
-    if not _is_number(value):
-        _fail(path, "must be a number")
-    try:
-        number = float(value)
-    except OverflowError:
-        _fail(path, "must be a finite number")
-    if not math.isfinite(number):
-        _fail(path, "must be a finite number")
-    # Magnitudes within 1e100 and positive sizes at least 1e-100 (docs/scene-format.md): products and squares of
-    # valid numbers then stay finite and normal in float64.
-    if abs(number) > MAX_MAGNITUDE:
-        _fail(path, f"must be within +-{MAX_MAGNITUDE:g}")
-    if gt == 0 and 0 < number < MIN_POSITIVE:
-        _fail(path, f"must be >= {MIN_POSITIVE:g}")
-    if gt is not None and not number > gt:
-        _fail(path, f"must be > {gt}")
-    if ge is not None and not number >= ge:
-        _fail(path, f"must be >= {ge}")
-    if lt is not None and not number < lt:
-        _fail(path, f"must be < {lt}")
-    if le is not None and not number <= le:
-        _fail(path, f"must be <= {le}")
-    return number
-
-
-def _integer(value, path: str, *, ge=None, le=None) -> int:
-    number = _number(value, path)
-    if number != math.floor(number):
-        _fail(path, "must be an integer")
-    integer = int(value) if isinstance(value, int) else int(number)
-    if ge is not None and integer < ge:
-        _fail(path, f"must be >= {ge}")
-    if le is not None and integer > le:
-        _fail(path, f"must be <= {le}")
-    return integer
-
-
-def _string(value, path: str, *, min_length=0, max_length=None) -> str:
-    if not isinstance(value, str):
-        _fail(path, "must be a string")
-    if len(value) < min_length:
-        _fail(path, f"must have at least {min_length} character(s)")
-    if max_length is not None and len(value) > max_length:
-        _fail(path, f"must have at most {max_length} characters")
-    return value
-
-
-def _choice(value, path: str, options: tuple[str, ...]) -> str:
-    if not isinstance(value, str) or value not in options:
-        _fail(path, "must be one of " + ", ".join(json.dumps(o) for o in options))
-    return value
-
-
-def _boolean(value, path: str) -> bool:
-    if not isinstance(value, bool):
-        _fail(path, "must be true or false")
-    return value
-
-
-def _numbers(value, path: str, length: int) -> list[float]:
-    if not isinstance(value, list) or len(value) != length:
-        _fail(path, f"must be an array of {length} numbers")
-    return [_number(item, f"{path}[{k}]") for k, item in enumerate(value)]
-
-
-def _array(value, path: str, *, min_items=0) -> list:
-    if not isinstance(value, list):
-        _fail(path, "must be an array")
-    if len(value) < min_items:
-        _fail(path, f"must have at least {min_items} item(s)")
-    return value
 
 
 def _first_non_finite(value, path: str) -> str | None:
@@ -168,512 +73,214 @@ def _first_non_finite(value, path: str) -> str | None:
 
 # ---------------------------------------------------------------- the format
 
-TOP_REQUIRED = ("version", "name", "materials", "particles")
-TOP_OPTIONAL = ("description", "massModel", "thickness", "gravity", "contactModel", "contactTypes", "walls",
-                "neighbor", "guards", "timeStep", "run", "record", "bonds", "measure", "periodic", "profiles", "view")
-# Required material keys per normal law (docs/scene-format.md "Material"); the other law's keys are optional
-# (checked when given, not used).
-MATERIAL_REQUIRED = {
-    "linear": ("density", "normalStiffness", "shearStiffness", "friction"),
-    "hertz": ("density", "shearModulus", "poissonRatio", "friction"),
-}
-MATERIAL_KEYS = ("density", "normalStiffness", "shearStiffness", "friction", "restitution", "shearModulus",
-                 "poissonRatio", "rollingFriction", "burgers")
-GENERATED_VELOCITY = ("vx", "vy", "spin")
+# Material keys each normal law requires (docs/scene-format.md "Material"); the other law's are optional, unused.
+MATERIAL_REQUIRED = {"linear": ("normalStiffness", "shearStiffness"), "hertz": ("shearModulus", "poissonRatio")}
 
 
-def _material(value, path: str, normal: str) -> dict:
-    """A material for the scene's normal law ("linear" | "hertz"). The other law's keys are optional: checked when
-    given (same bounds), not used, and left out of the result when absent."""
-    required = MATERIAL_REQUIRED[normal]
-    _object(value, path, required, tuple(k for k in MATERIAL_KEYS if k not in required))
-    out = {"density": _number(value["density"], _join(path, "density"), gt=0)}
-    for key in ("normalStiffness", "shearStiffness"):
-        if key in value:
-            out[key] = _number(value[key], _join(path, key), gt=0)
-    out["friction"] = _number(value["friction"], _join(path, "friction"), ge=0)
-    out["restitution"] = _restitution(value.get("restitution", 1), _join(path, "restitution"))
-    out["rollingFriction"] = _number(value.get("rollingFriction", 0), _join(path, "rollingFriction"), ge=0)
-    if "shearModulus" in value:
-        out["shearModulus"] = _number(value["shearModulus"], _join(path, "shearModulus"), gt=0)
-    if "poissonRatio" in value:
-        nu = _number(value["poissonRatio"], _join(path, "poissonRatio"))
-        if not (0 <= nu < 0.5):
-            _fail(_join(path, "poissonRatio"), "must be in [0, 0.5)")
-        out["poissonRatio"] = nu
-    if "burgers" in value:
-        out["burgers"] = _burgers(value["burgers"], _join(path, "burgers"), normal)
-    return out
+def validate_scene(raw: Any) -> dict:
+    """Check a parsed scene file and return it with every default filled in (a plain dict): the numbers finite,
+    the version, then every field against the JSON Schema (reference/schema.py), then the rules that relate fields
+    to each other (`_cross_field_rules`, the zod schema's superRefine: docs/scene-format.md), then the values the
+    format derives (a disc's material, a wall's pivot, a grading group's bound on its count)."""
+    bad = _first_non_finite(raw, "")
+    if bad is not None:
+        _fail(bad, "must be a finite number")
+    if not isinstance(raw, dict):
+        _fail("", "must be an object")
+    if "version" in raw and (not _is_number(raw["version"]) or raw["version"] != 1):
+        _fail("version", "unknown version (only 1 is supported)")
+    problem = schema.check(raw)
+    if problem is not None:
+        _fail(*problem)
+    spec = schema.with_defaults(raw)
+    _cross_field_rules(spec)
+    return _derived(spec)
 
 
-def _burgers(value, path: str, normal: str) -> dict:
-    """A material's Burgers contact (docs/model-decisions.md "Burgers contacts"): { normal: B, shear: B }, B the four
-    values K_m, C_m, K_k, C_k, all > 0 (and within the magnitude bound); only with the linear normal law."""
-    if normal != "linear":
-        _fail(path, 'Burgers contacts need contactModel.normal "linear"')
-    _object(value, path, ("normal", "shear"), ())
-    out = {}
-    for direction in ("normal", "shear"):
-        direction_path = _join(path, direction)
-        element = _object(value[direction], direction_path, BURGERS_KEYS, ())
-        out[direction] = {key: _number(element[key], _join(direction_path, key), gt=0) for key in BURGERS_KEYS}
-    return out
+def _cross_field_rules(spec: dict) -> None:
+    """The rules no single field's schema states, in the order of src/scenes/schema.ts's superRefine."""
+    materials = spec["materials"]
+    if not materials:
+        _fail("materials", "must have at least one material")
+    for name in materials:
+        if name in RESERVED_NAMES:
+            _fail(_join("materials", name), "a reserved name (__proto__, constructor, prototype)")
+    model = spec["contactModel"]
+    normal = model["normal"]
 
+    def known(name: str, path: str) -> None:
+        if name not in materials:
+            _fail(path, f"unknown material {json.dumps(name)}")
 
-CONTACT_TYPE_KEYS = ("normalStiffness", "shearStiffness", "friction", "restitution")
-
-
-def _contact_types(value, path: str, normal: str) -> dict:
-    """`contactTypes` (docs/model-decisions.md "Contacts", "Per contact type"): optional `discDisc`, `discWall`, each
-    with optional normalStiffness, shearStiffness (N/m, > 0; refused with the Hertz law), friction (>= 0),
-    restitution ((0, 1])."""
-    _object(value, path, (), ("discDisc", "discWall"))
-    out = {}
-    for kind in ("discDisc", "discWall"):
-        if kind not in value:
-            continue
-        kind_path = _join(path, kind)
-        given = _object(value[kind], kind_path, (), CONTACT_TYPE_KEYS)
-        values = {}
-        for key in ("normalStiffness", "shearStiffness"):
-            if key in given:
-                if normal != "linear":
-                    _fail(_join(kind_path, key), 'a stiffness per contact type needs contactModel.normal "linear"')
-                values[key] = _number(given[key], _join(kind_path, key), gt=0)
-        if "friction" in given:
-            values["friction"] = _number(given["friction"], _join(kind_path, "friction"), ge=0)
-        if "restitution" in given:
-            values["restitution"] = _restitution(given["restitution"], _join(kind_path, "restitution"))
-        out[kind] = values
-    return out
-
-
-def _restitution(value, path: str) -> float:
-    number = _number(value, path)
-    if not (0 < number <= 1):
-        _fail(path, "must be in (0, 1]")
-    return number
-
-
-def _material_ref(value, path: str, materials: dict) -> str:
-    name = _string(value, path)
-    if name not in materials:
-        _fail(path, f"unknown material {json.dumps(name)}")
-    return name
-
-
-def _contact_model(value, path: str) -> dict:
-    _object(value, path, (), ("normal", "tangential", "damping", "localDamping", "rolling"))
-    local = _number(value.get("localDamping", 0), _join(path, "localDamping"))
-    if not (0 <= local < 1):
-        _fail(_join(path, "localDamping"), "must be in [0, 1)")
-    out = {
-        "normal": _choice(value.get("normal", "linear"), _join(path, "normal"), ("linear", "hertz")),
-        "tangential": _choice(value.get("tangential", "none"), _join(path, "tangential"), ("none", "coulomb")),
-        "damping": _choice(value.get("damping", "none"), _join(path, "damping"), ("none", "viscous")),
-        "localDamping": local,
-        "rolling": _choice(value.get("rolling", "none"), _join(path, "rolling"), ("none", "linear")),
-    }
+    if spec["bonds"]:  # docs/model-decisions.md "Bonds"
+        if normal != "linear":
+            _fail("bonds", 'bonds need contactModel.normal "linear"')
+        if spec["guards"]["outside"] == "remove":
+            _fail("bonds", 'bonds are refused with guards.outside "remove"')
+        for k, group in enumerate(spec["particles"]):
+            if group["kind"] == "grading" and "porosity" in group:
+                _fail("bonds", f"bonds are refused with a grading group that has a target porosity (particles[{k}]: "
+                               "its discs grow after t = 0)")
+        for b, bond in enumerate(spec["bonds"]):
+            for m, name in enumerate(bond.get("materials", ())):
+                known(name, f"bonds[{b}].materials[{m}]")
     # rolling resistance takes its stiffness from the shear spring (docs/model-decisions.md "Rolling resistance")
-    if out["rolling"] == "linear" and out["tangential"] != "coulomb":
-        _fail(_join(path, "rolling"), '"linear" needs tangential: "coulomb" (its stiffness is K_s Rbar^2)')
-    return out
+    if model["rolling"] == "linear" and model["tangential"] != "coulomb":
+        _fail("contactModel.rolling", '"linear" needs tangential: "coulomb" (its stiffness is K_s Rbar^2)')
+    for name, material in materials.items():
+        for key in MATERIAL_REQUIRED[normal]:
+            if key not in material:
+                _fail(f"materials.{name}.{key}", f'is required (by contactModel.normal "{normal}")')
+    if normal != "linear":
+        for kind, values in spec["contactTypes"].items():
+            for key in ("normalStiffness", "shearStiffness"):
+                if key in values:
+                    _fail(f"contactTypes.{kind}.{key}",
+                          'a stiffness per contact type needs contactModel.normal "linear"')
+        for name, material in materials.items():
+            if "burgers" in material:
+                _fail(f"materials.{name}.burgers", 'Burgers contacts need contactModel.normal "linear"')
+    total = 0.0
+    for k, group in enumerate(spec["particles"]):
+        at = f"particles[{k}]"
+        known(group["material"], f"{at}.material")
+        if group["kind"] == "list":
+            for d, disc in enumerate(group["discs"]):
+                if "material" in disc:
+                    known(disc["material"], f"{at}.discs[{d}].material")
+                if "load" in disc and disc["motion"] != "free":
+                    _fail(f"{at}.discs[{d}].load", "a driven disc may not carry a load")
+        if group["kind"] in ("random", "grading"):
+            box = group["box"]
+            if not box[0] < box[2]:
+                _fail(f"{at}.box", "xmin must be < xmax")
+            if not box[1] < box[3]:
+                _fail(f"{at}.box", "ymin must be < ymax")
+        if group["kind"] == "random":
+            rmin, rmax = group["radius"]
+            if not rmin <= rmax:
+                _fail(f"{at}.radius", "rmin must be <= rmax")
+            if box[2] - box[0] < 2 * rmax or box[3] - box[1] < 2 * rmax:
+                _fail(f"{at}.box", f"narrower than 2 rmax = {2 * rmax} m (the largest disc does not fit)")
+        if group["kind"] == "grading":
+            _grading_rules(group, at)
+        total += _group_size(group)
+        if not total <= MAX_PARTICLES:  # (a grading group's bound may be inf)
+            _fail("particles", f"at most {MAX_PARTICLES} particles in a scene (got {total:.17g} or more)")
+    guards = spec["guards"]
+    domain = guards.get("domain")
+    if domain is not None and (domain[2] <= domain[0] or domain[3] <= domain[1]):
+        _fail("guards.domain", "xmax must exceed xmin and ymax ymin")
+    if guards["warnTravel"] > guards["maxTravel"]:
+        _fail("guards.warnTravel", "must not exceed maxTravel")
+    if "periodic" in spec:  # docs/model-decisions.md "Periodic boundaries" (the checks that need discs: build_scene)
+        for axis, span in spec["periodic"].items():
+            if not span[1] > span[0]:
+                _fail(f"periodic.{axis}", f"{axis}1 must be > {axis}0 (got [{span[0]!r}, {span[1]!r}])")
+        if guards["outside"] == "remove":
+            _fail("periodic", 'periodic boundaries are refused with guards.outside "remove"')
+        for k, group in enumerate(spec["particles"]):
+            if group["kind"] == "grading":
+                _fail("periodic", f"periodic boundaries are refused with grading groups (particles[{k}]: its box is "
+                                  "not periodic)")
+        if domain is not None and spec["periodic"]:
+            _fail("periodic", "guards.domain may not be given in a periodic direction (its check would see wrapped "
+                              "positions)")
+    circles: dict[str, int] = {}
+    for k, circle in enumerate(spec["measure"]):
+        if circle["name"] in circles:
+            _fail(f"measure[{k}].name", f"the same name as measure[{circles[circle['name']]}] (names must be unique)")
+        circles[circle["name"]] = k
+    for k, profile in enumerate(spec["profiles"]):  # presentation only: checked, then not used
+        for j, names in enumerate(profile["points"]):
+            for c, name in enumerate(names):
+                if name not in circles:
+                    _fail(f"profiles[{k}].points[{j}][{c}]", f'no measurement circle named "{name}"')
+        values = profile.get("reference", {}).get("values")
+        if values is not None and len(values) != len(profile["points"]):
+            _fail(f"profiles[{k}].reference.values",
+                  f"one value per point: {len(profile['points'])}, not {len(values)}")
+    seen: dict[tuple, int] = {}
+    for k, wall in enumerate(spec["walls"]):
+        start, end = wall["from"], wall["to"]
+        known(wall["material"], f"walls[{k}].material")
+        if start == end or math.hypot(end[0] - start[0], end[1] - start[1]) < MIN_WALL_LENGTH:
+            _fail(f"walls[{k}]",
+                  f"zero-length wall: from and to must be distinct points at least {MIN_WALL_LENGTH:g} m apart")
+        if "servo" in wall and wall["spin"] != 0:  # docs/model-decisions.md "Servo-controlled walls"
+            _fail(f"walls[{k}].spin", "a servo wall may not spin (spin must be 0)")
+        ends = tuple(sorted([tuple(start), tuple(end)]))
+        if ends in seen:
+            _fail(f"walls[{k}]", f"the same segment as walls[{seen[ends]}]")
+        seen[ends] = k
 
 
-def _group_velocity(group: dict, path: str) -> dict:
-    return {key: _number(group.get(key, 0), _join(path, key)) for key in GENERATED_VELOCITY}
-
-
-def _group(value, path: str, materials: dict) -> dict:
-    if not isinstance(value, dict):
-        _fail(path, "must be an object")
-    if "kind" not in value:
-        _fail(_join(path, "kind"), "is required")
-    kind = _choice(value["kind"], _join(path, "kind"), ("list", "random", "grading", "hexagonal", "square"))
-    if kind == "grading":
-        return _grading(value, path, materials)
-    if kind == "list":
-        _object(value, path, ("kind", "material", "discs"), ())
-        material = _material_ref(value["material"], _join(path, "material"), materials)
-        discs = _array(value["discs"], _join(path, "discs"))
-        return {"kind": kind, "material": material,
-                "discs": [_list_disc(d, f"{path}.discs[{k}]", materials, material) for k, d in enumerate(discs)]}
-    if kind == "random":
-        _object(value, path, ("kind", "material", "count", "seed", "box", "radius"),
-                ("maxAttempts",) + GENERATED_VELOCITY)
-        box = _numbers(value["box"], _join(path, "box"), 4)
-        if not box[0] < box[2]:
-            _fail(_join(path, "box"), "xmin must be < xmax")
-        if not box[1] < box[3]:
-            _fail(_join(path, "box"), "ymin must be < ymax")
-        radius = _numbers(value["radius"], _join(path, "radius"), 2)
-        if not radius[0] > 0:
-            _fail(_join(path, "radius") + "[0]", "must be > 0")
-        if not radius[0] <= radius[1]:
-            _fail(_join(path, "radius"), "rmin must be <= rmax")
-        return {"kind": kind,
-                "material": _material_ref(value["material"], _join(path, "material"), materials),
-                "count": _integer(value["count"], _join(path, "count"), ge=1),
-                "seed": _integer(value["seed"], _join(path, "seed"), ge=0, le=2 ** 32 - 1),
-                "box": box, "radius": radius,
-                "maxAttempts": _integer(value.get("maxAttempts", 10_000), _join(path, "maxAttempts"), ge=1),
-                **_group_velocity(value, path)}
-    _object(value, path, ("kind", "material", "origin", "rows", "columns", "radius"), GENERATED_VELOCITY)
-    return {"kind": kind,
-            "material": _material_ref(value["material"], _join(path, "material"), materials),
-            "origin": _numbers(value["origin"], _join(path, "origin"), 2),
-            "rows": _integer(value["rows"], _join(path, "rows"), ge=1),
-            "columns": _integer(value["columns"], _join(path, "columns"), ge=1),
-            "radius": _number(value["radius"], _join(path, "radius"), gt=0),
-            **_group_velocity(value, path)}
-
-
-MAX_CURVE_POINTS = 100  # public/scene.schema.json: curve maxItems (the docs set no limit)
-MAX_EXPANSION_STEPS = 10_000_000  # public/scene.schema.json: expansionSteps maximum
-MAX_GRADING_ATTEMPTS = 1_000_000  # public/scene.schema.json: maxAttempts maximum
-
-
-def _grading(value, path: str, materials: dict) -> dict:
-    """A graded assembly (docs/model-decisions.md "Graded assemblies"): a sieve curve of diameters d_k (m, > 0,
-    strictly ascending, K >= 2) against percent passing P_k (in [0, 100], non-decreasing, P_1 = 0, P_K = 100);
-    porosity n_t and placementPorosity n_p in (0, 1); expansionSteps only with a porosity. Its `count` is the upper
-    bound sum_k floor(T_k / (pi a^2/4) + 1/2) the particle cap is checked against before any draw."""
-    _object(value, path, ("kind", "material", "seed", "box", "curve"),
-            ("porosity", "placementPorosity", "expansionSteps", "maxAttempts") + GENERATED_VELOCITY)
-    material = _material_ref(value["material"], _join(path, "material"), materials)
-    seed = _integer(value["seed"], _join(path, "seed"), ge=0, le=2 ** 32 - 1)
-    box = _numbers(value["box"], _join(path, "box"), 4)
-    if not box[0] < box[2]:
-        _fail(_join(path, "box"), "xmin must be < xmax")
-    if not box[1] < box[3]:
-        _fail(_join(path, "box"), "ymin must be < ymax")
-    curve_path = _join(path, "curve")
-    points = _array(value["curve"], curve_path, min_items=2)
-    if len(points) > MAX_CURVE_POINTS:
-        _fail(curve_path, f"at most {MAX_CURVE_POINTS} points (got {len(points)})")
-    curve = []
-    for k, point in enumerate(points):
-        point_path = f"{curve_path}[{k}]"
-        if not isinstance(point, list) or len(point) != 2:
-            _fail(point_path, "must be an array of 2 numbers [diameter (m), percent passing]")
-        size = _number(point[0], f"{point_path}[0]", gt=0)
-        passing = _number(point[1], f"{point_path}[1]", ge=0, le=100)
-        if curve and not size > curve[-1][0]:
-            _fail(f"{point_path}[0]", "sieve sizes must ascend strictly")
-        if curve and passing < curve[-1][1]:
-            _fail(f"{point_path}[1]", "percent passing must not decrease")
-        curve.append([size, passing])
+def _grading_rules(group: dict, at: str) -> None:
+    """A sieve curve (docs/model-decisions.md "Graded assemblies"): diameters strictly ascending, percent passing
+    non-decreasing from 0 to 100; the largest size fits in the box; expansionSteps only with a porosity."""
+    curve = group["curve"]
+    for k in range(1, len(curve)):
+        if not curve[k][0] > curve[k - 1][0]:
+            _fail(f"{at}.curve[{k}][0]", "sieve sizes must ascend strictly")
+        if curve[k][1] < curve[k - 1][1]:
+            _fail(f"{at}.curve[{k}][1]", "percent passing must not decrease")
     if curve[0][1] != 0:
-        _fail(f"{curve_path}[0][1]", "the smallest size must pass 0 %")
+        _fail(f"{at}.curve[0][1]", "the smallest size must pass 0 %")
     if curve[-1][1] != 100:
-        _fail(f"{curve_path}[{len(curve) - 1}][1]", "the largest size must pass 100 %")
-    largest = curve[-1][0]
+        _fail(f"{at}.curve[{len(curve) - 1}][1]", "the largest size must pass 100 %")
+    box, largest = group["box"], curve[-1][0]
     if box[2] - box[0] < largest or box[3] - box[1] < largest:
         # (a reading of ours, as random placement's 2 rmax rule: the largest disc must fit in the box)
-        _fail(_join(path, "box"), f"narrower than the largest sieve size {largest} m (the largest disc does not fit)")
-
-    def fraction(key):
-        number = _number(value[key], _join(path, key))
-        if not (0 < number < 1):
-            _fail(_join(path, key), "must be in (0, 1)")
-        return number
-
-    porosity = fraction("porosity") if "porosity" in value else None
-    placement = fraction("placementPorosity") if "placementPorosity" in value else 0.75
-    group = {"kind": "grading", "material": material, "seed": seed, "box": box, "curve": curve,
-             "porosity": porosity, "placementPorosity": placement,
-             "maxAttempts": _integer(value.get("maxAttempts", 10_000), _join(path, "maxAttempts"), ge=1,
-                                     le=MAX_GRADING_ATTEMPTS),
-             **_group_velocity(value, path)}
-    if "expansionSteps" in value:
-        if porosity is None:
-            _fail(_join(path, "expansionSteps"), "only with a target porosity (without one the discs are placed at "
-                                                 "their true size)")
-        group["expansionSteps"] = _integer(value["expansionSteps"], _join(path, "expansionSteps"), ge=1,
-                                           le=MAX_EXPANSION_STEPS)
-    elif porosity is not None:
-        group["expansionSteps"] = 2000
-    box_area = (box[2] - box[0]) * (box[3] - box[1])
-    solid = (1.0 - (porosity if porosity is not None else placement)) * box_area
-    bound = 0.0
-    for _, _, _, cap in grading_bin_caps(curve, solid):
-        bound += cap  # a float: an absurd scene gives inf or a huge number, refused by the caller
-    group["count"] = bound
-    return group
+        _fail(f"{at}.box", f"narrower than the largest sieve size {largest} m (the largest disc does not fit)")
+    if "expansionSteps" in group and "porosity" not in group:
+        _fail(f"{at}.expansionSteps",
+              "only with a target porosity (without one the discs are placed at their true size)")
 
 
-def _list_disc(value, path: str, materials: dict, group_material: str) -> dict:
-    _object(value, path, ("x", "y", "radius"), ("angle", "vx", "vy", "spin", "motion", "material", "load"))
-    material = group_material
-    if "material" in value:
-        material = _material_ref(value["material"], _join(path, "material"), materials)
-    disc = {
-        "x": _number(value["x"], _join(path, "x")),
-        "y": _number(value["y"], _join(path, "y")),
-        "radius": _number(value["radius"], _join(path, "radius"), gt=0),
-        "angle": _number(value.get("angle", 0), _join(path, "angle")),
-        "vx": _number(value.get("vx", 0), _join(path, "vx")),
-        "vy": _number(value.get("vy", 0), _join(path, "vy")),
-        "spin": _number(value.get("spin", 0), _join(path, "spin")),
-        "motion": _choice(value.get("motion", "free"), _join(path, "motion"), ("free", "fixed", "prescribed")),
-        "material": material,
-    }
-    if "load" in value:  # docs/model-decisions.md "Bodies": [F_x, F_y] (N), a constant force on a free disc
-        disc["load"] = _numbers(value["load"], _join(path, "load"), 2)
-        if disc["motion"] != "free":
-            _fail(_join(path, "load"), "a driven disc may not carry a load")
-    return disc
-
-
-def _wall(value, path: str, materials: dict) -> dict:
-    _object(value, path, ("from", "to", "material"), ("velocity", "spin", "pivot", "servo"))
-    start = _numbers(value["from"], _join(path, "from"), 2)
-    end = _numbers(value["to"], _join(path, "to"), 2)
-    if start == end or math.hypot(end[0] - start[0], end[1] - start[1]) < MIN_WALL_LENGTH:
-        _fail(path, f"zero-length wall: from and to must be distinct points at least {MIN_WALL_LENGTH:g} m apart")
-    wall = {
-        "from": start, "to": end,
-        "material": _material_ref(value["material"], _join(path, "material"), materials),
-        "velocity": _numbers(value.get("velocity", [0, 0]), _join(path, "velocity"), 2),
-        "spin": _number(value.get("spin", 0), _join(path, "spin")),
-    }
-    if "pivot" in value:
-        wall["pivot"] = _numbers(value["pivot"], _join(path, "pivot"), 2)
-    else:
-        wall["pivot"] = [(start[0] + end[0]) / 2.0, (start[1] + end[1]) / 2.0]
-    if "servo" in value:  # docs/model-decisions.md "Servo-controlled walls"
-        servo_path = _join(path, "servo")
-        servo = _object(value["servo"], servo_path, ("stress", "gain", "maxSpeed"), ())
-        wall["servo"] = {key: _number(servo[key], _join(servo_path, key), gt=0)
-                         for key in ("stress", "gain", "maxSpeed")}
-        if wall["spin"] != 0:
-            _fail(_join(path, "spin"), "a servo wall may not spin (spin must be 0)")
-    return wall
-
-
-def _time_step(value, path: str) -> dict:
-    if not isinstance(value, dict):
-        _fail(path, "must be an object")
-    if "mode" not in value:
-        _fail(_join(path, "mode"), "is required")
-    mode = _choice(value["mode"], _join(path, "mode"), ("auto", "fixed"))
-    if mode == "auto":
-        _object(value, path, ("mode",), ("fraction", "every"))
-        fraction = _number(value.get("fraction", 0.8), _join(path, "fraction"))
-        if not (0 < fraction <= 1):
-            _fail(_join(path, "fraction"), "must be in (0, 1]")
-        return {"mode": mode, "fraction": fraction,
-                "every": _integer(value.get("every", 10), _join(path, "every"), ge=1)}
-    _object(value, path, ("mode", "dt"), ("aboveCritical",))
-    return {"mode": mode, "dt": _number(value["dt"], _join(path, "dt"), gt=0),
-            "aboveCritical": _choice(value.get("aboveCritical", "error"), _join(path, "aboveCritical"),
-                                     ("error", "warn"))}
-
-
-def _run(value, path: str) -> dict:
-    if not isinstance(value, dict):
-        _fail(path, "must be an object")
-    if "untilEquilibrium" in value:
-        _object(value, path, ("untilEquilibrium", "maxSteps"), ("ratio",))
-        if value["untilEquilibrium"] is not True:
-            _fail(_join(path, "untilEquilibrium"), "must be true")
-        return {"untilEquilibrium": True,
-                "ratio": _number(value.get("ratio", 1e-5), _join(path, "ratio"), gt=0),
-                "maxSteps": _integer(value["maxSteps"], _join(path, "maxSteps"), ge=1, le=MAX_RUN_STEPS)}
-    if "steps" not in value:
-        _fail(path, "must be { steps } or { untilEquilibrium, ratio, maxSteps }")
-    _object(value, path, ("steps",), ())
-    return {"steps": _integer(value["steps"], _join(path, "steps"), ge=1, le=MAX_RUN_STEPS)}
-
-
-def _record(value, path: str) -> dict:
-    _object(value, path, (), ("every", "particles", "energy", "walls"))
-    return {"every": _integer(value.get("every", 100), _join(path, "every"), ge=1),
-            "particles": _boolean(value.get("particles", True), _join(path, "particles")),
-            "energy": _boolean(value.get("energy", True), _join(path, "energy")),
-            "walls": _boolean(value.get("walls", True), _join(path, "walls"))}
+def _grading_bound(group: dict) -> float:
+    """The upper bound sum_k floor(T_k / (pi a^2/4) + 1/2) of a grading group's count, the particle cap is checked
+    against before any draw (a float: an absurd scene gives inf or a huge number, refused by the caller)."""
+    box = group["box"]
+    porosity = group.get("porosity")
+    area = (box[2] - box[0]) * (box[3] - box[1])
+    solid = (1.0 - (porosity if porosity is not None else group["placementPorosity"])) * area
+    return float(sum(cap for _, _, _, cap in grading_bin_caps(group["curve"], solid)))
 
 
 def _group_size(group: dict) -> float:
     """The group's disc count; for a grading group the upper bound of its count (docs "Graded assemblies")."""
     if group["kind"] == "list":
         return len(group["discs"])
-    if group["kind"] in ("random", "grading"):
+    if group["kind"] == "random":
         return group["count"]
+    if group["kind"] == "grading":
+        return _grading_bound(group)
     return group["rows"] * group["columns"]
 
 
-SCHEMA_FILE = Path(__file__).resolve().parents[1] / "public" / "scene.schema.json"
-_validator = None
-
-
-def _schema_validator():
-    """The engine's JSON Schema (generated from its zod schema by `npm run schema`): one refusal rule per field."""
-    global _validator  # noqa: PLW0603 (read once: the file does not change while the program runs)
-    if _validator is None:
-        import jsonschema  # noqa: PLC0415 (only the loader needs it)
-
-        schema = json.loads(SCHEMA_FILE.read_text(encoding="utf-8"))
-        _validator = jsonschema.validators.validator_for(schema)(schema)
-    return _validator
-
-
-def _schema_path(error) -> str:
-    return ".".join(str(p) for p in error.absolute_path)
-
-
-def check_schema(raw: Any) -> None:
-    """Refuse what public/scene.schema.json refuses, naming the field of the most relevant error (for a value that
-    matches none of a union's forms: the form it came nearest to, as the TypeScript loader does)."""
-    import jsonschema  # noqa: PLC0415
-
-    error = jsonschema.exceptions.best_match(_schema_validator().iter_errors(raw))
-    while error is not None and error.context:  # a union: the branch whose discriminant matched, else the nearest
-        branches: dict = {}
-        for inner in error.context:
-            branches.setdefault(inner.relative_schema_path[0], []).append(inner)
-        matched = [b for b in branches.values() if not any(e.validator == "const" for e in b)]
-        error = jsonschema.exceptions.best_match(min(matched or list(branches.values()), key=len))
-    if error is not None:
-        _fail(_schema_path(error), error.message)
-
-
-def validate_scene(raw: Any) -> dict:
-    """Check a parsed scene file and return it with every default filled in (a plain dict). The checks below,
-    written from scene-format.md, give each field's message; the JSON Schema is the last gate, so that the
-    reference refuses every file the TypeScript loader's schema refuses (one refusal rule for both)."""
-    bad = _first_non_finite(raw, "")
-    if bad is not None:
-        _fail(bad, "must be a finite number")
-    _object(raw, "", TOP_REQUIRED, TOP_OPTIONAL)
-    if not _is_number(raw["version"]) or raw["version"] != 1:
-        _fail("version", "unknown version (only 1 is supported)")
-    spec: dict[str, Any] = {"version": 1}
-    spec["name"] = _string(raw["name"], "name", min_length=1, max_length=200)
-    spec["description"] = _string(raw.get("description", ""), "description", max_length=5000)
-    spec["massModel"] = _choice(raw.get("massModel", "disc"), "massModel", ("disc", "sphere"))
-    spec["thickness"] = _number(raw.get("thickness", 1), "thickness", gt=0)
-    spec["gravity"] = _numbers(raw.get("gravity", [0, -9.81]), "gravity", 2)
-
-    # the contact model first: it decides which material keys are required
-    spec["contactModel"] = _contact_model(raw.get("contactModel", {}), "contactModel")
-    normal = spec["contactModel"]["normal"]
-
-    materials_raw = raw["materials"]
-    if not isinstance(materials_raw, dict):
-        _fail("materials", "must be an object of name -> material")
-    if len(materials_raw) < 1:
-        _fail("materials", "must have at least one material")
-    materials = {}
-    for name, material in materials_raw.items():
-        if not MATERIAL_NAME.fullmatch(name):
-            _fail(_join("materials", name), "name must be 1-64 characters of [A-Za-z0-9_-]")
-        if name in RESERVED_NAMES:
-            _fail(_join("materials", name), "a reserved name (__proto__, constructor, prototype)")
-        materials[name] = _material(material, _join("materials", name), normal)
-    spec["materials"] = materials
-    spec["contactTypes"] = _contact_types(raw.get("contactTypes", {}), "contactTypes", normal)
-
-    groups = _array(raw["particles"], "particles", min_items=1)
-    total = 0
-    checked = []
-    for k, group in enumerate(groups):
-        checked.append(_group(group, f"particles[{k}]", materials))
-        total += _group_size(checked[-1])
-        if not total <= MAX_PARTICLES:  # (a grading group's bound may be inf)
-            _fail("particles", f"at most {MAX_PARTICLES} particles in a scene (got {total:.17g} or more)")
-    spec["particles"] = checked
-
-    walls = _array(raw.get("walls", []), "walls")
-    if len(walls) > MAX_WALLS:
-        _fail("walls", f"at most {MAX_WALLS} walls in a scene (got {len(walls)})")
-    spec["walls"] = [_wall(w, f"walls[{k}]", materials) for k, w in enumerate(walls)]
-    seen: dict[tuple, int] = {}
-    for k, w in enumerate(spec["walls"]):
-        ends = tuple(sorted([tuple(w["from"]), tuple(w["to"])]))
-        if ends in seen:
-            _fail(f"walls[{k}]", f"the same segment as walls[{seen[ends]}]")
-        seen[ends] = k
-
-    neighbor = _object(raw.get("neighbor", {}), "neighbor", (), ("skin",))
-    spec["neighbor"] = {"skin": _number(neighbor.get("skin", 0), "neighbor.skin", ge=0)}
-    spec["guards"] = _guards(raw.get("guards", {}), "guards")
-    spec["timeStep"] = _time_step(raw.get("timeStep", {"mode": "auto", "fraction": 0.8}), "timeStep")
-    spec["run"] = _run(raw.get("run", {"steps": 1000}), "run")
-    spec["record"] = _record(raw.get("record", {"every": 100}), "record")
-    spec["bonds"] = _bonds(raw.get("bonds", []), "bonds", materials, spec)
-    spec["measure"] = _measure(raw.get("measure", []), "measure")
-    spec["periodic"] = _periodic(raw["periodic"], "periodic", spec) if "periodic" in raw else None
-    _profiles(raw.get("profiles", []), "profiles", {c["name"] for c in spec["measure"]})
-    if "view" in raw:
-        _view(raw["view"], "view")
-    check_schema(raw)
-    return spec
-
-
-def _view(value, path: str) -> None:
-    """Presentation only (how the page opens the scene; no physics): checked like every key, then not used.
-    { speed?: "realtime" | "slow" | "slower" | "fast" }."""
-    _object(value, path, (), ("speed",))
-    if "speed" in value and value["speed"] not in ("realtime", "slow", "slower", "fast"):
-        _fail(_join(path, "speed"), 'must be "realtime", "slow", "slower" or "fast"')
-
-
-def _profiles(value, path: str, circles: set[str]) -> None:
-    """Presentation only (the page plots them; no physics): checked like every key, then not used. At most 10 of
-    { name, stress?: xx | yy | xy, surface, points: [[circle name, ...], ...], reference?: { label, values } }."""
-    items = _array(value, path)
-    if len(items) > 10:
-        _fail(path, f"at most 10 profiles (got {len(items)})")
-    for k, item in enumerate(items):
-        at = f"{path}[{k}]"
-        _object(item, at, ("name", "surface", "points"), ("stress", "reference"))
-        _string(item["name"], _join(at, "name"), min_length=1, max_length=100)
-        if item.get("stress", "yy") not in ("xx", "yy", "xy"):
-            _fail(_join(at, "stress"), 'must be "xx", "yy" or "xy"')
-        _number(item["surface"], _join(at, "surface"))
-        points = _array(item["points"], _join(at, "points"))
-        if not 2 <= len(points) <= 100:
-            _fail(_join(at, "points"), "2 to 100 points")
-        for j, names in enumerate(points):
-            names = _array(names, f"{_join(at, 'points')}[{j}]")
-            if not 1 <= len(names) <= 20:
-                _fail(f"{_join(at, 'points')}[{j}]", "1 to 20 circle names")
-            for c, name in enumerate(names):
-                if _string(name, f"{_join(at, 'points')}[{j}][{c}]") not in circles:
-                    _fail(f"{_join(at, 'points')}[{j}][{c}]", f'no measurement circle named "{name}"')
-        if "reference" in item:
-            ref = _object(item["reference"], _join(at, "reference"), ("label", "values"), ())
-            _string(ref["label"], _join(at, "reference.label"), min_length=1, max_length=100)
-            values = _array(ref["values"], _join(at, "reference.values"))
-            for j, v in enumerate(values):
-                _number(v, f"{_join(at, 'reference.values')}[{j}]")
-            if len(values) != len(points):
-                _fail(_join(at, "reference.values"), f"one value per point: {len(points)}, not {len(values)}")
-
-
-def _periodic(value, path: str, spec: dict) -> dict:
-    """`periodic: { "x"?: [x0, x1], "y"?: [y0, y1] }` (docs/model-decisions.md "Periodic boundaries"): x1 > x0 (path
-    periodic.x / periodic.y); refused with guards.outside "remove", with grading groups, and with guards.domain when a
-    direction is periodic (path periodic). The checks that need the discs (centres inside [x0, x1), L >= 3 (2 R_max +
-    skin)) are made by build_scene (`_check_periodic`)."""
-    _object(value, path, (), ("x", "y"))
-    out = {"x": None, "y": None}
-    for axis in ("x", "y"):
-        if axis in value:
-            axis_path = _join(path, axis)
-            lo, hi = _numbers(value[axis], axis_path, 2)
-            if not hi > lo:
-                _fail(axis_path, f"{axis}1 must be > {axis}0 (got [{lo!r}, {hi!r}])")
-            out[axis] = (lo, hi)
-    if spec["guards"]["outside"] == "remove":
-        _fail(path, 'periodic boundaries are refused with guards.outside "remove"')
-    for k, group in enumerate(spec["particles"]):
+def _derived(spec: dict) -> dict:
+    """What the format derives once the file is valid: a list disc's material (its group's by default), a wall's
+    pivot (its midpoint), a grading group's porosity (None), expansionSteps (2000 with a porosity) and `count` (its
+    bound); the domain as a tuple (None without one); `periodic` as {x, y} with None for a direction not periodic
+    (None without periodic boundaries)."""
+    for group in spec["particles"]:
+        if group["kind"] == "list":
+            for disc in group["discs"]:
+                disc.setdefault("material", group["material"])
         if group["kind"] == "grading":
-            _fail(path, f"periodic boundaries are refused with grading groups (particles[{k}]: its box is not periodic)")
-    if spec["guards"]["domain"] is not None and (out["x"] is not None or out["y"] is not None):
-        _fail(path, "guards.domain may not be given in a periodic direction (its check would see wrapped positions)")
-    return out
+            group.setdefault("porosity", None)
+            if group["porosity"] is not None:
+                group.setdefault("expansionSteps", 2000)
+            group["count"] = _grading_bound(group)
+    for wall in spec["walls"]:
+        wall.setdefault("pivot", [(wall["from"][0] + wall["to"][0]) / 2.0, (wall["from"][1] + wall["to"][1]) / 2.0])
+    domain = spec["guards"].get("domain")
+    spec["guards"]["domain"] = tuple(domain) if domain is not None else None
+    if "periodic" in spec:
+        spec["periodic"] = {axis: tuple(spec["periodic"][axis]) if axis in spec["periodic"] else None for axis in "xy"}
+    else:
+        spec["periodic"] = None
+    return spec
 
 
 def _check_periodic(periodic: dict, position: np.ndarray, radius: np.ndarray, skin: float) -> None:
@@ -699,99 +306,6 @@ def _check_periodic(periodic: dict, position: np.ndarray, radius: np.ndarray, sk
         if not length >= needed:
             _fail(f"periodic.{name}", f"the period {length!r} is shorter than 3 (2 R_max + skin) = {needed!r} (R_max "
                                       f"{r_max!r}, skin {skin!r})")
-
-
-def _measure(value, path: str) -> list[dict]:
-    """The measurement circles (docs/model-decisions.md "Measurement circles"): at most 100 of
-    { name, centre: [x, y], radius > 0 }, names unique (1-64 characters of [A-Za-z0-9_-], as material names)."""
-    items = _array(value, path)
-    if len(items) > MAX_CIRCLES:
-        _fail(path, f"at most {MAX_CIRCLES} measurement circles (got {len(items)})")
-    out, seen = [], {}
-    for k, item in enumerate(items):
-        item_path = f"{path}[{k}]"
-        _object(item, item_path, ("name", "centre", "radius"), ())
-        name = _string(item["name"], _join(item_path, "name"))
-        if not MATERIAL_NAME.fullmatch(name):
-            _fail(_join(item_path, "name"), "name must be 1-64 characters of [A-Za-z0-9_-]")
-        if name in seen:
-            _fail(_join(item_path, "name"), f"the same name as {path}[{seen[name]}] (names must be unique)")
-        seen[name] = k
-        out.append({"name": name, "centre": _numbers(item["centre"], _join(item_path, "centre"), 2),
-                    "radius": _number(item["radius"], _join(item_path, "radius"), gt=0)})
-    return out
-
-
-BOND_KEYS = {
-    "contact": (("kind", "gap", "normalStrength", "shearStrength"), ("materials",)),
-    "parallel": (("kind", "gap", "normalStiffness", "shearStiffness", "tensileStrength", "shearStrength"),
-                 ("radiusMultiplier", "materials")),
-}
-
-
-def _bonds(value, path: str, materials: dict, spec: dict) -> list[dict]:
-    """The bond specs (docs/model-decisions.md "Bonds"): each a contact or a parallel bond; they need the linear
-    normal law and are refused with guards.outside "remove" (path `bonds`)."""
-    items = _array(value, path)
-    if len(items) > MAX_BOND_SPECS:
-        _fail(path, f"at most {MAX_BOND_SPECS} bond specs (got {len(items)})")
-    out = []
-    for k, item in enumerate(items):
-        item_path = f"{path}[{k}]"
-        if not isinstance(item, dict):
-            _fail(item_path, "must be an object")
-        if "kind" not in item:
-            _fail(_join(item_path, "kind"), "is required")
-        kind = _choice(item["kind"], _join(item_path, "kind"), ("contact", "parallel"))
-        required, optional = BOND_KEYS[kind]
-        _object(item, item_path, required, optional)
-        bond = {"kind": kind, "gap": _number(item["gap"], _join(item_path, "gap"), ge=0)}
-        for key in required[2:]:
-            bond[key] = _number(item[key], _join(item_path, key), gt=0)
-        if kind == "parallel":
-            bond["radiusMultiplier"] = _number(item.get("radiusMultiplier", 1), _join(item_path, "radiusMultiplier"),
-                                               gt=0)
-        if "materials" in item:
-            names_path = _join(item_path, "materials")
-            names = _array(item["materials"], names_path, min_items=1)
-            if len(names) > MAX_BOND_MATERIALS:
-                _fail(names_path, f"at most {MAX_BOND_MATERIALS} names (got {len(names)})")
-            bond["materials"] = [_material_ref(name, f"{names_path}[{m}]", materials) for m, name in enumerate(names)]
-        out.append(bond)
-    if out and spec["contactModel"]["normal"] != "linear":
-        _fail(path, 'bonds need contactModel.normal "linear"')
-    if out and spec["guards"]["outside"] == "remove":
-        _fail(path, 'bonds are refused with guards.outside "remove"')
-    for k, group in enumerate(spec["particles"]):
-        if out and group["kind"] == "grading" and group["porosity"] is not None:
-            _fail(path, f"bonds are refused with a grading group that has a target porosity (particles[{k}]: its "
-                        "discs grow after t = 0)")
-    return out
-
-
-def _guards(value, path: str) -> dict:
-    g = _object(value, path, (), ("maxOverlap", "maxTravel", "warnTravel", "initialOverlap", "relaxIterations",
-                                  "domain", "outside"))
-    out = {
-        "maxOverlap": _number(g.get("maxOverlap", 0.5), _join(path, "maxOverlap"), gt=0, lt=1),
-        "maxTravel": _number(g.get("maxTravel", 0.5), _join(path, "maxTravel"), gt=0, lt=1),
-        "warnTravel": _number(g.get("warnTravel", 0.1), _join(path, "warnTravel"), gt=0, lt=1),
-        "initialOverlap": _choice(g.get("initialOverlap", "allow"), _join(path, "initialOverlap"),
-                                  ("allow", "error", "relax", "settled")),
-        # docs/model-decisions.md "Relaxing initial overlaps": at most this many iterations (default 1000)
-        "relaxIterations": _integer(g.get("relaxIterations", 1000), _join(path, "relaxIterations"), ge=1,
-                                    le=MAX_RELAX_ITERATIONS),
-        "outside": _choice(g.get("outside", "error"), _join(path, "outside"), ("error", "remove")),
-        "domain": None,
-    }
-    if out["warnTravel"] > out["maxTravel"]:
-        _fail(_join(path, "warnTravel"), "must not exceed maxTravel")
-    if "domain" in g:
-        box = _numbers(g["domain"], _join(path, "domain"), 4)
-        if box[2] <= box[0] or box[3] <= box[1]:
-            _fail(_join(path, "domain"), "xmax must exceed xmin and ymax ymin")
-        out["domain"] = tuple(box)
-    return out
 
 
 # Initial overlaps up to this fraction of the smaller radius are a settled assembly's contacts: listed, not warned
@@ -1059,8 +573,8 @@ def build_scene(spec: dict) -> Scene:
         _fail("timeStep.mode", "auto needs at least one free disc (the critical time step is infinite)")
     dt = ts["fraction"] * dt_critical if ts["mode"] == "auto" else ts["dt"]
     if not (dt >= MIN_TIME_STEP and math.isfinite(dt)):  # docs/scene-format.md "Physical bounds" (m / K underflows)
-        _fail("timeStep", f"the time step would be {dt:.6g} s (dt_crit {dt_critical:.6g} s): at least {MIN_TIME_STEP} s "
-                          "and finite; the masses are too small for the stiffnesses (change the units)")
+        _fail("timeStep", f"the time step would be {dt:.6g} s (dt_crit {dt_critical:.6g} s): at least "
+                          f"{MIN_TIME_STEP} s and finite; the masses are too small for the stiffnesses (change the units)")
     if ts["mode"] == "fixed" and ts["dt"] > dt_critical:
         message = (f"dt = {ts['dt']:.6g} s exceeds the critical time step {dt_critical:.6g} s estimated at load")
         if ts["aboveCritical"] == "error":
@@ -1143,7 +657,8 @@ def read_scene(source: str | Path | Any) -> dict:
         try:
             text = data.decode("utf-8")
         except UnicodeDecodeError as error:
-            raise SceneError(f"(scene): not UTF-8: invalid byte 0x{data[error.start]:02x} at byte offset {error.start}") from None
+            bad = data[error.start]
+            raise SceneError(f"(scene): not UTF-8: invalid byte 0x{bad:02x} at byte offset {error.start}") from None
         raw = parse_scene_text(text.removeprefix("\ufeff"))
     else:
         raw = source

@@ -560,7 +560,7 @@ BAD = [
     (bad(lambda s: s["bonds"].append({"kind": "parallel", "gap": 0})), "bonds[1].normalStiffness: is required"),
     (bad(lambda s: s.update(bonds={})), "bonds: must be an array"),
     (bad(lambda s: s.update(bonds=[1])), "bonds[0]: must be an object"),
-    (bad(lambda s: s.update(bonds=s["bonds"] * 101)), "bonds: at most 100 bond specs"),
+    (bad(lambda s: s.update(bonds=s["bonds"] * 101)), "bonds: must have at most 100 items"),
 ]
 
 

@@ -73,9 +73,10 @@ def creep_run(fraction: float, t_end: float = 0.03):
                      particles=[{"kind": "list", "material": "asphalt", "discs": [
                          {"x": 0, "y": radius - load / km, "radius": radius, "vy": -load * (1 / cm + 1 / ck)}]}],
                      walls=[{"from": [-1, 0], "to": [1, 0], "material": "asphalt"}],
-                     timeStep={"mode": "auto", "fraction": fraction, "every": 10 ** 9})
+                     timeStep={"mode": "auto", "fraction": fraction, "every": 1_000_000})
     scene = load_scene(raw)
     h = fraction * scene.dt_critical0
+    assert int(t_end / h) < 1_000_000  # dt_crit is never re-estimated: dt stays h
     result = run_scene(scene, steps=int(t_end / h), every=1)
     return scene, result, load, h
 

@@ -337,7 +337,7 @@ def test_measurements_appear_only_with_circles():
 CIRCLE = {"name": "a", "centre": [0, 0], "radius": 1}
 BAD = [
     ({"name": "a"}, "measure: must be an array"),
-    ([CIRCLE] * 0 + [dict(CIRCLE, name=f"c{k}") for k in range(101)], "measure: at most 100"),
+    ([CIRCLE] * 0 + [dict(CIRCLE, name=f"c{k}") for k in range(101)], "measure: must have at most 100 items"),
     ([1], "measure[0]: must be an object"),
     ([dict(CIRCLE, colour=1)], "measure[0].colour: unknown key"),
     ([{"centre": [0, 0], "radius": 1}], "measure[0].name: is required"),

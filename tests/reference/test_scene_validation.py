@@ -60,14 +60,14 @@ BAD = [
     (make_scene(particles=[dict(RANDOM, radius=[0, 0.01])]), "particles[0].radius[0]: must be > 0"),
     (make_scene(particles=[dict(RANDOM, radius=[0.02, 0.01])]), "particles[0].radius: rmin must be <= rmax"),
     (make_scene(particles=[dict(HEX, radius=0)]), "particles[0].radius: must be > 0"),
-    (make_scene(particles=[dict(RANDOM, seed=2 ** 32)]), "particles[0].seed: must be <="),
+    (make_scene(particles=[dict(RANDOM, seed=2 ** 32)]), "particles[0].seed: must be in [0, 4294967295]"),
     (make_scene(particles=[dict(HEX, rows=1.5)]), "particles[0].rows: must be an integer"),
     (make_scene(thickness=0), "thickness: must be > 0"),
     (make_scene(timeStep={"mode": "auto", "fraction": 0}), "timeStep.fraction: must be in (0, 1]"),
     (make_scene(timeStep={"mode": "auto", "fraction": 1.5}), "timeStep.fraction: must be in (0, 1]"),
     (make_scene(timeStep={"mode": "fixed", "dt": 0}), "timeStep.dt: must be > 0"),
-    (make_scene(run={"steps": 0}), "run.steps: must be >= 1"),
-    (make_scene(record={"every": 0}), "record.every: must be >= 1"),
+    (make_scene(run={"steps": 0}), "run.steps: must be in [1, 1000000000]"),
+    (make_scene(record={"every": 0}), "record.every: must be in [1, 1000000000]"),
     # wrong types
     (with_([(("name",), 5)]), "name: must be a string"),
     (with_([(("name",), "")]), "name: must have at least 1"),
@@ -96,10 +96,10 @@ BAD = [
     (with_([(DISC + ("material",), "steel")]), 'particles[0].discs[0].material: unknown material "steel"'),
     (make_scene(walls=[dict(WALL, material="steel")]), 'walls[0].material: unknown material "steel"'),
     # size limits
-    (make_scene(particles=[dict(RANDOM, count=1_000_001)]), "particles: at most 1000000 particles"),
+    (make_scene(particles=[dict(RANDOM, count=1_000_001)]), "particles[0].count: must be in [1, 1000000]"),
     (make_scene(particles=[dict(HEX, rows=1000, columns=600), dict(HEX, rows=1000, columns=401)]),
      "particles: at most 1000000 particles"),
-    (make_scene(walls=[WALL] * 10_001), "walls: at most 10000 walls"),
+    (make_scene(walls=[WALL] * 10_001), "walls: must have at most 10000 items"),
     # zero-length wall
     (make_scene(walls=[dict(WALL, to=[0, -1])]), "walls[0]: zero-length wall"),
     # random placement that cannot succeed, and a box narrower than 2 rmax

@@ -1,6 +1,5 @@
-"""If the engine's JSON Schema (public/scene.schema.json) exists, the reference's test scenes must satisfy it.
-
-The reference's own validation (scene.py) does not depend on the schema; this only cross-checks the two readings.
+"""The reference's test scenes satisfy the engine's JSON Schema (public/scene.schema.json), which the reference's
+loader reads itself (reference/schema.py): every field's type, range and default come from it.
 """
 import json
 
