@@ -31,6 +31,7 @@ step before N_e is all 0 and nothing of it is booked (ledger_started).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -738,7 +739,8 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
     if settings.mode == "auto" and (state.step + 1) % settings.every == 0:
         # bonds broken in this step no longer count
         dt_critical = critical_time_step(scene, contacts, bonds.state.intact if bonded else None)
-        dt_next = settings.fraction * dt_critical
+        if math.isfinite(dt_critical):  # no free disc left (all removed): the step keeps its dt (docs "Time step")
+            dt_next = settings.fraction * dt_critical
     new_state = State(step=state.step + 1, time=time, dt=dt_next, dt_critical=dt_critical, position=position,
                       angle=angle, velocity=velocity, spin=spin, wall_from=wall_from, wall_to=wall_to,
                       wall_pivot=wall_pivot, history=new_history(scene, forces), ledger=totals,

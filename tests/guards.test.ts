@@ -7,7 +7,7 @@ import { SceneError } from '../src/scenes/load.ts';
 import { SimulationError } from '../src/engine/errors.ts';
 import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
 import { runSimulation } from '../src/engine/run.ts';
-import { GLASS, discOnFloor, pileInBox } from '../src/scenes/library.ts';
+import { GLASS, discOnFloor, headOnPair, pileInBox } from '../src/scenes/library.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import type { Simulation } from '../src/engine/simulation.ts';
 import { simulate, stateHash } from './support/run.ts';
@@ -150,6 +150,22 @@ describe('step guards stop the run with the state kept', () => {
 });
 
 describe('discs leaving the domain with guards.outside "remove"', () => {
+  it('when the last free disc is removed, dt_crit is infinite and the step keeps its dt (not dt = time = Infinity)', () => {
+    // docs/model-decisions.md "Critical time step": both discs start outside the domain and leave the run at step 0;
+    // the re-estimate at step 10 sees no free disc; after 20 steps the time is 20 dt, dt the one set at load.
+    const scene = headOnPair();
+    scene.guards = { domain: [10, 10, 11, 11], outside: 'remove' };
+    scene.timeStep = { mode: 'auto', fraction: 0.5, every: 10 };
+    const sim = simulate(scene);
+    const dt = sim.dt;
+    const trace = runSimulation(sim, { steps: 20, every: 1 });
+    expect(trace.summary).toMatchObject({ stoppedBy: 'steps', steps: 20 });
+    expect(trace.summary.removed.length).toBe(2);
+    expect(trace.samples.map((s) => s.dt)).toEqual(new Array(20).fill(dt));
+    expect(trace.samples.at(-1)!.dtCritical).toBe(Infinity);
+    expect(sim.time).toBeCloseTo(20 * dt, 15);
+  });
+
   it('are taken out of the run and counted; the others go on; the ledger books the energy they took', () => {
     // A pile in an open box whose right wall is missing: discs roll off the floor's edge and fall out of the domain.
     const scene = pileInBox({ count: 120, restitution: 0.5, fraction: 0.2 });

@@ -589,7 +589,8 @@ export class Simulation {
     const ts = this.scene.timeStep;
     if (ts.mode === 'auto' && this.stepIndex % ts.every === 0) {
       this.dtCritical = this.estimateCritical();
-      this.dt = this.fraction * this.dtCritical;
+      // no free disc left (all removed): dt_crit is infinite, the step keeps its dt (docs/model-decisions.md)
+      if (this.dtCritical < Infinity) this.dt = this.fraction * this.dtCritical;
     }
     return result;
   }

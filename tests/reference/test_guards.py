@@ -140,3 +140,17 @@ def test_outside_remove_takes_discs_out_and_books_their_energy():
     assert abs(result.last.ledger.removed - 0.5 * m) < 1e-12
     assert abs(result.last.ledger.residual) < 1e-12
     assert result.final_state.position[0, 0] == pytest.approx(1.0, abs=2e-4)
+
+
+def test_when_the_last_free_disc_is_removed_the_step_keeps_its_dt():
+    # docs/model-decisions.md "Critical time step": the one disc starts outside the domain and leaves the run at step 0;
+    # the re-estimate at step 10 sees no free disc (dt_crit = inf) and dt stays fraction * dt_crit at load, so the
+    # time after 20 steps is 20 dt (it used to become dt = inf, time = inf, with the run ending "steps").
+    scene = load_scene(make_scene(guards={"domain": [10, 10, 11, 11], "outside": "remove"},
+                                  timeStep={"mode": "auto", "fraction": 0.5, "every": 10}))
+    result = run_scene(scene, steps=20, every=1)
+    assert result.stopped_by == "steps" and len(result.removals) == 1
+    dt = 0.5 * scene.dt_critical0
+    assert [s.dt for s in result.samples] == [dt] * 20
+    assert math.isinf(result.samples[-1].dt_critical)
+    assert result.time == pytest.approx(20 * dt, rel=1e-14)
