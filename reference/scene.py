@@ -80,8 +80,9 @@ MATERIAL_REQUIRED = {"linear": ("normalStiffness", "shearStiffness"), "hertz": (
 def validate_scene(raw: Any) -> dict:
     """Check a parsed scene file and return it with every default filled in (a plain dict): the numbers finite,
     the version, then every field against the JSON Schema (reference/schema.py), then the rules that relate fields
-    to each other (`_cross_field_rules`, the zod schema's superRefine: docs/scene-format.md), then the values the
-    format derives (a disc's material, a wall's pivot, a grading group's bound on its count)."""
+    to each other (`_cross_field_rules`, the zod schema's superRefine: docs/scene-format.md), the values the format
+    derives (a disc's material, a wall's pivot, a grading group's bound on its count), then the physical bounds
+    (reference/bounds.py)."""
     bad = _first_non_finite(raw, "")
     if bad is not None:
         _fail(bad, "must be a finite number")
@@ -94,7 +95,12 @@ def validate_scene(raw: Any) -> dict:
         _fail(*problem)
     spec = schema.with_defaults(raw)
     _cross_field_rules(spec)
-    return _derived(spec)
+    _derived(spec)
+    try:  # what the engine will compute from it (docs/scene-format.md "Physical bounds")
+        check_physical_bounds(spec)
+    except BoundError as error:
+        _fail(error.path, str(error).removeprefix(error.path + ": "))
+    return spec
 
 
 def _cross_field_rules(spec: dict) -> None:
@@ -437,12 +443,8 @@ def _contact_type_settings(types: dict) -> ContactTypes:
 
 
 def build_scene(spec: dict) -> Scene:
-    """Build the Scene (constants and initial kinematics) from a validated spec; checks the physical bounds
-    (reference/bounds.py) before anything is placed, and the time step once estimated."""
-    try:
-        check_physical_bounds(spec)
-    except BoundError as error:
-        _fail(error.path, str(error).removeprefix(error.path + ": "))
+    """Build the Scene (constants and initial kinematics) from a validated spec; checks the time step once
+    estimated. (A test that needs a state the loader refuses builds from a spec changed after validate_scene.)"""
     names = tuple(spec["materials"])
     material_id = {name: k for k, name in enumerate(names)}
     table = spec["materials"]

@@ -1,6 +1,6 @@
 /**
  * Physical bounds (docs/scene-format.md "Physical bounds"): what the schema's per-number bounds cannot see, checked
- * over the whole scene before a disc is placed. Every number in range can still make a scene that float64 cannot
+ * over the whole scene by the loader (parseScene), before a disc is placed. Every number in range can still make a scene that float64 cannot
  * compute (radius 1e-100: a moment of inertia of 1e-397 kg m^2 is 0, so dt = 0) or that no machine can hold (a skin
  * of 1e100 m: every pair a candidate). Both loaders apply the same rules, in this order, and the first broken one
  * refuses the scene with its field and the numbers.

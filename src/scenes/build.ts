@@ -8,7 +8,6 @@ import { SceneError } from './load.ts';
 import type { Material, Scene } from './schema.ts';
 import { assemblyReport, boxArea, drawGradedRadii, gradingBound, type AssemblyReport } from './grading.ts';
 import { spatialOrder } from './spatial-order.ts';
-import { checkPhysicalBounds } from './bounds.ts';
 
 export const MOTION_FREE = 0;
 export const MOTION_FIXED = 1;
@@ -169,7 +168,6 @@ export function buildScene(scene: Scene): BuiltScene {
   const materials = materialNames.map((name) => scene.materials[name]);
   const materialIndex = new Map(materialNames.map((name, i) => [name, i]));
   const graded = new Map<number, GradedRadii>();
-  checkPhysicalBounds(scene);
   scene.particles.forEach((group, g) => { if (group.kind === 'grading') graded.set(g, gradedRadii(group)); });
   const n = countParticles(scene, graded);
   const discs: DiscSpec = {

@@ -5,6 +5,7 @@
  */
 import type { z } from 'zod';
 import { sceneSchema, type Scene } from './schema.ts';
+import { checkPhysicalBounds } from './bounds.ts';
 
 /** Scene files above this size are refused before parsing (a 1,000,000-disc explicit list fits in it). */
 export const MAX_SCENE_BYTES = 128 * 1024 * 1024;
@@ -66,7 +67,7 @@ function issuesOf(issues: readonly z.core.$ZodIssue[], prefix: readonly Property
   return out;
 }
 
-/** Validates a parsed JSON value as a scene. */
+/** Validates a parsed JSON value as a scene: the schema, then the physical bounds. */
 export function parseScene(value: unknown): Scene {
   if (typeof value === 'object' && value !== null && !Array.isArray(value)) {
     const version = (value as Record<string, unknown>).version;
@@ -78,6 +79,10 @@ export function parseScene(value: unknown): Scene {
   if (!result.success) {
     throw new SceneError(issuesOf(result.error.issues));
   }
+  // Then what the engine will compute from it (docs/scene-format.md "Physical bounds"). An engine test that needs
+  // a state the loader refuses (a disc of 1e-80 m for the non-finite guard) builds its Simulation from a Scene
+  // object past this point.
+  checkPhysicalBounds(result.data);
   return result.data;
 }
 

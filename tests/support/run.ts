@@ -1,6 +1,6 @@
 /** Small helpers for the physics tests: build a simulation from a scene object, step until a condition. */
 import { parseScene } from '../../src/scenes/load.ts';
-import type { SceneInput } from '../../src/scenes/schema.ts';
+import { sceneSchema, type Scene, type SceneInput } from '../../src/scenes/schema.ts';
 import { Simulation, type SimulationOptions } from '../../src/engine/simulation.ts';
 
 /**
@@ -8,6 +8,14 @@ import { Simulation, type SimulationOptions } from '../../src/engine/simulation.
  * bounds"). Engine tests of deep overlaps turn the guards off on purpose with values of 1 or more: those are set
  * on the validated scene, past the loader, everything else validated as usual.
  */
+/**
+ * A scene checked by the schema alone, past the loader's physical bounds (docs/scene-format.md): for engine tests
+ * of states the loader refuses, e.g. the non-finite guard on a disc of 1e-80 m (its moment of inertia subnormal).
+ */
+export function schemaOnly(scene: SceneInput): Scene {
+  return sceneSchema.parse(scene);
+}
+
 export function simulate(scene: SceneInput, options: SimulationOptions = {}): Simulation {
   const guards: Record<string, unknown> = { ...(scene.guards ?? {}) };
   const past: Record<string, number> = {};
