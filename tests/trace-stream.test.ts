@@ -9,7 +9,7 @@ import { parseScene } from '../src/scenes/load.ts';
 import { pileInBox } from '../src/scenes/library.ts';
 import type { BondBreak } from '../src/engine/bonds.ts';
 
-const scene = () => parseScene({ ...pileInBox(60, 7), run: { steps: 120 }, record: { every: 25 } });
+const scene = () => parseScene({ ...pileInBox({ count: 60 }), run: { steps: 120 }, record: { every: 25 } });
 
 describe('the streamed trace', () => {
   it('is the in-memory trace, one sample a line between the header and the summary', () => {
