@@ -18,13 +18,18 @@ import { viteSingleFile } from 'vite-plugin-singlefile';
 
 const CSP_META = /(<meta http-equiv="Content-Security-Policy" content=")([^"]*)(")/;
 
-/** The built page's CSP without the dev server's socket (`connect-src ... ws://127.0.0.1:*` is for `vite` only). */
+/**
+ * The built page's Content-Security-Policy: index.html's, without the dev server's socket (`ws://127.0.0.1:*` in
+ * connect-src, which only `npm start`'s hot reload needs). A build whose policy still names a ws: source fails.
+ */
+export function builtPageCsp(html: string): string {
+  const out = html.replace(/(connect-src 'self') ws:\/\/127\.0\.0\.1:\*/, '$1');
+  if (/Content-Security-Policy[^>]*ws:/.test(out)) throw new Error('the built page\'s CSP still allows a ws: source');
+  return out;
+}
+
 function builtCsp(): Plugin {
-  return {
-    name: 'dem2d-built-csp',
-    apply: 'build',
-    transformIndexHtml: { order: 'post', handler: (html) => html.replace(CSP_META, (_, a: string, csp: string, b: string) => a + csp.replace(/ ws:\/\/127\.0\.0\.1:\*/, '') + b) },
-  };
+  return { name: 'dem2d-built-csp', apply: 'build', transformIndexHtml: { order: 'post', handler: builtPageCsp } };
 }
 
 /** The single file's CSP: its inline module script allowed by hash, and blob: workers. */

@@ -7,10 +7,10 @@ import { SceneError } from '../src/scenes/load.ts';
 import { SimulationError } from '../src/engine/errors.ts';
 import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
 import { runSimulation } from '../src/engine/run.ts';
-import { GLASS, discOnFloor, pileInBox } from '../src/scenes/library.ts';
+import { GLASS, discOnFloor, headOnPair, pileInBox } from '../src/scenes/library.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import type { Simulation } from '../src/engine/simulation.ts';
-import { simulate, stateHash } from './support/run.ts';
+import { Simulation } from '../src/engine/simulation.ts';
+import { schemaOnly, simulate, stateHash } from './support/run.ts';
 
 const M = 2500 * Math.PI * 1e-4; // GLASS disc of radius 0.01 m
 const K = 5e5; // disc-floor contact, both GLASS: series of 1e6 and 1e6
@@ -98,7 +98,9 @@ describe('step guards stop the run with the state kept', () => {
 
   it('a non-finite spin or angle is caught too (issue 19: a disc of radius 1e-80 m has 1/I = Infinity)', () => {
     // I = m R^2/2 = 3.9e-317 kg m^2 (m = 2500 pi 1e-160 kg), so 1/I overflows and the spin 0 * Infinity is NaN.
-    const tiny = simulate({ ...pileInBox({ count: 1 }), particles: [{ kind: 'list', material: 'sand', discs: [{ x: 0.05, y: 0.05, radius: 1e-80 }] }] });
+    // the loader refuses such a disc (docs/scene-format.md "Physical bounds"); the guard is the line behind it, so the
+    // scene goes in past the loader's bounds (schema only)
+    const tiny = new Simulation(schemaOnly({ ...pileInBox({ count: 1 }), particles: [{ kind: 'list', material: 'sand', discs: [{ x: 0.05, y: 0.05, radius: 1e-80 }] }] }));
     expect(tiny.discs.invInertia[0]).toBe(Infinity);
     const stop = stopOf(tiny, 1);
     expect(stop?.kind).toBe('non-finite');
@@ -167,6 +169,22 @@ describe('step guards stop the run with the state kept', () => {
 });
 
 describe('discs leaving the domain with guards.outside "remove"', () => {
+  it('when the last free disc is removed, dt_crit is infinite and the step keeps its dt (not dt = time = Infinity)', () => {
+    // docs/model-decisions.md "Critical time step": both discs start outside the domain and leave the run at step 0;
+    // the re-estimate at step 10 sees no free disc; after 20 steps the time is 20 dt, dt the one set at load.
+    const scene = headOnPair();
+    scene.guards = { domain: [10, 10, 11, 11], outside: 'remove' };
+    scene.timeStep = { mode: 'auto', fraction: 0.5, every: 10 };
+    const sim = simulate(scene);
+    const dt = sim.dt;
+    const trace = runSimulation(sim, { steps: 20, every: 1 });
+    expect(trace.summary).toMatchObject({ stoppedBy: 'steps', steps: 20 });
+    expect(trace.summary.removed.length).toBe(2);
+    expect(trace.samples.map((s) => s.dt)).toEqual(new Array(20).fill(dt));
+    expect(trace.samples.at(-1)!.dtCritical).toBe(Infinity);
+    expect(sim.time).toBeCloseTo(20 * dt, 15);
+  });
+
   it('are taken out of the run and counted; the others go on; the ledger books the energy they took', () => {
     // A pile in an open box whose right wall is missing: discs roll off the floor's edge and fall out of the domain.
     const scene = pileInBox({ count: 120, restitution: 0.5, fraction: 0.2 });

@@ -6,6 +6,8 @@
  * runs unchanged in the worker, in vitest and in the Node CLI.
  */
 import { buildScene, type Growth } from '../scenes/build.ts';
+import { SceneError } from '../scenes/load.ts';
+import { MIN_TIME_STEP } from '../scenes/bounds.ts';
 import type { AssemblyReport } from '../scenes/grading.ts';
 import type { Material, Scene } from '../scenes/schema.ts';
 import { contactLayout } from '../laws/registry.ts';
@@ -144,6 +146,8 @@ export class Simulation {
     this.dtCritical = this.estimateCritical();
     this.fraction = scene.timeStep.mode === 'auto' ? scene.timeStep.fraction : 1;
     this.dt = firstTimeStep(scene.timeStep, this.dtCritical, this.warnings);
+    // docs/scene-format.md "Physical bounds": a step float64 can take (m / K may underflow to 0)
+    if (!(this.dt >= MIN_TIME_STEP && this.dt < Infinity)) throw SceneError.at('timeStep', `the time step would be ${this.dt} s (dt_crit ${this.dtCritical} s): at least ${MIN_TIME_STEP} s and finite; the masses are too small for the stiffnesses (change the units)`);
   }
 
   /**
@@ -274,7 +278,8 @@ export class Simulation {
     const ts = this.scene.timeStep;
     if (ts.mode === 'auto' && this.stepIndex % ts.every === 0) {
       this.dtCritical = this.estimateCritical();
-      this.dt = this.fraction * this.dtCritical;
+      // no free disc left (all removed): dt_crit is infinite, the step keeps its dt (docs/model-decisions.md)
+      if (this.dtCritical < Infinity) this.dt = this.fraction * this.dtCritical;
     }
   }
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from reference.run import run_scene
-from reference.scene import SceneError, load_scene
+from reference.scene import SceneError, build_scene, load_scene, validate_scene
 from reference.state import SimulationError
 from reference.step import initial_state, step
 
@@ -145,9 +145,13 @@ def test_outside_remove_takes_discs_out_and_books_their_energy():
 def test_non_finite_spin_of_a_tiny_disc_is_caught():
     # Issue 19: radius 1e-80 m gives I = m R^2/2 = 3.9e-317 kg m^2 (m = 2500 pi 1e-160 kg), 1/I = inf and a spin of
     # 0 * inf = NaN at the first step; the guard names the disc before anything moves.
-    with np.errstate(over="ignore"):  # the loader's 1/I overflows to inf, which is the point
-        scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
-            {"x": 0, "y": 0, "radius": 1e-80}]}]))
+    # the loader now refuses such a disc (docs/scene-format.md "Physical bounds"); the guard is the last line behind
+    # it, so the disc is put into a checked spec past the loader
+    spec = validate_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
+        {"x": 0, "y": 0, "radius": 0.01}]}]))
+    spec["particles"][0]["discs"][0]["radius"] = 1e-80
+    with np.errstate(over="ignore"):  # 1/I overflows to inf, which is the point
+        scene = build_scene(spec)
     state = initial_state(scene)
     with pytest.raises(SimulationError) as stop, np.errstate(all="ignore"):
         step(scene, state)
@@ -165,3 +169,17 @@ def test_non_finite_angle_is_caught():
     with pytest.raises(SimulationError) as stop:
         step(scene, replace(state, angle=angle))
     assert stop.value.kind == "non-finite" and stop.value.disc == 2
+
+
+def test_when_the_last_free_disc_is_removed_the_step_keeps_its_dt():
+    # docs/model-decisions.md "Critical time step": the one disc starts outside the domain and leaves the run at step 0;
+    # the re-estimate at step 10 sees no free disc (dt_crit = inf) and dt stays fraction * dt_crit at load, so the
+    # time after 20 steps is 20 dt (it used to become dt = inf, time = inf, with the run ending "steps").
+    scene = load_scene(make_scene(guards={"domain": [10, 10, 11, 11], "outside": "remove"},
+                                  timeStep={"mode": "auto", "fraction": 0.5, "every": 10}))
+    result = run_scene(scene, steps=20, every=1)
+    assert result.stopped_by == "steps" and len(result.removals) == 1
+    dt = 0.5 * scene.dt_critical0
+    assert [s.dt for s in result.samples] == [dt] * 20
+    assert math.isinf(result.samples[-1].dt_critical)
+    assert result.time == pytest.approx(20 * dt, rel=1e-14)
