@@ -22,6 +22,19 @@ function harness() {
 }
 
 describe('EngineHost', () => {
+  it('opens a file\'s bytes as the CLIs do: invalid UTF-8 refused with its byte offset, the running scene kept', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'preset:two-discs.json' });
+    const bad = new TextEncoder().encode(sceneText('pile.json').replace('"pile"', '"pi\u0001le"'));
+    const at = bad.indexOf(1);
+    bad[at] = 0xff; // a byte UTF-8 never has
+    host.handle({ type: 'open', bytes: bad.buffer, source: 'file:bad.json' });
+    expect(of('error').at(-1)!.message).toMatch(new RegExp(`invalid byte 0xff at byte offset ${at}`));
+    expect(of('ready')).toHaveLength(1); // the two discs run on
+    host.handle({ type: 'open', bytes: new TextEncoder().encode(sceneText('pile.json')).buffer, source: 'file:pile.json' });
+    expect(of('ready').at(-1)!.discCount).toBe(600);
+  });
+
   it('undoes and redoes sandbox edits: the run goes back to the moment before a disc was placed, then forward', () => {
     const { host, of } = harness();
     host.handle({ type: 'init', sceneText: sceneText('sandbox.json'), source: 'preset:sandbox.json' });

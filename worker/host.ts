@@ -13,7 +13,7 @@
  * A step that throws, or a state that is no longer finite, pauses the run, posts an error and keeps the state.
  */
 import { stateHash } from '../src/engine/hash.ts';
-import { parseSceneText, SceneError } from '../src/scenes/load.ts';
+import { decodeSceneBytes, parseSceneText, SceneError } from '../src/scenes/load.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
 import { measureCircles } from '../src/engine/measure.ts';
@@ -171,6 +171,17 @@ export class EngineHost {
         // counted from the preset's file again
         const text = message.patch === undefined ? message.sceneText : patched(message.sceneText, message.patch);
         if (this.load(text, message.source, null)) this.baseText = message.sceneText;
+        break;
+      }
+      case 'open': {
+        let text: string;
+        try {
+          text = decodeSceneBytes(new Uint8Array(message.bytes));
+        } catch (error) {
+          this.post({ type: 'error', kind: 'scene', message: error instanceof Error ? error.message : String(error), issues: error instanceof SceneError ? error.issues : [] });
+          break;
+        }
+        if (this.load(text, message.source, null)) this.baseText = text;
         break;
       }
       case 'reset':

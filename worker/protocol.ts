@@ -57,6 +57,9 @@ export interface RunEvent { kind: 'firstBreak' | 'peak' | 'equilibrium' | 'remov
 export type ToWorker =
   /** Load a scene (a file's text, a preset, a shared link's payload). On failure the running scene is kept. */
   | { type: 'init'; sceneText: string; source: string; patch?: Json }
+  /** Load a scene file's bytes (the page's file picker): decoded as strict UTF-8 by the loader's rule (an invalid
+   *  byte is refused with its offset, as the CLIs do), then as `init`. */
+  | { type: 'open'; bytes: ArrayBuffer; source: string }
   | { type: 'play' }
   | { type: 'pause' }
   /** Advance `count` steps (1 to 100,000) while paused, then send a frame. */

@@ -1232,7 +1232,8 @@ canvas.addEventListener('pointercancel', release);
 $<HTMLInputElement>('open-file').addEventListener('change', async (event) => {
   const input = event.target as HTMLInputElement;
   const file = input.files?.[0];
-  if (file) send({ type: 'init', sceneText: await file.text(), source: `file:${file.name}` });
+  // the bytes, not file.text(): the worker decodes them as the CLIs do (invalid UTF-8 refused, not replaced)
+  if (file) { const bytes = await file.arrayBuffer(); worker.postMessage({ type: 'open', bytes, source: `file:${file.name}` } satisfies ToWorker, [bytes]); }
   input.value = '';
 });
 $('save-scene').addEventListener('click', () => send({ type: 'sceneText', purpose: 'save' }));
