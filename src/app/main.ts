@@ -1370,6 +1370,10 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
   plotTicks(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
     return plots.ticksOf(id);
   },
+  /** Whether a plot has values to draw. */
+  plotHasData(id: PlotId): boolean {
+    return plots.hasData(id);
+  },
   /** A plot's axis titles (with their units). */
   plotAxes(id: Exclude<PlotId, 'profiles'>): string[] {
     return plots.axisTitles(id);

@@ -16,7 +16,7 @@ import 'uplot/dist/uPlot.min.css';
 import type { HistoryRow } from '../io/csv.ts';
 import { OKABE_ITO } from './colors.ts';
 import { format, type Language, type Strings } from './i18n/index.ts';
-import { formatQuantity, logTickLabels, scaledUnit, tickLabels, type BaseUnit, type ScaledUnit } from './units.ts';
+import { formatPlain, formatQuantity, logTickLabels, scaledUnit, tickLabels, type BaseUnit, type ScaledUnit } from './units.ts';
 
 const MAX_WALL_SERIES = 8;
 
@@ -146,6 +146,11 @@ function drawnTicks(u: uPlot | null): { axis: number; text: string; from: number
   return out;
 }
 
+/** Whether a chart has a finite value in any of its series (not the x values). */
+function hasValues(u: uPlot | null): boolean {
+  return u !== null && u.data.slice(1).some((column) => (column as (number | null | undefined)[]).some((v) => v !== null && v !== undefined && Number.isFinite(v)));
+}
+
 /** The whole decades around [min, max] (positive data), one decade at least; 1e-3 to 1 without data. */
 export function decadeRange(min: number | null, max: number | null): [number, number] {
   if (min === null || max === null || !(min > 0) || !(max > 0) || !Number.isFinite(min) || !Number.isFinite(max)) return [1e-3, 1];
@@ -174,6 +179,8 @@ class Plot {
   get title(): string { return this.spec.title(this.settings.strings); }
   get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
   get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
+  /** Whether any series has a value to draw (an empty sandbox has no ratio). */
+  get hasData(): boolean { return hasValues(this.chart); }
   /** The axes' labels as drawn, for the page tests (no two may overlap). */
   get axisTitles(): string[] { return [this.xTitle(), this.yTitle()]; }
 
@@ -188,7 +195,7 @@ class Plot {
     const line = projector ? 3 : 1.75;
     const axisColour = projector ? '#000' : '#1b232b';
     const grid = { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 };
-    const readout = (v: number | null) => (v === null || !Number.isFinite(v) ? '–' : this.spec.log ? formatQuantity(v, '', language, 2) : formatQuantity(v, this.spec.unit, language, 3));
+    const readout = (v: number | null) => (v === null || !Number.isFinite(v) ? '–' : this.spec.log ? formatPlain(v, language, 2) : formatQuantity(v, this.spec.unit, language, 3));
     const opts: uPlot.Options = {
       width: this.width, height: this.height,
       // a log axis spans whole decades (at least one), so it always has decade ticks to label, however narrow the data
@@ -288,6 +295,7 @@ class ProfilePlot {
 
   get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
   get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
+  get hasData(): boolean { return hasValues(this.chart); }
 
   configure(settings: PlotSettings, width: number): void {
     this.settings = settings;
@@ -462,6 +470,10 @@ export class Plots {
   /** The chart canvas of a plot (for its PNG) and its axis titles (for the tests). */
   canvasOf(id: PlotId): HTMLCanvasElement | null {
     return id === 'profiles' ? this.profiles.canvas : this.plots[id].canvas;
+  }
+
+  hasData(id: PlotId): boolean {
+    return id === 'profiles' ? this.profiles.hasData : this.plots[id].hasData;
   }
 
   ticksOf(id: PlotId): { axis: number; text: string; from: number; to: number }[] {

@@ -102,12 +102,13 @@ export function logTickLabels(splits: readonly number[], most = 6, language: Lan
     // two labels at least: every tick when fewer of them fall on 1, 2 or 5
     return nice.filter((t) => t !== '').length >= 2 ? nice : all;
   }
-  const span = decades.length > 0 ? Math.max(...decades) - Math.min(...decades) + 1 : 0;
-  const every = [1, 2, 3, 5, 10, 20, 50].find((k) => Math.ceil(span / k) <= most) ?? 100;
+  // every k-th of the decades among the ticks (uPlot may already have thinned them), at most `most` of them
+  const every = Math.max(1, Math.ceil(decades.length / most));
+  const keep = new Set(decades.filter((_, i) => i % every === 0));
   return exponents.map((e) => {
     if (!Number.isFinite(e) || Math.abs(e - Math.round(e)) > 1e-9) return '';
     const k = Math.round(e);
-    return k % every === 0 ? powerOfTen(k) : '';
+    return keep.has(k) ? powerOfTen(k) : '';
   });
 }
 

@@ -15,6 +15,7 @@ type Hook = {
   drawnClasses(): string[]; legendKeys(): string[];
   plotTicks(id: string): { axis: number; text: string; from: number; to: number }[];
   plotAxes(id: string): string[];
+  plotHasData(id: string): boolean;
 };
 
 async function open(width = 1366, height = 768, language = 'en'): Promise<{ page: Page; problems: string[] }> {
@@ -67,10 +68,12 @@ describe('the classroom page', () => {
       }
       for (const f of layout.figures) {
         const ticks = await hook(page, new Function('h', `return h.plotTicks(${JSON.stringify(f.plot)})`) as (h: Hook) => ReturnType<Hook['plotTicks']>);
+        // an empty plot (the sandbox's ratio: no contacts, no ratio) has no value axis to read
+        const hasData = await hook(page, new Function('h', `return h.plotHasData(${JSON.stringify(f.plot)})`) as (h: Hook) => boolean);
         for (const axis of [0, 1]) {
           const along = ticks.filter((t) => t.axis === axis).sort((a, b) => a.from - b.from);
           const texts = along.map((t) => t.text);
-          expect(along.length, `${p.file} ${f.plot} axis ${axis}: ticks drawn`).toBeGreaterThanOrEqual(2);
+          if (hasData || axis === 0) expect(along.length, `${p.file} ${f.plot} axis ${axis}: ticks drawn`).toBeGreaterThanOrEqual(2);
           expect(new Set(texts).size, `${p.file} ${f.plot} axis ${axis}: ${texts.join(' | ')}`).toBe(texts.length);
           for (let k = 1; k < along.length; k++) {
             expect(along[k].from, `${p.file} ${f.plot} axis ${axis}: ${texts.join(' | ')}`).toBeGreaterThanOrEqual(along[k - 1].to - 0.5);
