@@ -22,6 +22,33 @@ function harness() {
 }
 
 describe('EngineHost', () => {
+  it('asks before building a large scene from a file or a link, with its size, memory and step rate; builds on yes', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'preset:two-discs.json' });
+    const big = JSON.parse(sceneText('pile.json'));
+    big.particles = [{ kind: 'random', material: 'sand', count: 60_000, seed: 1, box: [0, 0, 3, 3], radius: [0.004, 0.005] }];
+    host.handle({ type: 'init', sceneText: JSON.stringify(big), source: 'link' });
+    const ask = of('confirm').at(-1)!;
+    expect(ask.discs).toBe(60_000);
+    expect(ask.bytes).toBeGreaterThan(60_000 * 100); // the state and the candidate lists of 60,000 discs
+    expect(ask.stepsPerSecond).toBeLessThan(1000);
+    expect(of('ready')).toHaveLength(1); // nothing built yet: the two discs run on
+    host.handle({ type: 'confirm', build: false });
+    expect(of('ready')).toHaveLength(1);
+    host.handle({ type: 'confirm', build: true }); // no scene waits any more: nothing happens
+    expect(of('ready')).toHaveLength(1);
+    // asked again, and yes: built
+    big.particles[0].count = 50_500;
+    host.handle({ type: 'init', sceneText: JSON.stringify(big), source: 'link' });
+    host.handle({ type: 'confirm', build: true });
+    expect(of('ready').at(-1)!.discCount).toBe(50_500);
+    // a smaller one from a link is built at once
+    big.particles[0].count = 2_000;
+    host.handle({ type: 'init', sceneText: JSON.stringify(big), source: 'link' });
+    expect(of('ready').at(-1)!.discCount).toBe(2_000);
+    expect(of('confirm')).toHaveLength(2);
+  }, 60_000);
+
   it('opens a file\'s bytes as the CLIs do: invalid UTF-8 refused with its byte offset, the running scene kept', () => {
     const { host, of } = harness();
     host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'preset:two-discs.json' });

@@ -7,7 +7,7 @@ import { niceCeil, nextScaleMax, ticks } from '../src/app/scale.ts';
 import { History } from '../src/app/history.ts';
 import { applyStrings, format, formatNumber, LANGUAGES } from '../src/app/i18n/index.ts';
 import { en } from '../src/app/i18n/en.ts';
-import { decodeFragment, encodeFragment, fromBase64Url, MAX_FRAGMENT_CHARS, ShareError, toBase64Url } from '../src/app/share.ts';
+import { decodeFragment, encodeFragment, fromBase64Url, MAX_FRAGMENT_CHARS, MAX_LINK_SCENE_CHARS, ShareError, toBase64Url } from '../src/app/share.ts';
 import { CHAIN_BUCKETS, chainBucket, chainWidth, colourRange, discColour, drawFrame, parseColour, SPLAT_RADIUS } from '../src/app/view.ts';
 import { DISC_STRIDE } from '../worker/protocol.ts';
 import { readFileSync } from 'node:fs';
@@ -261,7 +261,8 @@ describe('share link fragment', () => {
     const deflated = new Uint8Array(await new Response(stream).arrayBuffer());
     const fragment = '#scene=z' + toBase64Url(deflated);
     expect(fragment.length).toBeLessThan(MAX_FRAGMENT_CHARS);
-    await expect(decodeFragment(fragment)).rejects.toMatchObject({ code: 'tooLong' });
+    // the size it reports is the cap it stopped at, not the bytes inflated so far (issue 19: "4063232 characters")
+    await expect(decodeFragment(fragment)).rejects.toMatchObject({ code: 'inflatesTooFar', size: MAX_LINK_SCENE_CHARS });
   });
   it('base64url round-trips every byte value', () => {
     const bytes = Uint8Array.from({ length: 256 }, (_, k) => k);

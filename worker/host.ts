@@ -14,6 +14,7 @@
  */
 import { stateHash } from '../src/engine/hash.ts';
 import { decodeSceneBytes, parseSceneText, SceneError } from '../src/scenes/load.ts';
+import { sceneSize } from '../src/scenes/bounds.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
 import { measureCircles } from '../src/engine/measure.ts';
@@ -42,6 +43,10 @@ export const DRAG_MAX_SPEED = 2;
 export const MAX_STEP_COUNT = 100000;
 /** Sandbox edits kept for undo (each a small scene file). */
 export const MAX_UNDO = 50;
+/** Above this many discs a scene from a file or a link waits for the page's yes before it is built. */
+export const CONFIRM_DISCS = 50_000;
+/** The engine's rate on one core (npm run bench: about 10 M particle-steps/s at 10,000 discs), for the estimate. */
+const PARTICLE_STEPS_PER_SECOND = 1e7;
 
 /** A moment of the run to go back to: the state as a scene file, and the clock (simulated s, steps) at it. */
 interface Snapshot { text: string; time: number; step: number }
@@ -67,6 +72,9 @@ export class EngineHost {
     if (this.verifying.length > 0) this.schedule();
     else { this.scheduled = false; this.kick(); }
   }
+
+  /** A large scene waiting for the page's yes (`confirm`). */
+  private pending: { text: string; source: string } | null = null;
 
   /** Sandbox edits to undo and to redo: the state before each (or after each undone one). */
   private undoStack: Snapshot[] = [];
@@ -184,6 +192,12 @@ export class EngineHost {
         if (this.load(text, message.source, null)) this.baseText = text;
         break;
       }
+      case 'confirm': {
+        const pending = this.pending;
+        this.pending = null;
+        if (pending && message.build && this.load(pending.text, pending.source, null, true, true)) this.baseText = pending.text;
+        break;
+      }
       case 'reset':
         // Back to the start of the scene, keeping the parameters set on the page.
         if (this.simulation) this.load(this.sceneText, this.source, this.simulation.parameters());
@@ -274,10 +288,19 @@ export class EngineHost {
   private stepOffset = 0;
 
   /** Loads a scene in place of the running one; false (and the running one kept) when it does not load. */
-  private load(text: string, source: string, keep: LiveParameters | null, fresh = true): boolean {
+  private load(text: string, source: string, keep: LiveParameters | null, fresh = true, confirmed = false): boolean {
     let next: Simulation;
     try {
-      next = new Simulation(parseSceneText(text));
+      const scene = parseSceneText(text);
+      // A large scene from a file or a link is built only once the page has asked its user (it may take a long
+      // time and much memory, and then step far slower than real time); the presets are known.
+      const size = sceneSize(scene);
+      if (!confirmed && fresh && text !== this.sceneText && !source.startsWith('preset:') && size.discs > CONFIRM_DISCS) {
+        this.pending = { text, source };
+        this.post({ type: 'confirm', discs: size.discs, bytes: size.bytes, stepsPerSecond: PARTICLE_STEPS_PER_SECOND / size.discs });
+        return false;
+      }
+      next = new Simulation(scene);
       if (keep) next.setParameters({ materials: keep.materials, gravity: keep.gravity, localDamping: keep.localDamping, ...(keep.fraction !== null ? { fraction: keep.fraction } : {}) });
     } catch (error) {
       // The running simulation (if any) is kept: a bad file never costs the state.

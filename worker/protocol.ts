@@ -86,6 +86,8 @@ export type ToWorker =
   | { type: 'next'; buffers: FrameBuffers | null }
   /** Ask for the running scene as a scene file with the current parameters (for save and share). */
   | { type: 'sceneText'; purpose: 'save' | 'share' }
+  /** The user's answer to `confirm`: build the large scene, or keep the running one. */
+  | { type: 'confirm'; build: boolean }
   /** Run the verification checks (src/verify/checks.ts) one by one; each result comes back as a `check`. */
   | { type: 'verify' }
   /** Ask for a hash of the state (the determinism test, Chromium against Node; the page never sends it). */
@@ -168,6 +170,9 @@ export type FromWorker =
     /** The scene settles (no platen, moving or servo wall loads it), so it can reach equilibrium. */
     settling: boolean;
   }
+  /** A large scene (from a file or a link) waits to be built: its discs, its estimated memory (bytes) and step
+   *  rate on this engine; the page asks its user and answers with `confirm`. */
+  | { type: 'confirm'; discs: number; bytes: number; stepsPerSecond: number }
   /** One verification check's result (`verify`); `of` checks in all, this one the `index`-th. */
   | { type: 'check'; result: CheckResult; index: number; of: number }
   /** After a sandbox edit, an undo or a redo, or a new scene: how many edits can be undone and redone. */

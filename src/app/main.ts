@@ -25,7 +25,7 @@ import { PRESETS } from './scenes.ts';
 import { keepOffline, plotImage, presetText, startEngineWorker } from './platform.ts';
 import { TEACHER_SOURCES, teacherNotes, type Span } from './teachers.ts';
 import { MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
-import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, ShareError } from './share.ts';
+import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, MAX_LINK_SCENE_CHARS, ShareError } from './share.ts';
 import { fitTransform, toModel, viewBounds, type Bounds, type Transform } from './transform.ts';
 import { drawFrame, drawLegend, legendBand, legendFont, type ColourBy, type Drawn, type Scales, type ViewOptions } from './view.ts';
 
@@ -561,6 +561,7 @@ worker.onmessage = (event: MessageEvent<FromWorker>) => {
     case 'sceneText': void onSceneText(m.purpose, m.name, m.text, m.patch); break;
     case 'edits': renderEdits(m.undo, m.redo); break;
     case 'check': onCheck(m.result, m.index, m.of); break;
+    case 'confirm': askToBuild(m.discs, m.bytes, m.stepsPerSecond); break;
     case 'warning':
       warnings.push(m.message);
       renderWarnings();
@@ -830,8 +831,10 @@ async function loadFromHash(): Promise<boolean> {
     return true;
   } catch (error) {
     const reason = error instanceof ShareError && error.code === 'tooLong'
-      ? format(strings.linkTooLong, { n: error.size, max: MAX_FRAGMENT_CHARS })
-      : format(strings.linkBad, { reason: (error as Error).message });
+      ? format(strings.linkTooLong, { n: formatPlain(error.size, language, 12), max: formatPlain(MAX_FRAGMENT_CHARS, language, 12) })
+      : error instanceof ShareError && error.code === 'inflatesTooFar'
+        ? format(strings.linkInflates, { max: formatPlain(MAX_LINK_SCENE_CHARS, language, 12) })
+        : format(strings.linkBad, { reason: (error as Error).message });
     errorAfterReady = format(strings.errorLink, { reason });
     showError(errorAfterReady, '');
     return false;
@@ -1077,6 +1080,20 @@ $('run-checks').addEventListener('click', () => {
   renderChecks();
   send({ type: 'verify' });
 });
+
+/**
+ * A large scene from a file or a link is built only if the user says so, told what it costs: its discs, the
+ * memory its contact lists take and how many steps a second this computer will manage.
+ */
+function askToBuild(discs: number, bytes: number, stepsPerSecond: number): void {
+  const dialog = $<HTMLDialogElement>('confirm-dialog');
+  setText($('confirm-text'), format(strings.confirmLarge, {
+    discs: formatPlain(discs, language, 12), memory: formatPlain(Math.round(bytes / 1e6), language, 3), rate: formatPlain(stepsPerSecond, language, 2),
+  }));
+  dialog.returnValue = '';
+  dialog.addEventListener('close', () => send({ type: 'confirm', build: dialog.returnValue === 'build' }), { once: true });
+  dialog.showModal();
+}
 
 /** Undo and redo of sandbox edits: shown once there is something to undo or a placing tool is chosen. */
 let edits = { undo: 0, redo: 0 };

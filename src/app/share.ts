@@ -11,7 +11,9 @@ export const MAX_FRAGMENT_CHARS = 32_000;
 export const MAX_LINK_SCENE_CHARS = 4_000_000;
 
 export class ShareError extends Error {
-  constructor(readonly code: 'tooLong' | 'bad', message: string, readonly size = 0) {
+  /** `tooLong`: the link itself is over MAX_FRAGMENT_CHARS (size: its length); `inflatesTooFar`: it unpacks to more
+   *  than MAX_LINK_SCENE_CHARS (size: that cap; inflating stops there, so the true size is never known). */
+  constructor(readonly code: 'tooLong' | 'inflatesTooFar' | 'bad', message: string, readonly size = 0) {
     super(message);
     this.name = 'ShareError';
   }
@@ -55,7 +57,7 @@ async function pipe(bytes: Uint8Array, stream: { writable: WritableStream<Buffer
     total += result.value.length;
     if (total > cap) {
       void reader.cancel().catch(() => undefined);
-      throw new ShareError('tooLong', `more than ${cap} bytes`, total);
+      throw new ShareError('inflatesTooFar', `more than ${cap} bytes`, cap);
     }
     chunks.push(result.value);
   }
@@ -96,7 +98,7 @@ export async function decodeFragment(hash: string, maxChars = MAX_FRAGMENT_CHARS
   } else {
     throw new ShareError('bad', 'unknown link format');
   }
-  if (raw.length > MAX_LINK_SCENE_CHARS) throw new ShareError('tooLong', `more than ${MAX_LINK_SCENE_CHARS} bytes`, raw.length);
+  if (raw.length > MAX_LINK_SCENE_CHARS) throw new ShareError('inflatesTooFar', `more than ${MAX_LINK_SCENE_CHARS} bytes`, MAX_LINK_SCENE_CHARS);
   try {
     return new TextDecoder('utf-8', { fatal: true }).decode(raw);
   } catch {

@@ -125,6 +125,17 @@ export function pairEstimate(count: number, sum: number, sumSquares: number, s: 
   return (0.5 * DENSEST_PACKING * (sumSquares + 2 * c * sum + count * c * c)) / (sumSquares / count);
 }
 
+/** How many discs a scene places and the memory its state and contact lists take (bytes), estimated for the
+ *  densest packing as checkPhysicalBounds does: the page asks before building a large one. */
+export function sceneSize(scene: Scene): { discs: number; bytes: number } {
+  let count = 0, sum = 0, sumSquares = 0;
+  for (let g = 0; g < scene.particles.length; g++) {
+    const q = groupRadii(scene, g);
+    count += q.count; sum += q.sum; sumSquares += q.sumSquares;
+  }
+  return { discs: count, bytes: pairEstimate(count, sum, sumSquares, scene.neighbor.skin) * BYTES_PER_PAIR + count * BYTES_PER_DISC };
+}
+
 export function checkPhysicalBounds(scene: Scene): void {
   const groups = scene.particles.map((_, g) => groupRadii(scene, g));
   let count = 0;

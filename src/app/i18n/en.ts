@@ -236,6 +236,10 @@ export const en = {
   checksNo: 'outside tolerance',
   checksRunning: '{n} of {of} checks run, {passed} within tolerance…',
   checksDone: '{passed} of {of} checks within tolerance, in {seconds}.',
+  linkInflates: 'the link unpacks to more than {max} characters, the most a scene in a link may hold. Save the scene as a file instead.',
+  confirmLarge: 'This scene has {discs} discs. Building it takes a while and about {memory} MB of memory, and it will step only about {rate} times a second on one core: far slower than real time. Build it?',
+  confirmBuild: 'Build it',
+  confirmCancel: 'Keep the running scene',
   fitTitle: 'Fit the view to the scene (wheel zooms, drag with the right button or two fingers pans)',
 };
 

@@ -234,5 +234,9 @@ export const hu: Strings = {
   checksNo: 'tűrésen kívül',
   checksRunning: '{n} / {of} ellenőrzés lefutott, {passed} tűrésen belül…',
   checksDone: '{of} ellenőrzésből {passed} tűrésen belül, {seconds} alatt.',
+  linkInflates: 'a hivatkozás kicsomagolva több mint {max} karakter, több, mint amennyit egy hivatkozásban lévő jelenet tartalmazhat. Mentse inkább fájlba.',
+  confirmLarge: 'Ez a jelenet {discs} korongból áll. Felépítése eltart egy ideig és kb. {memory} MB memóriát igényel, és egy processzormagon csak kb. {rate} lépést tesz másodpercenként: sokkal lassabban a valós időnél. Felépítsük?',
+  confirmBuild: 'Felépítés',
+  confirmCancel: 'A futó jelenet marad',
   fitTitle: 'A nézet a jelenethez igazítva (a görgő nagyít, jobb gombbal vagy két ujjal húzva mozgat)',
 };
