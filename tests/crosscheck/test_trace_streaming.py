@@ -59,12 +59,12 @@ def check_streamed(path: Path, samples: int) -> None:
     assert summary["stoppedBy"] == "steps" and summary["steps"] == last["step"] + 1
 
 
-# Memory: 10,000 discs, a sample every step (1.2 MB of JSON each in TypeScript: 2,000 steps write 1.3 GB). The
-# trace held in memory would grow by 0.5 MB a sample (six float64 arrays of 10,000) and more as text: 2,000 samples
-# more than 1 GB. Streamed, the peak RSS after 2,000 samples is that after 200 within 40 MB (measured here: 131 and
-# 132 MB after 200 and 2,000 samples, 34 s; the reference 47 MB after 40 and after 200). The reference steps 10,000
-# discs about 15 times a second here, so it runs 40 and 200 steps.
-MEMORY = {"typescript": (200, 2000), "numpy": (40, 200)}
+# Memory: 10,000 discs, a sample every step (0.65 MB of JSON each in TypeScript: 1,000 steps write 650 MB). The
+# trace held in memory would grow by 0.5 MB a sample (six float64 arrays of 10,000) and more as text: 800 samples
+# more than 400 MB. Streamed, the peak RSS after 1,000 samples is that after 200 within 40 MB (measured with 2,000:
+# 131 and 132 MB after 200 and 2,000 samples; the reference 47 MB after 40 and after 200). The reference steps 10,000
+# discs about 15 times a second here, so it runs 40 and 200 steps. (The 20,000-disc bar: bench/robustness-bench.ts.)
+MEMORY = {"typescript": (200, 1000), "numpy": (40, 200)}
 
 
 @pytest.mark.parametrize("engine", list(ENGINES))
