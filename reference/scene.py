@@ -459,6 +459,9 @@ def build_scene(spec: dict) -> Scene:
         poisson_ratio=np.array([table[n].get("poissonRatio", np.nan) for n in names], dtype=np.float64),
         rolling_friction=np.array([table[n].get("rollingFriction", 0.0) for n in names], dtype=np.float64),
         burgers=_burgers_table(table, names),
+        # contactModel.cohesion "constant" (docs/model-decisions.md "Cohesion"): each material's F_c (N), 0 without it
+        cohesion=(np.array([table[n].get("cohesion", 0.0) for n in names], dtype=np.float64)
+                  if spec["contactModel"].get("cohesion", "none") == "constant" else None),
     )
     discs = _disc_list(spec, material_id)
     radius = np.array(discs["radius"], dtype=np.float64)
@@ -504,7 +507,7 @@ def build_scene(spec: dict) -> Scene:
         name=spec["name"], description=spec["description"], mass_model=spec["massModel"],
         thickness=spec["thickness"], gravity=np.array(spec["gravity"], dtype=np.float64), materials=materials,
         normal=cm["normal"], tangential=cm["tangential"], damping=cm["damping"], local_damping=cm["localDamping"],
-        rolling=cm["rolling"],
+        rolling=cm["rolling"], cohesion=cm.get("cohesion", "none"),
         skin=spec["neighbor"]["skin"],
         radius=radius, mass=mass, inertia=inertia,
         inv_mass=np.where(driven, 0.0, 1.0 / mass), inv_inertia=np.where(driven, 0.0, 1.0 / inertia),

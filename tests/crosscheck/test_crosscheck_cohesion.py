@@ -1,9 +1,6 @@
-"""Constant cohesion (docs/model-decisions.md "Cohesion"): TypeScript against NumPy on a wet cluster.
-
-The reference computes the law (reference/cohesion.py, wired in step.py); its scene loader (reference/scene.py)
-does not read the option yet, so the reference's scene is the file loaded without its cohesion keys and given them
-afterwards (`Scene.cohesion`, `Materials.cohesion`), from the same numbers. Samples must agree to round-off as in
-test_crosscheck.py (relative 1e-10 of each field's scale over 1,500 steps).
+"""Constant cohesion (docs/model-decisions.md "Cohesion"): TypeScript against NumPy on a wet cluster, the reference
+reading the file as the engine does (`contactModel.cohesion`, each material's `cohesion`). Samples must agree to
+round-off as in test_crosscheck.py (relative 1e-10 of each field's scale over 1,500 steps).
 """
 from __future__ import annotations
 
@@ -20,21 +17,19 @@ from reference.scene import load_scene
 from test_crosscheck import SCENES, compare, run_typescript
 
 
-def reference_scene(path: Path, tmp_path: Path):
-    raw = json.loads(path.read_text())
-    cohesion = {name: m.pop("cohesion", 0.0) for name, m in raw["materials"].items()}
-    mode = raw["contactModel"].pop("cohesion")
-    plain = tmp_path / "plain.json"
-    plain.write_text(json.dumps(raw))
-    scene = load_scene(plain)
-    table = np.array([cohesion[name] for name in scene.materials.names], dtype=np.float64)
-    return replace(scene, cohesion=mode, materials=replace(scene.materials, cohesion=table))
+def test_the_reference_reads_cohesion_from_the_file() -> None:
+    raw = json.loads((SCENES / "cohesion-cluster.json").read_text())
+    scene = load_scene(SCENES / "cohesion-cluster.json")
+    assert scene.cohesion == raw["contactModel"]["cohesion"] == "constant"
+    want = [raw["materials"][name].get("cohesion", 0.0) for name in scene.materials.names]
+    assert scene.materials.cohesion is not None and np.array_equal(scene.materials.cohesion, want)
+    assert any(v > 0 for v in want)
 
 
 def test_cohesion_cluster_agrees_to_round_off(tmp_path: Path) -> None:
     path = SCENES / "cohesion-cluster.json"
     ts = run_typescript(path, tmp_path / "ts.json")
-    scene = reference_scene(path, tmp_path)
+    scene = load_scene(path)
     py = trace_document(scene, run_scene(scene))
     worst = compare(ts, py)
     print("cohesion-cluster", json.dumps({k: f"{v:.2e}" for k, v in worst.items()}))
@@ -49,7 +44,7 @@ def test_without_cohesion_the_cluster_differs(tmp_path: Path) -> None:
     """The comparison above could not pass with the law off in one engine: the runs part by far more than 1e-10."""
     path = SCENES / "cohesion-cluster.json"
     ts = run_typescript(path, tmp_path / "ts.json")
-    scene = reference_scene(path, tmp_path)
+    scene = load_scene(path)
     py = trace_document(scene, run_scene(replace(scene, cohesion="none")))
     last_ts, last_py = np.array(ts["samples"][-1]["y"]), np.array(py["samples"][-1]["y"])
     assert np.max(np.abs(last_ts - last_py)) > 1e-6  # m: against discs of 5-6 mm
