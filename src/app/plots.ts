@@ -163,7 +163,12 @@ export function decadeRange(min: number | null, max: number | null): [number, nu
 /** The legend shows the latest values while the pointer is off the plot (a live readout where it is on it): the
  *  numbers a reader wants without hovering, and the plot's text for a screen reader. */
 function showLatest(u: uPlot, n: number): void {
-  if (n > 0 && (u.cursor.idx === null || u.cursor.idx === undefined || u.cursor.left === undefined || u.cursor.left < 0)) u.setLegend({ idx: n - 1 });
+  if (!(n > 0 && (u.cursor.idx === null || u.cursor.idx === undefined || u.cursor.left === undefined || u.cursor.left < 0))) return;
+  // the last row with a value (a frame may carry no ledger: its row has none)
+  let idx = n - 1;
+  const has = (k: number) => u.data.slice(1).some((column) => { const v = (column as (number | null | undefined)[])[k]; return v !== null && v !== undefined && Number.isFinite(v); });
+  while (idx > 0 && n - idx < 50 && !has(idx)) idx--;
+  u.setLegend({ idx });
 }
 
 class Plot {

@@ -192,6 +192,8 @@ describe('the classroom page', () => {
       expect(await page.textContent('#teacher-text')).not.toMatch(/\b(the|and|with)\b/);
       // decimal commas in the stats
       expect(await page.textContent('[data-stat="statDtRatio"]')).toMatch(/^0,\d+$/);
+      // the header stays one row at 1366 px in Hungarian's longer words too
+      expect(await page.evaluate(() => document.querySelector('header')!.getBoundingClientRect().bottom)).toBeLessThan(60);
     }
     expect(problems).toEqual([]);
     await page.close();
