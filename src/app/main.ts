@@ -1374,8 +1374,8 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
   ruler(): number | null {
     return ruler ? Math.hypot(ruler.to[0] - ruler.from[0], ruler.to[1] - ruler.from[1]) : null;
   },
-  stopwatch(): number | null {
-    return stopwatch && stopwatch.end !== null ? stopwatch.end - stopwatch.start : null;
+  stopwatch(): { start: number; end: number | null } | null {
+    return stopwatch ? { ...stopwatch } : null;
   },
   drawnClasses(): string[] {
     return [...drawn];

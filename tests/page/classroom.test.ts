@@ -244,7 +244,7 @@ describe('the Checks panel', () => {
 describe('tools on the canvas', () => {
   it('the ruler measures a distance in metres; the stopwatch times simulated seconds between two clicks', async () => {
     const { page, problems } = await open();
-    type Tools = { toScreen(x: number, y: number): [number, number]; ruler(): number | null; stopwatch(): number | null };
+    type Tools = { toScreen(x: number, y: number): [number, number]; ruler(): number | null };
     const box = await page.locator('#view').boundingBox();
     const at = (x: number, y: number) => page.evaluate(([mx, my]) => (window as unknown as { dem2d: Tools }).dem2d.toScreen(mx, my), [x, y]);
     await page.selectOption('#tool', 'ruler');
@@ -258,17 +258,25 @@ describe('tools on the canvas', () => {
     const [px] = await at(1, 0), [p0] = await at(0, 0);
     const metresPerPixel = 1 / (px - p0);
     expect(Math.abs(measured! - 0.25)).toBeLessThan(2 * metresPerPixel);
+    // the stopwatch reads the simulated time of the frame on screen at each click (the stats show the same frame)
     await page.selectOption('#tool', 'stopwatch');
+    const time = () => page.$eval('[data-stat="statTime"]', (e) => Number((e as HTMLElement).dataset.value));
     await page.click('#play');
+    await page.waitForTimeout(300);
+    const before = await time();
     await page.mouse.click(box!.x + 50, box!.y + 300);
-    const t0 = await page.$eval('[data-stat="statTime"]', (e) => Number((e as HTMLElement).dataset.value));
+    const after = await time();
     await page.waitForTimeout(800);
+    await page.click('#play'); // pause: the frame on screen stops changing
+    await page.waitForFunction(() => document.getElementById('play')!.getAttribute('aria-pressed') === 'false');
+    await page.waitForTimeout(300);
+    const end = await time();
     await page.mouse.click(box!.x + 50, box!.y + 300);
-    const t1 = await page.$eval('[data-stat="statTime"]', (e) => Number((e as HTMLElement).dataset.value));
-    const timed = await page.evaluate(() => (window as unknown as { dem2d: Tools }).dem2d.stopwatch());
-    // the clicks read the frame on screen; the stats a frame either side
-    expect(timed).toBeGreaterThan(0);
-    expect(Math.abs(timed! - (t1 - t0))).toBeLessThan(0.1 * (t1 - t0) + 0.05);
+    const watch = await page.evaluate(() => (window as unknown as { dem2d: { stopwatch(): { start: number; end: number | null } | null } }).dem2d.stopwatch());
+    expect(watch!.start).toBeGreaterThanOrEqual(before);
+    expect(watch!.start).toBeLessThanOrEqual(after);
+    expect(watch!.end).toBe(end);
+    expect(watch!.end! - watch!.start).toBeGreaterThan(0);
     expect(problems).toEqual([]);
     await page.close();
   }, 60_000);
