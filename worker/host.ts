@@ -22,13 +22,10 @@ import { sceneOfState } from '../src/scenes/save.ts';
 import { platenRole, wallLabels, type PlatenRole } from '../src/scenes/wall-roles.ts';
 import { applyMergePatch, mergePatch, type Json } from '../src/io/merge-patch.ts';
 import { CHECK_LIST, runCheck } from '../src/verify/checks.ts';
-import type { FrameBuffers, FromWorker, LiveParameters, ParameterChange, RunEvent, Speed, ToWorker } from './protocol.ts';
+import { SPEED_RATES, speedRate, type FrameBuffers, type FromWorker, type LiveParameters, type ParameterChange, type RunEvent, type Speed, type ToWorker } from './protocol.ts';
 
 export const SLICE_MS = 10;
-/** Simulated seconds per wall-clock second of each speed. */
-export const SPEED_RATES: Record<Exclude<Speed, 'watchable'>, number> = { fast: Infinity, realtime: 1, slow: 0.1, slower: 0.01 };
-/** Wall seconds the "watchable" speed gives the scene's event (`view.eventDuration`): 5 to 20 s is watchable. */
-export const WATCH_SECONDS = 10;
+export { SPEED_RATES, WATCH_SECONDS } from './protocol.ts';
 /** The achieved speed is measured over windows of at least this many wall seconds. */
 const CLOCK_WINDOW = 0.5;
 /** Events the host reports: the peak load is passed once the load falls below this fraction of its maximum. */
@@ -132,9 +129,7 @@ export class EngineHost {
 
   /** Simulated seconds per wall second the chosen speed asks for (Infinity: as fast as it can). */
   rateOf(speed: Speed = this.speed): number {
-    if (speed !== 'watchable') return SPEED_RATES[speed];
-    const event = this.simulation?.scene.view?.eventDuration;
-    return event !== undefined ? event / WATCH_SECONDS : 1;
+    return speedRate(speed, this.simulation?.scene.view?.eventDuration);
   }
 
   /** The achieved speed, measured over windows of CLOCK_WINDOW wall seconds while playing (waits included). */

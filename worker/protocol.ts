@@ -50,6 +50,18 @@ export interface ParameterChange {
  *  worker can do (the frame's `achievedRate` says what it did). */
 export type Speed = 'fast' | 'realtime' | 'slow' | 'slower' | 'watchable';
 
+/** Simulated seconds per wall-clock second of each fixed speed. */
+export const SPEED_RATES: Record<Exclude<Speed, 'watchable'>, number> = { fast: Infinity, realtime: 1, slow: 0.1, slower: 0.01 };
+/** Wall seconds the "watchable" speed gives the scene's event (`view.eventDuration`): 5 to 20 s is watchable. */
+export const WATCH_SECONDS = 10;
+
+/** Simulated seconds per wall second a speed asks for (Infinity: as fast as it can); "watchable" without an event
+ *  duration is real time. One rule for the worker's pacing and the page's Step. */
+export function speedRate(speed: Speed, eventDuration: number | null | undefined): number {
+  if (speed !== 'watchable') return SPEED_RATES[speed];
+  return eventDuration !== null && eventDuration !== undefined ? eventDuration / WATCH_SECONDS : 1;
+}
+
 /** A moment of the run the page marks on its plots and may pause at. `time` is simulated time (s). */
 export interface RunEvent { kind: 'firstBreak' | 'peak' | 'equilibrium' | 'removed'; time: number }
 

@@ -16,7 +16,7 @@ import { History } from './history.ts';
 import { applyStrings, format, formatNumber, isLanguage, LANGUAGES, type Language, type StringKey, type Strings } from './i18n/index.ts';
 import { plotPicture, Plots, type PlotId, type PlotSettings } from './plots.ts';
 import { formatFactor, formatPlain, formatQuantity } from './units.ts';
-import type { RunEvent } from '../../worker/protocol.ts';
+import { speedRate, type RunEvent } from '../../worker/protocol.ts';
 import type { Json } from '../io/merge-patch.ts';
 import type { CheckResult } from '../verify/checks.ts';
 import type { PlatenRole, WallRole } from '../scenes/wall-roles.ts';
@@ -985,15 +985,10 @@ function togglePlay(): void {
   send({ type: playing ? 'play' : 'pause' });
 }
 
-/** Simulated seconds per wall second of the speed chosen (what the worker's SPEED_RATES give it). */
+/** Simulated seconds per wall second of the speed chosen (the worker paces by the same rule). */
 function chosenRate(): number {
-  switch (speedSelect.value) {
-    case 'slow': return 0.1;
-    case 'slower': return 0.01;
-    case 'fast': return Infinity;
-    case 'watchable': return (scene?.view.eventDuration ?? 10) / 10;
-    default: return 1;
-  }
+  const v = speedSelect.value;
+  return speedRate(v === 'fast' || v === 'slow' || v === 'slower' || v === 'watchable' ? v : 'realtime', scene?.view.eventDuration);
 }
 
 /**

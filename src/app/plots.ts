@@ -195,7 +195,7 @@ class Plot {
   private build(): void {
     this.chart?.destroy();
     this.host.replaceChildren();
-    const { strings, language, projector } = this.settings;
+    const { language, projector } = this.settings;
     const f = fonts(projector);
     const line = projector ? 3 : 1.75;
     const axisColour = projector ? '#000' : '#1b232b';
@@ -226,7 +226,6 @@ class Plot {
     };
     this.chart = new uPlot(opts, [[], ...this.shown.map(() => [])] as uPlot.AlignedData, this.host);
     this.host.dataset.series = String(this.shown.length);
-    void strings;
   }
 
   reconfigure(spec: PlotSpec, settings: PlotSettings, width: number): void {
@@ -425,7 +424,7 @@ export class Plots {
   private readonly profiles: ProfilePlot;
   private settings: PlotSettings;
 
-  constructor(private readonly hosts: Record<PlotId, HTMLElement>, settings: PlotSettings, private readonly widthOf: () => number) {
+  constructor(hosts: Record<PlotId, HTMLElement>, settings: PlotSettings, private readonly widthOf: () => number) {
     this.settings = settings;
     const height = 150;
     this.profiles = new ProfilePlot(hosts.profiles, 190);

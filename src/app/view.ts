@@ -6,7 +6,6 @@
  */
 import { CONTACT_STRIDE, DISC_STRIDE, WALL_STRIDE, type FrameBuffers } from '../../worker/protocol.ts';
 import { colourTable, materialColour, OKABE_ITO, rgb, sampleMap, tableIndex, type ColourMap, type Rgb, type Theme } from './colors.ts';
-import { ticks } from './scale.ts';
 import type { Transform } from './transform.ts';
 
 export type ColourBy = 'material' | 'speed' | 'spin' | 'stress';
