@@ -24,7 +24,7 @@ import { nextScaleMax } from './scale.ts';
 import { PRESETS } from './scenes.ts';
 import { keepOffline, plotImage, presetText, startEngineWorker } from './platform.ts';
 import { TEACHER_SOURCES, teacherNotes, type Span } from './teachers.ts';
-import { MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
+import { LABELS_HU, MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
 import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, MAX_LINK_SCENE_CHARS, ShareError } from './share.ts';
 import { fitTransform, toModel, viewBounds, type Bounds, type Transform } from './transform.ts';
 import { drawFrame, drawLegend, legendBand, legendFont, type ColourBy, type Drawn, type Scales, type ViewOptions } from './view.ts';
@@ -118,7 +118,10 @@ function wallNames(): string[] {
 }
 
 function plotSettings(): PlotSettings {
-  return { strings, language, projector: projector.checked, wallLabels: wallNames(), wallCount: scene?.wallCount ?? 0, profiles: scene?.profiles ?? [] };
+  // a preset's profile names and reference labels in the page's language (a scene file's own otherwise)
+  const label = (text: string) => (language === 'hu' ? LABELS_HU[text] ?? text : text);
+  const profiles = (scene?.profiles ?? []).map((p) => ({ ...p, name: label(p.name), reference: p.reference && { ...p.reference, label: label(p.reference.label) } }));
+  return { strings, language, projector: projector.checked, wallLabels: wallNames(), wallCount: scene?.wallCount ?? 0, profiles };
 }
 
 /** The width of a plot: its figure's, less the padding. */

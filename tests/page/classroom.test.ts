@@ -190,6 +190,8 @@ describe('the classroom page', () => {
       // the scene's description and the teacher's notes are Hungarian (no English article-led sentence)
       expect(await page.textContent('#scene-description')).not.toMatch(/\b(the|and|with)\b/);
       expect(await page.textContent('#teacher-text')).not.toMatch(/\b(the|and|with)\b/);
+      // the plots' legends too (the road's profiles are named in its file, in English)
+      expect(await page.$$eval('.u-legend .u-label', (ls) => ls.map((l) => l.textContent ?? '').filter((t) => /\b(the|tyres|elastic)\b/.test(t)))).toEqual([]);
       // decimal commas in the stats
       expect(await page.textContent('[data-stat="statDtRatio"]')).toMatch(/^0,\d+$/);
       // the header stays one row at 1366 px in Hungarian's longer words too

@@ -125,3 +125,10 @@ export const MATERIALS_HU: Record<string, string> = {
   e5: 'e = 0,5',
   e3: 'e = 0,3',
 };
+
+/** The presets' own labels that the page shows in its plots (a depth profile's name, its reference curve's label). */
+export const LABELS_HU: Record<string, string> = {
+  'under the tyres': 'a kerekek alatt',
+  'between the tyres': 'a kerekek között',
+  'elastic half-plane': 'rugalmas félsík',
+};
