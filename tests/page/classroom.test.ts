@@ -129,7 +129,8 @@ describe('the classroom page', () => {
     const sample = () => page.evaluate(() => ({ wall: performance.now() / 1000, sim: Number((document.querySelector('[data-stat="statTime"]') as HTMLElement).dataset.value) }));
     const a = await sample();
     const shown: number[] = [];
-    for (let k = 0; k < 12; k++) {
+    // 6 s: the clock's half-second windows vary with the load; the mean of the readings over 6 s against the same 6 s
+    for (let k = 0; k < 24; k++) {
       await page.waitForTimeout(250);
       shown.push(await statValue(page, 'statSpeed'));
     }
