@@ -7,7 +7,7 @@
  * per frame in the view's draw, and the worker's steps per second.
  * Options: --presets pile,pavement  --size 1920x1080  --seconds 5  --rounds 2
  */
-import { buildAndServe, launch } from '../tests/page/serve.ts';
+import { buildAndServe, launch } from '../tools/serve.ts';
 import { option } from './options.ts';
 
 const presets = option('--presets', 'pile,pavement').split(',');

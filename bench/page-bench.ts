@@ -21,7 +21,7 @@ import { pathToFileURL } from 'node:url';
 import { parseSceneText } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
-import { buildAndServe, launch, type Site } from '../tests/page/serve.ts';
+import { buildAndServe, launch, type Site } from '../tools/serve.ts';
 import type { Browser } from 'playwright-core';
 import { option } from './options.ts';
 

@@ -8,7 +8,7 @@
  */
 import { readFileSync } from 'node:fs';
 import { parseScene } from '../src/scenes/load.ts';
-import { pavementScene } from '../src/scenes/builders/pavement.ts';
+import { pavementScene } from '../src/lab/pavement.ts';
 import { measureCircles } from '../src/engine/measure.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import type { Scene } from '../src/scenes/schema.ts';

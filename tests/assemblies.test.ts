@@ -2,7 +2,7 @@
 // curve, random placement, radius expansion to a target porosity, relaxed with local damping to equilibrium.
 import { describe, expect, it } from 'vitest';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { lensArea } from '../src/engine/measure.ts';
 import { runSimulation } from '../src/engine/run.ts';
 import { simulate } from './support/run.ts';

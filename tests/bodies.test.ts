@@ -3,7 +3,7 @@
 import { describe, expect, it } from 'vitest';
 import { parseScene } from '../src/scenes/load.ts';
 import { buildScene } from '../src/scenes/build.ts';
-import { Mulberry32 } from '../src/engine/rng.ts';
+import { Mulberry32 } from '../src/scenes/rng.ts';
 import { GLASS, pileInBox } from '../src/scenes/library.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { simulate, stateHash } from './support/run.ts';

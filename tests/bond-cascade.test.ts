@@ -2,7 +2,7 @@
 import { describe, expect, it } from 'vitest';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { simulate } from './support/run.ts';
-import { Mulberry32 } from '../src/engine/rng.ts';
+import { Mulberry32 } from '../src/scenes/rng.ts';
 
 const R = 0.005;
 

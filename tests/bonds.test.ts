@@ -2,7 +2,7 @@
 // docs/model-decisions.md "Bonds"), checked against the closed forms of a bonded pair.
 import { describe, expect, it } from 'vitest';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { simulate } from './support/run.ts';
 
 const R = 0.01;

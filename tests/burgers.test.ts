@@ -2,7 +2,7 @@
 import { normalBurgers } from '../src/laws/burgers.ts';
 import { describe, expect, it } from 'vitest';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { burgersCreep } from '../src/laws/burgers.ts';
 import { simulate } from './support/run.ts';
 

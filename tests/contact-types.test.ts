@@ -2,7 +2,7 @@
 // contact type (particle-particle, particle-wall)"; docs/model-decisions.md "Contacts").
 import { describe, expect, it } from 'vitest';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { simulate } from './support/run.ts';
 
 const R = 0.01;

@@ -1,7 +1,7 @@
 // Contact detection: the cell list (and the Verlet list with a skin) finds exactly the brute-force contact set
 // on random polydisperse assemblies with size ratios 1 to 10, at every step of a run; a skin changes nothing.
 import { describe, expect, it } from 'vitest';
-import { Mulberry32 } from '../src/engine/rng.ts';
+import { Mulberry32 } from '../src/scenes/rng.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import type { Simulation } from '../src/engine/simulation.ts';
 import { GLASS, pileInBox } from '../src/scenes/library.ts';

@@ -2,7 +2,8 @@
 // give a Scene or a SceneError naming a field; nothing else is thrown, nothing hangs, nothing pollutes prototypes.
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { decodeSceneBytes, parseScene, parseSceneText, SceneError } from '../src/scenes/load.ts';
+import { decodeSceneBytes, parseScene, parseSceneText } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { countParticles } from '../src/scenes/build.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { headOnPair, pileInBox } from '../src/scenes/library.ts';

@@ -2,8 +2,8 @@
 // values, deep overlaps, steps too long to resolve a contact, leaving the domain) with the state kept, initial
 // overlaps listed or refused, very stiff contacts.
 import { describe, expect, it } from 'vitest';
-import { sceneOfState } from '../src/scenes/save.ts';
-import { SceneError } from '../src/scenes/load.ts';
+import { sceneOfState } from '../src/io/save-scene.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { SimulationError } from '../src/engine/errors.ts';
 import { dampingRatioFromRestitution } from '../src/laws/damping-viscous.ts';
 import { runSimulation } from '../src/engine/run.ts';

@@ -2,7 +2,7 @@
 // head-on impact against the Hertz solution, its critical time step, and the scene file's rules for it.
 import { describe, expect, it } from 'vitest';
 import { hertzCoefficient, hertzRadius, mindlinCoefficient } from '../src/laws/hertz-mindlin.ts';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { simulate } from './support/run.ts';
 

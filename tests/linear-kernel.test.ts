@@ -4,7 +4,7 @@
 // the unbalanced force ratio — through rebuilds, a change of materials, a disc driven and freed, and a radius
 // expansion (which runs the general loop until the radii are final).
 import { describe, expect, it } from 'vitest';
-import { Mulberry32 } from '../src/engine/rng.ts';
+import { Mulberry32 } from '../src/scenes/rng.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import type { Simulation } from '../src/engine/simulation.ts';
 import { simulate, stateHash } from './support/run.ts';

@@ -2,8 +2,9 @@
 // the contacts' statics, local damping and the integration, and booked in the ledger as boundary work.
 import { describe, expect, it } from 'vitest';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import { SceneError, parseScene } from '../src/scenes/load.ts';
-import { sceneOfState } from '../src/scenes/save.ts';
+import { parseScene } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
+import { sceneOfState } from '../src/io/save-scene.ts';
 import { simulate } from './support/run.ts';
 
 const R = 0.01;

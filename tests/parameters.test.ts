@@ -1,7 +1,7 @@
 // Live parameter changes and driving a disc (what the page's controls and mouse drag use): validated, applied
 // between steps, and the running state is kept.
 import { describe, expect, it } from 'vitest';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { discOnFloor, pileInBox } from '../src/scenes/library.ts';
 import { simulate, stateHash } from './support/run.ts';
 

@@ -1,7 +1,7 @@
 // Periodic boundaries (issue 6, case 6; docs/model-decisions.md "Periodic boundaries").
 import { describe, expect, it } from 'vitest';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { runSimulation } from '../src/engine/run.ts';
 import { simulate } from './support/run.ts';
 

@@ -2,7 +2,7 @@
 // moves (docs/model-decisions.md "Relaxing initial overlaps"); a disc inside another feels a finite force.
 import { describe, expect, it } from 'vitest';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { runSimulation } from '../src/engine/run.ts';
 import { simulate } from './support/run.ts';
 

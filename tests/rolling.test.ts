@@ -1,7 +1,7 @@
 // Rolling resistance (issue 3, item 4; PFC's rrlinear, docs/model-decisions.md "Rolling resistance").
 import { rollingLinear } from '../src/laws/rolling-linear.ts';
 import { describe, expect, it } from 'vitest';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { GLASS } from '../src/scenes/library.ts';
 import { simulate } from './support/run.ts';

@@ -2,7 +2,7 @@
 // is valid and, for a memoryless contact law, continues the run bit for bit.
 import { describe, expect, it } from 'vitest';
 import { parseScene } from '../src/scenes/load.ts';
-import { sceneOfState } from '../src/scenes/save.ts';
+import { sceneOfState } from '../src/io/save-scene.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 

@@ -2,7 +2,8 @@
 // Schema is the one generated from the zod schema.
 import { readFileSync, readdirSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { decodeSceneBytes, parseScene, parseSceneText, SceneError } from '../src/scenes/load.ts';
+import { decodeSceneBytes, parseScene, parseSceneText } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { sceneJsonSchema } from '../src/scenes/json-schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { headOnPair } from '../src/scenes/library.ts';

@@ -1,7 +1,7 @@
 // Servo-controlled walls (issue 3, item 6; docs/model-decisions.md "Servo-controlled walls"): a lid that moves
 // to hold a compressive stress on an assembly, as in the oedometer and biaxial tests.
 import { describe, expect, it } from 'vitest';
-import { SceneError } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { GLASS } from '../src/scenes/library.ts';
 import { simulate } from './support/run.ts';

@@ -2,7 +2,7 @@
 // renumbering that puts neighbours close in id, with the same physics.
 import { describe, expect, it } from 'vitest';
 import { spatialOrder } from '../src/scenes/spatial-order.ts';
-import { sceneOfState } from '../src/scenes/save.ts';
+import { sceneOfState } from '../src/io/save-scene.ts';
 import { pileInBox } from '../src/scenes/library.ts';
 import { simulate } from './support/run.ts';
 

@@ -557,7 +557,7 @@ export function generate(): string {
 import type { MaterialTable } from './materials.ts';
 import type { PairList } from './contacts.ts';
 import type { WallState } from './walls.ts';
-import type { ContactTotals, ModelFlags, PairConstants } from './forces.ts';
+import type { ContactTotals, ModelFlags, PairConstants } from './contact-model.ts';
 
 /** Scratch of a Burgers step's results (F_n, F_s, strain, dissipated, slid): see burgersStep. */
 const burgersOut = new Float64Array(5);

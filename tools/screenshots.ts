@@ -11,7 +11,7 @@
  */
 import { mkdirSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { buildAndServe, launch } from '../tests/page/serve.ts';
+import { buildAndServe, launch } from './serve.ts';
 import { PRESETS } from '../src/app/scenes.ts';
 
 const root = new URL('..', import.meta.url).pathname;

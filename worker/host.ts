@@ -13,12 +13,13 @@
  * A step that throws, or a state that is no longer finite, pauses the run, posts an error and keeps the state.
  */
 import { stateHash } from '../src/engine/hash.ts';
-import { decodeSceneBytes, parseSceneText, SceneError } from '../src/scenes/load.ts';
+import { decodeSceneBytes, parseSceneText } from '../src/scenes/load.ts';
+import { SceneError } from '../src/scenes/errors.ts';
 import { sceneSize } from '../src/scenes/bounds.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
 import { measureCircles } from '../src/engine/measure.ts';
-import { sceneOfState } from '../src/scenes/save.ts';
+import { sceneOfState } from '../src/io/save-scene.ts';
 import { platenRole, wallLabels, type PlatenRole } from '../src/scenes/wall-roles.ts';
 import { applyMergePatch, mergePatch, type Json } from '../src/io/merge-patch.ts';
 import { CHECK_LIST, runCheck } from '../src/verify/checks.ts';

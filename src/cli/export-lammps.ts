@@ -6,7 +6,8 @@
  */
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { parseSceneText, SceneError } from '../scenes/load.ts';
+import { parseSceneText } from '../scenes/load.ts';
+import { SceneError } from '../scenes/errors.ts';
 import { Simulation } from '../engine/simulation.ts';
 import { lammpsDeck, LammpsExportError } from '../io/lammps.ts';
 

@@ -19,11 +19,12 @@ import { collectContacts } from '../engine/frame.ts';
 import { historyHeader, historyRow } from '../io/csv.ts';
 import { snapshotFromSample } from '../io/from-engine.ts';
 import { pvd, vtkFrame } from '../io/vtk.ts';
-import { decodeSceneBytes, MAX_SCENE_BYTES, parseSceneText, SceneError } from '../scenes/load.ts';
+import { decodeSceneBytes, MAX_SCENE_BYTES, parseSceneText } from '../scenes/load.ts';
+import { SceneError } from '../scenes/errors.ts';
 import { Simulation, type Sample } from '../engine/simulation.ts';
 import { RunLoop, traceHeader } from '../engine/run.ts';
 import { CSV_HEADER, sampleToCsv, TraceWriter } from '../engine/trace.ts';
-import { sceneOfState } from '../scenes/save.ts';
+import { sceneOfState } from '../io/save-scene.ts';
 
 const USAGE = 'usage: npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE] [--history FILE] [--vtk DIR] [--save-scene FILE [--spatial-order]]';
 

@@ -3,8 +3,9 @@
  * of the run (guards.outside "remove"), the radius expansion of graded assemblies (docs/model-decisions.md
  * "Graded assemblies"), and the periodic boundaries set up at load ("Periodic boundaries").
  */
-import { MOTION_FIXED, MOTION_FREE, MOTION_PRESCRIBED, MOTION_REMOVED, type Growth } from '../scenes/build.ts';
-import { SceneError } from '../scenes/load.ts';
+import { type Growth } from '../scenes/build.ts';
+import { MOTION_FIXED, MOTION_FREE, MOTION_PRESCRIBED, MOTION_REMOVED } from '../scenes/motion.ts';
+import { SceneError } from '../scenes/errors.ts';
 import type { Scene } from '../scenes/schema.ts';
 import type { DiscState } from './discs.ts';
 

@@ -5,8 +5,8 @@
  * test `d - (R_i + R_j) <= gap` decides.
  */
 import { MAX_BONDS, type Scene } from '../scenes/schema.ts';
-import { SceneError } from '../scenes/load.ts';
-import { MOTION_FREE } from '../scenes/build.ts';
+import { SceneError } from '../scenes/errors.ts';
+import { MOTION_FREE } from '../scenes/motion.ts';
 import { NeighborSearch } from './contacts.ts';
 import { BondState, type BondPair } from './bonds.ts';
 import { minimumImage, type DiscState } from './discs.ts';

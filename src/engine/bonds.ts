@@ -16,7 +16,7 @@ import { tangentialCoulomb } from '../laws/tangential-coulomb.ts';
 import { minimumImage, type DiscState } from './discs.ts';
 import type { MaterialTable } from './materials.ts';
 import type { PairList } from './contacts.ts';
-import type { ModelFlags } from './forces.ts';
+import type { ModelFlags } from './contact-model.ts';
 
 export const BOND_CONTACT = 0;
 export const BOND_PARALLEL = 1;

@@ -17,8 +17,7 @@
  */
 import type { DiscState } from './discs.ts';
 import type { WallState } from './walls.ts';
-import { MOTION_FREE, MOTION_REMOVED } from '../scenes/build.ts';
-import { markContactBonds, type BondState } from './bonds.ts';
+import { MOTION_FREE, MOTION_REMOVED } from '../scenes/motion.ts';
 import { historyOffset, type HistoryLayout, type Law } from '../laws/law.ts';
 
 /** Candidate pairs of one kind (disc-disc or disc-wall), CSR by disc, with per-slot contact data. */
@@ -280,21 +279,22 @@ export class NeighborSearch {
   private wallTmpDisc: Int32Array;
   private wallTmpWall: Int32Array;
 
-  /** The scene's bonds, when it has contact bonds: their slots are flagged after every rebuild. */
-  private readonly bonds: BondState | null;
+  /** When the scene has contact bonds: flags their slots in the disc pairs after every rebuild (bonds.ts
+   *  markContactBonds, handed in by the simulation so that this store does not depend on the bond laws). */
+  private readonly markBonded: ((discPairs: PairList) => void) | null;
 
   /** Radii at the last build, when discs grow (the radius expansion): growth closes gaps like motion does. */
   private refRadius: Float64Array | null = null;
 
   /**
    * `classRadius`: the radii the size classes are made for (the largest each disc will have; default its radius
-   * now), so that discs that grow stay within their class's cell size.
+   * now), so that discs that grow stay within their class's cell size. `markBonded`: see the field.
    */
-  constructor(private readonly discs: DiscState, private readonly walls: WallState, skin: number, layout: HistoryLayout, bonds: BondState | null = null, classRadius: Float64Array = discs.radius) {
+  constructor(private readonly discs: DiscState, private readonly walls: WallState, skin: number, layout: HistoryLayout, markBonded: ((discPairs: PairList) => void) | null = null, classRadius: Float64Array = discs.radius) {
     const n = discs.count;
     this.skin = skin;
-    this.bonds = bonds !== null && bonds.hasContactBonds ? bonds : null;
-    this.discPairs = new PairList(n, Math.max(16, 4 * n), layout, this.bonds !== null);
+    this.markBonded = markBonded;
+    this.discPairs = new PairList(n, Math.max(16, 4 * n), layout, markBonded !== null);
     this.spareDiscPairs = this.discPairs.sibling(this.discPairs.capacity);
     this.wallPairs = new PairList(n, Math.max(16, walls.count > 0 ? n : 0), layout, false);
     this.spareWallPairs = this.wallPairs.sibling(this.wallPairs.capacity);
@@ -381,7 +381,7 @@ export class NeighborSearch {
     this.refY.set(this.discs.posY);
     if (this.refRadius !== null) this.refRadius.set(this.discs.radius);
     this.walls.copyEndpoints(this.wallRef);
-    if (this.bonds !== null) markContactBonds(this.discPairs, this.bonds);
+    if (this.markBonded !== null) this.markBonded(this.discPairs);
     this.built = true;
     this.stats.builds++;
   }

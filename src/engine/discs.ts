@@ -4,7 +4,7 @@
  * kg, kg m^2, N, N m. Velocities live at t - dt/2 between steps (central differences, physics.md eq. 48-52).
  */
 import type { DiscSpec } from '../scenes/build.ts';
-import { MOTION_FREE } from '../scenes/build.ts';
+import { MOTION_FREE } from '../scenes/motion.ts';
 
 export type MassModel = 'disc' | 'sphere';
 

@@ -4,13 +4,13 @@
  * that a scene is loaded with. Messages are built only when a guard speaks (formatting numbers every step would
  * cost 40 % at 1,000 discs).
  */
-import { MOTION_FREE, MOTION_REMOVED } from '../scenes/build.ts';
+import { MOTION_FREE, MOTION_REMOVED } from '../scenes/motion.ts';
 import type { Scene } from '../scenes/schema.ts';
-import { SceneError } from '../scenes/load.ts';
+import { SceneError } from '../scenes/errors.ts';
 import type { DiscState } from './discs.ts';
 import { minimumImage } from './discs.ts';
 import type { NeighborSearch } from './contacts.ts';
-import type { ContactTotals } from './forces.ts';
+import type { ContactTotals } from './contact-model.ts';
 import { SimulationError } from './errors.ts';
 import type { WallState } from './walls.ts';
 import { normalHertz } from '../laws/hertz-mindlin.ts';

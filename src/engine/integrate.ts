@@ -8,7 +8,7 @@
 import { localDampingForce } from '../laws/local-damping.ts';
 import type { DiscState } from './discs.ts';
 import type { GuardLimits } from './guards.ts';
-import { MOTION_FREE, MOTION_REMOVED } from '../scenes/build.ts';
+import { MOTION_FREE, MOTION_REMOVED } from '../scenes/motion.ts';
 
 export interface MotionTotals {
   /** Kinetic and gravitational energy at t of the free discs (J). */

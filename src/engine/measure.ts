@@ -3,8 +3,12 @@
  * number, sliding fraction and the average stress tensor in a circle, from the positions at t and the forces of
  * the step. Cold path: called only when a sample is taken; it allocates its result.
  */
-import type { Simulation } from './simulation.ts';
-import { MOTION_REMOVED } from '../scenes/build.ts';
+import type { Scene } from '../scenes/schema.ts';
+import type { BondState } from './bonds.ts';
+import type { PairList } from './contacts.ts';
+import type { DiscState } from './discs.ts';
+import type { WallState } from './walls.ts';
+import { MOTION_REMOVED } from '../scenes/motion.ts';
 import { BOND_CONTACT } from './bonds.ts';
 import { minimumImage } from './discs.ts';
 
@@ -31,7 +35,16 @@ export function lensArea(D: number, R: number, r: number): number {
   return a + b - c;
 }
 
-export function measureCircles(sim: Simulation): Measurement[] {
+/** What a measurement reads of a run (a Simulation is one). */
+export interface MeasuredState {
+  readonly scene: Scene;
+  readonly discs: DiscState;
+  readonly walls: WallState;
+  readonly neighbors: { readonly discPairs: PairList; readonly wallPairs: PairList };
+  readonly bonds: BondState | null;
+}
+
+export function measureCircles(sim: MeasuredState): Measurement[] {
   const circles = sim.scene.measure;
   if (circles.length === 0) return [];
   const d = sim.discs;

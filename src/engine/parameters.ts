@@ -3,14 +3,14 @@
  * validated before anything changes. A change of stiffness re-estimates dt_crit at once (auto mode); a fixed dt
  * that the change makes unstable is refused like a scene file's.
  */
-import { SceneError } from '../scenes/load.ts';
+import { SceneError } from '../scenes/errors.ts';
 import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { MaterialTable } from './materials.ts';
 import { CriticalStep } from './timestep.ts';
 import type { BondState } from './bonds.ts';
 import type { NeighborSearch } from './contacts.ts';
 import type { DiscState } from './discs.ts';
-import type { ModelFlags } from './forces.ts';
+import type { ModelFlags } from './contact-model.ts';
 import type { WallState } from './walls.ts';
 
 /** What `setParameters` may change while a scene runs. */

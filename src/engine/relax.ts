@@ -4,7 +4,7 @@
  * tenth of its radius, so that a file with deep overlaps (even a disc inside another) starts without launching
  * anything. Velocities are not touched. Cold path: runs once at load.
  */
-import { MOTION_FREE } from '../scenes/build.ts';
+import { MOTION_FREE } from '../scenes/motion.ts';
 import { NeighborSearch } from './contacts.ts';
 import { minimumImage, type DiscState } from './discs.ts';
 import type { WallState } from './walls.ts';

@@ -3,8 +3,7 @@
  * half steps), as the trace and the page record it (README "The trace").
  */
 import type { EnergyLedger } from './ledger.ts';
-import { measureCircles, type Measurement } from './measure.ts';
-import type { Simulation } from './simulation.ts';
+import { measureCircles, type MeasuredState, type Measurement } from './measure.ts';
 
 export interface Sample {
   step: number;
@@ -41,8 +40,19 @@ export interface OldVelocities {
   spin: Float64Array;
 }
 
+/** What a sample reads of a run (a Simulation is one). */
+export interface SampledState extends MeasuredState {
+  readonly stepIndex: number;
+  readonly time: number;
+  readonly dt: number;
+  readonly dtCritical: number;
+  readonly ratio: number | null;
+  readonly energy: EnergyLedger | null;
+  readonly drivenIds: Int32Array;
+}
+
 /** The sample at t of the step `sim` is in (between its velocities and its positions), `contacts` and `bonds` its counts. */
-export function takeSample(sim: Simulation, request: SampleRequest, old: OldVelocities, contacts: number, bonds: number): Sample {
+export function takeSample(sim: SampledState, request: SampleRequest, old: OldVelocities, contacts: number, bonds: number): Sample {
   const d = sim.discs;
   const s: Sample = {
     step: sim.stepIndex,

@@ -6,14 +6,15 @@
  * runs unchanged in the worker, in vitest and in the Node CLI.
  */
 import { buildScene, type Growth } from '../scenes/build.ts';
-import { SceneError } from '../scenes/load.ts';
+import { SceneError } from '../scenes/errors.ts';
 import { MIN_TIME_STEP } from '../scenes/bounds.ts';
 import type { AssemblyReport } from '../scenes/grading.ts';
 import type { Material, Scene } from '../scenes/schema.ts';
 import { contactLayout } from '../laws/registry.ts';
-import { NeighborSearch } from './contacts.ts';
+import { NeighborSearch, type PairList } from './contacts.ts';
 import { DiscState } from './discs.ts';
-import { discDiscGeneral, discWallGeneral, modelFlags, PairConstants, resetTotals, specialisedKernel, type ContactTotals, type ModelFlags, type SpecialisedKernel } from './forces.ts';
+import { discDiscGeneral, discWallGeneral, specialisedKernel, type SpecialisedKernel } from './forces.ts';
+import { modelFlags, PairConstants, resetTotals, type ContactTotals, type ModelFlags } from './contact-model.ts';
 import { integrateVelocities, integratePositions, type MotionTotals, resetMotionTotals } from './integrate.ts';
 import { findInitialOverlaps, guardsSpeak, guardVerdict, initialOverlapWarning, markInitialContacts, preflight, type GuardLimits, type InitialOverlaps, type PreflightReport } from './guards.ts';
 import { addWallWork, bookWork, emptyLedger, LedgerTotals, takeLedger, unbalancedRatio, type EnergyLedger } from './ledger.ts';
@@ -127,7 +128,9 @@ export class Simulation {
     this.finalRadius = Float64Array.from(this.discs.radius);
     for (const g of built.growth) this.finalRadius.set(g.to, g.first);
     const layout = contactLayout(this.flags);
-    this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, layout, this.bonds, this.finalRadius);
+    const bonds = this.bonds;
+    const markBonded = bonds !== null && bonds.hasContactBonds ? (pairs: PairList) => markContactBonds(pairs, bonds) : null;
+    this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, layout, markBonded, this.finalRadius);
     if (this.growthEnd > 0) this.neighbors.trackGrowth(true);
     this.specialised = options.generalKernel ? null : specialisedKernel(this.flags, this.neighbors.discPairs, this.discs.periodX > 0 || this.discs.periodY > 0);
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags, this.wallMaterials);

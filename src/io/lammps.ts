@@ -7,7 +7,7 @@
  */
 import { activeContactLaws } from '../laws/registry.ts';
 import type { Simulation } from '../engine/simulation.ts';
-import { MOTION_FIXED, MOTION_FREE, MOTION_PRESCRIBED } from '../scenes/build.ts';
+import { MOTION_FIXED, MOTION_FREE, MOTION_PRESCRIBED } from '../scenes/motion.ts';
 
 export class LammpsExportError extends Error {
   constructor(readonly path: string, message: string) {

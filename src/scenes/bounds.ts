@@ -5,7 +5,7 @@
  * of 1e100 m: every pair a candidate). Both loaders apply the same rules, in this order, and the first broken one
  * refuses the scene with its field and the numbers.
  */
-import { SceneError } from './load.ts';
+import { SceneError } from './errors.ts';
 import type { Scene } from './schema.ts';
 import { gradingBound } from './grading.ts';
 

@@ -3,17 +3,13 @@
  * The generators follow `docs/model-decisions.md` to the letter (draw order, expressions, comparisons), so that
  * the NumPy reference builds bit-identical discs from the same seed.
  */
-import { Mulberry32 } from '../engine/rng.ts';
-import { SceneError } from './load.ts';
+import { Mulberry32 } from './rng.ts';
+import { MOTION_FIXED, MOTION_FREE, MOTION_PRESCRIBED } from './motion.ts';
+import { SceneError } from './errors.ts';
 import type { Material, Scene } from './schema.ts';
 import { assemblyReport, boxArea, drawGradedRadii, gradingBound, type AssemblyReport } from './grading.ts';
 import { spatialOrder } from './spatial-order.ts';
 
-export const MOTION_FREE = 0;
-export const MOTION_FIXED = 1;
-export const MOTION_PRESCRIBED = 2;
-/** Taken out of the run (it left the domain under guards.outside "remove"): in no contact, never moves. */
-export const MOTION_REMOVED = 3;
 
 export interface DiscSpec {
   count: number;

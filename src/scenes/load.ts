@@ -6,29 +6,10 @@
 import type { z } from 'zod';
 import { sceneSchema, type Scene } from './schema.ts';
 import { checkPhysicalBounds } from './bounds.ts';
+import { SceneError, type SceneIssue } from './errors.ts';
 
 /** Scene files above this size are refused before parsing (a 1,000,000-disc explicit list fits in it). */
 export const MAX_SCENE_BYTES = 128 * 1024 * 1024;
-
-export interface SceneIssue {
-  /** Dotted path of the field, e.g. `materials.glass.density` or `particles.0.discs.3.radius`. */
-  path: string;
-  message: string;
-}
-
-export class SceneError extends Error {
-  readonly issues: SceneIssue[];
-
-  constructor(issues: SceneIssue[]) {
-    super(issues.map((i) => (i.path ? `${i.path}: ${i.message}` : i.message)).join('\n'));
-    this.name = 'SceneError';
-    this.issues = issues;
-  }
-
-  static at(path: string, message: string): SceneError {
-    return new SceneError([{ path, message }]);
-  }
-}
 
 function pathOf(path: readonly PropertyKey[]): string {
   return path.map((p) => String(p)).join('.');

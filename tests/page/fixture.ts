@@ -4,7 +4,7 @@
  */
 import { afterAll, beforeAll } from 'vitest';
 import type { Browser } from 'playwright-core';
-import { buildAndServe, launch, type Site } from './serve.ts';
+import { buildAndServe, launch, type Site } from '../../tools/serve.ts';
 
 export interface PageFixture { site: Site; browser: Browser }
 

@@ -7,7 +7,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { build } from 'vite';
 import type { Browser } from 'playwright-core';
-import { buildAndServe, launch, type Site } from './serve.ts';
+import { buildAndServe, launch, type Site } from '../../tools/serve.ts';
 
 const root = new URL('../..', import.meta.url).pathname;
 let site: Site;

@@ -7,7 +7,8 @@
  * every sample's dt and per-disc state were finite (dt > 0).
  */
 import { readFileSync } from 'node:fs';
-import { decodeSceneBytes, parseSceneText, SceneError } from '../../src/scenes/load.ts';
+import { decodeSceneBytes, parseSceneText } from '../../src/scenes/load.ts';
+import { SceneError } from '../../src/scenes/errors.ts';
 import { Simulation } from '../../src/engine/simulation.ts';
 import { runSimulation } from '../../src/engine/run.ts';
 

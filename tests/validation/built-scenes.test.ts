@@ -1,7 +1,7 @@
 // The scenes made by code (src/scenes/builders/, `npm run scenes`) are the files in public/scenes/.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { BUILT_SCENES } from '../../src/scenes/builders/index.ts';
+import { BUILT_SCENES } from '../../src/lab/index.ts';
 
 describe('built scenes', () => {
   for (const [file, build] of Object.entries(BUILT_SCENES)) {

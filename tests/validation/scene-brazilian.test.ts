@@ -2,7 +2,7 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { parseScene } from '../../src/scenes/load.ts';
-import { BRAZILIAN } from '../../src/scenes/builders/brazilian.ts';
+import { BRAZILIAN } from '../../src/lab/brazilian.ts';
 import { runScene } from '../../src/engine/run.ts';
 
 const FILE = new URL('../../public/scenes/brazilian.json', import.meta.url);

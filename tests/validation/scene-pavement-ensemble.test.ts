@@ -6,7 +6,7 @@
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { parseScene } from '../../src/scenes/load.ts';
-import { pavementScene } from '../../src/scenes/builders/pavement.ts';
+import { pavementScene } from '../../src/lab/pavement.ts';
 import { loadRoad, type LoadedRoad } from '../support/pavement.ts';
 
 /**

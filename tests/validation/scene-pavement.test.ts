@@ -8,7 +8,7 @@ import { parseScene } from '../../src/scenes/load.ts';
 import type { Scene } from '../../src/scenes/schema.ts';
 import { Simulation } from '../../src/engine/simulation.ts';
 import { loadRoad, LOADING_STEPS, type LoadedRoad } from '../support/pavement.ts';
-import { PAVEMENT } from '../../src/scenes/builders/pavement.ts';
+import { PAVEMENT } from '../../src/lab/pavement.ts';
 import { stripVerticalStress } from '../../src/scenes/strip-load.ts';
 
 const scene: Scene = parseScene(JSON.parse(readFileSync(new URL('../../public/scenes/pavement.json', import.meta.url), 'utf8')));

@@ -4,7 +4,7 @@ import { describe, expect, it } from 'vitest';
 import { parseScene } from '../../src/scenes/load.ts';
 import type { SceneInput } from '../../src/scenes/schema.ts';
 import { Simulation } from '../../src/engine/simulation.ts';
-import { SILO } from '../../src/scenes/builders/silo.ts';
+import { SILO } from '../../src/lab/silo.ts';
 
 const base = JSON.parse(readFileSync(new URL('../../public/scenes/silo.json', import.meta.url), 'utf8')) as SceneInput;
 const W = SILO.width, d = SILO.grainDiameter;

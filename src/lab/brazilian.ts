@@ -4,8 +4,8 @@
  * a box (radius expansion, local damping, no friction), cut to a circle, then bonded with parallel bonds.
  * `npm run scenes` writes public/scenes/brazilian.json from this builder; a test checks the file is up to date.
  */
-import type { SceneInput } from '../schema.ts';
-import type { Simulation } from '../../engine/simulation.ts';
+import type { SceneInput } from '../scenes/schema.ts';
+import type { Simulation } from '../engine/simulation.ts';
 import { settle } from './settle.ts';
 
 /** Specimen diameter D (m), its centre, and the platens' speed (m/s, each). */

@@ -3,10 +3,10 @@
  * scene run as it says, recording nothing, and the state returned. A run that a guard stopped is an error naming
  * the stage (a scene built from it would be a broken state).
  */
-import { parseScene } from '../load.ts';
-import type { SceneInput } from '../schema.ts';
-import { Simulation } from '../../engine/simulation.ts';
-import { runSimulation } from '../../engine/run.ts';
+import { parseScene } from '../scenes/load.ts';
+import type { SceneInput } from '../scenes/schema.ts';
+import { Simulation } from '../engine/simulation.ts';
+import { runSimulation } from '../engine/run.ts';
 
 export function settle(scene: SceneInput, stage: string): Simulation {
   const sim = new Simulation(parseScene({ ...scene, record: { every: 1_000_000, particles: false, energy: false, walls: false } }));

@@ -1,5 +1,5 @@
 /** Scenes made by code (an assembly relaxed, then cut and bonded): file name in public/scenes/ -> builder. */
-import type { SceneInput } from '../schema.ts';
+import type { SceneInput } from '../scenes/schema.ts';
 import { brazilianScene } from './brazilian.ts';
 import { biaxialDense, biaxialLoose } from './biaxial.ts';
 import { siloScene } from './silo.ts';

@@ -12,11 +12,11 @@
  * the mean of two roads (bench/pavement-ensemble.ts of more; other placement seeds) against the half-plane: one road is one draw of its force chains (19 to 54 % RMS from it).
  * Build: about 25 s, 1,875 discs, 1,568 parallel bonds.
  */
-import type { SceneInput } from '../schema.ts';
-import type { Simulation } from '../../engine/simulation.ts';
+import type { SceneInput } from '../scenes/schema.ts';
+import type { Simulation } from '../engine/simulation.ts';
 import { settle } from './settle.ts';
-import { sceneOfState } from '../save.ts';
-import { stripVerticalStressInCircle } from '../strip-load.ts';
+import { sceneOfState } from '../io/save-scene.ts';
+import { stripVerticalStressInCircle } from '../scenes/strip-load.ts';
 
 /** Depths (m below the surface) of the measurement circles' centres: under each tyre (radius 8 cm, about 40
  * grains: smaller circles hold a force chain or none) and between the tyres (5 cm, the gap is 10 cm); the first

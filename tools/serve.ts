@@ -1,5 +1,5 @@
 /**
- * Page-test support: builds the page with vite into a temporary folder once, serves it on a free 127.0.0.1
+ * Page support for the page tests and the page benches: builds the page with vite into a temporary folder once, serves it on a free 127.0.0.1
  * port with a small static server (the built page is what users get: its CSP, its worker bundle), and launches
  * Debian's Chromium through playwright-core with a fresh profile. No browser download, no network.
  */
@@ -10,7 +10,7 @@ import { extname, join, normalize } from 'node:path';
 import { build } from 'vite';
 import { chromium, type Browser } from 'playwright-core';
 
-const root = new URL('../..', import.meta.url).pathname;
+const root = new URL('..', import.meta.url).pathname;
 export const CHROMIUM = '/usr/bin/chromium';
 
 const TYPES: Record<string, string> = {

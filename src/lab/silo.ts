@@ -4,8 +4,8 @@
  * of width D discharges at a steady rate, Beverloo's law W ~ (D - k d)^(3/2) in 2D, whatever the fill height.
  * `npm run scenes` writes public/scenes/silo.json (the settled fill, the orifice open, 5 grain diameters wide).
  */
-import type { SceneInput } from '../schema.ts';
-import type { Simulation } from '../../engine/simulation.ts';
+import type { SceneInput } from '../scenes/schema.ts';
+import type { Simulation } from '../engine/simulation.ts';
 import { settle } from './settle.ts';
 
 export const SILO = { width: 0.06, grainDiameter: 0.005, orifice: 5 };

@@ -7,9 +7,9 @@
  * `initialOverlap: "settled"` (the saved overlaps are the state's contacts).
  */
 import type { Simulation } from '../engine/simulation.ts';
-import { MOTION_FIXED, MOTION_PRESCRIBED, MOTION_REMOVED } from './build.ts';
-import type { SceneInput } from './schema.ts';
-import { spatialOrder } from './spatial-order.ts';
+import { MOTION_FIXED, MOTION_PRESCRIBED, MOTION_REMOVED } from '../scenes/motion.ts';
+import type { SceneInput } from '../scenes/schema.ts';
+import { spatialOrder } from '../scenes/spatial-order.ts';
 
 /** `spatialOrder`: list the discs in serpentine strips (src/scenes/spatial-order.ts; ids renumbered), else in id order. */
 export function sceneOfState(sim: Simulation, options: { spatialOrder?: boolean } = {}): SceneInput {

@@ -5,9 +5,9 @@
  * with friction) hardens and contracts; both end near the same critical-state friction angle.
  * `npm run scenes` writes public/scenes/biaxial-dense.json and biaxial-loose.json.
  */
-import { parseScene } from '../load.ts';
-import type { SceneInput } from '../schema.ts';
-import { Simulation } from '../../engine/simulation.ts';
+import { parseScene } from '../scenes/load.ts';
+import type { SceneInput } from '../scenes/schema.ts';
+import { Simulation } from '../engine/simulation.ts';
 import { settle } from './settle.ts';
 
 /** Sample width and height (m) at the start of consolidation, confining stress (Pa), lid speed (m/s). */
