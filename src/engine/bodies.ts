@@ -7,7 +7,8 @@ import { type Growth } from '../scenes/build.ts';
 import { MOTION_FIXED, MOTION_FREE, MOTION_PRESCRIBED, MOTION_REMOVED } from '../scenes/motion.ts';
 import { SceneError } from '../scenes/errors.ts';
 import type { Scene } from '../scenes/schema.ts';
-import type { DiscState } from './discs.ts';
+import { minimumImage, type DiscState } from './discs.ts';
+import type { WallState } from './walls.ts';
 
 /** Ids of the fixed and prescribed discs (removed ones are neither). */
 export function drivenOf(motion: Uint8Array): Int32Array {
@@ -88,4 +89,31 @@ export function driveDisc(d: DiscState, initialMotion: Uint8Array, i: number, ve
     d.angVel[i] = 0;
   }
   return true;
+}
+
+/** Why a place for a disc is refused (`placeRefusal`), or null. */
+export type PlaceRefusal = 'not-free' | 'not-finite' | 'outside' | 'overlap' | 'bonded';
+
+/**
+ * Whether free disc i may be put at (x, y) between steps (the page's drag while paused, its arrow keys): a free
+ * disc, a finite point inside the domain (guards.domain), touching but not overlapping any other disc in the run or
+ * any wall. A brute-force pass (a user's action, not a step): O(N + walls). Periodic scenes wrap the distance.
+ */
+export function placeRefusal(d: DiscState, walls: WallState, domain: readonly number[] | null, i: number, x: number, y: number): PlaceRefusal | null {
+  if (!Number.isInteger(i) || i < 0 || i >= d.count || d.motion[i] !== MOTION_FREE) return 'not-free';
+  if (!Number.isFinite(x) || !Number.isFinite(y)) return 'not-finite';
+  const r = d.radius[i];
+  if (domain !== null && !(x >= domain[0] && x <= domain[2] && y >= domain[1] && y <= domain[3])) return 'outside';
+  for (let j = 0; j < d.count; j++) {
+    if (j === i || d.motion[j] === MOTION_REMOVED) continue;
+    const dx = minimumImage(d.posX[j] - x, d.periodX), dy = minimumImage(d.posY[j] - y, d.periodY);
+    const reach = r + d.radius[j];
+    if (dx * dx + dy * dy < reach * reach) return 'overlap';
+  }
+  const geometry = new Float64Array(3);
+  for (let k = 0; k < walls.count; k++) {
+    walls.contactGeometry(k, x, y, geometry);
+    if (geometry[2] < r) return 'overlap';
+  }
+  return null;
 }

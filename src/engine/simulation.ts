@@ -24,7 +24,7 @@ import { WallState } from './walls.ts';
 import { bondForces, markContactBonds, resetBondTotals, type BondState, type BondTotals } from './bonds.ts';
 import { makeBonds } from './bond-make.ts';
 import { relaxOverlaps, type RelaxReport } from './relax.ts';
-import { driveDisc, drivenOf, growRadii, makePeriodic, removeOutside } from './bodies.ts';
+import { driveDisc, drivenOf, growRadii, makePeriodic, placeRefusal, removeOutside, type PlaceRefusal } from './bodies.ts';
 import { planParameterChange, type ParameterChange } from './parameters.ts';
 import { takeSample, type Sample, type SampleRequest } from './sample.ts';
 
@@ -99,6 +99,8 @@ export class Simulation {
   private readonly old: { x: Float64Array; y: Float64Array; spin: Float64Array };
   private readonly ledgerTotals = new LedgerTotals();
   private lastLedger: EnergyLedger | null = null;
+  /** The strain energy of the last ledger when a disc was placed by hand since (place), else null. */
+  private placedStrain: number | null = null;
 
   constructor(scene: Scene, options: SimulationOptions = {}) {
     this.scene = scene;
@@ -264,6 +266,11 @@ export class Simulation {
     if (!ledger) return;
     // This step's breaks are booked in its own ledger: its strain no longer holds the broken bonds.
     this.ledgerTotals.bondBreak += bonds.released;
+    // A disc placed by hand since the last ledger (place): the strain its move changed is the hand's work.
+    if (this.placedStrain !== null) {
+      this.ledgerTotals.boundaryWork += totals.strainEnergy + bonds.strainEnergy - this.placedStrain;
+      this.placedStrain = null;
+    }
     this.lastLedger = takeLedger(this.ledgerTotals, motion.kinetic, motion.gravitational, totals.strainEnergy + bonds.strainEnergy);
     bookWork(this.ledgerTotals, { dashpot: totals.dashpotWork + bonds.dashpotWork, slip: totals.slipWork, localDamping: motion.localDampingWork, boundaryWork: boundary });
   }
@@ -332,6 +339,42 @@ export class Simulation {
    */
   drive(i: number, velocity: [number, number] | null): void {
     if (driveDisc(this.discs, this.initialMotion, i, velocity)) this.motionChanged();
+  }
+
+  /**
+   * Puts free disc i at rest at (x, y) between steps (the page's drag while paused and its arrow keys), where it
+   * overlaps nothing (`placeRefusal`; the refusal is returned and nothing changes). The hand's work is booked as
+   * boundary work, like a drag while running: at once the disc's kinetic energy taken out and its change of
+   * gravitational energy; the strain energy its old contacts held (they open: their history is zeroed by the
+   * contact loop as for any contact that opens) at the next ledger, as the change of strain energy over that step
+   * (docs/model-decisions.md "Energy ledger": which also holds that one step's own change, an O(dt) share).
+   */
+  place(i: number, x: number, y: number): PlaceRefusal | null {
+    const d = this.discs;
+    const refusal = placeRefusal(d, this.walls, this.guardLimits.domain, i, x, y) ?? this.bondedRefusal(i);
+    if (refusal !== null) return refusal;
+    if (this.ledgerOn && this.lastLedger !== null) {
+      const m = d.mass[i];
+      const kinetic = 0.5 * m * (d.velX[i] * d.velX[i] + d.velY[i] * d.velY[i]) + 0.5 * d.inertia[i] * d.angVel[i] * d.angVel[i];
+      const gravitational = -m * (this.gravityX * (x - d.posX[i]) + this.gravityY * (y - d.posY[i]));
+      this.ledgerTotals.boundaryWork += gravitational - kinetic;
+      if (this.placedStrain === null) this.placedStrain = this.lastLedger.strain;
+    }
+    d.posX[i] = x;
+    d.posY[i] = y;
+    d.velX[i] = 0;
+    d.velY[i] = 0;
+    d.angVel[i] = 0;
+    this.neighbors.invalidate();
+    return null;
+  }
+
+  /** A disc held by an intact bond is not placed by hand (the jump would tear the bond as no load does). */
+  private bondedRefusal(i: number): PlaceRefusal | null {
+    const b = this.bonds;
+    if (b === null) return null;
+    for (let k = 0; k < b.count; k++) if (b.intact[k] === 1 && (b.first[k] === i || b.second[k] === i)) return 'bonded';
+    return null;
   }
 
   /** Which disc-disc loop runs: a combination's name (kernels.generated.ts SPECIALISED) or 'general'. */
