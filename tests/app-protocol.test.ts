@@ -253,13 +253,18 @@ describe('EngineHost', () => {
     expect(of('error').at(-1)!.message).toMatch(/disc 1|not finite/);
   });
 
-  it('dragging drives the disc toward the pointer and lets it go', () => {
+  it('dragging places the disc while paused, drives it toward the pointer while stepping, and lets it go', () => {
     const { host, of } = harness();
     host.handle({ type: 'init', sceneText: sceneText('two-discs.json'), source: 'p' });
     const sim = (host as unknown as { simulation: Simulation }).simulation;
-    host.handle({ type: 'grab', index: 0, target: [-0.0105, 0.05] });
-    expect(sim.discs.motion[0]).toBe(2);
+    const [x0, y0] = [sim.discs.posX[0], sim.discs.posY[0]];
+    host.handle({ type: 'grab', index: 0, target: [x0, y0 + 0.002] });
+    expect(sim.discs.motion[0]).toBe(0); // paused: placed by hand, still free
+    expect([sim.discs.posX[0], sim.discs.posY[0]]).toEqual([x0, y0 + 0.002]);
+    expect(sim.stepIndex).toBe(0);
+    host.handle({ type: 'drag', target: [-0.0105, 0.05] });
     host.handle({ type: 'step', count: 200 });
+    expect(sim.discs.motion[0]).toBe(2); // stepping: driven
     expect(sim.discs.posY[0]).toBeGreaterThan(0.001);
     host.handle({ type: 'next', buffers: null });
     expect(of('frame').at(-1)!.stats.dragged).toBe(0);

@@ -59,3 +59,18 @@ describe('placing a disc by hand', () => {
     expect([d.posX[i], d.posY[i], sim.energy!.boundaryWork]).toEqual([x, y, work]);
   });
 });
+
+describe('the page worker\'s paused drag (placeToward)', () => {
+  it('stops a disc dragged into another against it, where place accepts it', async () => {
+    const { placeToward } = await import('../worker/host.ts');
+    const sim = settledPile();
+    const i = topmost(sim);
+    const d = sim.discs;
+    // Straight down through the pile to the floor: it stops against the first disc in its way.
+    const x0 = d.posX[i], y0 = d.posY[i];
+    expect(placeToward(sim, i, x0, d.radius[i])).toBe(true);
+    expect(d.posY[i]).toBeGreaterThan(2 * d.radius[i]);
+    expect(d.posY[i]).toBeLessThanOrEqual(y0);
+    expect(sim.placeRefusal(i, d.posX[i], d.posY[i])).toBeNull();
+  });
+});

@@ -209,7 +209,12 @@ export class EngineHost {
       case 'advance': this.advance(message.seconds, message.budgetMs); break;
       case 'setParams': this.setParameters(message.change); break;
       case 'grab': this.startDrag(message.index, message.target); break;
-      case 'drag': if (this.grab) this.grab.target = message.target; break;
+      case 'drag':
+        if (!this.grab) break;
+        this.grab.target = message.target;
+        if (!this.playing) this.placeGrab();
+        break;
+      case 'nudge': this.nudge(message.index, message.by); break;
       case 'release': this.endDrag(); break;
       case 'add': this.add(message.disc, message.wall); break;
       case 'undo': this.undoRedo(this.undoStack, this.redoStack); break;
@@ -439,7 +444,28 @@ export class EngineHost {
     if (sim.discs.motion[index] !== 0) return; // fixed and prescribed discs are not draggable
     if (this.grab) this.endDrag();
     this.grab = { index, target };
-    this.applyDrag();
+    if (this.playing) this.applyDrag();
+    else this.placeGrab();
+    this.dirty = true;
+    this.maybeSendFrame();
+  }
+
+  /** A paused drag: the held disc put as far toward the pointer as it can go (placeToward). */
+  private placeGrab(): void {
+    const sim = this.simulation;
+    const g = this.grab;
+    if (!sim || !g) return;
+    if (sim.discs.motion[g.index] !== 0) sim.drive(g.index, null); // held while playing: the hand's own again
+    placeToward(sim, g.index, g.target[0], g.target[1]);
+    this.dirty = true;
+    this.maybeSendFrame();
+  }
+
+  private nudge(index: number, by: [number, number]): void {
+    const sim = this.simulation;
+    if (!sim || !Number.isInteger(index) || index < 0 || index >= sim.discs.count || !by.every(Number.isFinite)) return;
+    if (this.grab?.index === index) return; // the pointer has it
+    placeToward(sim, index, sim.discs.posX[index] + by[0], sim.discs.posY[index] + by[1]);
     this.dirty = true;
     this.maybeSendFrame();
   }
@@ -646,6 +672,24 @@ export function sceneWithParameters(sim: Simulation): string {
   scene.contactModel = { ...scene.contactModel, localDamping: p.localDamping };
   if (scene.timeStep.mode === 'auto' && p.fraction !== null) scene.timeStep = { ...scene.timeStep, fraction: p.fraction };
   return JSON.stringify(scene, null, 2);
+}
+
+/**
+ * Places disc i at (x, y), or where it cannot go there, at the farthest point of the straight way to it that it
+ * can take (bisection on the fraction of the way, 24 halvings: the disc stops against what is in its way).
+ * Returns whether it moved.
+ */
+export function placeToward(sim: Simulation, i: number, x: number, y: number): boolean {
+  const x0 = sim.discs.posX[i], y0 = sim.discs.posY[i];
+  if (sim.place(i, x, y) === null) return true;
+  if (sim.placeRefusal(i, x0, y0) !== null) return false; // not placeable at all (fixed, bonded, overlapping now)
+  let lo = 0, hi = 1;
+  for (let k = 0; k < 24; k++) {
+    const mid = (lo + hi) / 2;
+    if (sim.placeRefusal(i, x0 + mid * (x - x0), y0 + mid * (y - y0)) === null) lo = mid;
+    else hi = mid;
+  }
+  return lo > 0 && sim.place(i, x0 + lo * (x - x0), y0 + lo * (y - y0)) === null;
 }
 
 /** The discs' applied loads as id, F_x, F_y triples (the scene's: a disc dragged by the mouse keeps its arrow). */

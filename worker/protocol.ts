@@ -84,10 +84,14 @@ export type ToWorker =
   | { type: 'advance'; seconds: number; budgetMs: number }
   | { type: 'speed'; speed: Speed }
   | { type: 'setParams'; change: ParameterChange }
-  /** Drag: take hold of disc `index`, move it toward `target` (m), let go. */
+  /** Drag: take hold of disc `index`, move it toward `target` (m), let go. While playing the disc is driven
+   *  toward the pointer; while paused it is placed (Simulation.place) as far toward it as it can go without
+   *  overlapping anything, and the ledger books the hand's work. */
   | { type: 'grab'; index: number; target: [number, number] }
   | { type: 'drag'; target: [number, number] }
   | { type: 'release' }
+  /** The keyboard's move of disc `index` by `by` (m), placed as a paused drag is (as far as it can go). */
+  | { type: 'nudge'; index: number; by: [number, number] }
   /** The sandbox: add a free disc (centre, radius in m) or a wall (end points in m), of the scene's first material.
    *  The scene goes on from its current state (contact histories restart). */
   | { type: 'add'; disc?: { x: number; y: number; radius: number }; wall?: { from: [number, number]; to: [number, number] } }

@@ -417,7 +417,7 @@ function draw(): void {
     ctx.fillRect(0, 0, canvas.width, canvas.height);
     return;
   }
-  drawFrame(ctx, transform, held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, options, scales, held.stats.dragged,
+  drawFrame(ctx, transform, held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, options, scales, held.stats.dragged >= 0 ? held.stats.dragged : selectedDisc,
     { cracks, crackCount: cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [] }, drawn);
   const legend = drawLegend(ctx, options, scales, {
     title: legendTitle(),
@@ -1118,6 +1118,8 @@ document.addEventListener('keydown', (e) => {
   const target = e.target as HTMLElement;
   if (target.closest('input, select, textarea, button, summary')) return;
   if (e.key === '?') { e.preventDefault(); helpDialog.showModal(); return; }
+  if (target === canvas && nudgeSelected(e.key, e.shiftKey)) { e.preventDefault(); return; }
+  if (e.key === 'Escape' && selectedDisc >= 0) { selectedDisc = -1; draw(); return; }
   const key = e.key.toLowerCase();
   if (key === ' ') { e.preventDefault(); togglePlay(); }
   else if (key === 's') step();
@@ -1143,6 +1145,25 @@ projector.addEventListener('change', () => {
 
 // ---------------------------------------------------------------- drag a disc
 let dragPointer: number | null = null;
+/** The disc the arrow keys move: the last one taken with the pointer (or the topmost free one); -1: none. */
+let selectedDisc = -1;
+
+/** Arrow keys on the focused view move the selected disc (paused or not, placed as a paused drag is). */
+function nudgeSelected(key: string, large: boolean): boolean {
+  const by = ({ ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] } as Record<string, [number, number]>)[key];
+  if (!by || !held || held.discCount === 0) return false;
+  const d = held.buffers.discs;
+  if (selectedDisc < 0 || selectedDisc >= held.discCount || d[12 * selectedDisc + 8] !== 0) {
+    selectedDisc = -1;
+    for (let i = 0; i < held.discCount; i++) if (d[12 * i + 8] === 0 && (selectedDisc < 0 || d[12 * i + 1] > d[12 * selectedDisc + 1])) selectedDisc = i;
+    if (selectedDisc < 0) return false;
+  }
+  // A quarter of its radius a press, two radii with Shift.
+  const step = d[12 * selectedDisc + 2] * (large ? 2 : 0.25);
+  send({ type: 'nudge', index: selectedDisc, by: [by[0] * step, by[1] * step] });
+  eventLog.textContent = format(strings.discMoved, { id: String(selectedDisc) });
+  return true;
+}
 function modelPoint(e: PointerEvent): [number, number] {
   const rect = canvas.getBoundingClientRect();
   return toModel(transform, (e.clientX - rect.left) * dpr, (e.clientY - rect.top) * dpr);
@@ -1206,6 +1227,7 @@ canvas.addEventListener('pointerdown', (e) => {
   }
   if (best < 0) return;
   e.preventDefault();
+  selectedDisc = best;
   dragPointer = e.pointerId;
   canvas.setPointerCapture(e.pointerId);
   send({ type: 'grab', index: best, target: [x, y] });

@@ -95,9 +95,17 @@ export function driveDisc(d: DiscState, initialMotion: Uint8Array, i: number, ve
 export type PlaceRefusal = 'not-free' | 'not-finite' | 'outside' | 'overlap' | 'bonded';
 
 /**
+ * The overlap a disc placed by hand may have with each disc or wall it touches, as a fraction of the smaller
+ * radius: a disc at rest in a pile overlaps its neighbours by about 0.1-1 % of its radius (its weight over the
+ * contact stiffness), so it can be moved within the pile; 2 % keeps the strain the hand puts in small.
+ */
+export const PLACE_OVERLAP = 0.02;
+
+/**
  * Whether free disc i may be put at (x, y) between steps (the page's drag while paused, its arrow keys): a free
- * disc, a finite point inside the domain (guards.domain), touching but not overlapping any other disc in the run or
- * any wall. A brute-force pass (a user's action, not a step): O(N + walls). Periodic scenes wrap the distance.
+ * disc, a finite point inside the domain (guards.domain), overlapping no other disc in the run and no wall by more
+ * than PLACE_OVERLAP of the smaller radius. A brute-force pass (a user's action, not a step): O(N + walls).
+ * Periodic scenes wrap the distance.
  */
 export function placeRefusal(d: DiscState, walls: WallState, domain: readonly number[] | null, i: number, x: number, y: number): PlaceRefusal | null {
   if (!Number.isInteger(i) || i < 0 || i >= d.count || d.motion[i] !== MOTION_FREE) return 'not-free';
@@ -107,13 +115,13 @@ export function placeRefusal(d: DiscState, walls: WallState, domain: readonly nu
   for (let j = 0; j < d.count; j++) {
     if (j === i || d.motion[j] === MOTION_REMOVED) continue;
     const dx = minimumImage(d.posX[j] - x, d.periodX), dy = minimumImage(d.posY[j] - y, d.periodY);
-    const reach = r + d.radius[j];
+    const reach = r + d.radius[j] - PLACE_OVERLAP * Math.min(r, d.radius[j]);
     if (dx * dx + dy * dy < reach * reach) return 'overlap';
   }
   const geometry = new Float64Array(3);
   for (let k = 0; k < walls.count; k++) {
     walls.contactGeometry(k, x, y, geometry);
-    if (geometry[2] < r) return 'overlap';
+    if (geometry[2] < (1 - PLACE_OVERLAP) * r) return 'overlap';
   }
   return null;
 }

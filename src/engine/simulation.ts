@@ -343,15 +343,16 @@ export class Simulation {
 
   /**
    * Puts free disc i at rest at (x, y) between steps (the page's drag while paused and its arrow keys), where it
-   * overlaps nothing (`placeRefusal`; the refusal is returned and nothing changes). The hand's work is booked as
+   * overlaps nothing by more than bodies.ts PLACE_OVERLAP (`placeRefusal`; the refusal is returned and nothing
+   * changes). The hand's work is booked as
    * boundary work, like a drag while running: at once the disc's kinetic energy taken out and its change of
-   * gravitational energy; the strain energy its old contacts held (they open: their history is zeroed by the
-   * contact loop as for any contact that opens) at the next ledger, as the change of strain energy over that step
+   * gravitational energy; the strain energy its contacts changed (those that open have their history zeroed by
+   * the contact loop, as any contact that opens) at the next ledger, as the change of strain energy over that step
    * (docs/model-decisions.md "Energy ledger": which also holds that one step's own change, an O(dt) share).
    */
   place(i: number, x: number, y: number): PlaceRefusal | null {
     const d = this.discs;
-    const refusal = placeRefusal(d, this.walls, this.guardLimits.domain, i, x, y) ?? this.bondedRefusal(i);
+    const refusal = this.placeRefusal(i, x, y);
     if (refusal !== null) return refusal;
     if (this.ledgerOn && this.lastLedger !== null) {
       const m = d.mass[i];
@@ -367,6 +368,11 @@ export class Simulation {
     d.angVel[i] = 0;
     this.neighbors.invalidate();
     return null;
+  }
+
+  /** Why `place(i, x, y)` would refuse, or null; changes nothing. */
+  placeRefusal(i: number, x: number, y: number): PlaceRefusal | null {
+    return placeRefusal(this.discs, this.walls, this.guardLimits.domain, i, x, y) ?? this.bondedRefusal(i);
   }
 
   /** A disc held by an intact bond is not placed by hand (the jump would tear the bond as no load does). */

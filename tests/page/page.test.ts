@@ -256,6 +256,35 @@ describe('the page in Chromium', () => {
     await page.close();
   });
 
+  it('paused, a dragged disc is put where the pointer goes and the arrow keys move it; time does not run', async () => {
+    const { page, problems } = await open();
+    await page.selectOption('#scene-picker', 'preset:slope.json');
+    await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '2');
+    const onScreen = () => page.evaluate(() => (window as unknown as { dem2d: { discOnScreen(i: number): [number, number] } }).dem2d.discOnScreen(0));
+    const stepNow = () => page.$eval('#view', (e) => Number((e as HTMLElement).dataset.step));
+    const box = (await page.locator('#view').boundingBox())!;
+    const [x, y] = await onScreen();
+    const step = await stepNow();
+    await page.mouse.move(box.x + x, box.y + y);
+    await page.mouse.down();
+    await page.mouse.move(box.x + x + 40, box.y + y - 60, { steps: 4 });
+    await page.waitForFunction(([x0, y0]) => {
+      const p = (window as unknown as { dem2d: { discOnScreen(i: number): [number, number] } }).dem2d.discOnScreen(0);
+      return Math.abs(p[0] - x0) < 3 && Math.abs(p[1] - y0) < 3;
+    }, [x + 40, y - 60]);
+    await page.mouse.up();
+    expect(await stepNow()).toBe(step); // placed, not run
+    const [, yPlaced] = await onScreen();
+    await page.focus('#view');
+    for (let k = 0; k < 4; k++) await page.keyboard.press('ArrowUp');
+    await page.waitForFunction((y0) => (window as unknown as { dem2d: { discOnScreen(i: number): [number, number] } }).dem2d.discOnScreen(0)[1] < y0 - 2, yPlaced);
+    await page.keyboard.press('Shift+ArrowRight');
+    await page.waitForFunction((x0) => (window as unknown as { dem2d: { discOnScreen(i: number): [number, number] } }).dem2d.discOnScreen(0)[0] > x0 + 5, x + 40);
+    expect(await stepNow()).toBe(step);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
   it('shows the speed-against-error plots (npm run bench) in its time-step panel', async () => {
     const { page, problems } = await open();
     await page.click('#timestep-help summary');
