@@ -1319,15 +1319,15 @@ for (const figure of document.querySelectorAll<HTMLElement>('.plot-grid figure')
   });
 }
 
-// Zoom with the wheel about the pointer, pan with the right button (or the middle one); "Fit" or F undoes both.
-canvas.addEventListener('wheel', (e) => {
-  e.preventDefault();
+// Zoom with the wheel about the pointer, or by pinching with two fingers; pan with the right button (or the middle
+// one) or by moving the pinch; "Fit" or F undoes both.
+/** Zoom by `factor` keeping the model point under (clientX, clientY) where it is on screen. */
+function zoomAbout(clientX: number, clientY: number, factor: number): void {
   const rect = canvas.getBoundingClientRect();
-  const factor = Math.exp(-e.deltaY * 0.0015);
   const next = Math.min(50, Math.max(0.2, zoom * factor));
   const k = next / zoom;
   // keep the model point under the pointer where it is: offset' = p - (p - offset) k, in CSS px of the pan
-  const px = (e.clientX - rect.left) * dpr, py = (e.clientY - rect.top) * dpr;
+  const px = (clientX - rect.left) * dpr, py = (clientY - rect.top) * dpr;
   const ox = px - (px - transform.offsetX) * k, oy = py - (py - transform.offsetY) * k;
   zoom = next;
   panX = 0; panY = 0;
@@ -1335,7 +1335,49 @@ canvas.addEventListener('wheel', (e) => {
   panX = (ox - transform.offsetX) / dpr;
   panY = (oy - transform.offsetY) / dpr;
   fit();
+}
+canvas.addEventListener('wheel', (e) => {
+  e.preventDefault();
+  zoomAbout(e.clientX, e.clientY, Math.exp(-e.deltaY * 0.0015));
 }, { passive: false });
+
+/** The touches on the view (client px); two of them pinch. */
+const touches = new Map<number, [number, number]>();
+/** The pinch in progress: its last finger distance and midpoint (client px). */
+let pinch: { distance: number; mid: [number, number] } | null = null;
+function pinchOf(): { distance: number; mid: [number, number] } {
+  const [a, b] = [...touches.values()];
+  return { distance: Math.hypot(a[0] - b[0], a[1] - b[1]), mid: [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2] };
+}
+canvas.addEventListener('pointerdown', (e) => {
+  if (e.pointerType !== 'touch') return;
+  touches.set(e.pointerId, [e.clientX, e.clientY]);
+  if (touches.size !== 2) return;
+  // A second finger: a pinch, not a drag (the first finger lets go of its disc, its ruler or its wall).
+  if (dragPointer !== null) { dragPointer = null; send({ type: 'release' }); }
+  wallStart = null;
+  if (ruler && ruler.pointer >= 0) ruler.pointer = -1;
+  pinch = pinchOf();
+  e.stopImmediatePropagation();
+}, { capture: true });
+canvas.addEventListener('pointermove', (e) => {
+  if (!touches.has(e.pointerId)) return;
+  touches.set(e.pointerId, [e.clientX, e.clientY]);
+  if (!pinch || touches.size !== 2) return;
+  const now = pinchOf();
+  panX += now.mid[0] - pinch.mid[0];
+  panY += now.mid[1] - pinch.mid[1];
+  fit();
+  if (pinch.distance > 0 && now.distance > 0) zoomAbout(now.mid[0], now.mid[1], now.distance / pinch.distance);
+  pinch = now;
+  e.stopImmediatePropagation();
+}, { capture: true });
+const lift = (e: PointerEvent) => {
+  touches.delete(e.pointerId);
+  if (touches.size < 2) pinch = null;
+};
+canvas.addEventListener('pointerup', lift, { capture: true });
+canvas.addEventListener('pointercancel', lift, { capture: true });
 let panFrom: { pointer: number; x: number; y: number; panX: number; panY: number } | null = null;
 canvas.addEventListener('contextmenu', (e) => e.preventDefault());
 

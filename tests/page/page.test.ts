@@ -285,6 +285,42 @@ describe('the page in Chromium', () => {
     await page.close();
   });
 
+  it('two fingers pinch the view: spread apart they zoom in about their midpoint, and Fit undoes it', async () => {
+    const { page, problems } = await open();
+    await page.selectOption('#scene-picker', 'preset:slope.json');
+    await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent === '2');
+    const gap = () => page.evaluate(() => {
+      const h = (window as unknown as { dem2d: { discOnScreen(i: number): [number, number] } }).dem2d;
+      const [a, b] = [h.discOnScreen(0), h.discOnScreen(1)];
+      return Math.hypot(a[0] - b[0], a[1] - b[1]);
+    });
+    const before = await gap();
+    const disc = () => page.evaluate(() => (window as unknown as { dem2d: { discOnScreen(i: number): [number, number] } }).dem2d.discOnScreen(0));
+    const [x0, y0] = await disc();
+    // Touches as the browser sends them (synthetic pointer events of type touch), in an empty corner of the view.
+    await page.evaluate(() => {
+      const view = document.getElementById('view')!;
+      const r = view.getBoundingClientRect();
+      const at = (type: string, id: number, x: number, y: number) => view.dispatchEvent(new PointerEvent(type, { pointerId: id, pointerType: 'touch', isPrimary: id === 11, clientX: r.left + x, clientY: r.top + y, bubbles: true, cancelable: true }));
+      at('pointerdown', 11, 20, 20);
+      at('pointerdown', 12, 60, 20);
+      for (let k = 1; k <= 5; k++) { at('pointermove', 11, 20 - 4 * k, 20); at('pointermove', 12, 60 + 4 * k, 20); }
+      at('pointerup', 11, 0, 20);
+      at('pointerup', 12, 80, 20);
+    });
+    // The fingers went from 40 px apart to 80: the view zooms by 2.
+    const after = await gap();
+    expect(after / before).toBeGreaterThan(1.9);
+    expect(after / before).toBeLessThan(2.1);
+    // About the fingers' midpoint (40, 20): a disc's offset from it doubles.
+    const [x1, y1] = await disc();
+    expect(Math.hypot(x1 - 40 - 2 * (x0 - 40), y1 - 20 - 2 * (y0 - 20))).toBeLessThan(0.05 * Math.hypot(x0 - 40, y0 - 20));
+    await page.click('#fit');
+    expect(Math.abs((await gap()) / before - 1)).toBeLessThan(0.01);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
   it('shows the speed-against-error plots (npm run bench) in its time-step panel', async () => {
     const { page, problems } = await open();
     await page.click('#timestep-help summary');
