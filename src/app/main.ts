@@ -16,7 +16,8 @@ import { History } from './history.ts';
 import { applyStrings, format, formatNumber, isLanguage, LANGUAGES, type Language, type StringKey, type Strings } from './i18n/index.ts';
 import { plotPicture, Plots, type PlotId, type PlotSettings } from './plots.ts';
 import { formatFactor, formatPlain, formatQuantity } from './units.ts';
-import { speedRate, type RunEvent } from '../../worker/protocol.ts';
+import { CONTACT_STRIDE, DISC_STRIDE, speedRate, WALL_STRIDE, type RunEvent } from '../../worker/protocol.ts';
+import { frameAt, ReplayBuffer, type ReplayFrame } from './replay.ts';
 import type { Json } from '../io/merge-patch.ts';
 import type { CheckResult } from '../verify/checks.ts';
 import type { PlatenRole, WallRole } from '../scenes/wall-roles.ts';
@@ -40,6 +41,8 @@ const ctx = canvas.getContext('2d', { alpha: false })!;
 const picker = $<HTMLSelectElement>('scene-picker');
 const playButton = $<HTMLButtonElement>('play');
 const stepButton = $<HTMLButtonElement>('step');
+const replayButton = $<HTMLButtonElement>('replay');
+const replayBanner = $<HTMLParagraphElement>('replay-banner');
 const errorBox = $<HTMLDivElement>('error');
 const warningBox = $<HTMLDivElement>('warning');
 const stability = $<HTMLDivElement>('stability');
@@ -417,8 +420,12 @@ function draw(): void {
     ctx.fillRect(0, 0, canvas.width, canvas.height);
     return;
   }
-  drawFrame(ctx, transform, held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, options, scales, held.stats.dragged >= 0 ? held.stats.dragged : selectedDisc,
-    { cracks, crackCount: cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [] }, drawn);
+  // A replay draws its frame (and the cracks made by then) instead of the live one.
+  const shown = replay ? replay.frames[replay.k] : null;
+  const frame = shown ?? held;
+  const marked = shown ? -1 : held.stats.dragged >= 0 ? held.stats.dragged : selectedDisc;
+  drawFrame(ctx, transform, frame.buffers, { discs: frame.discCount, contacts: frame.contactCount, walls: frame.wallCount }, options, scales, marked,
+    { cracks, crackCount: shown ? shown.crackCount : cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [] }, drawn);
   const legend = drawLegend(ctx, options, scales, {
     title: legendTitle(),
     materials: (scene?.materials ?? []).map(materialName),
@@ -634,6 +641,8 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   renderWarnings();
   history.clear();
   vtkFrames = [];
+  stopReplay();
+  recorder.clear();
   framesSeen = 0;
   scales.colour = scales.chain = scales.velocity = scales.force = 0;
   renderDescription();
@@ -725,6 +734,8 @@ function onFrame(m: Extract<FromWorker, { type: 'frame' }>): void {
   updateScales(s);
   history.push({ step: s.step, time: s.time, dt: s.dt, dtCritical: s.dtCritical, contacts: s.contacts, ratio: s.ratio, energy: s.energy, wallForces: [...s.wallForces, ...s.platenForces] });
   recordVtk(m);
+  recorder.push({ discCount: m.discCount, contactCount: m.contactCount, wallCount: m.wallCount, step: s.step, time: s.time, wall: performance.now(), crackCount: cracks.length / 3 }, m.buffers, [DISC_STRIDE, CONTACT_STRIDE, WALL_STRIDE]);
+  renderReplay();
   renderStats(s, m.discCount);
   canvas.dataset.step = String(s.step);
   canvas.dataset.contacts = String(m.contactCount);
@@ -975,6 +986,48 @@ function renderMaterials(): void {
 }
 
 // ---------------------------------------------------------------- transport
+// ---------------------------------------------------------------- replay the last seconds
+const recorder = new ReplayBuffer();
+/** The replay on screen: its frames, the one shown, when it started (performance.now). */
+let replay: { frames: ReplayFrame[]; k: number; start: number } | null = null;
+
+function renderReplay(): void {
+  replayButton.disabled = !replay && recorder.span < 0.5;
+  setText(replayButton, replay ? strings.replayStop : strings.replay);
+  replayButton.setAttribute('aria-pressed', String(replay !== null));
+  replayBanner.hidden = replay === null;
+  if (replay) {
+    const f = replay.frames[replay.k];
+    setText(replayBanner, format(strings.replayBanner, { time: formatQuantity(f.time, 's', language, 3), left: formatPlain((replay.frames[replay.frames.length - 1].wall - f.wall) / 1000, language, 1) }));
+  }
+}
+
+/** Plays the recorded frames back at the pace they were shown; the run is paused meanwhile. */
+function startReplay(): void {
+  if (recorder.length < 2) return;
+  if (playing) { setPlaying(false); send({ type: 'pause' }); }
+  replay = { frames: recorder.list(), k: 0, start: performance.now() };
+  requestAnimationFrame(replayTick);
+  renderReplay();
+}
+
+function replayTick(now: number): void {
+  if (!replay) return;
+  replay.k = frameAt(replay.frames, now - replay.start);
+  draw();
+  renderReplay();
+  if (replay.k < replay.frames.length - 1) requestAnimationFrame(replayTick);
+  else setTimeout(stopReplay, 600); // the last frame stays a moment, then the live (paused) state again
+}
+
+function stopReplay(): void {
+  if (!replay) return;
+  replay = null;
+  renderReplay();
+  draw();
+}
+replayButton.addEventListener('click', () => (replay ? stopReplay() : startReplay()));
+
 function setPlaying(value: boolean): void {
   playing = value;
   setText(playButton, playing ? strings.pause : strings.play);
@@ -983,6 +1036,7 @@ function setPlaying(value: boolean): void {
 }
 
 function togglePlay(): void {
+  stopReplay();
   setPlaying(!playing);
   if (playing) { clearError(); pausedNote = null; }
   send({ type: playing ? 'play' : 'pause' });
@@ -1418,6 +1472,10 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
 (window as unknown as { dem2d: unknown }).dem2d = Object.freeze({
   framesDrawn(): number {
     return framesDrawn;
+  },
+  /** The replay on screen: the frame shown, the frames in it, its simulated time (s); null when live. */
+  replay(): { shown: number; frames: number; time: number } | null {
+    return replay ? { shown: replay.k, frames: replay.frames.length, time: replay.frames[replay.k].time } : null;
   },
   drawMilliseconds(): number {
     return drawMilliseconds;

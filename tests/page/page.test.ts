@@ -321,6 +321,32 @@ describe('the page in Chromium', () => {
     await page.close();
   });
 
+  it('replays the last seconds at the pace they were shown, the run paused meanwhile, then shows the live state again', async () => {
+    const { page, problems } = await open();
+    await page.selectOption('#scene-picker', 'preset:pile.json');
+    await page.waitForFunction(() => document.querySelector('[data-stat="statDiscs"]')!.textContent !== '');
+    await page.click('#play');
+    await page.waitForTimeout(2500);
+    await page.click('#replay');
+    const hook = () => page.evaluate(() => (window as unknown as { dem2d: { replay(): { shown: number; frames: number; time: number } | null } }).dem2d.replay());
+    const first = await hook();
+    expect(first).not.toBeNull();
+    expect(first!.frames).toBeGreaterThan(10); // 2.5 s of frames, from the first one on
+    expect(await page.isVisible('#replay-banner')).toBe(true);
+    expect(await page.getAttribute('#play', 'aria-pressed')).toBe('false');
+    const step = await page.$eval('#view', (e) => Number((e as HTMLElement).dataset.step));
+    await page.waitForTimeout(1000);
+    const later = await hook();
+    expect(later!.shown).toBeGreaterThan(first!.shown);
+    expect(later!.time).toBeGreaterThan(first!.time);
+    // 2.5 s of frames replayed in about 2.5 s, then live again; time did not run
+    await page.waitForFunction(() => (window as unknown as { dem2d: { replay(): unknown } }).dem2d.replay() === null, undefined, { timeout: 10_000 });
+    expect(await page.isVisible('#replay-banner')).toBe(false);
+    expect(await page.$eval('#view', (e) => Number((e as HTMLElement).dataset.step))).toBe(step);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
   it('shows the speed-against-error plots (npm run bench) in its time-step panel', async () => {
     const { page, problems } = await open();
     await page.click('#timestep-help summary');
