@@ -26,6 +26,7 @@ import { PRESETS } from './scenes.ts';
 import { keepOffline, plotImage, presetText, startEngineWorker } from './platform.ts';
 import { TEACHER_SOURCES, teacherNotes, type Span } from './teachers.ts';
 import { LABELS_HU, MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
+import { messageHu } from './i18n/errors-hu.ts';
 import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, MAX_LINK_SCENE_CHARS, ShareError } from './share.ts';
 import { fitTransform, toModel, viewBounds, type Bounds, type Transform } from './transform.ts';
 import { drawFrame, drawLegend, legendBand, legendFont, type ColourBy, type Drawn, type Scales, type ViewOptions } from './view.ts';
@@ -146,17 +147,22 @@ function setText(el: HTMLElement, text: string): void {
   el.textContent = text;
 }
 
+/** An engine or loader message in the page's language (src/app/i18n/errors-hu.ts; English as written). */
+function localMessage(message: string): string {
+  return language === 'hu' && message !== '' ? messageHu(message) : message;
+}
+
 function showError(lead: string, message: string, issues: { path: string; message: string }[] = []): void {
   const p = document.createElement('p');
   const strong = document.createElement('strong');
   strong.textContent = lead;
-  p.append(strong, ' ', issues.length > 0 ? '' : message);
+  p.append(strong, ' ', issues.length > 0 ? '' : localMessage(message));
   const children: Node[] = [p];
   if (issues.length > 0) {
     const ul = document.createElement('ul');
     for (const issue of issues.slice(0, 12)) {
       const li = document.createElement('li');
-      li.textContent = issue.path ? `${issue.path}: ${issue.message}` : issue.message;
+      li.textContent = issue.path ? `${issue.path}: ${localMessage(issue.message)}` : localMessage(issue.message);
       ul.append(li);
     }
     children.push(ul);
