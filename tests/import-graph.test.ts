@@ -4,7 +4,7 @@
  * schema library (zod) through the exporters or the frame reader.
  */
 import { describe, expect, it } from 'vitest';
-import { cycles, importGraph, valuePath } from './support/import-graph.ts';
+import { cycles, importGraph, valuePath } from '../tools/import-graph.ts';
 
 /** Layers from the bottom: a file may import its own layer and those with a lower rank. */
 const RANK: Record<string, number> = {

@@ -1,10 +1,18 @@
-/** `npm run scenes`: writes the scenes made by builders (src/scenes/builders/) into public/scenes/. */
+/** `npm run scenes`: writes the scenes made by builders (src/lab/) into public/scenes/, and their lock. */
 import { writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { BUILT_SCENES } from '../src/lab/index.ts';
+import { LOCK_PATH, sha256, sourcesHash, type BuiltLock } from './built-lock.ts';
 
+const files: Record<string, string> = {};
 for (const [file, build] of Object.entries(BUILT_SCENES)) {
   const path = join(import.meta.dirname, '..', 'public', 'scenes', file);
-  writeFileSync(path, JSON.stringify(build(), null, 1) + '\n');
+  const text = JSON.stringify(build(), null, 1) + '\n';
+  writeFileSync(path, text);
+  files[file] = sha256(text);
   process.stdout.write(`wrote ${path}\n`);
 }
+const { hash, count } = sourcesHash();
+const lock: BuiltLock = { sources: hash, sourceFiles: count, files };
+writeFileSync(LOCK_PATH, JSON.stringify(lock, null, 1) + '\n');
+process.stdout.write(`wrote ${LOCK_PATH} (${count} source files)\n`);

@@ -17,7 +17,7 @@ export interface ImportEdge {
   bundle: boolean;
 }
 
-export const ROOT = new URL('../..', import.meta.url).pathname;
+export const ROOT = new URL('..', import.meta.url).pathname;
 export const SOURCE_FOLDERS = ['src', 'worker', 'bench', 'tools'];
 
 function sources(folder: string, out: string[] = []): string[] {
@@ -114,4 +114,19 @@ export function valuePath(edges: readonly ImportEdge[], start: string, target: s
     }
   }
   return null;
+}
+
+/** The repository files `start` reaches through local imports (value and type), itself included, sorted. */
+export function closureOf(edges: readonly ImportEdge[], start: string): string[] {
+  const seen = new Set([start]);
+  const queue = [start];
+  while (queue.length > 0) {
+    const v = queue.shift()!;
+    for (const e of edges) {
+      if (e.from !== v || seen.has(e.to) || !SOURCE_FOLDERS.some((f) => e.to.startsWith(`${f}/`))) continue;
+      seen.add(e.to);
+      queue.push(e.to);
+    }
+  }
+  return [...seen].sort();
 }
