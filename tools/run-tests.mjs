@@ -31,6 +31,18 @@ function runAsync(cmd, args) {
   });
 }
 
+/** `runAsync` with the output held, for a run whose log would interleave with another's. */
+function runHeld(cmd, args) {
+  return new Promise((resolve) => {
+    const child = spawn(cmd, args, { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] });
+    const chunks = [];
+    child.stdout.on('data', (c) => chunks.push(c));
+    child.stderr.on('data', (c) => chunks.push(c));
+    child.on('error', (e) => resolve({ status: 1, output: `${cmd} could not start: ${e.message}\n` }));
+    child.on('close', (code) => resolve({ status: code ?? 1, output: Buffer.concat(chunks).toString() }));
+  });
+}
+
 function ensureVenv() {
   const probe = existsSync(venvPython)
     ? spawnSync(venvPython, ['-c', 'import numpy, pytest, jsonschema, hypothesis, scipy, skfem'], { cwd: root })
@@ -82,11 +94,18 @@ if (fast) {
     runAsync(venvPython, ['-m', 'pytest', '-q', 'tests/reference', 'tests/crosscheck', '-m', 'not slow']),
   ]);
   failed += both.filter((status) => status !== 0).length;
-} else {
-  if (!pythonOnly) {
-    if (run('npx', ['tsc', '--noEmit']) !== 0) { console.error('typecheck failed'); failed++; }
-    if (run('npx', ['vitest', 'run']) !== 0) failed++;
-  }
+} else if (pythonOnly) {
   if (run(venvPython, ['-m', 'pytest', '-q', 'tests']) !== 0) failed++;
+} else {
+  // Everything: the type check, then vitest and pytest side by side. The page tests wait on the wall clock for
+  // much of their time (a run played for seconds, the clock averaged over 6 s), which pytest's CPU work fills;
+  // pytest's output is held and printed when it ends, so that the two logs do not interleave.
+  if (run('npx', ['tsc', '--noEmit']) !== 0) { console.error('typecheck failed'); failed++; }
+  const [vitest, pytest] = await Promise.all([
+    runAsync('npx', ['vitest', 'run']),
+    runHeld(venvPython, ['-m', 'pytest', '-q', 'tests']),
+  ]);
+  process.stdout.write(`\n---- pytest (run beside vitest) ----\n${pytest.output}`);
+  failed += (vitest !== 0 ? 1 : 0) + (pytest.status !== 0 ? 1 : 0);
 }
 process.exit(failed === 0 ? 0 : 1);
