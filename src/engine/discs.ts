@@ -33,11 +33,11 @@ export class DiscState {
   freeCount: number;
   /** Applied loads (docs/model-decisions.md "Bodies", `load`): the scene's, and the acting ones (the scene's on a
    *  free disc, 0 on a driven or removed one), where each step's force sums start. Empty in a scene without loads. */
-  readonly hasLoads: boolean;
-  readonly sceneLoadX: Float64Array;
-  readonly sceneLoadY: Float64Array;
-  readonly loadX: Float64Array;
-  readonly loadY: Float64Array;
+  hasLoads: boolean;
+  sceneLoadX: Float64Array;
+  sceneLoadY: Float64Array;
+  loadX: Float64Array;
+  loadY: Float64Array;
   /** Periodic boundaries (docs/model-decisions.md "Periodic boundaries"): the period in x and y (0: none), the
    *  lower bounds, and per disc how many periods it has crossed (for the unwrapped positions). */
   periodX = 0;
@@ -84,6 +84,26 @@ export class DiscState {
     this.loadX = new Float64Array(this.sceneLoadX.length);
     this.loadY = new Float64Array(this.sceneLoadY.length);
     for (let i = 0; i < this.loadX.length; i++) this.actLoad(i);
+  }
+
+  /**
+   * Sets disc i's applied load (N) from now on, as if the scene had given it (a library script's or a stage's
+   * change, between steps); a scene without loads gets its load arrays here.
+   */
+  setLoad(i: number, fx: number, fy: number): void {
+    if (!Number.isInteger(i) || i < 0 || i >= this.count) throw new RangeError(`no disc ${i}`);
+    if (!Number.isFinite(fx) || !Number.isFinite(fy)) throw new RangeError('the load must be finite');
+    if (!this.hasLoads) {
+      const n = this.count;
+      this.sceneLoadX = new Float64Array(n);
+      this.sceneLoadY = new Float64Array(n);
+      this.loadX = new Float64Array(n);
+      this.loadY = new Float64Array(n);
+      this.hasLoads = true;
+    }
+    this.sceneLoadX[i] = fx;
+    this.sceneLoadY[i] = fy;
+    this.actLoad(i);
   }
 
   private actLoad(i: number): void {

@@ -27,7 +27,8 @@ export class WallState {
   private readonly end0Y: Float64Array;
   private readonly pivot0X: Float64Array;
   private readonly pivot0Y: Float64Array;
-  readonly moving: boolean;
+  /** Some wall moves (a velocity, a spin or a servo): the step moves the walls and books their work. */
+  moving: boolean;
   /** Servo control (docs/model-decisions.md "Servo-controlled walls"): 1 for a servo wall, its target stress (Pa),
    *  gain (m/s per Pa) and speed cap (m/s). A servo wall's geometry is integrated, not exact. */
   readonly servo: Uint8Array;
@@ -137,6 +138,33 @@ export class WallState {
       out[4 * k + 2] = this.endX[k];
       out[4 * k + 3] = this.endY[k];
     }
+  }
+
+  /**
+   * Wall k moves from time t (s) on at `velocity` (m/s, its pivot's) and `spin` (rad/s about the pivot), from where
+   * it is now: its reference geometry is re-based so that the exact rigid motion of placeOne gives its present
+   * geometry at t and the new motion after (a library script's or a stage's change; between steps). A servo wall
+   * is refused: its velocity is the servo's.
+   */
+  setMotion(k: number, time: number, velocity: readonly [number, number], spin: number): void {
+    if (!Number.isInteger(k) || k < 0 || k >= this.count) throw new RangeError(`no wall ${k}`);
+    if (this.servo[k] === 1) throw new RangeError(`wall ${k} is a servo wall: its velocity is the servo's`);
+    if (![velocity[0], velocity[1], spin, time].every(Number.isFinite)) throw new RangeError('the velocity, spin and time must be finite');
+    const back = -spin * time;
+    const c = Math.cos(back), s = Math.sin(back);
+    const px = this.pivotX[k] - velocity[0] * time, py = this.pivotY[k] - velocity[1] * time;
+    const relative = (x: number, y: number): [number, number] => {
+      const dx = x - this.pivotX[k], dy = y - this.pivotY[k];
+      return [px + (c * dx - s * dy), py + (s * dx + c * dy)];
+    };
+    [this.start0X[k], this.start0Y[k]] = relative(this.startX[k], this.startY[k]);
+    [this.end0X[k], this.end0Y[k]] = relative(this.endX[k], this.endY[k]);
+    this.pivot0X[k] = px;
+    this.pivot0Y[k] = py;
+    this.velX[k] = velocity[0];
+    this.velY[k] = velocity[1];
+    this.spin[k] = spin;
+    if (velocity[0] !== 0 || velocity[1] !== 0 || spin !== 0) this.moving = true;
   }
 
   /** Places every wall at its exact geometry at time t (s). */

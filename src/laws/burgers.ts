@@ -32,7 +32,7 @@ export function burgersCreep(force: number, t: number, km: number, cm: number, k
  * One step of one direction: from the force F and Kelvin displacement u_k at the last step and the displacement
  * increment du, the new force (before any cap) F' = (du + (1 - B/A) u_k + Dd F) / Cc.
  */
-export function burgersForce(du: number, force: number, kelvin: number, h: number, km: number, cm: number, kk: number, ck: number): number {
+export function burgersForce(force: number, kelvin: number, du: number, h: number, km: number, cm: number, kk: number, ck: number): number {
   const a = 1 + (kk * h) / (2 * ck);
   const b = 1 - (kk * h) / (2 * ck);
   const cc = h / (2 * ck * a) + 1 / km + h / (2 * cm);
@@ -63,7 +63,7 @@ export function burgersStep(history: Float64Array, h: number, hs: number, par: F
   const km = par[o], cm = par[o + 1], kk = par[o + 2], ck = par[o + 3];
   const fOld = history[h], ukOld = history[h + 1];
   const du = delta - history[h + 3];
-  let fn = burgersForce(du, fOld, ukOld, dt, km, cm, kk, ck);
+  let fn = burgersForce(fOld, ukOld, du, dt, km, cm, kk, ck);
   if (fn < 0) fn = 0;
   const uk = burgersKelvin(ukOld, fn, fOld, dt, kk, ck);
   history[h] = fn;
@@ -80,7 +80,7 @@ export function burgersStep(history: Float64Array, h: number, hs: number, par: F
     const kms = par[o + 4], cms = par[o + 5], kks = par[o + 6], cks = par[o + 7];
     const gOld = -history[hs], usOld = history[h + 2];
     const dus = vs * dt;
-    let g = burgersForce(dus, gOld, usOld, dt, kms, cms, kks, cks);
+    let g = burgersForce(gOld, usOld, dus, dt, kms, cms, kks, cks);
     const cap = friction * fn;
     if (g > cap) { g = cap; slid = 1; } else if (g < -cap) { g = -cap; slid = 1; }
     const us = burgersKelvin(usOld, g, gOld, dt, kks, cks);
