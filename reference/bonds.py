@@ -24,14 +24,14 @@ its strain at t is released):
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .contacts import burgers_parameters, linear_pair_parameters
-from .laws import damping_ratio_from_restitution, dashpot_coefficient, effective_mass
+from .contacts import burgers_parameters, linear_pair_parameters, viscous_dashpots
+from .laws import bond_contact, bond_contact_breaks, bond_parallel, bond_parallel_breaks, effective_mass
 from .periodic import periodic_candidate_pairs, separation, separation_rows
-from .state import Bonds, BondState, Periodic, Scene, State
+from .state import Bonds, BondState, ContactHistory, Periodic, Scene, State
 
 MAX_BONDS = 6_000_000
 CANDIDATE_CHUNK = 2_000_000  # candidate pairs examined at a time while making bonds (bounds the memory)
@@ -263,41 +263,17 @@ def bond_forces(scene: Scene, state: State) -> BondForces:
     mat_i, mat_j = scene.disc_material[i], scene.disc_material[j]
     coulomb = scene.tangential == "coulomb"
     kn, ks, mu, restitution, burgers = bond_pair_parameters(scene, mat_i, mat_j)
-    if scene.damping == "viscous":
-        mass = effective_mass(scene.inv_mass[i], scene.inv_mass[j])
-        beta = damping_ratio_from_restitution(restitution)
-        cn = np.where(burgers, 0.0, dashpot_coefficient(beta, kn, mass))
-        cs = np.where(burgers, 0.0, dashpot_coefficient(beta, ks, mass))
-    else:
-        cn = np.zeros(active.size)
-        cs = np.zeros(active.size)
-    stretch = delta - bonds.delta0[active]
-    elastic = kn * stretch
-    fn = elastic - cn * vn  # no clip: a contact bond may pull
+    cn, cs = viscous_dashpots(scene, restitution, kn, ks, effective_mass(scene.inv_mass[i], scene.inv_mass[j]),
+                              burgers)
     shear_old = store.shear[active]
-    if coulomb:
-        fs = shear_old - ks * vs * dt  # stored; no Coulomb cap
-        fs_applied = fs - cs * vs
-    else:
-        fs = np.zeros(active.size)
-        fs_applied = np.zeros(active.size)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        contact_strain = kn * stretch * stretch / 2.0
-        if coulomb:
-            contact_strain = contact_strain + fs * fs / (2.0 * ks)
-    contact_dashpot = ((elastic - fn) * vn + (fs - fs_applied) * vs) * dt
+    elastic, fn, fs, fs_applied, contact_strain, contact_dashpot = bond_contact(
+        shear_old, delta - bonds.delta0[active], vn, vs, dt, kn, ks, cn, cs, coulomb)
 
     # ---- parallel bonds: incremental Fb_n, Fb_s, Mb
-    kbn, kbs = bonds.normal_stiffness[active], bonds.shear_stiffness[active]
-    area, inertia, rb = bonds.area[active], bonds.inertia[active], bonds.radius[active]
-    fbn = store.normal[active] + kbn * area * (-vn * dt)
-    fbs = store.shear[active] - kbs * area * (vs * dt)
-    mb = store.moment[active] - kbn * inertia * (spin[j] - spin[i]) * dt
-    with np.errstate(divide="ignore", invalid="ignore"):
-        parallel_strain = (fbn * fbn / (2.0 * kbn * area) + fbs * fbs / (2.0 * kbs * area)
-                           + mb * mb / (2.0 * kbn * inertia))
-        sigma = -fbn / area + np.abs(mb) * rb / inertia
-        tau = np.abs(fbs) / area
+    fbn, fbs, mb, parallel_strain, sigma, tau = bond_parallel(
+        store.normal[active], store.shear[active], store.moment[active], vn, vs, spin[j] - spin[i], dt,
+        bonds.normal_stiffness[active], bonds.shear_stiffness[active], bonds.area[active], bonds.inertia[active],
+        bonds.radius[active])
 
     # ---- forces and moments (as they would be applied this step)
     normal_part = np.where(parallel, fbn, fn)
@@ -310,10 +286,9 @@ def bond_forces(scene: Scene, state: State) -> BondForces:
     dashpot = np.where(parallel, 0.0, contact_dashpot)
 
     # ---- the strength test with the forces just computed: a bond that reaches it breaks and does not act
-    contact_tension = -elastic >= bonds.normal_strength[active]
-    contact_shear = np.abs(fs) >= bonds.shear_strength[active]
-    parallel_tension = sigma >= bonds.normal_strength[active]
-    parallel_shear = tau >= bonds.shear_strength[active]
+    normal_strength, shear_strength = bonds.normal_strength[active], bonds.shear_strength[active]
+    contact_tension, contact_shear = bond_contact_breaks(elastic, fs, normal_strength, shear_strength)
+    parallel_tension, parallel_shear = bond_parallel_breaks(sigma, tau, normal_strength, shear_strength)
     tension = np.where(parallel, parallel_tension, contact_tension)
     broken = tension | np.where(parallel, parallel_shear, contact_shear)
     # the ordinary contact a broken contact bond leaves at this step: shear history F_h if delta >= 0
@@ -382,3 +357,66 @@ def bond_stiffness(scene: Scene, intact: np.ndarray) -> tuple[np.ndarray, np.nda
     rot_i = np.where(parallel, kbs * area * r2_i + kbn * inertia, ks * r2_i)
     rot_j = np.where(parallel, kbs * area * r2_j + kbn * inertia, ks * r2_j)
     return i, j, tran, rot_i, rot_j
+
+
+# ---------------------------------------------------------------- the bond pass as the step calls it (None without bonds)
+
+def bond_pass(scene: Scene, state: State) -> BondForces | None:
+    """Stage 2's bond pass (`bond_forces`), None in a scene without bonds."""
+    return bond_forces(scene, state) if scene.bonds is not None else None
+
+
+def skipped_pairs(scene: Scene, bonds: BondForces | None) -> np.ndarray | None:
+    """The keys of the pairs the contact loop skips: the contact bonds still intact after this step's breaks."""
+    return contact_bond_keys(scene, bonds.state) if bonds is not None else None
+
+
+def step_breaks(bonds: BondForces | None, step: int, time: float) -> tuple:
+    """The break records of this step (`bond_break_records`); () without bonds."""
+    return bond_break_records(bonds, step, time) if bonds is not None else ()
+
+
+@dataclass(frozen=True)
+class BondTerms:
+    """The per-disc terms of the bonds that act at this step (intact after its breaks), in bond order."""
+
+    i: np.ndarray
+    j: np.ndarray
+    force: np.ndarray  # (B, 2) force on j; on i its opposite
+    torque_i: np.ndarray
+    torque_j: np.ndarray
+
+
+def acting_bonds(bonds: BondForces | None) -> BondTerms | None:
+    """The acting bonds' terms for the per-disc sums; None without bonds."""
+    if bonds is None:
+        return None
+    return BondTerms(i=bonds.acting_values("i"), j=bonds.acting_values("j"), force=bonds.acting_values("force"),
+                     torque_i=bonds.acting_values("torque_i"), torque_j=bonds.acting_values("torque_j"))
+
+
+def handed_over(scene: Scene, state: State, bonds: BondForces | None) -> State:
+    """The state this step's contact loop reads: its history with the handover of the contact bonds broken at this
+    step (`with_handover`); the state itself without bonds."""
+    if bonds is None:
+        return state
+    return replace(state, history=with_handover(scene, state.history, bonds))
+
+
+def with_handover(scene: Scene, history: ContactHistory, bonds: BondForces) -> ContactHistory:
+    """The contact history this step's contact loop reads: a contact bond broken at this step with delta >= 0 leaves
+    its pair the old shear F_h = clamp(F_s_old, -mu K_n delta, mu K_n delta) (rolling moment 0), to which the loop
+    adds this step's increment (docs/model-decisions.md "Bonds"). The pair was skipped while bonded, so no key
+    repeats."""
+    if scene.tangential != "coulomb" or bonds.handover_i.size == 0:
+        return history
+    pair_i = np.concatenate([history.pair_i, bonds.handover_i])
+    pair_j = np.concatenate([history.pair_j, bonds.handover_j])
+    pair_shear = np.concatenate([history.pair_shear, bonds.handover_shear])
+    order = np.lexsort((pair_j, pair_i))
+    rolling = {}
+    if scene.rolling == "linear":
+        rolling["pair_rolling"] = np.concatenate([history.pair_rolling, np.zeros(bonds.handover_i.size)])[order]
+    if scene.has_burgers:  # (a reading of ours) a Burgers pair's other history starts at 0, as a new contact's
+        rolling["pair_burgers"] = np.concatenate([history.pair_burgers, np.zeros((bonds.handover_i.size, 4))])[order]
+    return replace(history, pair_i=pair_i[order], pair_j=pair_j[order], pair_shear=pair_shear[order], **rolling)

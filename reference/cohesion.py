@@ -3,11 +3,14 @@
 While a contact overlaps, a pull F_c acts on it, after the no-pull clip of the spring-dashpot:
     F_n = max(F_el - c_n v_n, 0) - F_c,  F_c = min(F_c,i, F_c,j)   (materials' `cohesion`, N; a wall's material too)
 Its potential U = -F_c delta joins the strain energy; the dashpot's work stays that of the spring-dashpot force.
+The kernels (the pull, its energy) are `laws.cohesion_constant` and `laws.cohesion_energy`; here the per-contact F_c.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from .contacts import contact_materials
+from .laws import cohesion_constant
 from .state import Scene
 
 
@@ -19,11 +22,10 @@ def contact_cohesion(scene: Scene, material_i: np.ndarray, material_j: np.ndarra
     return np.minimum(table[material_i], table[material_j])
 
 
-def cohesion_pull(spring_dashpot: np.ndarray, cohesion: np.ndarray) -> np.ndarray:
-    """F_n = (the clipped spring-dashpot force) - F_c (N, compression positive)."""
-    return spring_dashpot - cohesion
-
-
-def cohesion_energy(cohesion: np.ndarray, overlap: np.ndarray) -> float:
-    """sum over contacts of U = -F_c delta (J)."""
-    return float(-np.sum(cohesion * overlap))
+def with_cohesion(scene: Scene, contacts, fn: np.ndarray) -> tuple[np.ndarray, dict]:
+    """Stage 2's F_n with the pull (`laws.cohesion_constant`) and the ContactForces field `cohesion` (F_c per
+    contact); unchanged and {} without `contactModel.cohesion`. A wall's material counts as the disc's partner."""
+    if scene.cohesion != "constant":
+        return fn, {}
+    pull = contact_cohesion(scene, *contact_materials(scene, contacts))
+    return cohesion_constant(fn, pull), dict(cohesion=pull)

@@ -19,8 +19,8 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from .laws import (effective_mass, hertz_coefficient, hertz_effective_radius, hertz_normal, hertz_wall_radius,
-                   mean, mindlin_shear_stiffness, rolling_radius, rolling_wall_radius, series_stiffness)
+from .laws import (damping_viscous, effective_mass, hertz_effective_radius, hertz_mindlin, hertz_wall_radius, mean,
+                   series_stiffness)
 from .periodic import periodic_candidate_pairs, separation
 from .state import Periodic
 
@@ -298,12 +298,22 @@ def hertz_stiffness(scene, pairs: DiscPairContacts, walls: DiscWallContacts, mat
                                  hertz_wall_radius(scene.radius[walls.i])])
     shear_modulus = mean(materials.shear_modulus[material_i], materials.shear_modulus[material_j])
     poisson = mean(materials.poisson_ratio[material_i], materials.poisson_ratio[material_j])
-    elastic, tangent = hertz_normal(hertz_coefficient(shear_modulus, poisson, radius_eff), overlap)
-    if scene.tangential == "coulomb":
-        ks = mindlin_shear_stiffness(shear_modulus, poisson, radius_eff, elastic)
-    else:
-        ks = np.zeros_like(tangent)
+    elastic, tangent, ks = hertz_mindlin(overlap, shear_modulus, poisson, radius_eff, scene.tangential == "coulomb")
     return tangent, ks, elastic
+
+
+def viscous_dashpots(scene, restitution, kn, ks, mass, burgers=None) -> tuple[np.ndarray, np.ndarray]:
+    """(c_n, c_s) per contact (or contact bond): `damping_viscous` with damping "viscous", else 0. K is K_n (linear)
+    or the tangent K_t (hertz): c = 2 beta sqrt(K m) either way. A Burgers contact (`burgers` mask) has none: its
+    dashpots are its damping."""
+    if scene.damping != "viscous":
+        count = np.shape(kn)[0]
+        return np.zeros(count), np.zeros(count)
+    cn, cs = damping_viscous(restitution, kn, ks, mass)
+    if burgers is not None:
+        cn = np.where(burgers, 0.0, cn)
+        cs = np.where(burgers, 0.0, cs)
+    return cn, cs
 
 
 def sum_per_disc(count: int, contacts: Contacts, value_i: np.ndarray, value_j: np.ndarray) -> np.ndarray:
@@ -319,16 +329,9 @@ def sum_per_disc(count: int, contacts: Contacts, value_i: np.ndarray, value_j: n
     return np.bincount(index, weights=value, minlength=count)[:count].astype(np.float64)
 
 
-def rolling_parameters(scene, contacts: Contacts) -> tuple[np.ndarray, np.ndarray]:
-    """(mu_r, Rbar) per contact for the rolling resistance: mu_r the smaller of the two bodies' rollingFriction (a
-    wall's material gives its own), Rbar = R_i R_j/(R_i + R_j) for disc pairs, R_i against a wall."""
+def contact_materials(scene, contacts: Contacts) -> tuple[np.ndarray, np.ndarray]:
+    """The material indices of each contact's two bodies: disc i's, and disc j's or the wall's."""
     p = contacts.pair_count
-    materials = scene.materials
-    mu_r = materials.rolling_friction
-    if mu_r is None:
-        mu_r = np.zeros(len(materials.names))
     material_i = scene.disc_material[contacts.i]
     material_j = np.concatenate([scene.disc_material[contacts.j[:p]], scene.wall_material[contacts.w[p:]]])
-    r_i = scene.radius[contacts.i]
-    rbar = np.concatenate([rolling_radius(r_i[:p], scene.radius[contacts.j[:p]]), rolling_wall_radius(r_i[p:])])
-    return np.minimum(mu_r[material_i], mu_r[material_j]), rbar
+    return material_i, material_j

@@ -26,8 +26,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .applied_loads import with_load_work
+from .burgers import with_burgers_work
+from .growth import ledger_started
+from .laws import cohesion_energy
 from .periodic import unwrapped
-from .state import LedgerTotals, Scene
+from .rolling import with_rolling_power, with_rolling_slip
+from .state import LedgerTotals, Scene, State
 
 
 @dataclass(frozen=True)
@@ -151,3 +156,75 @@ def unbalanced_ratio(scene: Scene, contact_force_sum: np.ndarray, contact_force:
     if denominator == 0.0:
         return None
     return float(numerator / denominator)
+
+
+def step_work(scene: Scene, forces, damping_force, damping_moment, mean_velocity, mean_spin,
+              dt: float, new_velocity: np.ndarray | None = None) -> StepWork:
+    """The work one step books into the ledger (the formulas above), from stage 2's ContactForces `forces`.
+    `new_velocity` (v(t + dt/2)) is needed with applied loads: their work F_load . v(t + dt/2) dt joins the boundary
+    work."""
+    contacts = forces.contacts
+    p = contacts.pair_count
+    # F_el = K_n delta (linear; the same floating-point product as K_n * delta) or A delta^(3/2) (hertz)
+    elastic = contacts.elastic
+    vn, vs = forces.normal_velocity, forces.shear_velocity
+    # the dashpot's work is the spring-dashpot force's: with cohesion, F_n + F_c (docs "Cohesion")
+    spring_dashpot = forces.normal_force if forces.cohesion is None else forces.normal_force + forces.cohesion
+    dashpot_each = ((elastic - spring_dashpot) * vn + (forces.shear - forces.shear_applied) * vs) * dt
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slip_each = np.abs(forces.shear) * np.abs(forces.shear_trial - forces.shear) / contacts.ks
+    # K_s = 0 (a Hertz contact at zero overlap) caps F_s at 0: no slip energy is stored or lost there
+    slip_each = np.where(forces.sliding & (contacts.ks > 0), slip_each, 0.0)
+    dashpot_each, slip_each = with_burgers_work(forces, dashpot_each, slip_each)
+    dashpot = np.sum(dashpot_each)
+    slip = np.sum(with_rolling_slip(forces, slip_each))
+    free = scene.free
+    local = -np.sum((damping_force[free, 0] * mean_velocity[free, 0] + damping_force[free, 1]
+                     * mean_velocity[free, 1] + damping_moment[free] * mean_spin[free]) * dt)
+
+    f = forces.force
+    driven = scene.driven
+    # the body of a driven disc or wall gets `force on it`; the term is (-force on it) . (its velocity) dt
+    i_driven = driven[contacts.i]
+    j_driven = np.concatenate([driven[contacts.j[:p]], np.ones(contacts.count - p, dtype=bool)])
+    dot_i = f[:, 0] * forces.velocity_i[:, 0] + f[:, 1] * forces.velocity_i[:, 1]  # (-(-f)) . v_i
+    dot_j = -(f[:, 0] * forces.velocity_j[:, 0] + f[:, 1] * forces.velocity_j[:, 1])  # (-f) . v_j
+    dot_i, dot_j = with_rolling_power(forces, dot_i, dot_j)  # the moment on a driven body times its spin
+    boundary = np.sum(np.where(i_driven, dot_i * dt, 0.0) + np.where(j_driven, dot_j * dt, 0.0))
+    boundary = with_load_work(scene, boundary, new_velocity, dt)  # W_b += sum F_load . v(t + dt/2) dt
+    return StepWork(dashpot=float(dashpot), slip=float(slip), local_damping=float(local),
+                    boundary_work=float(boundary))
+
+
+def step_ledger(scene: Scene, state: State, forces, work_forces, bonds, damping_force, damping_moment,
+                mean_velocity, mean_spin, new_velocity) -> tuple[Ledger, LedgerTotals]:
+    """Stage 5: the ledger at t (energies at t, the work of the steps before), then this step's work booked.
+
+    `forces`: stage 2's ContactForces; `work_forces` the same as the boundary work reads them (a servo wall's
+    velocity of this step); `bonds` the step's BondForces (None without bonds): the acting bonds' strain and dashpot
+    work, and the energy released by this step's breaks, already in the ledger of this step (its strain no longer
+    holds the broken bonds). With a radius expansion every term is 0 before step N_e and nothing is booked (the
+    removed energy included)."""
+    contacts = forces.contacts
+    strain = strain_energy(scene, contacts.kn, contacts.ks, contacts.overlap, forces.shear, contacts.elastic,
+                           forces.rolling_moment, forces.rolling_stiffness, contacts.burgers, forces.burgers_strain)
+    if forces.cohesion is not None:  # the pull's potential -F_c delta (docs "Cohesion")
+        strain = strain + cohesion_energy(forces.cohesion, contacts.overlap)
+    totals = state.ledger
+    if bonds is not None:  # the bonds that acted (intact after this step's breaks)
+        strain = strain + float(np.sum(bonds.acting_values("strain")))
+        totals = replace(totals, bond_break=totals.bond_break + float(np.sum(bonds.released)))
+    ledger, totals = take_ledger(
+        scene, totals,
+        kinetic_energy(scene, mean_velocity, mean_spin),
+        gravitational_energy(scene, state.position, state.images),
+        strain,
+    )
+    work = step_work(scene, work_forces, damping_force, damping_moment, mean_velocity, mean_spin, state.dt,
+                     new_velocity)
+    if bonds is not None:
+        work = replace(work, dashpot=work.dashpot + float(np.sum(bonds.acting_values("dashpot"))))
+    totals = book_work(totals, work)
+    if not ledger_started(scene, state.step):
+        return Ledger(*([0.0] * 9)), LedgerTotals()
+    return ledger, totals

@@ -2,7 +2,7 @@
 
 A scene periodic in x (and/or y) with period [x0, x1), L = x1 - x0:
   wrapping (stage 0 of every step, before the candidates, after removals and growth; driven discs too), once per
-  step: x >= x1 takes x - L and n_x += 1; x < x0 takes x + L and n_x -= 1                      -> wrap
+  step: x >= x1 takes x - L and n_x += 1; x < x0 takes x + L and n_x -= 1                      -> wrap, wrap_state
   minimum image of a separation (every pair's x_j - x_i: contacts, bonds and their making, the relax phase, the
   initial overlaps, the critical time step's contacts, the measurement circles' arms):
   dx -= L if dx > L/2, then dx += L if dx < -L/2                                                -> minimum_image
@@ -19,9 +19,11 @@ all (one cell across), so no pair of cells is ever visited twice.
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
-from .state import Periodic
+from .state import Periodic, Scene, State
 
 MAX_CELLS_PER_AXIS = 2 ** 30  # cell indices stay small integers (keys cy * columns + cx fit in int64)
 
@@ -71,6 +73,15 @@ def wrap(periodic: Periodic | None, position: np.ndarray, images: np.ndarray | N
         position[:, axis] = np.where(over, x - length, np.where(under, x + length, x))
         images[:, axis] = images[:, axis] + over.astype(np.int64) - under.astype(np.int64)
     return position, images
+
+
+def wrap_state(scene: Scene, state: State) -> State:
+    """Stage 0 of a periodic scene: the state with its positions wrapped and its image counters updated (`wrap`);
+    the state itself without `periodic`."""
+    if scene.periodic is None:
+        return state
+    position, images = wrap(scene.periodic, state.position, state.images)
+    return replace(state, position=position, images=images)
 
 
 def unwrapped(periodic: Periodic | None, position: np.ndarray, images: np.ndarray | None) -> np.ndarray:

@@ -9,7 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .state import Scene, SimulationError, State
-from .step import StepResult, initial_state, ledger_started, step
+from .growth import ledger_started
+from .step import StepResult, initial_state, step
 
 
 @dataclass(frozen=True)

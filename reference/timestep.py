@@ -23,9 +23,10 @@ from __future__ import annotations
 import numpy as np
 
 from .bonds import bond_stiffness
-from .contacts import Contacts, burgers_parameters, linear_pair_parameters, rolling_parameters, sum_per_disc
-from .laws import (damping_ratio_from_restitution, hertz_coefficient, hertz_effective_radius, hertz_normal,
-                   hertz_wall_radius, mean, mindlin_shear_stiffness, rolling_stiffness, series_stiffness)
+from .contacts import Contacts, burgers_parameters, contact_materials, linear_pair_parameters, sum_per_disc
+from .laws import (damping_ratio_from_restitution, hertz_effective_radius, hertz_mindlin, hertz_wall_radius, mean,
+                   rolling_stiffness)
+from .rolling import rolling_parameters
 from .state import Scene
 
 
@@ -111,8 +112,7 @@ def _hertz_contact_stiffness(scene: Scene, contacts: Contacts) -> tuple[np.ndarr
     p = contacts.pair_count
     i = contacts.i
     m = scene.materials
-    mat_i = scene.disc_material[i]
-    mat_j = np.concatenate([scene.disc_material[contacts.j[:p]], scene.wall_material[contacts.w[p:]]])
+    mat_i, mat_j = contact_materials(scene, contacts)
     g = mean(m.shear_modulus[mat_i], m.shear_modulus[mat_j])
     nu = mean(m.poisson_ratio[mat_i], m.poisson_ratio[mat_j])
     r_i = scene.radius[i]
@@ -163,8 +163,7 @@ def _lone_linear_stiffness(scene: Scene, lonely: np.ndarray) -> tuple[np.ndarray
 
 def hertz_reference_stiffness(shear_modulus, poisson, radius_eff, delta, coulomb: bool):
     """(K_t, K_s) of a Hertz-Mindlin contact at overlap delta (K_s = 0 without coulomb)."""
-    elastic, tangent = hertz_normal(hertz_coefficient(shear_modulus, poisson, radius_eff), delta)
-    shear = mindlin_shear_stiffness(shear_modulus, poisson, radius_eff, elastic) if coulomb else np.zeros_like(tangent)
+    _, tangent, shear = hertz_mindlin(delta, shear_modulus, poisson, radius_eff, coulomb)
     return tangent, shear
 
 

@@ -64,7 +64,9 @@ from reference.scene import SceneError  # noqa: E402
 from dataclasses import replace  # noqa: E402
 
 from reference.contacts import find_contacts  # noqa: E402
-from reference.step import contact_forces, grown_scene, initial_state, step  # noqa: E402
+from reference.forces import contact_forces  # noqa: E402
+from reference.growth import grown_scene  # noqa: E402
+from reference.step import initial_state, step  # noqa: E402
 from reference.trace import trace_document  # noqa: E402
 
 SAND = {"density": 2650, "normalStiffness": 2e6, "shearStiffness": 1e6, "friction": 0.4, "restitution": 0.3}

@@ -17,7 +17,8 @@ from reference.contacts import find_contacts
 from reference.laws import burgers_coefficients, burgers_creep, burgers_energy, burgers_force, burgers_kelvin
 from reference.run import run_scene
 from reference.scene import SceneError, load_scene
-from reference.step import contact_forces, initial_state, step
+from reference.forces import contact_forces
+from reference.step import initial_state, step
 
 
 def element(km, cm, kk, ck):
@@ -43,13 +44,13 @@ def test_update_formulas_by_hand():
     assert cc == pytest.approx(2.5e-8 / 1.0125 + 1e-6 + 5e-9, rel=1e-15)
     assert dd == pytest.approx(1e-6 - 2.5e-8 / 1.0125 - 5e-9, rel=1e-15)
     du, force, kelvin = 2e-7, 0.3, 1e-7
-    new = burgers_force(du, force, kelvin, a, b, cc, dd)
+    new = burgers_force(force, kelvin, du, a, b, cc, dd)
     assert new == pytest.approx((du + (1 - 0.9875 / 1.0125) * kelvin + dd * force) / cc, rel=1e-14)
-    assert burgers_kelvin(kelvin, new, force, a, b, 2e3, 1e-4) == pytest.approx(
+    assert burgers_kelvin(kelvin, force, new, a, b, 2e3, 1e-4) == pytest.approx(
         (0.9875 * kelvin + 2.5e-8 * (new + force)) / 1.0125, rel=1e-14)
     # the trapezoid rule's own balance (derived from the two formulas): the work (F + F')/2 du put in equals the
     # change of the spring energy F^2/(2 K_m) + K_k u_k^2/2 plus the dashpots' h (F + F')^2/(4 C_m) + C_k du_k^2/h
-    kelvin_new = burgers_kelvin(kelvin, new, force, a, b, 2e3, 1e-4)
+    kelvin_new = burgers_kelvin(kelvin, force, new, a, b, 2e3, 1e-4)
     stored = burgers_energy(new, kelvin_new, 1e6, 5e5) - burgers_energy(force, kelvin, 1e6, 5e5)
     dashpots = 1e-4 * (force + new) ** 2 / (4 * 1e4) + 2e3 * (kelvin_new - kelvin) ** 2 / 1e-4
     assert (force + new) / 2 * du == pytest.approx(stored + dashpots, rel=1e-9)
@@ -348,7 +349,7 @@ def test_history_exists_without_coulomb():
     a, b, cc, dd = burgers_coefficients(km, cm, kk, ck, 1e-5)
     fn, ukn, dprev, _ = state.history.pair_burgers[0]
     contacts = find_contacts(scene, state.position, state.wall_from, state.wall_to)
-    expected = max(burgers_force(contacts.overlap[0] - dprev, fn, ukn, a, b, cc, dd), 0.0)
+    expected = max(burgers_force(fn, ukn, contacts.overlap[0] - dprev, a, b, cc, dd), 0.0)
     forces = contact_forces(scene, state, contacts)
     assert forces.normal_force[0] == pytest.approx(expected, rel=1e-13)
 

@@ -4,7 +4,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from reference.cohesion import cohesion_energy, cohesion_pull, contact_cohesion
+from reference.cohesion import contact_cohesion
+from reference.laws import cohesion_constant, cohesion_energy
 from reference.scene import load_scene
 
 from ref_helpers import make_scene
@@ -22,5 +23,5 @@ def test_pair_cohesion_is_the_smaller_and_zero_without_a_table():
 
 def test_pull_and_potential():
     # F_n = 5 - 2 = 3 N and 0 - 2 = -2 N (the spring clipped at 0, the bridge still pulls); U = -(2 * 1e-4 + 2 * 3e-4)
-    assert np.array_equal(cohesion_pull(np.array([5.0, 0.0]), np.array([2.0, 2.0])), [3.0, -2.0])
+    assert np.array_equal(cohesion_constant(np.array([5.0, 0.0]), np.array([2.0, 2.0])), [3.0, -2.0])
     assert cohesion_energy(np.array([2.0, 2.0]), np.array([1e-4, 3e-4])) == -(2 * 1e-4 + 2 * 3e-4)

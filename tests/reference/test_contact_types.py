@@ -17,7 +17,8 @@ from reference.contacts import find_contacts
 from reference.laws import damping_ratio_from_restitution
 from reference.run import run_scene
 from reference.scene import SceneError, load_scene
-from reference.step import contact_forces, initial_state
+from reference.forces import contact_forces
+from reference.step import initial_state
 
 R = 0.01
 MASS = 2500 * math.pi * R * R  # the `disc` mass model, thickness 1

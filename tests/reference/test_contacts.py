@@ -7,7 +7,8 @@ from ref_helpers import make_scene
 from reference.contacts import (candidate_pairs_brute_force, candidate_pairs_cell_grid, find_contacts,
                                 find_disc_pairs, find_disc_wall_contacts)
 from reference.scene import load_scene
-from reference.step import contact_forces, initial_state
+from reference.forces import contact_forces
+from reference.step import initial_state
 
 
 def test_pair_geometry_by_hand():
@@ -101,7 +102,7 @@ def test_torques_are_the_exact_2d_form_and_a_normal_force_has_no_moment():
     # the exact 2D form -(R_k - delta/2) F_s (F_s the applied shear): x_c - x_k is parallel to n, so the normal force
     # has exactly zero moment (a literal cross product leaves ~1e-20 of round-off whose sign local damping would read).
     # Discs at an angle that no float represents exactly, resting on an inclined wall, and a pair.
-    from reference.step import sum_loads
+    from reference.forces import sum_loads
     angle = 0.7
     n = np.array([math.cos(angle), math.sin(angle)])
     discs = [{"x": 0.1, "y": 0.2, "radius": 0.01, "spin": 1},

@@ -6,7 +6,8 @@ import numpy as np
 from ref_helpers import GLASS, make_scene
 from reference.run import run_scene
 from reference.scene import load_scene
-from reference.step import contact_forces, initial_state, step
+from reference.forces import contact_forces
+from reference.step import initial_state, step
 from reference.contacts import find_contacts
 
 

@@ -12,7 +12,8 @@ from reference.laws import (hertz_coefficient, hertz_effective_radius, hertz_nor
                             mindlin_shear_stiffness)
 from reference.run import run_scene
 from reference.scene import SceneError, load_scene, validate_scene
-from reference.step import contact_forces, initial_state
+from reference.forces import contact_forces
+from reference.step import initial_state
 from reference.timestep import damping_factor
 
 GLASS_H = {"density": 2500, "shearModulus": 1e8, "poissonRatio": 0.25, "friction": 0.5}

@@ -37,11 +37,11 @@ def test_dashpot_coefficient():
 
 def test_normal_linear_and_no_pull():
     # F_n = K_n delta - c_n v_n: 1e6 * 1e-4 - 10 * 2 = 80 N (closing or opening handled by the sign of v_n)
-    assert normal_linear(np.array([1e6]), np.array([10.0]), np.array([1e-4]), np.array([2.0]))[0] == 80.0
+    assert normal_linear(np.array([1e-4]), np.array([2.0]), np.array([1e6]), np.array([10.0]))[0] == 80.0
     # an opening contact whose dashpot exceeds the spring would pull: clipped to 0 (unbonded, no pull) ...
-    assert normal_linear(np.array([1e6]), np.array([100.0]), np.array([1e-4]), np.array([2.0]))[0] == 0.0
+    assert normal_linear(np.array([1e-4]), np.array([2.0]), np.array([1e6]), np.array([100.0]))[0] == 0.0
     # ... unless the test-only switch lets it pull: 100 - 200 = -100 N
-    assert normal_linear(np.array([1e6]), np.array([100.0]), np.array([1e-4]), np.array([2.0]),
+    assert normal_linear(np.array([1e-4]), np.array([2.0]), np.array([1e6]), np.array([100.0]),
                          no_pull=False)[0] == -100.0
 
 
@@ -50,13 +50,13 @@ def test_coulomb_sign_convention_and_cap():
     # negative F_s, i.e. a force on j along -t: friction opposes the relative motion.
     ks, cs, mu, kn, delta, dt = (np.array([1e5]), np.array([0.0]), np.array([0.5]), np.array([1e6]),
                                  np.array([1e-4]), 1e-3)
-    stored, applied, sliding, trial = tangential_coulomb(ks, cs, mu, kn, delta, np.array([0.1]),
-                                                         np.array([0.0]), dt)
+    stored, applied, sliding, trial = tangential_coulomb(np.array([0.0]), delta, np.array([0.1]), dt,
+                                                         ks, cs, mu, kn)
     # trial = -1e5 * 0.1 * 1e-3 = -10 N; cap = 0.5 * 1e6 * 1e-4 = 50 N: sticking
     assert trial[0] == -10.0 and stored[0] == -10.0 and not sliding[0] and applied[0] == -10.0
     # from F_s_old = -45: trial -55 exceeds the cap: F_s = sign(trial) * cap = -50, sliding
-    stored, applied, sliding, trial = tangential_coulomb(ks, cs, mu, kn, delta, np.array([0.1]),
-                                                         np.array([-45.0]), dt)
+    stored, applied, sliding, trial = tangential_coulomb(np.array([-45.0]), delta, np.array([0.1]), dt,
+                                                         ks, cs, mu, kn)
     assert trial[0] == -55.0 and stored[0] == -50.0 and sliding[0] and applied[0] == -50.0
 
 
@@ -64,7 +64,7 @@ def test_coulomb_dashpot_only_while_sticking():
     # sticking: applied = F_s - c_s v_s = -10 - 20 * 0.1 = -12; sliding: the dashpot is off (applied = F_s)
     ks, mu, kn, delta, dt = np.array([1e5]), np.array([0.5]), np.array([1e6]), np.array([1e-4]), 1e-3
     cs = np.array([20.0])
-    _, applied, sliding, _ = tangential_coulomb(ks, cs, mu, kn, delta, np.array([0.1]), np.array([0.0]), dt)
+    _, applied, sliding, _ = tangential_coulomb(np.array([0.0]), delta, np.array([0.1]), dt, ks, cs, mu, kn)
     assert not sliding[0] and abs(applied[0] - (-12.0)) < 1e-12
-    _, applied, sliding, _ = tangential_coulomb(ks, cs, mu, kn, delta, np.array([0.1]), np.array([-45.0]), dt)
+    _, applied, sliding, _ = tangential_coulomb(np.array([-45.0]), delta, np.array([0.1]), dt, ks, cs, mu, kn)
     assert sliding[0] and applied[0] == -50.0

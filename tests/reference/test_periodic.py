@@ -26,7 +26,8 @@ from reference.measure import lens_area
 from reference.run import run_scene
 from reference.scene import SceneError, load_scene
 from reference.state import Periodic
-from reference.step import contact_forces, initial_state, sum_loads
+from reference.forces import contact_forces, sum_loads
+from reference.step import initial_state
 from reference.trace import trace_document
 
 R = 0.01

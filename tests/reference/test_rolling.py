@@ -10,10 +10,14 @@ import numpy as np
 import pytest
 
 from ref_helpers import GLASS, make_scene
-from reference.contacts import find_contacts, rolling_parameters
-from reference.laws import rolling_radius, rolling_resistance, rolling_stiffness, rolling_wall_radius
+from reference.contacts import find_contacts
+from reference.forces import contact_forces, sum_loads
+from reference.history import new_history
+from reference.laws import rolling_linear, rolling_radius, rolling_stiffness, rolling_wall_radius
+from reference.ledger import step_work
+from reference.rolling import rolling_parameters
 from reference.scene import SceneError, load_scene
-from reference.step import contact_forces, initial_state, new_history, step, step_work, sum_loads
+from reference.step import initial_state, step
 
 COULOMB_ROLLING = {"tangential": "coulomb", "rolling": "linear"}
 
@@ -50,16 +54,16 @@ def test_radius_stiffness_and_cap_by_hand():
     assert rolling_wall_radius(0.02) == 0.02
     assert rolling_stiffness(2.5e5, 0.005) == pytest.approx(6.25, rel=1e-15)
     # sticking: M* = M_old - k_r dtheta within the cap
-    moment, slipping, trial = rolling_resistance(np.array([6.25]), np.array([0.25]), np.array([0.01]),
-                                                 np.array([0.1]))
+    moment, slipping, trial = rolling_linear(np.array([0.1]), np.array([0.01]), np.array([6.25]),
+                                             np.array([0.25]))
     assert trial[0] == pytest.approx(0.1 - 0.0625) and moment[0] == trial[0] and not slipping[0]
     # slipping, either sign: M = sign(M*) cap
-    moment, slipping, trial = rolling_resistance(np.array([6.25, 6.25]), np.array([0.25, 0.25]),
-                                                 np.array([0.1, -0.1]), np.array([0.0, 0.0]))
+    moment, slipping, trial = rolling_linear(np.array([0.0, 0.0]), np.array([0.1, -0.1]),
+                                             np.array([6.25, 6.25]), np.array([0.25, 0.25]))
     assert list(trial) == pytest.approx([-0.625, 0.625])
     assert list(moment) == [-0.25, 0.25] and slipping.all()
     # zero cap (mu_r = 0 or no overlap): no moment at all
-    moment, slipping, _ = rolling_resistance(np.array([6.25]), np.array([0.0]), np.array([0.01]), np.array([0.0]))
+    moment, slipping, _ = rolling_linear(np.array([0.0]), np.array([0.01]), np.array([6.25]), np.array([0.0]))
     assert moment[0] == 0.0
 
 

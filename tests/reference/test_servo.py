@@ -6,7 +6,8 @@ import pytest
 
 from ref_helpers import make_scene
 from reference.scene import SceneError, load_scene
-from reference.step import initial_state, servo_stress, step, wall_geometry
+from reference.step import initial_state, step
+from reference.walls import servo_stress, wall_geometry
 
 SERVO = {"stress": 2000, "gain": 1e-5, "maxSpeed": 0.005}
 LID = {"from": [1, 1], "to": [0, 1], "material": "glass", "servo": SERVO}  # from right to left: normal points down

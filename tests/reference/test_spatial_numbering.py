@@ -17,7 +17,7 @@ from reference.assemblies import graded_assembly, random_placement, spatial_orde
 from reference.rng import mulberry32_sequence
 from reference.run import run_scene
 from reference.scene import load_scene, validate_scene
-from reference.step import grown_scene
+from reference.growth import grown_scene
 from reference.trace import trace_document
 
 EMPTY = np.empty(0)
