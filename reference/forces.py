@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .applied_loads import applied_loads
 from .bonds import BondTerms
 from .burgers import burgers_contacts, with_burgers
 from .cohesion import with_cohesion
@@ -24,7 +25,6 @@ from .contacts import Contacts, sum_per_disc, viscous_dashpots
 from .history import previous_history
 from .laws import normal_force, normal_linear, tangential_coulomb, tangential_coulomb_capped, tangential_none
 from .periodic import separation_rows
-from .applied_loads import applied_loads
 from .rolling import rolling_moments, with_rolling_torques
 from .state import Scene, State
 from .walls import perp_times, wall_velocity_at
