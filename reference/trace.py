@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 
@@ -126,10 +125,6 @@ class TraceWriter:
         self.file.write('\n],"summary":' + _dumps(trace_summary(self.scene, result)) + "}\n")
 
 
-def write_trace_json(path: str | Path, scene: Scene, result: RunResult) -> None:
-    Path(path).write_text(_dumps(trace_document(scene, result)) + "\n", encoding="utf-8")
-
-
 CSV_HEADER = "step,time,id,x,y,angle,vx,vy,spin"
 
 
@@ -138,9 +133,3 @@ def sample_csv_rows(scene: Scene, s: StepResult) -> str:
     columns = (s.position[:, 0], s.position[:, 1], s.angle, s.velocity[:, 0], s.velocity[:, 1], s.spin)
     return "".join(f"{s.step},{float(s.time)!r},{disc},{','.join(repr(float(c[disc])) for c in columns)}\n"
                    for disc in range(scene.particle_count))
-
-
-def write_trace_csv(path: str | Path, scene: Scene, result: RunResult) -> None:
-    """One row per sample and disc: step,time,id,x,y,angle,vx,vy,spin."""
-    Path(path).write_text(CSV_HEADER + "\n" + "".join(sample_csv_rows(scene, s) for s in result.samples),
-                          encoding="utf-8")
