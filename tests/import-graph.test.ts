@@ -15,6 +15,7 @@ const RANK: Record<string, number> = {
   'src/verify': 3,
   'src/lab': 4,
   'src/cli': 5,
+  'src/index.ts': 5,
   worker: 5,
   'src/app': 6,
   tools: 7,

@@ -53,3 +53,14 @@ export function platenRole(px: number, py: number, cx: number, cy: number): Plat
   if (Math.abs(dy) >= Math.abs(dx)) return dy >= 0 ? 'top' : 'bottom';
   return dx >= 0 ? 'right' : 'left';
 }
+
+/** The middle of the discs' bounds (m), which places the walls' roles (floor below it, lid above); 0, 0 without discs. */
+export function discsMiddle(d: { count: number; posX: ArrayLike<number>; posY: ArrayLike<number>; radius: ArrayLike<number> }): [number, number] {
+  if (d.count === 0) return [0, 0];
+  let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+  for (let i = 0; i < d.count; i++) {
+    x0 = Math.min(x0, d.posX[i] - d.radius[i]); x1 = Math.max(x1, d.posX[i] + d.radius[i]);
+    y0 = Math.min(y0, d.posY[i] - d.radius[i]); y1 = Math.max(y1, d.posY[i] + d.radius[i]);
+  }
+  return [(x0 + x1) / 2, (y0 + y1) / 2];
+}

@@ -1,5 +1,6 @@
 // The classroom scenes of public/scenes/ (issue 7), each run headless and checked against its physics.
 import { readFileSync } from 'node:fs';
+import { heapAngle } from '../../src/lab/heap-angle.ts';
 import { describe, expect, it } from 'vitest';
 import { parseScene } from '../../src/scenes/load.ts';
 import { Simulation } from '../../src/engine/simulation.ts';
@@ -106,24 +107,7 @@ describe('pile and angle of repose (heap.json)', () => {
     for (const m of Object.values<{ friction: number; rollingFriction: number }>(scene.materials)) { m.friction = friction; m.rollingFriction = rollingFriction; }
     const sim = new Simulation(parseScene(scene));
     for (let n = 0; n < 40_000; n++) sim.step();
-    const d = sim.discs, bin = 0.012, tops = new Map<number, number>();
-    for (let i = 0; i < d.count; i++) {
-      if (sim.removed.some((r) => r.id === i)) continue;
-      const b = Math.floor(d.posX[i] / bin);
-      tops.set(b, Math.max(tops.get(b) ?? 0, d.posY[i] + d.radius[i]));
-    }
-    const bins = [...tops.keys()].sort((a, b) => a - b);
-    const H = Math.max(...tops.values());
-    const peak = bins.find((b) => tops.get(b) === H)!;
-    const flankAngle = (side: number) => {
-      const sel = bins.filter((b) => (side < 0 ? b < peak : b > peak) && tops.get(b)! > 0.2 * H && tops.get(b)! < 0.8 * H);
-      const xs = sel.map((b) => (b + 0.5) * bin), ys = sel.map((b) => tops.get(b)!);
-      const mx = xs.reduce((a, b) => a + b) / xs.length, my = ys.reduce((a, b) => a + b) / ys.length;
-      let num = 0, den = 0;
-      xs.forEach((x, k) => { num += (x - mx) * (ys[k] - my); den += (x - mx) ** 2; });
-      return (Math.atan(Math.abs(num / den)) * 180) / Math.PI;
-    };
-    return (flankAngle(-1) + flankAngle(1)) / 2;
+    return heapAngle(sim.discs, 0.012);
   }
 
   it('stands steeper with more friction and with rolling resistance', () => {
