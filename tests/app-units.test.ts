@@ -62,6 +62,10 @@ describe('scaled units and tick labels', () => {
     expect(decadeRange(1e-7, 0.3)).toEqual([1e-7, 1]);
     expect(decadeRange(0.01, 0.01)).toEqual([1e-2, 1e-1]);
     expect(decadeRange(null, null)).toEqual([1e-3, 1]);
+    // round-off ratios stay below a 12-decade axis: a subnormal's power of ten would underflow to 0 (the sandbox
+    // froze the page for 40 s in uPlot's tick code with a ratio of 7e-29, then 5e-324)
+    expect(decadeRange(7.2e-29, 0.3)).toEqual([1e-12, 1]);
+    expect(decadeRange(5e-324, 2e7)).toEqual([1e-4, 1e8]);
   });
 
   it('formats quantities, plain numbers and speed factors for the reader', () => {
@@ -69,6 +73,9 @@ describe('scaled units and tick labels', () => {
     expect(formatQuantity(1.541e-4, 's', 'hu', 3)).toBe('154 µs');
     expect(formatQuantity(0.38801, 's', 'hu', 4)).toBe('388 ms');
     expect(formatQuantity(52340, 'N', 'en', 3)).toBe('52.3 kN');
+    // beyond the prefixes: a power of ten of the base unit, not 0.000000000000000278 nJ (the review of the page)
+    expect(formatQuantity(2.78e-25, 'J', 'en', 3)).toBe('2.78·10⁻²⁵ J');
+    expect(formatQuantity(2.78e-25, 'J', 'hu', 3)).toBe('2,78·10⁻²⁵ J');
     expect(formatQuantity(Number.NaN, 'N', 'en')).toBe('–');
     expect(formatPlain(0.0556, 'hu', 3)).toBe('0,0556');
     expect(formatPlain(1.44e-5, 'en', 3)).toBe('1.44·10⁻⁵');

@@ -74,3 +74,20 @@ describe('the page worker\'s paused drag (placeToward)', () => {
     expect(sim.placeRefusal(i, d.posX[i], d.posY[i])).toBeNull();
   });
 });
+
+describe('the page worker\'s equilibrium event', () => {
+  it('needs the discs at rest, not only a small ratio: a disc rolling steadily is not in equilibrium', async () => {
+    const { atRest, EQUILIBRIUM_RATIO } = await import('../worker/host.ts');
+    const { readFileSync } = await import('node:fs');
+    const { parseSceneText } = await import('../src/scenes/load.ts');
+    const { Simulation } = await import('../src/engine/simulation.ts');
+    const slope = new Simulation(parseSceneText(readFileSync(new URL('../public/scenes/slope.json', import.meta.url), 'utf8')));
+    // the page review saw "equilibrium" marked at 0.8 s: the ratio falls below the limit while both discs move
+    while (slope.time < 3 && !(slope.ratio !== null && slope.ratio < EQUILIBRIUM_RATIO)) slope.step(null, true);
+    expect(slope.ratio!).toBeLessThan(EQUILIBRIUM_RATIO);
+    expect(atRest(slope)).toBe(false);
+    const pile = settledPile();
+    for (let n = 0; n < 20_000; n++) pile.step();
+    expect(atRest(pile)).toBe(true);
+  });
+});

@@ -31,8 +31,23 @@ export { SPEED_RATES, WATCH_SECONDS } from './protocol.ts';
 const CLOCK_WINDOW = 0.5;
 /** Events the host reports: the peak load is passed once the load falls below this fraction of its maximum. */
 export const PEAK_DROP = 0.8;
-/** Equilibrium is reached when the unbalanced force ratio falls below this (PFC's usual 1e-3 for a settled state). */
+/** Equilibrium is reached when the unbalanced force ratio falls below this (PFC's usual 1e-3 for a settled state)
+ *  and every free disc is at rest (restSpeed): a disc rolling at a steady speed has a ratio near 0 but is not. */
 export const EQUILIBRIUM_RATIO = 1e-3;
+
+/** At rest: the fastest free disc under 1 % of sqrt(g R) (R the mean radius; 2 mm/s for 5 mm sand), any speed
+ *  without gravity (the ratio alone then). */
+export function atRest(sim: Simulation): boolean {
+  const d = sim.discs;
+  const g = Math.hypot(...sim.parameters().gravity);
+  if (!(g > 0) || d.count === 0) return true;
+  let radius = 0, fastest = 0;
+  for (let i = 0; i < d.count; i++) {
+    radius += d.radius[i];
+    if (d.motion[i] === 0) fastest = Math.max(fastest, d.velX[i] * d.velX[i] + d.velY[i] * d.velY[i]);
+  }
+  return Math.sqrt(fastest) < 0.01 * Math.sqrt((g * radius) / d.count);
+}
 /** Falling behind by more than this (wall s) restarts the pacing, so a slow stretch is not made up in a burst. */
 const MAX_LAG = 0.25;
 /** Drag: the disc is driven toward the pointer with velocity (target - x) / DRAG_RELAX, capped at DRAG_MAX_SPEED. */
@@ -158,7 +173,7 @@ export class EngineHost {
       else if (this.peakLoad > 0 && load < PEAK_DROP * this.peakLoad) { this.fired.add('peak'); this.events.push({ kind: 'peak', time: t + this.peakTime }); }
     }
     // equilibrium is a settling scene's event; a specimen loaded by platens or moving walls is never at rest
-    if (!this.fired.has('equilibrium') && !this.driven && sim.stepIndex > 100 && sim.lastContacts > 0 && sim.ratio !== null && sim.ratio < EQUILIBRIUM_RATIO) {
+    if (!this.fired.has('equilibrium') && !this.driven && sim.stepIndex > 100 && sim.lastContacts > 0 && sim.ratio !== null && sim.ratio < EQUILIBRIUM_RATIO && atRest(sim)) {
       this.fired.add('equilibrium');
       this.events.push({ kind: 'equilibrium', time: t + sim.time });
     }

@@ -429,9 +429,8 @@ function draw(): void {
   // A replay draws its frame (and the cracks made by then) instead of the live one.
   const shown = replay ? replay.frames[replay.k] : null;
   const frame = shown ?? held;
-  const marked = shown ? -1 : held.stats.dragged >= 0 ? held.stats.dragged : selectedDisc;
-  drawFrame(ctx, transform, frame.buffers, { discs: frame.discCount, contacts: frame.contactCount, walls: frame.wallCount }, options, scales, marked,
-    { cracks, crackCount: shown ? shown.crackCount : cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [] }, drawn);
+  drawFrame(ctx, transform, frame.buffers, { discs: frame.discCount, contacts: frame.contactCount, walls: frame.wallCount }, options, scales, shown ? -1 : held.stats.dragged,
+    { cracks, crackCount: shown ? shown.crackCount : cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [], selected: shown ? -1 : selectedDisc }, drawn);
   const legend = drawLegend(ctx, options, scales, {
     title: legendTitle(),
     materials: (scene?.materials ?? []).map(materialName),
@@ -439,6 +438,7 @@ function draw(): void {
     compression: strings.legendCompression,
     tension: strings.legendTension,
     fixed: strings.legendFixed,
+    selected: strings.legendSelected,
     wall: strings.legendWall,
     circle: strings.legendCircle,
     breakTension: strings.legendBreakTension,
@@ -647,6 +647,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   renderWarnings();
   history.clear();
   vtkFrames = [];
+  selectedDisc = -1;
   stopReplay();
   recorder.clear();
   framesSeen = 0;

@@ -154,11 +154,16 @@ function hasValues(u: uPlot | null): boolean {
 /** The whole decades around [min, max] (positive data), one decade at least; 1e-3 to 1 without data. */
 export function decadeRange(min: number | null, max: number | null): [number, number] {
   if (min === null || max === null || !(min > 0) || !(max > 0) || !Number.isFinite(min) || !Number.isFinite(max)) return [1e-3, 1];
-  const lo = Math.floor(Math.log10(min) + 1e-9);
   let hi = Math.ceil(Math.log10(max) - 1e-9);
+  // At most MAX_DECADES below the top: a ratio of 1e-29 (or a subnormal, whose power of ten underflows to 0 and
+  // left uPlot building an array of no valid length) is round-off, not information; it stays below the axis.
+  const lo = Math.max(Math.floor(Math.log10(min) + 1e-9), hi - MAX_DECADES);
   if (hi <= lo) hi = lo + 1;
-  return [Math.pow(10, lo), Math.pow(10, hi)];
+  return [Number(`1e${lo}`), Number(`1e${hi}`)]; // the nearest doubles to the powers of ten (Math.pow(10, -4) is 1 ulp off)
 }
+
+/** The most decades a log axis spans (the unbalanced ratio: 1 down to 1e-12 is all a run can tell apart). */
+export const MAX_DECADES = 12;
 
 /** The legend shows the latest values while the pointer is off the plot (a live readout where it is on it): the
  *  numbers a reader wants without hovering, and the plot's text for a screen reader. */

@@ -116,6 +116,12 @@ export function logTickLabels(splits: readonly number[], most = 6, language: Lan
 export function formatQuantity(v: number, unit: BaseUnit, language: Language, digits = 3): string {
   if (!Number.isFinite(v)) return '–';
   const u = scaledUnit(v, unit);
+  const scaled = Math.abs(v / u.factor);
+  // beyond the prefixes (2.78e-25 J is no number of nJ a reader can count): a power of ten of the base unit
+  if (v !== 0 && (scaled < 1e-3 || scaled >= 1e6)) {
+    const text = formatPlain(v, language, digits);
+    return unit ? `${text} ${unit}` : text;
+  }
   const f = numberFormat(language, { maximumSignificantDigits: digits });
   const text = f.format(v / u.factor);
   return u.symbol ? `${text} ${u.symbol}` : text;

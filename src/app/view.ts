@@ -44,6 +44,7 @@ export interface LegendText {
   compression: string;
   tension: string;
   fixed: string;
+  selected: string;
   wall: string;
   circle: string;
   breakTension: string;
@@ -59,7 +60,7 @@ export interface LegendText {
 /**
  * What a frame drew, by class (the legend keys exactly these; the page's inspection hook lists both, and a page
  * test asserts that every class drawn has its key): `material:K` (material index K), `scale` (a colour map),
- * `chain:compression`, `chain:tension`, `fixed`, `wall`, `circle`, `break:tension`, `break:shear`, `load`,
+ * `chain:compression`, `chain:tension`, `fixed`, `selected`, `wall`, `circle`, `break:tension`, `break:shear`, `load`,
  * `velocity`, `force`.
  */
 export type Drawn = Set<string>;
@@ -293,9 +294,13 @@ export interface Overlay {
   circles: readonly { centre: readonly [number, number]; radius: number }[];
   /** Applied loads: disc id, F_x, F_y (N) per loaded disc; each drawn as an arrow pressing on its disc. */
   loads: ArrayLike<number>;
+  /** The disc the arrow keys move (a dashed ring in the highlight colour), or -1. */
+  selected?: number;
 }
 
 const NO_OVERLAY: Overlay = { cracks: [], crackCount: 0, circles: [], loads: [] };
+/** The selected disc's ring: the colour-blind-safe yellow of the Okabe-Ito palette, dashed (never a wall's ring). */
+const SELECTED = '#f0e442';
 
 export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: FrameBuffers, counts: Counts, options: ViewOptions, scales: Scales, dragged = -1, overlay: Overlay = NO_OVERLAY, drawn: Drawn = new Set()): Drawn {
   drawn.clear();
@@ -385,6 +390,19 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
     ctx.arc(px, py, r, 0, 2 * Math.PI);
   }
   ctx.stroke();
+  const chosen = overlay.selected ?? -1;
+  if (chosen >= 0 && chosen < n && chosen !== dragged) {
+    const o = D * chosen;
+    const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = d[o + 2] * t.scale + 2 * outline;
+    ctx.strokeStyle = SELECTED;
+    ctx.lineWidth = 2.5 * outline;
+    ctx.setLineDash([4 * outline, 3 * outline]);
+    ctx.beginPath();
+    ctx.arc(px, py, r, 0, 2 * Math.PI);
+    ctx.stroke();
+    ctx.setLineDash([]);
+    drawn.add('selected');
+  }
 
   // Force chains: centre to centre, width in proportion to |F_n| (in CHAIN_BUCKETS widths, one stroke each);
   // compression and tension in their colours.
@@ -606,6 +624,17 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
       ctx.beginPath();
       ctx.arc(x + 0.5 * f, y + 0.5 * f, 0.42 * f, 0, 2 * Math.PI);
       ctx.stroke();
+    },
+  });
+  if (drawn.has('selected')) entries.push({
+    key: 'selected', label: text.selected, mark: 1.3,
+    draw: (x, y, f) => {
+      stroke(SELECTED, 2 * line);
+      ctx.setLineDash([0.25 * f, 0.18 * f]);
+      ctx.beginPath();
+      ctx.arc(x + 0.5 * f, y + 0.5 * f, 0.42 * f, 0, 2 * Math.PI);
+      ctx.stroke();
+      ctx.setLineDash([]);
     },
   });
   if (drawn.has('circle')) entries.push({
