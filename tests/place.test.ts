@@ -86,8 +86,11 @@ describe('the page worker\'s equilibrium event', () => {
     while (slope.time < 3 && !(slope.ratio !== null && slope.ratio < EQUILIBRIUM_RATIO)) slope.step(null, true);
     expect(slope.ratio!).toBeLessThan(EQUILIBRIUM_RATIO);
     expect(atRest(slope)).toBe(false);
-    const pile = settledPile();
-    for (let n = 0; n < 20_000; n++) pile.step();
+    // a pile settled with local damping (PFC's 0.7): the ratio under the limit and every disc still
+    const pile = simulate(pileInBox({ count: 100, fraction: 0.5, restitution: 0.5, localDamping: 0.7 }));
+    while (pile.time < 3 && !(pile.ratio !== null && pile.ratio < EQUILIBRIUM_RATIO && pile.time > 0.5)) pile.step(null, true);
+    for (let n = 0; n < 5000; n++) pile.step(null, true);
+    expect(pile.ratio!).toBeLessThan(EQUILIBRIUM_RATIO);
     expect(atRest(pile)).toBe(true);
   });
 });
