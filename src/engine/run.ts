@@ -12,6 +12,7 @@ import { Simulation, type Sample, type SampleRequest } from './simulation.ts';
 import { SimulationError } from './errors.ts';
 import type { BondBreak } from './bonds.ts';
 import type { AssemblyReport } from '../scenes/grading.ts';
+import { StageRunner, type StageRecord } from './stages.ts';
 
 /** What the trace says before its samples (docs/trace-format.md "Header"). */
 export interface TraceHeader {
@@ -28,7 +29,7 @@ export interface TraceHeader {
   assemblies?: AssemblyReport[];
 }
 
-export type StoppedBy = 'steps' | 'equilibrium' | 'guard' | 'interrupted';
+export type StoppedBy = 'steps' | 'equilibrium' | 'stages' | 'guard' | 'interrupted';
 
 /** stoppedBy "guard": a guard stopped the run; "interrupted": a signal did (`error` says which and when). */
 export interface TraceSummary {
@@ -44,6 +45,8 @@ export interface TraceSummary {
   images?: [number, number][];
   /** The relax phase before t = 0 (guards.initialOverlap "relax"). */
   relax?: { iterations: number; before: number; after: number };
+  /** A staged run: each stage that started, its steps and times and why it ended. */
+  stages?: StageRecord[];
 }
 
 export interface Trace extends TraceHeader {
@@ -58,6 +61,8 @@ export interface RunOptions {
   every?: number;
   /** Called with each sample right after its step (the contact store then holds that step's forces). */
   onSample?: (sample: Sample, simulation: Simulation) => void;
+  /** A staged run: called at the end of each stage, before the next starts (the CLI's --save-stages). */
+  onStageEnd?: StageRunner['onStageEnd'];
 }
 
 export function traceHeader(simulation: Simulation): TraceHeader {
@@ -86,9 +91,16 @@ export class RunLoop {
   private stoppedBy: StoppedBy | null = null;
   private error: string | undefined;
 
+  /** A scene with stages runs them (src/engine/stages.ts); null otherwise. */
+  readonly stages: StageRunner | null;
+
   constructor(simulation: Simulation, options: RunOptions = {}) {
     const scene = simulation.scene;
-    const run = options.steps !== undefined ? { steps: options.steps } : scene.run;
+    this.stages = scene.stages ? new StageRunner(simulation) : null;
+    if (this.stages && options.onStageEnd) this.stages.onStageEnd = options.onStageEnd;
+    if (this.stages && options.every !== undefined) this.stages.every = options.every;
+    // a staged run's steps are its stages'; --steps caps them
+    const run = options.steps !== undefined ? { steps: options.steps } : this.stages ? { steps: Number.POSITIVE_INFINITY } : scene.run;
     this.simulation = simulation;
     this.every = options.every ?? scene.record.every;
     this.request = { particles: scene.record.particles, energy: scene.record.energy, walls: scene.record.walls };
@@ -109,6 +121,15 @@ export class RunLoop {
       for (let k = 0; k < count && this.stoppedBy === null; k++) {
         const n = this.n;
         const last = n === this.maxSteps - 1;
+        if (this.stages) {
+          const done = this.stages.step(this.request, last);
+          if (done === false) { this.stoppedBy = 'stages'; break; }
+          this.n = n + 1;
+          if (done.sample) this.onSample?.(done.sample, simulation);
+          if (this.stages.done) this.stoppedBy = 'stages';
+          else if (last) { this.stoppedBy = 'steps'; this.stages.stopped('runSteps'); }
+          continue;
+        }
         const sample = simulation.step(this.request, n % this.every === 0 || last, this.threshold);
         this.n = n + 1;
         if (sample) this.onSample?.(sample, simulation);
@@ -119,6 +140,7 @@ export class RunLoop {
       if (!(e instanceof SimulationError)) throw e;
       this.stoppedBy = 'guard';
       this.error = e.message;
+      this.stages?.stopped('guard');
     }
     return this.stoppedBy === null;
   }
@@ -128,6 +150,7 @@ export class RunLoop {
     if (this.stoppedBy !== null) return;
     this.stoppedBy = 'interrupted';
     this.error = `interrupted at step ${this.simulation.stepIndex} (${reason})`;
+    this.stages?.stopped('interrupted');
   }
 
   summary(): TraceSummary {
@@ -137,6 +160,7 @@ export class RunLoop {
       ...(this.error === undefined ? {} : { error: this.error }), removed: [...simulation.removed],
       ...(simulation.bonds !== null ? { bondBreaks: simulation.bonds.breaks } : {}),
       ...(simulation.relax !== null ? { relax: { ...simulation.relax } } : {}),
+      ...(this.stages ? { stages: this.stages.records.map((r) => ({ ...r })) } : {}),
       ...(simulation.scene.periodic ? { images: Array.from(simulation.discs.imageX, (n, i) => [n, simulation.discs.imageY[i]] as [number, number]) } : {}),
     };
   }

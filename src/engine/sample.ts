@@ -14,6 +14,8 @@ export interface Sample {
   /** Bonds that acted at t (intact after the step's breaks); only in a scene with bonds. */
   bonds?: number;
   ratio: number | null;
+  /** A staged run: the index of the stage this step belongs to (src/engine/stages.ts). */
+  stage?: number;
   x?: Float64Array;
   y?: Float64Array;
   angle?: Float64Array;

@@ -21,7 +21,7 @@ import { addWallWork, bookWork, emptyLedger, LedgerTotals, takeLedger, unbalance
 import { MaterialTable } from './materials.ts';
 import { CriticalStep, firstTimeStep } from './timestep.ts';
 import { WallState } from './walls.ts';
-import { bondForces, markContactBonds, resetBondTotals, type BondState, type BondTotals } from './bonds.ts';
+import { BondState, bondForces, markContactBonds, resetBondTotals, type BondTotals } from './bonds.ts';
 import { makeBonds } from './bond-make.ts';
 import { relaxOverlaps, type RelaxReport } from './relax.ts';
 import { driveDisc, drivenOf, growRadii, makePeriodic, placeRefusal, removeOutside, type PlaceRefusal } from './bodies.ts';
@@ -50,8 +50,8 @@ export class Simulation {
   /** The pair tables of disc-wall contacts (the materials' values, or contactTypes.discWall's). */
   wallMaterials: MaterialTable;
   readonly neighbors: NeighborSearch;
-  /** The scene's bonds (null without any). */
-  readonly bonds: BondState | null;
+  /** The scene's bonds (null without any; none until their stage with a staged `bonds: "make"`). */
+  bonds: BondState | null;
   readonly flags: ModelFlags;
   gravityX: number;
   gravityY: number;
@@ -124,14 +124,16 @@ export class Simulation {
     if (this.relax && this.relax.after > 0) {
       this.warnings.push(`the relax phase stopped after ${this.relax.iterations} iterations with an overlap of ${this.relax.after.toPrecision(3)} of the smaller radius left (it began at ${this.relax.before.toPrecision(3)}); raise guards.relaxIterations`);
     }
-    this.bonds = makeBonds(scene, this.discs, this.walls, this.materialNames);
+    // A staged run may make the bonds later (docs/model-decisions.md "Staged runs"): none until then.
+    const deferred = scene.stages?.some((s) => s.bonds === 'make') ?? false;
+    this.bonds = deferred ? new BondState([], this.discs.count, scene.thickness) : makeBonds(scene, this.discs, this.walls, this.materialNames);
     this.growth = built.growth;
     this.growthEnd = built.growth.reduce((e, g) => Math.max(e, g.steps), 0);
     this.finalRadius = Float64Array.from(this.discs.radius);
     for (const g of built.growth) this.finalRadius.set(g.to, g.first);
     const layout = contactLayout(this.flags);
-    const bonds = this.bonds;
-    const markBonded = bonds !== null && bonds.hasContactBonds ? (pairs: PairList) => markContactBonds(pairs, bonds) : null;
+    const contactBonds = deferred ? scene.bonds.some((b) => b.kind === 'contact') : this.bonds !== null && this.bonds.hasContactBonds;
+    const markBonded = contactBonds ? (pairs: PairList) => { if (this.bonds !== null) markContactBonds(pairs, this.bonds); } : null;
     this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, layout, markBonded, this.finalRadius);
     if (this.growthEnd > 0) this.neighbors.trackGrowth(true);
     this.specialised = options.generalKernel ? null : specialisedKernel(this.flags, this.neighbors.discPairs, this.discs.periodX > 0 || this.discs.periodY > 0);
@@ -158,18 +160,21 @@ export class Simulation {
   /**
    * Advances one step. With a `request`, returns the state at the step's start time t (positions at t,
    * velocities at t as the mean of the two half steps) when `sampleNow`, or when `stopRatio` > 0 and the step's
-   * unbalanced force ratio falls below it (the step an equilibrium run stops at); otherwise null.
+   * unbalanced force ratio falls below it (the step an equilibrium run stops at), or when `endsHere` (a staged
+   * run's end test, src/engine/stages.ts: asked at t, after the ledger and before the move, with the ratio
+   * computed at every step) says the step ends its stage; otherwise null.
    */
-  step(request: SampleRequest | null = null, sampleNow = request !== null, stopRatio = 0): Sample | null {
+  step(request: SampleRequest | null = null, sampleNow = request !== null, stopRatio = 0, endsHere: (() => boolean) | null = null): Sample | null {
     // The ledger starts when the radius expansion is over (docs/model-decisions.md "Graded assemblies").
     const ledger = this.ledgerOn && this.stepIndex >= this.growthEnd;
-    const wantRatio = sampleNow || stopRatio > 0;
+    const wantRatio = sampleNow || stopRatio > 0 || endsHere !== null;
     this.updateCandidates();
     this.contactForces(ledger, wantRatio);
     this.integrate(ledger, wantRatio, request !== null && wantRatio);
     this.bookLedger(ledger, wantRatio);
     const settled = stopRatio > 0 && this.ratio !== null && this.ratio < stopRatio && this.stepIndex >= this.growthEnd;
-    const result = request && (sampleNow || settled) ? takeSample(this, request, this.old, this.contactTotals.contacts, this.bondTotals.intact) : null;
+    const ends = endsHere !== null && endsHere();
+    const result = request && (sampleNow || settled || ends) ? takeSample(this, request, this.old, this.contactTotals.contacts, this.bondTotals.intact) : null;
     this.move();
     this.nextTimeStep();
     return result;
@@ -320,6 +325,21 @@ export class Simulation {
     if (change.localDamping !== undefined) this.localDamping = change.localDamping;
     if (change.fraction !== undefined) this.fraction = change.fraction;
     if (this.scene.timeStep.mode === 'auto') this.dt = this.fraction * plan.dtCritical;
+  }
+
+  /**
+   * Makes the scene's bonds now, at the present positions, as they are made at load (a stage's `bonds: "make"`,
+   * docs/model-decisions.md "Staged runs"); then dt_crit is re-estimated with them (`reestimate`).
+   */
+  makeBondsNow(): void {
+    this.bonds = makeBonds(this.scene, this.discs, this.walls, this.materialNames);
+    if (this.bonds !== null && this.bonds.hasContactBonds) markContactBonds(this.neighbors.discPairs, this.bonds);
+  }
+
+  /** dt_crit from the contacts of the last step (and the intact bonds); in auto mode dt = fraction dt_crit. */
+  reestimate(): void {
+    this.dtCritical = this.estimateCritical();
+    if (this.scene.timeStep.mode === 'auto' && this.dtCritical < Infinity) this.dt = this.fraction * this.dtCritical;
   }
 
   /** The current parameters (what setParameters changes); `rolling` says whether rollingFriction is in use. */

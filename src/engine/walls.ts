@@ -35,7 +35,8 @@ export class WallState {
   readonly servoStress: Float64Array;
   readonly servoGain: Float64Array;
   readonly servoMaxSpeed: Float64Array;
-  readonly hasServo: boolean;
+  /** Some wall is a servo wall (a stage may make one, or end one: setServo). */
+  hasServo: boolean;
 
   constructor(walls: readonly Wall[], material: Int32Array) {
     const n = walls.length;
@@ -165,6 +166,22 @@ export class WallState {
     this.velY[k] = velocity[1];
     this.spin[k] = spin;
     if (velocity[0] !== 0 || velocity[1] !== 0 || spin !== 0) this.moving = true;
+  }
+
+  /**
+   * Makes wall k a servo wall holding `servo` (its present velocity stays for the next step's contact forces; its
+   * geometry is integrated from where it is), or ends its servo control (`null`: it keeps its geometry and
+   * velocity until setMotion re-bases it). A stage's change (docs/model-decisions.md "Staged runs"); between steps.
+   */
+  setServo(k: number, servo: { stress: number; gain: number; maxSpeed: number } | null): void {
+    if (!Number.isInteger(k) || k < 0 || k >= this.count) throw new RangeError(`no wall ${k}`);
+    if (servo !== null && this.spin[k] !== 0) throw new RangeError(`wall ${k} spins: a servo wall may not`);
+    this.servo[k] = servo === null ? 0 : 1;
+    this.servoStress[k] = servo?.stress ?? 0;
+    this.servoGain[k] = servo?.gain ?? 0;
+    this.servoMaxSpeed[k] = servo?.maxSpeed ?? 0;
+    if (servo !== null) this.moving = true;
+    this.hasServo = this.servo.some((v) => v === 1);
   }
 
   /** Places every wall at its exact geometry at time t (s). */

@@ -63,6 +63,11 @@ export function parseScene(value: unknown): Scene {
   // Then what the engine will compute from it (docs/scene-format.md "Physical bounds"). An engine test that needs
   // a state the loader refuses (a disc of 1e-80 m for the non-finite guard) builds its Simulation from a Scene
   // object past this point.
+  // A staged run ends by its stages (docs/model-decisions.md "Staged runs"); the default run cannot be told apart
+  // from a given one after parsing, so the file's own keys are read.
+  if (result.data.stages !== undefined && Object.hasOwn(value as object, 'run')) {
+    throw SceneError.at('run', 'a scene with stages ends by its stages: remove run (a stage\'s until and maxSteps say when each ends)');
+  }
   checkPhysicalBounds(result.data);
   return result.data;
 }

@@ -134,6 +134,12 @@ const squareGroup = z.strictObject({ kind: z.literal('square'), ...latticeFields
 
 export const particleGroupSchema = z.discriminatedUnion('kind', [listGroup, randomGroup, gradingGroup, hexagonalGroup, squareGroup]);
 
+const servoSchema = z.strictObject({
+  stress: positive('Pa, the compressive stress to hold'),
+  gain: positive('m/s per Pa'),
+  maxSpeed: positive('m/s'),
+});
+
 export const wallSchema = z.strictObject({
   from: vec2.describe('m'),
   to: vec2.describe('m'),
@@ -142,12 +148,7 @@ export const wallSchema = z.strictObject({
   spin: finite().default(0).describe('rad/s about the pivot'),
   pivot: vec2.optional().describe('m; default the midpoint'),
   name: z.string().min(1).max(40).optional().describe('presentation only: the wall\'s name in plots, exports and messages (default from its place: floor, lid, left, right)'),
-  servo: z
-    .strictObject({
-      stress: positive('Pa, the compressive stress to hold'),
-      gain: positive('m/s per Pa'),
-      maxSpeed: positive('m/s'),
-    })
+  servo: servoSchema
     .optional()
     .describe('moves the wall along its left normal to hold the stress (docs/model-decisions.md)'),
 });
@@ -192,7 +193,52 @@ const equilibriumRun = z.strictObject({
   maxSteps: z.number().int().gte(1).lte(1e9),
 });
 
-export const sceneSchema = z
+/** A threshold of an end condition: exactly one of `above` (the value exceeds it) or `below` (falls under it). */
+const above = (unit: string) => ({ above: finite().describe(`${unit}: ends when the value exceeds it`) });
+const below = (unit: string) => ({ below: finite().describe(`${unit}: ends when the value falls under it`) });
+const threshold = <T extends z.ZodRawShape>(shape: T, unit: string) => z.union([z.strictObject({ ...shape, ...above(unit) }), z.strictObject({ ...shape, ...below(unit) })]);
+/** A wall in a stage: its `name` in the scene file, else its index as a decimal string ("0"). */
+const wallRef = z.string().min(1).max(40).describe('a wall: its name, else its index ("0")');
+export const DEFAULT_STAGE_MAX_STEPS = 1_000_000;
+
+const stageUntil = z.strictObject({
+  steps: z.number().int().gte(1).lte(1e9).optional().describe('the stage\'s steps'),
+  time: positive('s of the stage\'s own simulated time').optional(),
+  ratio: z.number().gt(0).gte(MIN_POSITIVE).lt(1).optional().describe('the mean unbalanced force ratio below it'),
+  wallForce: threshold({ wall: wallRef }, 'N, |F| of the wall').optional(),
+  wallDisplacement: z.strictObject({ wall: wallRef, above: positive('m the pivot moved in the stage') }).optional(),
+  stress: threshold({ circle: name, component: z.enum(['xx', 'yy', 'xy', 'mean']) }, 'Pa, compression positive').optional(),
+  porosity: threshold({ circle: name }, '-').optional(),
+  bondsBroken: z.number().int().gte(1).lte(1e9).optional().describe('bonds broken in the stage'),
+  peakDrop: z.number().gt(0).lt(1).optional().describe('x: the wall force below (1 - x) of its largest in the stage'),
+  peakWall: wallRef.optional().describe('the wall of peakDrop (default the one wall the stage gives a velocity)'),
+});
+
+const stageMaterial = z.strictObject({
+  friction: nonNegative('mu (-)').optional(),
+  rollingFriction: nonNegative('mu_r (-)').optional(),
+  restitution: z.number().gt(0).gte(MIN_POSITIVE).lte(1).optional().describe('e in (0, 1]'),
+  normalStiffness: positive('N/m').optional(),
+  shearStiffness: positive('N/m').optional(),
+});
+
+export const stageSchema = z.strictObject({
+  name: z.string().min(1).max(64),
+  until: stageUntil.optional().describe('the end conditions: any one ends the stage'),
+  maxSteps: z.number().int().gte(1).lte(1e9).optional().describe(`the step cap (default ${DEFAULT_STAGE_MAX_STEPS} with until; without until and maxSteps the stage runs no step)`),
+  materials: z.record(name, stageMaterial).optional(),
+  gravity: vec2.optional().describe('m/s^2'),
+  localDamping: z.number().gte(0).lt(1).optional(),
+  fraction: z.number().gt(0).gte(MIN_POSITIVE).lte(1).optional().describe('dt = fraction * dt_crit (auto mode)'),
+  walls: z.record(wallRef, z.strictObject({ velocity: vec2.optional().describe('m/s'), spin: finite().optional().describe('rad/s'), servo: servoSchema.nullable().optional() })).optional(),
+  loads: z.array(z.strictObject({ disc: z.number().int().gte(0).lte(MAX_PARTICLES), force: vec2.describe('N') })).max(100_000).optional(),
+  bonds: z.literal('make').optional(),
+  record: z.strictObject({ every: z.number().int().gte(1).lte(1e9) }).optional(),
+  save: name.optional().describe('with the CLI\'s --save-stages DIR: the state at the stage\'s end to DIR/<save>.json'),
+});
+export type Stage = z.output<typeof stageSchema>;
+
+const sceneSchemaBase = z
   .strictObject({
     version: z.literal(SCENE_VERSION),
     name: z.string().min(1).max(200),
@@ -252,6 +298,7 @@ export const sceneSchema = z
       .default({ maxOverlap: 0.5, maxTravel: 0.5, warnTravel: 0.1, initialOverlap: 'allow', relaxIterations: 1000, outside: 'error' }),
     timeStep: z.discriminatedUnion('mode', [autoStep, fixedStep]).default({ mode: 'auto', fraction: 0.8, every: 10 }),
     run: z.union([stepsRun, equilibriumRun]).default({ steps: 1000 }),
+    stages: z.array(stageSchema).min(1).max(100).optional().describe('a staged run (docs/model-decisions.md "Staged runs"); refuses run'),
     record: z
       .strictObject({
         every: z.number().int().gte(1).lte(1e9).default(100),
@@ -260,7 +307,9 @@ export const sceneSchema = z
         walls: z.boolean().default(true),
       })
       .default({ every: 100, particles: true, energy: true, walls: true }),
-  })
+  });
+
+export const sceneSchema = sceneSchemaBase
   .superRefine((scene, ctx) => {
     const known = new Set(Object.keys(scene.materials));
     if (scene.bonds.length > 0) {
@@ -377,6 +426,7 @@ export const sceneSchema = z
         ctx.addIssue({ code: 'custom', path: ['profiles', q, 'reference', 'values'], message: `one value per point: ${profile.points.length}, not ${profile.reference.values.length}` });
       }
     });
+    if (scene.stages) checkStages(scene, ctx);
     const seen = new Map<string, number>();
     scene.walls.forEach((wall, w) => {
       if (wall.servo && wall.spin !== 0) ctx.addIssue({ code: 'custom', path: ['walls', w, 'spin'], message: 'a servo wall may not spin' });
@@ -392,6 +442,72 @@ export const sceneSchema = z
       else seen.set(ends, w);
     });
   });
+
+/** The index of the wall a stage names (docs/model-decisions.md "Staged runs"): the first with that `name`, else
+ *  the index written as a decimal string; -1 for none. */
+export function wallIndex(walls: readonly { name?: string }[], ref: string): number {
+  const named = walls.findIndex((w) => w.name === ref);
+  if (named >= 0) return named;
+  return /^(0|[1-9][0-9]*)$/.test(ref) && Number(ref) < walls.length ? Number(ref) : -1;
+}
+
+/** The wall `peakDrop` watches: `peakWall`, else the one wall whose velocity the stage sets (-1: none or several). */
+export function peakWallIndex(walls: readonly { name?: string }[], stage: Stage): number {
+  if (stage.until?.peakWall !== undefined) return wallIndex(walls, stage.until.peakWall);
+  const moved = Object.entries(stage.walls ?? {}).filter(([, change]) => change.velocity !== undefined);
+  return moved.length === 1 ? wallIndex(walls, moved[0][0]) : -1;
+}
+
+/** The stages' rules no field states alone, following the stages in order (what is a servo wall, what spins). */
+function checkStages(scene: z.output<typeof sceneSchemaBase>, ctx: z.RefinementCtx): void {
+  const stages = scene.stages ?? [];
+  const issue = (path: (string | number)[], message: string) => ctx.addIssue({ code: 'custom', path: ['stages', ...path], message });
+  const circles = new Set(scene.measure.map((c) => c.name));
+  const servo = scene.walls.map((w) => w.servo !== undefined);
+  const spin = scene.walls.map((w) => w.spin);
+  const names = new Set<string>();
+  let making = -1;
+  const wallOf = (ref: string, path: (string | number)[]) => {
+    const k = wallIndex(scene.walls, ref);
+    if (k < 0) issue(path, `no wall named "${ref}"`);
+    return k;
+  };
+  stages.forEach((stage, s) => {
+    if (names.has(stage.name)) issue([s, 'name'], `a second stage named "${stage.name}"`);
+    names.add(stage.name);
+    for (const m of Object.keys(stage.materials ?? {})) if (!(m in scene.materials)) issue([s, 'materials', m], `unknown material "${m}"`);
+    if (stage.fraction !== undefined && scene.timeStep.mode !== 'auto') issue([s, 'fraction'], 'the scene has a fixed time step');
+    if (stage.bonds === 'make') {
+      if (scene.bonds.length === 0) issue([s, 'bonds'], 'the scene lists no bonds to make');
+      if (making >= 0) issue([s, 'bonds'], `stage ${making} makes the bonds already`);
+      making = s;
+    }
+    for (const [ref, change] of Object.entries(stage.walls ?? {})) {
+      const k = wallOf(ref, [s, 'walls', ref]);
+      if (k < 0) continue;
+      if (change.servo !== undefined) servo[k] = change.servo !== null;
+      if (change.spin !== undefined) spin[k] = change.spin;
+      if (servo[k] && (change.velocity !== undefined || change.spin !== undefined)) issue([s, 'walls', ref], 'a servo wall takes no velocity or spin (give "servo": null to end the servo)');
+      else if (servo[k] && spin[k] !== 0) issue([s, 'walls', ref, 'servo'], 'a spinning wall cannot be a servo wall (give "spin": 0)');
+      if (change.servo === null && change.velocity === undefined) spin[k] = change.spin ?? 0;
+    }
+    const until = stage.until;
+    if (until === undefined) return;
+    for (const key of ['wallForce', 'wallDisplacement'] as const) {
+      const c = until[key];
+      if (c !== undefined) wallOf(c.wall, [s, 'until', key, 'wall']);
+    }
+    for (const key of ['stress', 'porosity'] as const) {
+      const c = until[key];
+      if (c !== undefined && !circles.has(c.circle)) issue([s, 'until', key, 'circle'], `no measurement circle named "${c.circle}"`);
+    }
+    if (until.peakWall !== undefined) wallOf(until.peakWall, [s, 'until', 'peakWall']);
+    if (until.peakWall !== undefined && until.peakDrop === undefined) issue([s, 'until', 'peakWall'], 'only with peakDrop');
+    else if (until.peakDrop !== undefined && until.peakWall === undefined && peakWallIndex(scene.walls, stage) < 0) {
+      issue([s, 'until', 'peakDrop'], 'name the wall (peakWall): the stage does not give exactly one wall a velocity');
+    }
+  });
+}
 
 /** A scene as written in a file (defaults optional). */
 export type SceneInput = z.input<typeof sceneSchema>;
