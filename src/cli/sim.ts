@@ -24,9 +24,11 @@ import { SceneError } from '../scenes/errors.ts';
 import { Simulation, type Sample } from '../engine/simulation.ts';
 import { RunLoop, traceHeader } from '../engine/run.ts';
 import { CSV_HEADER, sampleToCsv, TraceWriter } from '../engine/trace.ts';
-import { sceneOfState } from '../io/save-scene.ts';
+import { sceneOfStage, sceneOfState } from '../io/save-scene.ts';
+import type { StageRecord } from '../engine/stages.ts';
+import type { Stage } from '../scenes/schema.ts';
 
-const USAGE = 'usage: npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE] [--history FILE] [--vtk DIR] [--save-scene FILE [--spatial-order]]';
+const USAGE = 'usage: npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE] [--history FILE] [--vtk DIR] [--save-scene FILE [--spatial-order]] [--save-stages DIR]';
 
 /** A refusal the user can mend (exit 2 unless said): printed as is, no stack. */
 class CliError extends Error {
@@ -93,6 +95,7 @@ export async function main(argv: string[]): Promise<number> {
   let vtk: string | undefined;
   let save: string | undefined;
   let spatial = false;
+  let saveStages: string | undefined;
   for (let k = 0; k < argv.length; k++) {
     const a = argv[k];
     if (a === '--steps') steps = positiveInteger(a, argv[++k]);
@@ -103,6 +106,7 @@ export async function main(argv: string[]): Promise<number> {
     else if (a === '--vtk') vtk = argv[++k] ?? fail(`--vtk needs a directory\n${USAGE}`);
     else if (a === '--save-scene') save = argv[++k] ?? fail(`--save-scene needs a file\n${USAGE}`);
     else if (a === '--spatial-order') spatial = true;
+    else if (a === '--save-stages') saveStages = argv[++k] ?? fail(`--save-stages needs a directory\n${USAGE}`);
     else if (a === '--help' || a === '-h') { process.stdout.write(`${USAGE}\n`); return 0; }
     else if (a.startsWith('--')) fail(`unknown option ${a}\n${USAGE}`);
     else if (file === undefined) file = a;
@@ -118,6 +122,7 @@ export async function main(argv: string[]): Promise<number> {
     if (error instanceof SceneError) fail(`${file}: invalid scene\n${error.message}`);
     throw error;
   }
+  if (saveStages && !scene.stages) fail(`--save-stages goes with a scene that has stages\n${USAGE}`);
   if (vtk && !scene.record.particles) fail(`--vtk needs the particle state in the samples; the scene has record.particles false`);
 
   // Every output is opened before the build (which may take seconds) and the first step.
@@ -135,12 +140,13 @@ export async function main(argv: string[]): Promise<number> {
     csvOut = open('--csv', csv);
     historyOut = open('--history', history);
     saveOut = open('--save-scene', save);
-    if (vtk) {
+    for (const [flag, dir] of [['--vtk', vtk], ['--save-stages', saveStages]] as const) {
+      if (!dir) continue;
       try {
-        mkdirSync(vtk, { recursive: true });
-        accessSync(vtk, constants.W_OK);
+        mkdirSync(dir, { recursive: true });
+        accessSync(dir, constants.W_OK);
       } catch (error) {
-        fail(`--vtk ${vtk}: cannot write there (${(error as NodeJS.ErrnoException).code ?? (error as Error).message})`);
+        fail(`${flag} ${dir}: cannot write there (${(error as NodeJS.ErrnoException).code ?? (error as Error).message})`);
       }
     }
     try {
@@ -186,7 +192,15 @@ export async function main(argv: string[]): Promise<number> {
     }
   };
 
-  const loop = new RunLoop(simulation, { steps, every, onSample });
+  // A stage's `save` (docs/model-decisions.md "Staged runs"): its end state, written when the stage ends.
+  const stagesMakingBonds = scene.stages?.findIndex((s) => s.bonds === 'make') ?? -1;
+  const onStageEnd = (record: StageRecord, stage: Stage) => {
+    if (!saveStages || stage.save === undefined) return;
+    const made = stagesMakingBonds < 0 || (loop.stages !== null && loop.stages.index >= stagesMakingBonds);
+    writeWhole(join(saveStages, `${stage.save}.json`), JSON.stringify(sceneOfStage(simulation, made), null, 1) + '\n');
+    process.stderr.write(`stage ${record.name}: saved ${join(saveStages, `${stage.save}.json`)} (step ${record.end})\n`);
+  };
+  const loop = new RunLoop(simulation, { steps, every, onSample, onStageEnd });
   let signal: NodeJS.Signals | null = null;
   const onSignal = (name: NodeJS.Signals) => {
     signal = name;
@@ -222,6 +236,9 @@ export async function main(argv: string[]): Promise<number> {
     `contacts   ${s.lastContacts}`,
     `ratio      ${s.ratio === null ? 'undefined (no contacts)' : s.ratio.toExponential(3)}`,
   ];
+  for (const r of summary.stages ?? []) {
+    lines.push(`stage      ${r.name}: steps ${r.start}-${r.end} (${r.end - r.start}), t ${r.startTime.toPrecision(4)}-${r.endTime.toPrecision(4)} s, ended by ${r.endedBy}`);
+  }
   if (e) {
     lines.push(
       `energy     kinetic ${e.kinetic.toExponential(4)}  gravitational ${e.gravitational.toExponential(4)}  strain ${e.strain.toExponential(4)} J`,

@@ -48,3 +48,26 @@ export function sceneOfState(sim: Simulation, options: { spatialOrder?: boolean 
     walls,
   };
 }
+
+/**
+ * The state at the end of a stage (a stage's `save`, docs/model-decisions.md "Staged runs"): as `sceneOfState`,
+ * with the parameters and wall motions in force then (a stage may have changed them), no stages, and the bond
+ * specs only once the bonds exist (`bondsMade`), so that the saved file loads as the state it is.
+ */
+export function sceneOfStage(sim: Simulation, bondsMade: boolean): SceneInput {
+  const saved = sceneOfState(sim);
+  const p = sim.parameters(), w = sim.walls;
+  const walls = (saved.walls ?? []).map((wall, k) => {
+    const { servo: _, ...rest } = wall;
+    return {
+      ...rest, spin: w.spin[k],
+      ...(w.servo[k] === 1 ? { servo: { stress: w.servoStress[k], gain: w.servoGain[k], maxSpeed: w.servoMaxSpeed[k] } } : {}),
+    };
+  });
+  const timeStep = sim.scene.timeStep.mode === 'auto' && p.fraction !== null ? { ...sim.scene.timeStep, fraction: p.fraction } : sim.scene.timeStep;
+  return {
+    ...saved, walls, timeStep, materials: p.materials, gravity: p.gravity,
+    contactModel: { ...sim.scene.contactModel, localDamping: p.localDamping },
+    bonds: bondsMade ? sim.scene.bonds : [],
+  };
+}
