@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from .state import Scene, SimulationError, State
 from .growth import ledger_started
+from .stages import run_stages
 from .step import StepResult, initial_state, step
 
 
@@ -27,6 +28,8 @@ class RunResult:
     bond_breaks: tuple = ()
     # periodic scenes: the image counters (N, 2) of the state the run ends with (the trace summary's `images`)
     images: object = None
+    # staged runs: the stages that started (reference/stages.py StageRecord), in order; empty without stages
+    stages: tuple = ()
 
 
 def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
@@ -38,14 +41,23 @@ def run_scene(scene: Scene, steps: int | None = None, every: int | None = None,
     on_sample(result): called with each sample as it is taken; keep_samples False keeps none in the result.
     stop_requested(): asked before each step; a non-empty answer (e.g. "SIGINT") ends the run there.
     """
-    if steps is None and scene.run.until_equilibrium:
+    if scene.stages:
+        limit, threshold = steps, None
+    elif steps is None and scene.run.until_equilibrium:
         limit, threshold = scene.run.steps, scene.run.ratio
     else:
         limit, threshold = (scene.run.steps if steps is None else steps), None
-    if limit < 1:
+    if limit is not None and limit < 1:
         raise ValueError("a run needs at least one step")
-    every = scene.record.every if every is None else every
     state = initial_state(scene) if state is None else state
+    if scene.stages:  # docs/model-decisions.md "Staged runs": the stages end the run; `steps` caps it
+        staged = run_stages(scene, state, steps, every, no_pull, on_sample, keep_samples, stop_requested)
+        final = staged.state
+        return RunResult(samples=staged.samples, last=staged.last, final_state=final, steps=final.step,
+                         time=final.time, stopped_by=staged.stopped_by, error=staged.error, removals=final.removals,
+                         bond_breaks=final.bond_breaks + tuple(staged.late_breaks), images=final.images,
+                         stages=tuple(staged.records))
+    every = scene.record.every if every is None else every
     samples = []
     stopped_by = "steps"
     error = None

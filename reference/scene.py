@@ -26,6 +26,7 @@ from .contacts import find_contacts
 from .laws import mass_and_inertia
 from . import schema
 from .relax import relax_overlaps
+from .stages import peak_wall, wall_index
 from .state import (BURGERS_KEYS, ContactType, ContactTypes, GuardSettings, Growth, Materials, Periodic,
                     RecordSettings, RunSettings, Scene, TimeStepSettings)
 from .timestep import critical_time_step
@@ -95,6 +96,9 @@ def validate_scene(raw: Any) -> dict:
         _fail(*problem)
     spec = schema.with_defaults(raw)
     _cross_field_rules(spec)
+    if "stages" in raw and "run" in raw:  # docs/model-decisions.md "Staged runs": the stages end the run
+        _fail("run", "a scene with stages ends by its stages: remove run (a stage's until and maxSteps say when "
+                     "each ends)")
     _derived(spec)
     try:  # what the engine will compute from it (docs/scene-format.md "Physical bounds")
         check_physical_bounds(spec)
@@ -206,6 +210,8 @@ def _cross_field_rules(spec: dict) -> None:
         if values is not None and len(values) != len(profile["points"]):
             _fail(f"profiles[{k}].reference.values",
                   f"one value per point: {len(profile['points'])}, not {len(values)}")
+    if "stages" in spec:
+        _stage_rules(spec, circles)
     seen: dict[tuple, int] = {}
     for k, wall in enumerate(spec["walls"]):
         start, end = wall["from"], wall["to"]
@@ -219,6 +225,67 @@ def _cross_field_rules(spec: dict) -> None:
         if ends in seen:
             _fail(f"walls[{k}]", f"the same segment as walls[{seen[ends]}]")
         seen[ends] = k
+
+
+def _stage_rules(spec: dict, circles: dict) -> None:
+    """docs/model-decisions.md "Staged runs": the names a stage gives exist, and what is a servo wall and what spins
+    is followed through the stages in order."""
+    walls = spec["walls"]
+    names = tuple(w.get("name") for w in walls)
+    servo = ["servo" in w for w in walls]
+    spin = [w["spin"] for w in walls]
+    seen, making = set(), None
+
+    def wall_of(ref: str, path: str) -> int:
+        k = wall_index(names, ref)
+        if k < 0:
+            _fail(path, f"no wall named {json.dumps(ref)}")
+        return k
+
+    for s, stage in enumerate(spec["stages"]):
+        at = f"stages[{s}]"
+        if stage["name"] in seen:
+            _fail(f"{at}.name", f"a second stage named {json.dumps(stage['name'])}")
+        seen.add(stage["name"])
+        for name in stage.get("materials", {}):
+            if name not in spec["materials"]:
+                _fail(_join(f"{at}.materials", name), f"unknown material {json.dumps(name)}")
+        if "fraction" in stage and spec["timeStep"]["mode"] != "auto":
+            _fail(f"{at}.fraction", "the scene has a fixed time step")
+        if stage.get("bonds") == "make":
+            if not spec["bonds"]:
+                _fail(f"{at}.bonds", "the scene lists no bonds to make")
+            if making is not None:
+                _fail(f"{at}.bonds", f"stage {making} makes the bonds already")
+            making = s
+        for ref, change in stage.get("walls", {}).items():
+            k = wall_of(ref, _join(f"{at}.walls", ref))
+            if "servo" in change:
+                servo[k] = change["servo"] is not None
+            if "spin" in change:
+                spin[k] = change["spin"]
+            if servo[k] and ("velocity" in change or "spin" in change):
+                _fail(_join(f"{at}.walls", ref), 'a servo wall takes no velocity or spin (give "servo": null first)')
+            elif servo[k] and spin[k] != 0:
+                _fail(_join(f"{at}.walls", ref) + ".servo", 'a spinning wall cannot be a servo wall (give "spin": 0)')
+            if change.get("servo", False) is None and "velocity" not in change:
+                spin[k] = change.get("spin", 0)
+        until = stage.get("until")
+        if until is None:
+            continue
+        for key in ("wallForce", "wallDisplacement"):
+            if key in until:
+                wall_of(until[key]["wall"], f"{at}.until.{key}.wall")
+        for key in ("stress", "porosity"):
+            if key in until and until[key]["circle"] not in circles:
+                _fail(f"{at}.until.{key}.circle", f"no measurement circle named {json.dumps(until[key]['circle'])}")
+        if "peakWall" in until:
+            wall_of(until["peakWall"], f"{at}.until.peakWall")
+            if "peakDrop" not in until:
+                _fail(f"{at}.until.peakWall", "only with peakDrop")
+        elif "peakDrop" in until and peak_wall(names, stage) < 0:
+            _fail(f"{at}.until.peakDrop", "name the wall (peakWall): the stage does not give exactly one wall a "
+                                          "velocity")
 
 
 def _grading_rules(group: dict, at: str) -> None:
@@ -553,10 +620,20 @@ def build_scene(spec: dict) -> Scene:
                             f"radius (it was {report['before']:.3g})")
     contacts0 = find_contacts(scene, scene.position0, scene.wall_from0, scene.wall_to0)
     bond_specs = spec.get("bonds", [])
+    stages = spec.get("stages", [])
+    scene = replace(scene, stages=tuple(stages), wall_names=tuple(w.get("name") for w in walls),
+                    bond_specs=tuple(bond_specs))
+    for s, stage in enumerate(stages):  # what only the built scene tells: a load's disc is a free disc
+        for j, entry in enumerate(stage.get("loads", [])):
+            if entry["disc"] >= len(radius) or driven[entry["disc"]]:
+                _fail(f"stages[{s}].loads[{j}].disc",
+                      f"disc {entry['disc']} is not a free disc of the scene ({len(radius)} discs)")
+    # a stage that makes the bonds (docs/model-decisions.md "Staged runs"): none at load (no disc is eligible)
+    deferred = any(stage.get("bonds") == "make" for stage in stages)
     if bond_specs:  # made at load from the initial positions (docs/model-decisions.md "Bonds")
         try:
-            bonds = make_bonds(bond_specs, scene.position0, radius, driven, disc_material, names, spec["thickness"],
-                               periodic=scene.periodic)
+            bonds = make_bonds(bond_specs, scene.position0, radius, driven | deferred, disc_material, names,
+                               spec["thickness"], periodic=scene.periodic)
         except BondLimitError:
             _fail("bonds", f"more than {MAX_BONDS} bonds would be made (at most {MAX_BONDS})")
         scene = replace(scene, bonds=bonds)

@@ -46,6 +46,8 @@ def summary_lines(scene, result) -> list[str]:
                             for d, p, a in report["grading"])
         lines.append(f"assembly: group {report['group']}, {report['count']} discs, porosity "
                      f"{report['porosity']:.6g} (target {target}); passing {passing}")
+    for record in result.stages:  # docs/model-decisions.md "Staged runs"
+        lines.append(f"stage {record.name}: steps {record.start}-{record.end}, ended by {record.ended_by}")
     for w, (fx, fy) in enumerate(last.wall_force):
         lines.append(f"wall {w}: force ({fx:.6g}, {fy:.6g}) N")
     return lines
@@ -92,9 +94,9 @@ def main(argv: list[str] | None = None) -> int:
     if csv is not None:
         csv.write(CSV_HEADER + "\n")
 
-    def on_sample(sample) -> None:
+    def on_sample(sample, stage=None) -> None:  # stage: a staged run's stage index (docs "Staged runs")
         if trace is not None:
-            trace.sample(sample)
+            trace.sample(sample, stage)
         if csv is not None:
             csv.write(sample_csv_rows(scene, sample))
 

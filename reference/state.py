@@ -264,6 +264,12 @@ class Scene:
     # force-app): (N, 2) N, a constant force on each free disc (rows of 0 for the discs without one; driven discs never
     # carry one). None for a scene in which no disc gives `load`.
     load: np.ndarray | None = None
+    # staged runs (docs/model-decisions.md "Staged runs"; reference/stages.py): the stages as the file gives them
+    # (defaults filled), the walls' names (None for a wall without one) and the bond specs a stage makes; empty
+    # without stages
+    stages: tuple = ()
+    wall_names: tuple = ()
+    bond_specs: tuple = ()
 
     @property
     def has_burgers(self) -> bool:

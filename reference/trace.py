@@ -26,7 +26,8 @@ def _list(array: np.ndarray) -> list:
     return [finite_or_none(v) for v in np.asarray(array, dtype=np.float64).reshape(-1)]
 
 
-def sample_to_trace(scene: Scene, sample: StepResult) -> dict:
+def sample_to_trace(scene: Scene, sample: StepResult, stage: int | None = None) -> dict:
+    """A sample as the trace writes it; `stage`: a staged run's index of the stage its step belongs to."""
     out = {
         "step": sample.step,
         "time": finite_or_none(sample.time),
@@ -35,6 +36,8 @@ def sample_to_trace(scene: Scene, sample: StepResult) -> dict:
         "contacts": sample.contact_count,
         "ratio": None if sample.ratio is None else finite_or_none(sample.ratio),
     }
+    if stage is not None:  # docs/model-decisions.md "Staged runs"
+        out["stage"] = stage
     if scene.has_bonds:  # docs/model-decisions.md "Bonds": the intact bonds at t
         out["bonds"] = sample.bond_count
     if scene.record.particles:
@@ -95,7 +98,9 @@ def trace_summary(scene: Scene, result: RunResult) -> dict:
                if scene.has_bonds else {}),
             # periodic boundaries (docs/model-decisions.md "Periodic boundaries"): [n_x, n_y] per disc
             **({"images": [[int(nx), int(ny)] for nx, ny in result.images]}
-               if scene.periodic is not None else {})}
+               if scene.periodic is not None else {}),
+            # staged runs (docs/model-decisions.md "Staged runs"): each stage that started
+            **({"stages": [record.as_trace() for record in result.stages]} if scene.stages else {})}
 
 
 def trace_document(scene: Scene, result: RunResult) -> dict:
@@ -117,8 +122,8 @@ class TraceWriter:
         self.count = 0
         self.file.write(_dumps(trace_header(scene))[:-1] + ',"samples":[')
 
-    def sample(self, sample: StepResult) -> None:
-        self.file.write(("\n" if self.count == 0 else "\n,") + _dumps(sample_to_trace(self.scene, sample)))
+    def sample(self, sample: StepResult, stage: int | None = None) -> None:
+        self.file.write(("\n" if self.count == 0 else "\n,") + _dumps(sample_to_trace(self.scene, sample, stage)))
         self.count += 1
 
     def close(self, result: RunResult) -> None:

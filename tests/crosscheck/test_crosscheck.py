@@ -62,6 +62,7 @@ def compare(ts: dict, py: dict, upto: int | None = None) -> dict[str, float]:
     pairs = [(a, b) for a, b in zip(ts["samples"], py["samples"]) if upto is None or a["step"] <= upto]
     for a, b in pairs:
         assert a["contacts"] == b["contacts"], f"step {a['step']}: {a['contacts']} contacts against {b['contacts']}"
+        assert a.get("stage") == b.get("stage"), f"step {a['step']}: stage {a.get('stage')} against {b.get('stage')}"
     worst: dict[str, float] = {}
     for key in FIELDS + ("dt", "dtCritical", "time"):
         worst[key] = relative_difference([a[key] for a, _ in pairs], [b[key] for _, b in pairs])
@@ -104,7 +105,8 @@ def compare(ts: dict, py: dict, upto: int | None = None) -> dict[str, float]:
 
 
 FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster", "remove-outside", "hertz-mix", "rolling-mix", "servo-box",
-            "bonded-mix", "graded-relax", "burgers-mix", "relax-overlaps", "periodic-shear", "loads-mix", "numbered-groups"]
+            "bonded-mix", "graded-relax", "burgers-mix", "relax-overlaps", "periodic-shear", "loads-mix", "numbered-groups",
+            "staged-box"]
 
 
 @pytest.mark.parametrize("name", FEW_BODY)
@@ -117,6 +119,13 @@ def test_few_body_scenes_agree_to_round_off(name: str, tmp_path: Path) -> None:
     assert [r["step"] for r in ts["summary"]["removed"]] == [r["step"] for r in py["summary"]["removed"]]
     assert ts["summary"].get("images") == py["summary"].get("images")
     assert ("relax" in ts["summary"]) == ("relax" in py["summary"])
+    # a staged run (docs/model-decisions.md "Staged runs"): the same stages, ended at the same steps for the same reasons
+    assert ts["summary"]["stoppedBy"] == py["summary"]["stoppedBy"]
+    ts_stages, py_stages = ts["summary"].get("stages"), py["summary"].get("stages")
+    assert [(r["name"], r["start"], r["end"], r["endedBy"]) for r in ts_stages or []] == \
+        [(r["name"], r["start"], r["end"], r["endedBy"]) for r in py_stages or []]
+    for a, b in zip(ts_stages or [], py_stages or []):
+        assert abs(a["endTime"] - b["endTime"]) <= 1e-10 * ts["summary"]["time"]
     if "relax" in ts["summary"]:
         a, b = ts["summary"]["relax"], py["summary"]["relax"]
         assert a["iterations"] == b["iterations"]
