@@ -7,6 +7,7 @@
  */
 import { buildScene, type Growth } from '../scenes/build.ts';
 import { SceneError } from '../scenes/errors.ts';
+import { MOTION_FREE } from '../scenes/motion.ts';
 import { MIN_TIME_STEP } from '../scenes/bounds.ts';
 import type { AssemblyReport } from '../scenes/grading.ts';
 import type { Material, Scene } from '../scenes/schema.ts';
@@ -124,6 +125,7 @@ export class Simulation {
     if (this.relax && this.relax.after > 0) {
       this.warnings.push(`the relax phase stopped after ${this.relax.iterations} iterations with an overlap of ${this.relax.after.toPrecision(3)} of the smaller radius left (it began at ${this.relax.before.toPrecision(3)}); raise guards.relaxIterations`);
     }
+    if (scene.stages) checkStageLoads(scene.stages, this.discs);
     // A staged run may make the bonds later (docs/model-decisions.md "Staged runs"): none until then.
     const deferred = scene.stages?.some((s) => s.bonds === 'make') ?? false;
     this.bonds = deferred ? new BondState([], this.discs.count, scene.thickness) : makeBonds(scene, this.discs, this.walls, this.materialNames);
@@ -412,4 +414,11 @@ export class Simulation {
   get energy(): EnergyLedger | null {
     return this.lastLedger;
   }
+}
+
+/** What only the built scene can tell (the Simulation checks it at load): a stage's load is on a free disc. */
+function checkStageLoads(stages: NonNullable<Scene['stages']>, discs: DiscState): void {
+  stages.forEach((stage, s) => stage.loads?.forEach((load, j) => {
+    if (load.disc >= discs.count || discs.motion[load.disc] !== MOTION_FREE) throw SceneError.at(`stages.${s}.loads.${j}.disc`, `disc ${load.disc} is not a free disc of the scene (${discs.count} discs)`);
+  }));
 }

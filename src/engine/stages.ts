@@ -6,8 +6,6 @@
  * Nothing here is evaluated from text: every condition is a field of the validated scene.
  */
 import { DEFAULT_STAGE_MAX_STEPS, peakWallIndex, wallIndex, type Stage } from '../scenes/schema.ts';
-import { SceneError } from '../scenes/errors.ts';
-import { MOTION_FREE } from '../scenes/motion.ts';
 import { measureCircles } from './measure.ts';
 import type { ParameterChange } from './parameters.ts';
 import type { Sample, SampleRequest, Simulation } from './simulation.ts';
@@ -60,17 +58,13 @@ export class StageRunner {
   private peak = 0;
   private endedBy: StageEnd | null = null;
 
-  /** Refuses (SceneError naming the field) what only the built scene can tell: a load on a disc that is not free. */
   constructor(simulation: Simulation) {
     this.simulation = simulation;
     this.stages = simulation.scene.stages ?? [];
     this.every = simulation.scene.record.every;
-    const walls = simulation.scene.walls, discs = simulation.discs;
+    const walls = simulation.scene.walls;
     const circles = simulation.scene.measure.map((c) => c.name);
-    this.resolved = this.stages.map((stage, s) => {
-      stage.loads?.forEach((load, j) => {
-        if (load.disc >= discs.count || discs.motion[load.disc] !== MOTION_FREE) throw SceneError.at(`stages.${s}.loads.${j}.disc`, `disc ${load.disc} is not a free disc of the scene (${discs.count} discs)`);
-      });
+    this.resolved = this.stages.map((stage) => {
       const until = stage.until;
       const changes = Object.entries(stage.walls ?? {}).map(([ref, change]) => ({ k: wallIndex(walls, ref), ...change }));
       changes.sort((a, b) => a.k - b.k);

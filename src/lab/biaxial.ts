@@ -16,14 +16,14 @@ export const BIAXIAL = { width: 0.08, height: 0.16, confining: 1e5, lidSpeed: 0.
 const SAND = { density: 2650, normalStiffness: 2e7, shearStiffness: 1e7, friction: 0.5, restitution: 0.5 };
 
 /** Consolidated sample: grown to porosity 0.2 in the box, then brought to sigma_3 on all sides by two servo walls. */
-function consolidated(friction: number): Simulation {
+function consolidated(friction: number, seed: number): Simulation {
   const { width: W, height: H, confining } = BIAXIAL;
   const servo = { stress: confining, gain: 1.5e-5, maxSpeed: 0.2 };
   const scene: SceneInput = {
     version: 1, name: 'biaxial-consolidation', gravity: [0, 0],
     materials: { sand: { ...SAND, friction } },
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
-    particles: [{ kind: 'grading', material: 'sand', seed: 35, box: [0, 0, W, H], curve: [[0.003, 0], [0.0045, 50], [0.006, 100]], porosity: 0.2, expansionSteps: 2000 }],
+    particles: [{ kind: 'grading', material: 'sand', seed, box: [0, 0, W, H], curve: [[0.003, 0], [0.0045, 50], [0.006, 100]], porosity: 0.2, expansionSteps: 2000 }],
     walls: [
       { from: [0, 0], to: [W, 0], material: 'sand' },
       { from: [W, 0], to: [W, H], material: 'sand', servo },
@@ -36,9 +36,10 @@ function consolidated(friction: number): Simulation {
   return settle(scene, 'the biaxial sample');
 }
 
-function biaxialScene(kind: 'dense' | 'loose'): SceneInput {
+/** The preset (`seed` of the grading: 35 for the files; others for the seed-to-seed spread). */
+export function biaxialScene(kind: 'dense' | 'loose', seed = 35): SceneInput {
   // dense: consolidated frictionless, so the grains pack tight; loose: with friction, so they lock in open arches
-  const sim = consolidated(kind === 'dense' ? 0 : 0.5);
+  const sim = consolidated(kind === 'dense' ? 0 : 0.5, seed);
   const d = sim.discs;
   const w = sim.walls;
   const right = w.startX[1], top = w.startY[2];
@@ -81,3 +82,45 @@ function biaxialScene(kind: 'dense' | 'loose'): SceneInput {
 
 export const biaxialDense = () => biaxialScene('dense');
 export const biaxialLoose = () => biaxialScene('loose');
+
+/**
+ * The dense biaxial test as one staged scene (docs/model-decisions.md "Staged runs"): the same sample, made and
+ * sheared as the builder does, but readable and changeable as data. Stage "consolidate": the graded sample grows to
+ * its size and comes to equilibrium, frictionless, under the two servo walls; stage "shear": friction on, the lid's
+ * servo ended and the lid pushed down at a constant speed to 10 % axial strain while the right wall's servo holds
+ * sigma_3. The walls are long from the start (the sample dilates past its first width); the lid's servo target is
+ * the builder's force over its longer length (the servo reads the stress over the wall's length), the right wall
+ * keeps its first length H, so during the shear it holds sigma_3 over H, not over the consolidated height (about
+ * 3 % more confinement than the builder's preset, whose right wall is cut to the sample's height).
+ */
+export function biaxialStaged(seed = 35): SceneInput {
+  const { width: W, height: H, confining, lidSpeed } = BIAXIAL;
+  const gain = 1.5e-5, maxSpeed = 0.2, margin = 0.02;
+  const lidLength = W + 2 * margin;
+  return {
+    version: 1, name: 'biaxial test (dense, staged)',
+    description: 'The dense biaxial test made and run as stages: consolidate (frictionless, two servo walls), then shear (friction on, the lid pushed down at a constant speed, the right wall holding the confining stress).',
+    view: { eventDuration: 0.2, speed: 'watchable', plots: ['walls', 'ratio'] },
+    gravity: [0, 0],
+    materials: { sand: { ...SAND, friction: 0 } },
+    contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
+    particles: [{ kind: 'grading', material: 'sand', seed, box: [0, 0, W, H], curve: [[0.003, 0], [0.0045, 50], [0.006, 100]], porosity: 0.2, expansionSteps: 2000 }],
+    walls: [
+      { name: 'floor', from: [-margin, 0], to: [W + margin, 0], material: 'sand' },
+      { name: 'right', from: [W, 0], to: [W, H], material: 'sand', servo: { stress: confining, gain, maxSpeed } },
+      { name: 'lid', from: [W + margin, H], to: [-margin, H], material: 'sand', servo: { stress: (confining * W) / lidLength, gain: (gain * lidLength) / W, maxSpeed } },
+      { name: 'left', from: [0, H + 0.01], to: [0, -0.01], material: 'sand' },
+    ],
+    measure: [{ name: 'sample', centre: [W / 2, H / 2], radius: 0.3 * W }],
+    neighbor: { skin: 0.0005 },
+    record: { every: 100, particles: false, energy: true, walls: true },
+    stages: [
+      { name: 'consolidate', until: { ratio: 1e-4 }, maxSteps: 40_000 },
+      {
+        name: 'shear', materials: { sand: { friction: SAND.friction } }, localDamping: 0.2, fraction: 0.5,
+        walls: { lid: { servo: null, velocity: [0, -lidSpeed] } },
+        until: { wallDisplacement: { wall: 'lid', above: 0.1 * H } }, maxSteps: 200_000,
+      },
+    ],
+  };
+}
