@@ -36,6 +36,15 @@ def scene(**changes) -> bytes:
     return json.dumps(raw).encode()
 
 
+def staged(stages: list, keep_run: bool = False) -> bytes:
+    """The two-discs preset with `stages` (and without its `run`, unless kept)."""
+    raw = json.loads(json.dumps(BASE))
+    if not keep_run:
+        raw.pop("run", None)
+    raw["stages"] = stages
+    return json.dumps(raw).encode()
+
+
 def text_of(raw: dict) -> str:
     return json.dumps(raw)
 
@@ -57,6 +66,12 @@ CORPUS: dict[str, tuple[bytes, str]] = {
     # the presets' own file: a baseline that both accept
     "valid two discs": (two_discs_text().encode(), "accepted"),
     "valid skin of the largest radius": (scene(neighbor={"skin": 0.01}), "accepted"),
+    # staged runs (docs/model-decisions.md "Staged runs"): a stage names what exists; a staged scene gives no run
+    "valid stages": (staged([{"name": "a", "until": {"steps": 3}}, {"name": "b", "gravity": [0, -1]}]), "accepted"),
+    "stages with run": (staged([{"name": "a", "until": {"steps": 3}}], keep_run=True), "refused"),
+    "stage naming no wall": (staged([{"name": "a", "walls": {"top": {"velocity": [0, 1]}}}]), "refused"),
+    "stage load on no disc": (staged([{"name": "a", "loads": [{"disc": 5, "force": [0, 1]}]}]), "refused"),
+    "stage condition as text": (staged([{"name": "a", "until": {"ratio": "1e-5 or less"}}]), "refused"),
     # JSON text (docs/scene-format.md, top)
     "not JSON": (b"{ not json", "refused"),
     "empty file": (b"", "refused"),
