@@ -3,6 +3,9 @@
 import { describe, expect, it } from 'vitest';
 import { builderPeak, stagedPeak } from '../support/biaxial-peak.ts';
 
+// Measured (3 seeds, 2026-12-21): builder 37.63, 37.63, 35.15 degrees (mean 36.80, sd 1.43); staged 37.74, 35.45,
+// 33.73 (mean 35.64, sd 2.01): 1.2 degrees lower on average, inside the spread (the staged shear holds sigma_3 over
+// the right wall's first length, about 3 % more confinement). Each builder run takes 100-160 s, a staged one 20-40 s.
 const SEEDS = [35, 36, 37];
 
 describe('the dense biaxial test as stages', () => {
