@@ -17,6 +17,7 @@ import { decodeSceneBytes, parseSceneText } from '../src/scenes/load.ts';
 import { SceneError } from '../src/scenes/errors.ts';
 import { sceneSize } from '../src/scenes/bounds.ts';
 import { Simulation } from '../src/engine/simulation.ts';
+import { StageRunner } from '../src/engine/stages.ts';
 import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
 import { measureCircles } from '../src/engine/measure.ts';
 import { sceneOfState } from '../src/io/save-scene.ts';
@@ -103,6 +104,8 @@ export class EngineHost {
   private dirty = false;
   private spare: FrameBuffers[] = [];
   private grab: { index: number; target: [number, number] } | null = null;
+  /** A staged run's stages (scene `stages`), which then take every step; null otherwise. */
+  private stageRunner: StageRunner | null = null;
   private scheduled = false;
   private rate = 0;
   private warningsSeen = 0;
@@ -231,6 +234,9 @@ export class EngineHost {
         break;
       case 'nudge': this.nudge(message.index, message.by); break;
       case 'release': this.endDrag(); break;
+      case 'nextStage':
+        if (this.stageRunner) { this.stageRunner.skip(); this.dirty = true; this.maybeSendFrame(); }
+        break;
       case 'add': this.add(message.disc, message.wall); break;
       case 'undo': this.undoRedo(this.undoStack, this.redoStack); break;
       case 'redo': this.undoRedo(this.redoStack, this.undoStack); break;
@@ -275,8 +281,8 @@ export class EngineHost {
         const last = this.now() - start >= SLICE_MS || sim.time + sim.dt >= target;
         // Every slice ends on a step that computes the ratio (a few flops a disc), so a `next` that arrives
         // during a slice is answered as soon as the slice ends, with a fresh ratio, not a slice later.
-        if (last) { sim.step(null, true); steps++; break; }
-        sim.step();
+        if (last) { this.stepOnce(sim, true); steps++; break; }
+        if (!this.stepOnce(sim, false)) break;
         steps++;
       }
       this.checkFinite(sim);
@@ -324,6 +330,7 @@ export class EngineHost {
       return false;
     }
     this.simulation = next;
+    this.stageRunner = next.scene.stages ? new StageRunner(next) : null;
     if (fresh) {
       this.sceneText = text; this.timeOffset = 0; this.stepOffset = 0;
       if (this.undoStack.length + this.redoStack.length > 0) { this.undoStack = []; this.redoStack = []; this.postEdits(); }
@@ -384,6 +391,7 @@ export class EngineHost {
       speed: opened ? this.speed : null,
       view: { colourBy: next.scene.view?.colourBy ?? 'material', eventDuration: next.scene.view?.eventDuration ?? null, plots: next.scene.view?.plots ?? null },
       wallLabels: wallLabels(next.scene.walls, cx, cy),
+      stages: (next.scene.stages ?? []).map((st) => ({ name: st.name, until: (st.until as Record<string, unknown> | undefined) ?? null, maxSteps: st.maxSteps ?? null })),
       bonds: next.bonds !== null,
       settling: !this.driven,
       platenRoles: Array.from({ length: groups.size }, (_, p): PlatenRole => platenRole(platenSum[3 * p] / platenSum[3 * p + 2], platenSum[3 * p + 1] / platenSum[3 * p + 2], cx, cy)),
@@ -400,8 +408,8 @@ export class EngineHost {
     const n = Math.max(1, Math.min(Math.floor(Number.isFinite(count) ? count : 1), MAX_STEP_COUNT));
     this.applyDrag();
     try {
-      for (let k = 0; k < n - 1; k++) sim.step();
-      sim.step(null, true);
+      for (let k = 0; k < n - 1 && this.stepOnce(sim, false); k++);
+      this.stepOnce(sim, true);
       this.checkFinite(sim);
     } catch (error) {
       this.fail(error);
@@ -427,8 +435,7 @@ export class EngineHost {
       for (;;) {
         n++;
         const last = sim.time + sim.dt >= target || n >= MAX_STEP_COUNT || this.now() - start >= budget;
-        sim.step(null, last);
-        if (last) break;
+        if (!this.stepOnce(sim, last) || last) break;
       }
       this.checkFinite(sim);
       this.findEvents(sim);
@@ -437,6 +444,18 @@ export class EngineHost {
     }
     this.dirty = true;
     this.maybeSendFrame();
+  }
+
+  /**
+   * One step: the stage's (its end test, its changes at a start) in a staged run, else the simulation's own;
+   * `ratio` asks for the unbalanced ratio. False once a staged run's last stage has ended (the run pauses).
+   */
+  private stepOnce(sim: Simulation, ratio: boolean): boolean {
+    if (this.stageRunner === null) { sim.step(null, ratio); return true; }
+    if (this.stageRunner.step(null, ratio) !== false) return true;
+    this.playing = false;
+    this.dirty = true;
+    return false;
   }
 
   private setParameters(change: ParameterChange): void {
@@ -550,6 +569,7 @@ export class EngineHost {
         achievedRate: this.playing ? this.achieved : null, targetRate: this.rateOf(),
         events: this.events.splice(0),
         dragged: this.grab ? this.grab.index : -1,
+        stage: this.stageRunner ? this.stageRunner.index : -1,
         bonds: sim.bonds === null ? null : { intact: sim.bonds.intactCount, broken: sim.bonds.breaks.length },
         cracks: this.newCracks(sim),
         platenForces: this.platenForces(sim),

@@ -90,6 +90,8 @@ export type ToWorker =
   | { type: 'grab'; index: number; target: [number, number] }
   | { type: 'drag'; target: [number, number] }
   | { type: 'release' }
+  /** A staged run: end the current stage now (the next starts before the next step). */
+  | { type: 'nextStage' }
   /** The keyboard's move of disc `index` by `by` (m), placed as a paused drag is (as far as it can go). */
   | { type: 'nudge'; index: number; by: [number, number] }
   /** The sandbox: add a free disc (centre, radius in m) or a wall (end points in m), of the scene's first material.
@@ -140,6 +142,8 @@ export interface FrameStats {
   /** Events since the last frame. */
   events: RunEvent[];
   playing: boolean;
+  /** A staged run: the stage running (its index in ready.stages; stages.length once all ended); -1 without stages. */
+  stage: number;
   /** The disc being dragged, or -1. */
   dragged: number;
   /** Force of the free discs on each platen (a group of driven discs with one velocity), N: fx0, fy0, ... */
@@ -165,6 +169,8 @@ export type FromWorker =
     platens: number;
     /** The scene's measurement circles (drawn on the canvas; their values come with each frame). */
     circles: { name: string; centre: [number, number]; radius: number }[];
+    /** A staged run's stages (scene `stages`): each one's name and end conditions; empty without stages. */
+    stages: { name: string; until: Record<string, unknown> | null; maxSteps: number | null }[];
     /** Applied loads (scene `load`): disc id, F_x, F_y (N), ...; drawn as arrows on the discs. Empty without loads. */
     loads: number[];
     /** The scene's depth profiles (scene `profiles`), each point's depth (m) from its first circle; their values come

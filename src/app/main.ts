@@ -18,6 +18,7 @@ import { plotPicture, Plots, type PlotId, type PlotSettings } from './plots.ts';
 import { formatFactor, formatPlain, formatQuantity } from './units.ts';
 import { CONTACT_STRIDE, DISC_STRIDE, speedRate, WALL_STRIDE, type RunEvent } from '../../worker/protocol.ts';
 import { frameAt, ReplayBuffer, type ReplayFrame } from './replay.ts';
+import { renderStages, type StageItem } from './stages.ts';
 import type { Json } from '../io/merge-patch.ts';
 import type { CheckResult } from '../verify/checks.ts';
 import type { PlatenRole, WallRole } from '../scenes/wall-roles.ts';
@@ -44,6 +45,13 @@ const playButton = $<HTMLButtonElement>('play');
 const stepButton = $<HTMLButtonElement>('step');
 const replayButton = $<HTMLButtonElement>('replay');
 const replayBanner = $<HTMLParagraphElement>('replay-banner');
+const stagesPanel = $<HTMLElement>('stages-panel');
+const stagesList = $<HTMLOListElement>('stages-list');
+/** A staged run's stages (ready.stages) and the one running (frame stats.stage). */
+let stages: StageItem[] = [];
+let stageNow = -1;
+const showStages = () => renderStages(stagesPanel, stagesList, stages, stageNow, strings, language);
+$('next-stage').addEventListener('click', () => send({ type: 'nextStage' }));
 const errorBox = $<HTMLDivElement>('error');
 const warningBox = $<HTMLDivElement>('warning');
 const stability = $<HTMLDivElement>('stability');
@@ -648,6 +656,9 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   history.clear();
   vtkFrames = [];
   selectedDisc = -1;
+  stages = m.stages;
+  stageNow = stages.length > 0 ? 0 : -1;
+  showStages();
   stopReplay();
   recorder.clear();
   framesSeen = 0;
@@ -740,6 +751,7 @@ function onFrame(m: Extract<FromWorker, { type: 'frame' }>): void {
   if (s.playing !== playing) setPlaying(s.playing);
   updateScales(s);
   history.push({ step: s.step, time: s.time, dt: s.dt, dtCritical: s.dtCritical, contacts: s.contacts, ratio: s.ratio, energy: s.energy, wallForces: [...s.wallForces, ...s.platenForces] });
+  if (s.stage !== stageNow) { stageNow = s.stage; showStages(); }
   recordVtk(m);
   recorder.push({ discCount: m.discCount, contactCount: m.contactCount, wallCount: m.wallCount, step: s.step, time: s.time, wall: performance.now(), crackCount: cracks.length / 3 }, m.buffers, [DISC_STRIDE, CONTACT_STRIDE, WALL_STRIDE]);
   renderReplay();
@@ -1466,6 +1478,7 @@ function applyLanguage(next: Language): void {
   renderWarnings();
   renderVtkCount();
   renderChecks();
+  showStages();
   plots.configure(plotSettings());
   plots.update(history.rows, true);
   onEvents([]);

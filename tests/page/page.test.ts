@@ -347,6 +347,26 @@ describe('the page in Chromium', () => {
     await page.close();
   });
 
+  it('a staged run lists its stages with what ends each, marks the one running, and Next stage ends it', async () => {
+    const { page, problems } = await open();
+    const text = readFileSync(new URL('../crosscheck/scenes/staged-box.json', import.meta.url));
+    await page.setInputFiles('#open-file', { name: 'staged-box.json', mimeType: 'application/json', buffer: text });
+    await page.waitForSelector('#stages-panel:not([hidden])');
+    const items = await page.$$eval('#stages-list li', (li) => li.map((l) => ({ text: l.textContent ?? '', current: l.getAttribute('aria-current') })));
+    expect(items.map((i) => i.text.split(' ')[0])).toEqual(['settle', 'bond', 'load', 'unload']);
+    expect(items[0].text).toContain('unbalanced ratio below 0.01');
+    expect(items[2].text).toContain('force on wall lid above 40 N');
+    expect(items[0].current).toBe('step');
+    await page.click('#next-stage');
+    // settle ended by hand: bond is next; it takes no step, so a step starts it and runs on into the load
+    await page.waitForFunction(() => document.querySelector('#stages-list li[aria-current]')?.textContent?.startsWith('bond') ?? false);
+    await page.click('#step');
+    await page.waitForFunction(() => document.querySelector('#stages-list li[aria-current]')?.textContent?.startsWith('load') ?? false);
+    expect(await page.$$eval('#stages-list li.done', (li) => li.length)).toBe(2);
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
   it('shows the speed-against-error plots (npm run bench) in its time-step panel', async () => {
     const { page, problems } = await open();
     await page.click('#timestep-help summary');
