@@ -1015,6 +1015,8 @@ function renderReplay(): void {
   setText(replayButton, replay ? strings.replayStop : strings.replay);
   replayButton.setAttribute('aria-pressed', String(replay !== null));
   replayBanner.hidden = replay === null;
+  // at the foot of the view, clear of the legend band along its top
+  if (replay) replayBanner.style.top = `${canvas.offsetTop + canvas.clientHeight - replayBanner.offsetHeight - 10}px`;
   if (replay) {
     const f = replay.frames[replay.k];
     setText(replayBanner, format(strings.replayBanner, { time: formatQuantity(f.time, 's', language, 3), left: formatPlain((replay.frames[replay.frames.length - 1].wall - f.wall) / 1000, language, 1) }));
