@@ -1212,6 +1212,7 @@ colourBy.addEventListener('change', () => {
 for (const box of [showChains, showVelocity, showForce]) box.addEventListener('change', draw);
 projector.addEventListener('change', () => {
   document.body.classList.toggle('projector', projector.checked);
+  document.documentElement.classList.toggle('projector', projector.checked); // rem sizes grow with the root's font
   resize();
   plots.configure(plotSettings());
   plots.update(history.rows, true);
