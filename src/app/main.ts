@@ -1124,11 +1124,11 @@ function onCheck(r: CheckResult, index: number, of: number): void {
 function renderChecks(of = checkResults.length): void {
   const table = $<HTMLTableElement>('checks-table');
   table.hidden = checkResults.length === 0;
-  const value = (v: number, unit: string) => (unit ? formatQuantity(v, unit as 's' | 'm/s', language, 6) : formatPlain(v, language, 6));
+  // four figures: the error column says how close (a narrow panel has no room for six)
+  const value = (v: number, unit: string) => (unit === 'rad/s' ? `${formatPlain(v, language, 4)} rad/s` : unit ? formatQuantity(v, unit as 's' | 'm/s', language, 4) : formatPlain(v, language, 4));
   table.tBodies[0].replaceChildren(...checkResults.filter(Boolean).map((r) => {
     const tr = document.createElement('tr');
-    const cells = [language === 'hu' ? r.titleHu : r.title, r.unit === 'rad/s' ? `${formatPlain(r.expected, language, 6)} rad/s` : value(r.expected, r.unit),
-      r.unit === 'rad/s' ? `${formatPlain(r.measured, language, 6)} rad/s` : value(r.measured, r.unit),
+    const cells = [language === 'hu' ? r.titleHu : r.title, value(r.expected, r.unit), value(r.measured, r.unit),
       `${formatPlain(r.error, language, 2)} / ${formatPlain(r.tolerance, language, 1)}`, r.pass ? '✓' : '✗'];
     cells.forEach((text, k) => {
       const td = document.createElement('td');
