@@ -339,7 +339,8 @@ class ProfilePlot {
     this.chart = new uPlot({
       width: this.width, height: this.height,
       scales: { x: { time: false } },
-      legend: { live: true },
+      // the reference curves' swatches dashed as their lines are (a measured series and its reference share a colour)
+      legend: { live: true, markers: { dash: (_u, k) => (series[k]?.dash ? 'dashed' : 'solid') } },
       series,
       axes: [
         { label: series[0].label as string, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5, values: (_u, s) => tickLabels(s, depthUnit, language) },
