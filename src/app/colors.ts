@@ -1,14 +1,15 @@
 /**
  * Colour maps and themes of the view. Continuous maps are piecewise-linear through published control points:
  * viridis (speed; perceptually uniform, colour-blind safe), a blue-white-red diverging map (spin, signed) and
- * inferno-like "heat" (stress). Materials use the Okabe-Ito palette (distinct for common colour blindness).
+ * inferno-like "heat" (stress; from a visible plum, not black). Materials use the Okabe-Ito palette (distinct for common colour blindness).
  * Colours are "rgb(r, g, b)" strings for the canvas.
  */
 
 export type Rgb = [number, number, number];
 
 const VIRIDIS: Rgb[] = [[68, 1, 84], [72, 40, 120], [62, 74, 137], [49, 104, 142], [38, 130, 142], [31, 158, 137], [53, 183, 121], [109, 205, 89], [180, 222, 44], [253, 231, 37]];
-const HEAT: Rgb[] = [[0, 0, 4], [40, 11, 84], [101, 21, 110], [159, 42, 99], [212, 72, 66], [245, 125, 21], [250, 193, 39], [252, 255, 164]];
+/** Inferno from 0.2 on: its first fifth (near black) hid the least stressed discs on the dark view. */
+const HEAT: Rgb[] = [[66, 10, 104], [101, 21, 110], [159, 42, 99], [212, 72, 66], [245, 125, 21], [250, 193, 39], [252, 255, 164]];
 const DIVERGING: Rgb[] = [[33, 102, 172], [103, 169, 207], [209, 229, 240], [247, 247, 247], [253, 219, 199], [239, 138, 98], [178, 24, 43]];
 
 export const OKABE_ITO: string[] = ['#E69F00', '#56B4E9', '#009E73', '#F0E442', '#0072B2', '#D55E00', '#CC79A7', '#999999'];
