@@ -280,7 +280,9 @@ function renderStats(s: FrameStats, discCount: number): void {
   };
   const count = (v: number) => formatPlain(v, language, 12);
   put('statTime', formatQuantity(s.time, 's', language, 4), s.time);
-  put('statSpeed', s.achievedRate === null ? '–' : format(strings.statSpeedValue, { achieved: factorText(s.achievedRate), asked: factorText(s.targetRate) }), s.achievedRate);
+  // the speed asked for is said only when the run does not reach it (the same words twice say nothing)
+  const achieved = s.achievedRate === null ? '–' : factorText(s.achievedRate), asked = factorText(s.targetRate);
+  put('statSpeed', s.achievedRate === null || achieved === asked ? achieved : format(strings.statSpeedValue, { achieved, asked }), s.achievedRate);
   put('statStep', count(s.step), s.step);
   put('statDt', formatQuantity(s.dt, 's', language, 4), s.dt);
   put('statDtCritical', formatQuantity(s.dtCritical, 's', language, 4), s.dtCritical);
