@@ -17,7 +17,7 @@
  */
 import type { DiscState } from './discs.ts';
 import type { WallState } from './walls.ts';
-import { MOTION_FREE, MOTION_REMOVED } from '../scenes/motion.ts';
+import { MOTION_FIXED, MOTION_FREE, MOTION_MEMBER, MOTION_PRESCRIBED, MOTION_REMOVED } from '../scenes/motion.ts';
 import { historyOffset, type HistoryLayout, type Law } from '../laws/law.ts';
 
 /** Candidate pairs of one kind (disc-disc or disc-wall), CSR by disc, with per-slot contact data. */
@@ -285,6 +285,8 @@ export class NeighborSearch {
 
   /** Radii at the last build, when discs grow (the radius expansion): growth closes gaps like motion does. */
   private refRadius: Float64Array | null = null;
+  /** Each disc's clump (-1: none), or null in a scene without clumps: two members of one clump are never a pair. */
+  clumpOf: Int32Array | null = null;
 
   /**
    * `classRadius`: the radii the size classes are made for (the largest each disc will have; default its radius
@@ -435,6 +437,7 @@ export class NeighborSearch {
     const partner = list.partner;
     const capacity = list.capacity;
     const skin = this.skin;
+    const clumpOf = this.clumpOf;
     const levels = this.levels;
     const levelCount = levels.length;
     let slots = 0;
@@ -443,7 +446,9 @@ export class NeighborSearch {
       const rowBegin = slots;
       if (motion[i] === MOTION_REMOVED) { rowStart[i + 1] = slots; continue; }
       const xi = posX[i], yi = posY[i], ri = radius[i] + skin;
-      const drivenI = motion[i] !== MOTION_FREE;
+      // a clump's member counts as free here (docs/model-decisions.md "Clumps")
+      const drivenI = motion[i] === MOTION_FIXED || motion[i] === MOTION_PRESCRIBED;
+      const clumpI = clumpOf === null ? -1 : clumpOf[i];
       for (let l = 0; l < levelCount; l++) {
         const grid = levels[l];
         if (grid.count === 0) continue;
@@ -475,7 +480,8 @@ export class NeighborSearch {
             for (let s = start[cell], e = start[cell + 1]; s < e; s++) {
               const j = items[s];
               if (j <= i) continue;
-              if (drivenI && motion[j] !== MOTION_FREE) continue;
+              if (drivenI && (motion[j] === MOTION_FIXED || motion[j] === MOTION_PRESCRIBED)) continue;
+              if (clumpI >= 0 && clumpOf![j] === clumpI) continue;
               let dx = posX[j] - xi;
               let dy = posY[j] - yi;
               if (px > 0) { if (dx > 0.5 * px) dx -= px; else if (dx < -0.5 * px) dx += px; }
@@ -544,7 +550,7 @@ export class NeighborSearch {
             const cell = gx + gy * nx;
             for (let s = start[cell], e = start[cell + 1]; s < e; s++) {
               const i = items[s];
-              if (motion[i] !== MOTION_FREE) continue;
+              if (motion[i] !== MOTION_FREE && motion[i] !== MOTION_MEMBER) continue;
               const px = posX[i] - ax, py = posY[i] - ay;
               let u = (px * ex + py * ey) / length2;
               if (u < 0) u = 0; else if (u > 1) u = 1;

@@ -8,7 +8,7 @@
 import { localDampingForce } from '../laws/local-damping.ts';
 import type { DiscState } from './discs.ts';
 import type { GuardLimits } from './guards.ts';
-import { MOTION_FREE, MOTION_REMOVED } from '../scenes/motion.ts';
+import { MOTION_FREE, MOTION_MEMBER, MOTION_REMOVED } from '../scenes/motion.ts';
 
 export interface MotionTotals {
   /** Kinetic and gravitational energy at t of the free discs (J). */
@@ -88,7 +88,8 @@ export function integrateVelocities(
       if (hasDomain && (x < x0 || x > x1 || y < y0 || y > y1)) return false;
     }
     if (mo !== MOTION_FREE) {
-      if (ledger) drivenWork -= (fx * vx + fy * vy + mz * w) * dt;
+      // a clump's member is integrated with its clump (src/engine/clumps.ts), and does no boundary work
+      if (ledger && mo !== MOTION_MEMBER) drivenWork -= (fx * vx + fy * vy + mz * w) * dt;
       continue;
     }
     const m = mass[i];

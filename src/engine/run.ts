@@ -24,6 +24,8 @@ export interface TraceHeader {
   radius: Float64Array;
   /** The driven (fixed or prescribed) discs at t = 0. */
   driven: Int32Array;
+  /** Only with clumps: each disc's clump id, -1 for a disc that is no member (docs/model-decisions.md "Clumps"). */
+  clump?: Int32Array;
   /** Only with grading groups: what each achieved beside its targets. */
   assemblies?: AssemblyReport[];
 }
@@ -70,6 +72,7 @@ export function traceHeader(simulation: Simulation): TraceHeader {
     wallCount: simulation.walls.count,
     radius: Float64Array.from(simulation.finalRadius),
     driven: Int32Array.from(simulation.drivenIds),
+    ...(simulation.clumps !== null ? { clump: Int32Array.from(simulation.clumps.clump) } : {}),
     ...(simulation.assemblies.length > 0 ? { assemblies: simulation.assemblies } : {}),
   };
 }

@@ -27,6 +27,7 @@ import { relaxOverlaps, type RelaxReport } from './relax.ts';
 import { driveDisc, drivenOf, growRadii, makePeriodic, placeRefusal, removeOutside, type PlaceRefusal } from './bodies.ts';
 import { planParameterChange, type ParameterChange } from './parameters.ts';
 import { takeSample, type Sample, type SampleRequest } from './sample.ts';
+import { ClumpState } from './clumps.ts';
 
 export type { EnergyLedger } from './ledger.ts';
 export type { Sample, SampleRequest } from './sample.ts';
@@ -52,6 +53,8 @@ export class Simulation {
   readonly neighbors: NeighborSearch;
   /** The scene's bonds (null without any). */
   readonly bonds: BondState | null;
+  /** The scene's clumps (null without any): rigid bodies whose members are discs (docs/model-decisions.md "Clumps"). */
+  readonly clumps: ClumpState | null;
   readonly flags: ModelFlags;
   gravityX: number;
   gravityY: number;
@@ -111,6 +114,7 @@ export class Simulation {
     this.materials = new MaterialTable(this.materialList, scene.contactTypes.discDisc);
     this.wallMaterials = new MaterialTable(this.materialList, scene.contactTypes.discWall);
     this.discs = new DiscState(built.discs, this.materials.density, scene.massModel, scene.thickness);
+    this.clumps = built.clumps === null ? null : new ClumpState(built.clumps, this.discs, this.materials.density, scene.thickness);
     this.walls = new WallState(scene.walls, built.wallMaterial);
     this.flags = modelFlags(scene, options.allowPull ?? false, this.materials.hasBurgers || this.wallMaterials.hasBurgers);
     this.localDamping = scene.contactModel.localDamping;
@@ -133,6 +137,7 @@ export class Simulation {
     const bonds = this.bonds;
     const markBonded = bonds !== null && bonds.hasContactBonds ? (pairs: PairList) => markContactBonds(pairs, bonds) : null;
     this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, layout, markBonded, this.finalRadius);
+    if (this.clumps !== null) this.neighbors.clumpOf = this.clumps.clump;
     if (this.growthEnd > 0) this.neighbors.trackGrowth(true);
     this.specialised = options.generalKernel ? null : specialisedKernel(this.flags, this.neighbors.discPairs, this.discs.periodX > 0 || this.discs.periodY > 0);
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags, this.wallMaterials);
@@ -245,6 +250,7 @@ export class Simulation {
       resetMotionTotals(motion);
       integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion);
     }
+    if (this.clumps !== null) this.clumps.integrate(discs, this.gravityX, this.gravityY, this.localDamping, dt, ledger, wantRatio, motion);
   }
 
   /** The guards between the force pass and the first write of the step (src/engine/guards.ts). */
@@ -261,7 +267,7 @@ export class Simulation {
     const { discs, walls, contactTotals: totals, bondTotals: bonds, motionTotals: motion } = this;
     let boundary = motion.drivenWork + motion.loadWork;
     if (ledger && walls.moving) boundary = addWallWork(boundary, walls, this.dt);
-    if (wantRatio) this.ratio = unbalancedRatio(motion.unbalanced, discs.freeCount, totals.forceMagnitude + bonds.forceMagnitude, totals.contacts + bonds.intact);
+    if (wantRatio) this.ratio = unbalancedRatio(motion.unbalanced, discs.freeCount + (this.clumps?.count ?? 0), totals.forceMagnitude + bonds.forceMagnitude, totals.contacts + bonds.intact);
     if (this.ledgerOn && !ledger) this.lastLedger = emptyLedger();
     if (!ledger) return;
     // This step's breaks are booked in its own ledger: its strain no longer holds the broken bonds.
@@ -278,6 +284,7 @@ export class Simulation {
   /** Positions to t + dt, walls to their geometry at t + dt. */
   private move(): void {
     integratePositions(this.discs, this.dt);
+    if (this.clumps !== null) this.clumps.move(this.discs, this.dt);
     this.time += this.dt;
     this.stepIndex++;
     if (this.walls.moving) this.walls.moveTo(this.time, this.dt);
@@ -294,7 +301,7 @@ export class Simulation {
   }
 
   private estimateCritical(): number {
-    return this.critical.estimate(this.discs, this.neighbors.discPairs, this.neighbors.wallPairs, this.walls, this.bonds);
+    return this.critical.estimate(this.discs, this.neighbors.discPairs, this.neighbors.wallPairs, this.walls, this.bonds, this.clumps);
   }
 
   /** A disc changed between free, driven and removed: the driven list and the candidates follow. */
@@ -338,6 +345,7 @@ export class Simulation {
    * disc moves as told, has infinite mass in its contacts, and the work it does is booked as boundary work.
    */
   drive(i: number, velocity: [number, number] | null): void {
+    if (this.clumps !== null && this.clumps.clump[i] >= 0) return; // a clump's member moves with its clump
     if (driveDisc(this.discs, this.initialMotion, i, velocity)) this.motionChanged();
   }
 

@@ -18,6 +18,7 @@ import { SceneError } from '../scenes/errors.ts';
 import type { Scene } from '../scenes/schema.ts';
 import { hertzRadius, normalHertz } from '../laws/hertz-mindlin.ts';
 import { BOND_CONTACT, type BondState } from './bonds.ts';
+import type { ClumpState } from './clumps.ts';
 
 /** The Hertz law's reference overlap for a disc with no contact, as a fraction of its radius. */
 export const HERTZ_REFERENCE_OVERLAP = 0.01;
@@ -124,6 +125,36 @@ export class CriticalStep {
     this.out[1] = rot;
   }
 
+  /**
+   * The least m/k over the clumps and `least` (docs/model-decisions.md "Clumps", critical time step): a clump's
+   * k_tran the sum of its members' k_tran, its k_rot the sum of k_tran rho^2 + k_rot (rho a member's reach from
+   * the centre of mass); a clump none of whose members touches anything counts its members' stiffest lone contact.
+   */
+  private clumpLeast(discs: DiscState, clumps: ClumpState, least: number): number {
+    const { kTran, kShear, kRoll, out } = this;
+    const { radius, material } = discs;
+    const reach = clumps.reach;
+    for (let b = 0; b < clumps.count; b++) {
+      const first = clumps.first[b], end = first + clumps.size[b];
+      let tran = 0, rot = 0;
+      for (let i = first; i < end; i++) {
+        const r = radius[i];
+        tran += kTran[i];
+        rot += kTran[i] * reach[i] * reach[i] + (kShear[i] * r * r + kRoll[i]);
+      }
+      if (tran === 0) {
+        for (let i = first; i < end; i++) {
+          this.loneStiffness(material[i], radius[i]);
+          tran = Math.max(tran, out[0]);
+          rot = Math.max(rot, out[0] * reach[i] * reach[i] + out[1]);
+        }
+      }
+      if (tran > 0) { const q = clumps.mass[b] / tran; if (q < least) least = q; }
+      if (rot > 0) { const q = clumps.inertia[b] / rot; if (q < least) least = q; }
+    }
+    return least;
+  }
+
   /** Per disc: k_tran and k_rot of its intact bonds (docs/model-decisions.md "Bonds"). */
   private bondTran = new Float64Array(0);
   private bondRot = new Float64Array(0);
@@ -200,7 +231,7 @@ export class CriticalStep {
   }
 
   /** dt_crit (s) from the pairs marked active and the intact bonds; +Infinity when no disc is free. */
-  estimate(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState, bonds: BondState | null = null): number {
+  estimate(discs: DiscState, discPairs: PairList, wallPairs: PairList, walls: WallState, bonds: BondState | null = null, clumps: ClumpState | null = null): number {
     const { kTran, kShear, kRoll, rolling, table, out } = this;
     const m = table.count;
     const { material, radius } = discs;
@@ -261,6 +292,7 @@ export class CriticalStep {
       if (tran > 0) { const q = mass[i] / tran; if (q < least) least = q; }
       if (rot > 0) { const q = inertia[i] / rot; if (q < least) least = q; }
     }
+    if (clumps !== null) least = this.clumpLeast(discs, clumps, least);
     return Math.sqrt(least) * this.dampingFactor;
   }
 }

@@ -78,6 +78,33 @@ export function groupRadii(scene: Scene, g: number): GroupRadii {
     return { count: n, sum: (n * (a + b)) / 2, sumSquares: (n * (a * a + a * b + b * b)) / 3, min: a, max: b,
       bodies: [[a, rho, `${at}.curve`], [b, rho, `${at}.curve`]] };
   }
+  if (group.kind === 'clump') {
+    // its members as discs (docs/model-decisions.md "Clumps", "Physical bounds"): the least and the largest
+    const out: GroupRadii = { count: 0, sum: 0, sumSquares: 0, min: Infinity, max: 0, bodies: [] };
+    let least = '', largest = '';
+    group.clumps.forEach((c, k) => c.members.forEach((m, j) => {
+      out.count++;
+      out.sum += m.radius;
+      out.sumSquares += m.radius * m.radius;
+      if (m.radius < out.min) { out.min = m.radius; least = `${at}.clumps.${k}.members.${j}.radius`; }
+      if (m.radius > out.max) { out.max = m.radius; largest = `${at}.clumps.${k}.members.${j}.radius`; }
+    }));
+    if (out.count > 0) out.bodies.push([out.min, rho, least], [out.max, rho, largest]);
+    return out;
+  }
+  if (group.kind === 'randomClump') {
+    const [a, b] = group.scale;
+    let sum = 0, sumSquares = 0, min = Infinity, max = 0;
+    for (const m of group.template) {
+      sum += m.radius;
+      sumSquares += m.radius * m.radius;
+      min = Math.min(min, a * m.radius);
+      max = Math.max(max, b * m.radius);
+    }
+    const n = group.count;
+    return { count: n * group.template.length, sum: (n * sum * (a + b)) / 2, sumSquares: (n * sumSquares * (a * a + a * b + b * b)) / 3, min, max,
+      bodies: [[min, rho, `${at}.template`], [max, rho, `${at}.template`]] };
+  }
   const n = group.rows * group.columns;
   const r = group.radius;
   return { count: n, sum: n * r, sumSquares: n * r * r, min: r, max: r, bodies: [[r, rho, `${at}.radius`]] };
@@ -99,7 +126,13 @@ export function sceneExtent(scene: Scene): number {
   const see = (...v: number[]) => { for (const x of v) e = Math.max(e, Math.abs(x)); };
   for (const group of scene.particles) {
     if (group.kind === 'list') for (const d of group.discs) see(d.x - d.radius, d.x + d.radius, d.y - d.radius, d.y + d.radius);
-    else if (group.kind === 'random' || group.kind === 'grading') see(...group.box);
+    else if (group.kind === 'random' || group.kind === 'grading' || group.kind === 'randomClump') see(...group.box);
+    else if (group.kind === 'clump') {
+      for (const c of group.clumps) for (const m of c.members) {
+        const e = Math.sqrt(m.x * m.x + m.y * m.y) + m.radius;
+        see(c.x - e, c.x + e, c.y - e, c.y + e);
+      }
+    }
     else {
       const r = group.radius;
       const pitch = group.kind === 'hexagonal' ? Math.sqrt(3) * r : 2 * r;

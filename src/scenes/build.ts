@@ -4,11 +4,12 @@
  * the NumPy reference builds bit-identical discs from the same seed.
  */
 import { Mulberry32 } from './rng.ts';
-import { MOTION_FIXED, MOTION_FREE, MOTION_PRESCRIBED } from './motion.ts';
+import { MOTION_FIXED, MOTION_FREE, MOTION_MEMBER, MOTION_PRESCRIBED } from './motion.ts';
 import { SceneError } from './errors.ts';
 import type { Material, Scene } from './schema.ts';
 import { assemblyReport, boxArea, drawGradedRadii, gradingBound, type AssemblyReport } from './grading.ts';
 import { spatialOrder } from './spatial-order.ts';
+import { clumpGeometry, type ClumpGeometry } from './clump.ts';
 
 
 export interface DiscSpec {
@@ -28,6 +29,30 @@ export interface DiscSpec {
   load: { x: Float64Array; y: Float64Array } | null;
 }
 
+/**
+ * The scene's clumps (docs/model-decisions.md "Clumps"), clump b's members the discs first[b] .. first[b] +
+ * size[b] - 1 (motion MOTION_MEMBER). Per clump: centre of mass, angle, velocity and spin at t = 0 (the velocities
+ * those at -dt/2), the union's area (m^2) and polar moment about the centre (m^4); per disc: its clump (-1: none),
+ * its offset from the centre in the body frame (m) and its reach |o_k| + r_k (m).
+ */
+export interface ClumpSpec {
+  count: number;
+  first: Int32Array;
+  size: Int32Array;
+  x: Float64Array;
+  y: Float64Array;
+  angle: Float64Array;
+  vx: Float64Array;
+  vy: Float64Array;
+  spin: Float64Array;
+  area: Float64Array;
+  polar: Float64Array;
+  clump: Int32Array;
+  offsetX: Float64Array;
+  offsetY: Float64Array;
+  reach: Float64Array;
+}
+
 export interface BuiltScene {
   materialNames: string[];
   materials: Material[];
@@ -38,6 +63,8 @@ export interface BuiltScene {
   assemblies: AssemblyReport[];
   /** The radius expansions of the grading groups with a target porosity (discs first .. first + to.length - 1). */
   growth: Growth[];
+  /** The clumps, or null in a scene without any. */
+  clumps: ClumpSpec | null;
 }
 
 /** Discs that grow from `from` to `to` over the first `steps` steps (docs/model-decisions.md "Graded assemblies"). */
@@ -55,6 +82,8 @@ export function countParticles(scene: Scene, graded?: Map<number, GradedRadii>):
     if (group.kind === 'list') n += group.discs.length;
     else if (group.kind === 'random') n += group.count;
     else if (group.kind === 'grading') n += graded?.get(g)?.radii.length ?? gradingBound(group);
+    else if (group.kind === 'clump') for (const c of group.clumps) n += c.members.length;
+    else if (group.kind === 'randomClump') n += group.count * group.template.length;
     else n += group.rows * group.columns;
   });
   return n;
@@ -106,6 +135,10 @@ function largestRadius(scene: Scene, graded: Map<number, GradedRadii>): number {
     else if (group.kind === 'grading') {
       const { radii, scale } = graded.get(g)!;
       if (radii.length > 0) rmax = Math.max(rmax, radii[0], radii[0] * scale);
+    } else if (group.kind === 'clump') {
+      for (const c of group.clumps) for (const m of c.members) rmax = Math.max(rmax, m.radius);
+    } else if (group.kind === 'randomClump') {
+      for (const m of group.template) rmax = Math.max(rmax, group.scale[1] * m.radius);
     } else rmax = Math.max(rmax, group.radius);
   });
   return rmax;
@@ -179,7 +212,7 @@ export function buildScene(scene: Scene): BuiltScene {
     motion: new Uint8Array(n),
     load: null,
   };
-  const needsGrid = scene.particles.some((g) => g.kind === 'random' || g.kind === 'grading');
+  const needsGrid = scene.particles.some((g) => g.kind === 'random' || g.kind === 'grading' || g.kind === 'randomClump');
   const grid = needsGrid ? new PlacementGrid(2 * largestRadius(scene, graded), discs) : null;
   const assemblies: AssemblyReport[] = [];
   const growth: Growth[] = [];
@@ -187,6 +220,36 @@ export function buildScene(scene: Scene): BuiltScene {
   const generated: { first: number; end: number; growth: Growth | null }[] = [];
   let id = 0;
   let attempts = 0;
+  let clumps: ClumpSpec | null = null;
+  /** One clump whose centre of mass is at (x, y), its members' discs at t = 0 from the body (rigid motion). */
+  const addClump = (
+    c: ClumpSpec, geometry: ClumpGeometry, members: readonly { radius: number }[], scale: number, x: number, y: number,
+    theta: number, motion: { vx: number; vy: number; spin: number }, material: number,
+  ) => {
+    const b = c.count++;
+    c.first[b] = id;
+    c.size[b] = members.length;
+    c.x[b] = x;
+    c.y[b] = y;
+    c.angle[b] = theta;
+    c.vx[b] = motion.vx;
+    c.vy[b] = motion.vy;
+    c.spin[b] = motion.spin;
+    c.area[b] = geometry.area;
+    c.polar[b] = geometry.polar;
+    const co = Math.cos(theta), si = Math.sin(theta);
+    members.forEach((m, k) => {
+      const ox = geometry.offsetX[k], oy = geometry.offsetY[k];
+      const rx = co * ox - si * oy, ry = si * ox + co * oy;
+      c.clump[id] = b;
+      c.offsetX[id] = ox;
+      c.offsetY[id] = oy;
+      c.reach[id] = geometry.reach[k];
+      discs.angle[id] = theta;
+      discs.motion[id] = MOTION_MEMBER;
+      put(x + rx, y + ry, scale * m.radius, material, motion.vx - motion.spin * ry, motion.vy + motion.spin * rx, motion.spin);
+    });
+  };
   const put = (x: number, y: number, r: number, material: number, vx: number, vy: number, spin: number) => {
     discs.x[id] = x;
     discs.y[id] = y;
@@ -260,6 +323,45 @@ export function buildScene(scene: Scene): BuiltScene {
         const r = rmin + (rmax - rmin) * rng.next();
         place(r, group.box, rng, group.maxAttempts, { g, k, of: group.count, what: 'random', advice: 'enlarge the box or lower the count' }, groupMaterial, group);
       }
+    } else if (group.kind === 'clump' || group.kind === 'randomClump') {
+      clumps ??= emptyClumps(countClumps(scene), n);
+      if (group.kind === 'clump') {
+        for (const c of group.clumps) {
+          const geometry = clumpGeometry(c.members);
+          const co = Math.cos(c.angle), si = Math.sin(c.angle);
+          const x = c.x + (co * geometry.centreX - si * geometry.centreY);
+          const y = c.y + (si * geometry.centreX + co * geometry.centreY);
+          addClump(clumps, geometry, c.members, 1, x, y, c.angle, c, groupMaterial);
+        }
+      } else {
+        const rng = new Mulberry32(group.seed);
+        const [smin, smax] = group.scale;
+        const [xmin, ymin, xmax, ymax] = group.box;
+        const members = group.template;
+        const size = members.length;
+        const mx = new Float64Array(size), my = new Float64Array(size), mr = new Float64Array(size);
+        for (let k = 0; k < group.count; k++) {
+          const s = smin + (smax - smin) * rng.next();
+          const theta = 6.283185307179586 * rng.next();
+          const geometry = clumpGeometry(members, s);
+          let reach = 0;
+          for (const q of geometry.reach) if (q > reach) reach = q;
+          for (let m = 0; m < size; m++) mr[m] = s * members[m].radius;
+          let placed = false;
+          for (let attempt = 0; attempt < group.maxAttempts && !placed; attempt++) {
+            if (++attempts > MAX_PLACEMENT_ATTEMPTS) {
+              throw SceneError.at(`particles.${g}`, `clump placement needs more than ${MAX_PLACEMENT_ATTEMPTS} attempts in all (placed ${k} of ${group.count} clumps of this group): enlarge the box or lower the count`);
+            }
+            const x = xmin + reach + (xmax - xmin - 2 * reach) * rng.next();
+            const y = ymin + reach + (ymax - ymin - 2 * reach) * rng.next();
+            memberCentres(geometry, x, y, theta, mx, my);
+            placed = true;
+            for (let m = 0; m < size && placed; m++) placed = grid!.isFree(mx[m], my[m], mr[m]);
+            if (placed) addClump(clumps, geometry, members, s, x, y, theta, group, groupMaterial);
+          }
+          if (!placed) throw SceneError.at(`particles.${g}`, `could place only ${k} of ${group.count} clumps without overlap in ${group.maxAttempts} attempts each: enlarge the box or lower the count`);
+        }
+      }
     } else {
       const r = group.radius;
       const [x0, y0] = group.origin;
@@ -282,5 +384,35 @@ export function buildScene(scene: Scene): BuiltScene {
   }
 
   const wallMaterial = Int32Array.from(scene.walls, (w) => materialIndex.get(w.material)!);
-  return { materialNames, materials, discs, wallMaterial, assemblies, growth };
+  return { materialNames, materials, discs, wallMaterial, assemblies, growth, clumps };
 }
+
+/** The number of clumps a scene describes. */
+export function countClumps(scene: Scene): number {
+  let n = 0;
+  for (const group of scene.particles) {
+    if (group.kind === 'clump') n += group.clumps.length;
+    else if (group.kind === 'randomClump') n += group.count;
+  }
+  return n;
+}
+
+function emptyClumps(count: number, discs: number): ClumpSpec {
+  const f = () => new Float64Array(count);
+  return {
+    count: 0, first: new Int32Array(count), size: new Int32Array(count), x: f(), y: f(), angle: f(), vx: f(), vy: f(), spin: f(),
+    area: f(), polar: f(), clump: new Int32Array(discs).fill(-1), offsetX: new Float64Array(discs), offsetY: new Float64Array(discs), reach: new Float64Array(discs),
+  };
+}
+
+/** The members' centres of a clump at (x, y) turned by theta (docs/model-decisions.md "Clumps", "Members"). */
+function memberCentres(geometry: ClumpGeometry, x: number, y: number, theta: number, outX: Float64Array, outY: Float64Array): void {
+  const co = Math.cos(theta), si = Math.sin(theta);
+  for (let k = 0; k < outX.length; k++) {
+    const ox = geometry.offsetX[k], oy = geometry.offsetY[k];
+    outX[k] = x + (co * ox - si * oy);
+    outY[k] = y + (si * ox + co * oy);
+  }
+}
+
+

@@ -6,10 +6,12 @@
  */
 import { z } from 'zod';
 import { gradingBound } from './grading.ts';
+import { clumpReach, memberInside } from './clump.ts';
 
 export const SCENE_VERSION = 1;
 export const MAX_PARTICLES = 1_000_000;
 export const MAX_WALLS = 10_000;
+export const MAX_CLUMP_MEMBERS = 100;
 
 /**
  * Magnitudes are bounded by 1e100 (and positive sizes below by 1e-100) in any unit system: products and squares
@@ -132,7 +134,39 @@ const latticeFields = {
 const hexagonalGroup = z.strictObject({ kind: z.literal('hexagonal'), ...latticeFields });
 const squareGroup = z.strictObject({ kind: z.literal('square'), ...latticeFields });
 
-export const particleGroupSchema = z.discriminatedUnion('kind', [listGroup, randomGroup, gradingGroup, hexagonalGroup, squareGroup]);
+/** A clump's member disc in body coordinates (docs/model-decisions.md "Clumps"). */
+const memberSchema = z.strictObject({ x: finite().describe('m, body frame'), y: finite().describe('m, body frame'), radius: positive('m') });
+const members = z.array(memberSchema).min(1).max(MAX_CLUMP_MEMBERS);
+
+const clumpSchema = z.strictObject({
+  x: finite().describe('m: where the body frame\'s origin is'),
+  y: finite().describe('m'),
+  angle: finite().default(0).describe('rad: the body frame\'s angle'),
+  vx: finite().default(0).describe('m/s, of the centre of mass'),
+  vy: finite().default(0).describe('m/s'),
+  spin: finite().default(0).describe('rad/s'),
+  members: members.describe('member discs in body coordinates (they may overlap; none inside another)'),
+});
+
+const clumpGroup = z.strictObject({
+  kind: z.literal('clump'),
+  material: name,
+  clumps: z.array(clumpSchema).max(MAX_PARTICLES),
+});
+
+const randomClumpGroup = z.strictObject({
+  kind: z.literal('randomClump'),
+  material: name,
+  template: members.describe('member discs in body coordinates, copied into every clump'),
+  count: z.number().int().gte(1).lte(MAX_PARTICLES),
+  seed: z.number().int().gte(0).lte(0xffffffff),
+  box: z.tuple([finite(), finite(), finite(), finite()]).describe('[xmin, ymin, xmax, ymax] in m'),
+  scale: z.tuple([positive('-'), positive('-')]).default([1, 1]).describe('[s_min, s_max]: each clump scaled by a factor drawn uniformly'),
+  maxAttempts: z.number().int().gte(1).lte(1_000_000).default(10_000),
+  ...groupMotion,
+});
+
+export const particleGroupSchema = z.discriminatedUnion('kind', [listGroup, randomGroup, gradingGroup, hexagonalGroup, squareGroup, clumpGroup, randomClumpGroup]);
 
 export const wallSchema = z.strictObject({
   from: vec2.describe('m'),
@@ -341,10 +375,34 @@ export const sceneSchema = z
         if (ok) {
           count += gradingBound(group);
         }
+      } else if (group.kind === 'clump') {
+        group.clumps.forEach((clump, c) => {
+          count += clump.members.length;
+          checkMembers(clump.members, 1, ['particles', g, 'clumps', c, 'members'], ctx);
+        });
+      } else if (group.kind === 'randomClump') {
+        count += group.count * group.template.length;
+        const [smin, smax] = group.scale;
+        if (smin > smax) ctx.addIssue({ code: 'custom', path: ['particles', g, 'scale'], message: 's_min must be <= s_max' });
+        if (checkMembers(group.template, smax, ['particles', g, 'template'], ctx)) {
+          const reach = smax * clumpReach(group.template);
+          const [xmin, ymin, xmax, ymax] = group.box;
+          if (xmax - xmin < 2 * reach || ymax - ymin < 2 * reach) {
+            ctx.addIssue({ code: 'custom', path: ['particles', g, 'box'], message: `the box must be at least 2 reaches of the largest clump wide and high (${2 * reach} m)` });
+          }
+        }
       } else {
         count += group.rows * group.columns;
       }
+      if ((group.kind === 'clump' || group.kind === 'randomClump') && scene.massModel !== 'disc') {
+        ctx.addIssue({ code: 'custom', path: ['particles', g], message: 'clumps need massModel "disc" (their mass is the area of the members\' union)' });
+      }
     });
+    if (scene.particles.some((g) => g.kind === 'clump' || g.kind === 'randomClump')) {
+      if (scene.guards.outside === 'remove') ctx.addIssue({ code: 'custom', path: ['guards', 'outside'], message: 'clumps cannot be combined with guards.outside "remove" (yet)' });
+      if (scene.guards.initialOverlap === 'relax') ctx.addIssue({ code: 'custom', path: ['guards', 'initialOverlap'], message: 'clumps cannot be combined with "relax" (it moves discs one by one)' });
+      if (scene.periodic && (scene.periodic.x || scene.periodic.y)) ctx.addIssue({ code: 'custom', path: ['periodic'], message: 'clumps are not periodic (yet)' });
+    }
     if (count > MAX_PARTICLES) {
       ctx.addIssue({ code: 'custom', path: ['particles'], message: `${count} particles: more than the cap of ${MAX_PARTICLES}` });
     }
@@ -401,3 +459,14 @@ export type Material = z.output<typeof materialSchema>;
 export type ParticleGroup = z.output<typeof particleGroupSchema>;
 export type Wall = z.output<typeof wallSchema>;
 export type Bond = z.output<typeof bondSchema>;
+
+/**
+ * No member of a clump may lie within another (docs/model-decisions.md "Clumps": d + r_k <= r_j refused), at
+ * `scale`; returns whether the list passed.
+ */
+function checkMembers(list: readonly { x: number; y: number; radius: number }[], scale: number, path: (string | number)[], ctx: z.RefinementCtx): boolean {
+  const inside = memberInside(list, scale);
+  if (inside === null) return true;
+  ctx.addIssue({ code: 'custom', path: [...path, inside[0]], message: `member ${inside[0]} lies within member ${inside[1]} (it would add nothing to the body): move or remove it` });
+  return false;
+}
