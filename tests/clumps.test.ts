@@ -258,7 +258,7 @@ describe('generated clumps and the loader', () => {
 
   it('refuses a member inside another, sphere mass, relax and a box too small, naming the field', () => {
     const refused = (scene: SceneInput): string => {
-      try { parseScene(scene); } catch (e) { if (e instanceof SceneError) return `${e.path}: ${e.message}`; throw e; }
+      try { parseScene(scene); } catch (e) { if (e instanceof SceneError) return e.message; throw e; }
       return 'accepted';
     };
     expect(refused(sceneWith([{ x: 0, y: 0.5, members: [member(0, 0, 0.01), member(0.002, 0, 0.005)] }]))).toMatch(/particles\.0\.clumps\.0\.members\.1.*within member 0/);
@@ -266,5 +266,40 @@ describe('generated clumps and the loader', () => {
     expect(refused(sceneWith([{ x: 0, y: 0.5, members: [member(0, 0, 0.01)] }], { guards: { initialOverlap: 'relax' } }))).toMatch(/guards\.initialOverlap/);
     expect(refused(generated({ box: [0, 0, 0.02, 0.3] }))).toMatch(/particles\.0\.box/);
     expect(refused(sceneWith([{ x: 0, y: 0.5, members: [] }]))).toMatch(/particles\.0\.clumps\.0\.members/);
+  });
+});
+
+describe('exports and a saved state', () => {
+  it('the CSV and VTK carry a clump id per member; a saved state loads back to the same bodies', async () => {
+    const { particlesCsv } = await import('../src/io/csv.ts');
+    const { discsVtp } = await import('../src/io/vtk.ts');
+    const { sceneOfState } = await import('../src/io/save-scene.ts');
+    const sim = simulate(sceneWith([
+      { x: 0, y: 0.5, angle: 0.4, vx: 0.2, spin: 1.5, members: [member(-0.005, 0, 0.01), member(0.005, 0, 0.01)] },
+      { x: 0.1, y: 0.5, members: [member(0, 0, 0.01), member(0.012, 0, 0.006), member(0.005, 0.009, 0.007)] },
+    ]));
+    for (let n = 0; n < 10; n++) sim.step();
+    const d = sim.discs, c = sim.clumps!;
+    const snapshot = { count: d.count, x: d.posX, y: d.posY, radius: d.radius, angle: d.angle, vx: d.velX, vy: d.velY, spin: d.angVel, clump: c.clump };
+    const rows = particlesCsv(0, 0, snapshot).trim().split('\n');
+    expect(rows[0].endsWith(',clump')).toBe(true);
+    expect(rows.slice(1).map((r) => r.split(',').at(-1))).toEqual(['0', '0', '1', '1', '1']);
+    expect(discsVtp(snapshot)).toContain('Name="clump"');
+    const again = new Simulation(parseScene(sceneOfState(sim)));
+    const c2 = again.clumps!;
+    expect(c2.count).toBe(2);
+    for (let b = 0; b < 2; b++) {
+      expect(Math.abs(c2.posX[b] - c.posX[b])).toBeLessThan(1e-15);
+      expect(Math.abs(c2.mass[b] / c.mass[b] - 1)).toBeLessThan(1e-13);
+      expect(Math.abs(c2.inertia[b] / c.inertia[b] - 1)).toBeLessThan(1e-12);
+      expect(c2.angVel[b]).toBe(c.angVel[b]);
+    }
+    for (let i = 0; i < d.count; i++) expect(Math.abs(again.discs.posX[i] - d.posX[i])).toBeLessThan(1e-15);
+  });
+
+  it('the LAMMPS export refuses a clump scene, naming why', async () => {
+    const { lammpsDeck } = await import('../src/io/lammps.ts');
+    const sim = simulate(sceneWith([{ x: 0, y: 0.5, members: [member(-0.005, 0, 0.01), member(0.005, 0, 0.01)] }]));
+    expect(() => lammpsDeck(sim, 100, 10)).toThrow(/clumps are not exported/);
   });
 });

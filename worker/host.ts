@@ -361,6 +361,7 @@ export class EngineHost {
       circles: next.scene.measure.map((c) => ({ name: c.name, centre: [c.centre[0], c.centre[1]], radius: c.radius })),
       platens: this.platenCount,
       loads: loadList(d),
+      clumps: next.clumps === null ? null : Int32Array.from(next.clumps.clump),
       profiles: next.scene.profiles.map((p) => ({
         name: p.name, stress: p.stress, points: p.points, reference: p.reference ?? null,
         depths: p.points.map((names) => p.surface - next.scene.measure.find((c) => c.name === names[0])!.centre[1]),

@@ -167,6 +167,9 @@ export type FromWorker =
     circles: { name: string; centre: [number, number]; radius: number }[];
     /** Applied loads (scene `load`): disc id, F_x, F_y (N), ...; drawn as arrows on the discs. Empty without loads. */
     loads: number[];
+    /** Each disc's clump id (-1: no member; a clump's members have consecutive ids), null without clumps: the page
+     *  joins a clump's members with a line and exports the id. */
+    clumps: Int32Array | null;
     /** The scene's depth profiles (scene `profiles`), each point's depth (m) from its first circle; their values come
      *  with each frame's measurements. Empty without profiles. */
     profiles: { name: string; stress: 'xx' | 'yy' | 'xy'; depths: number[]; points: string[][]; reference: { label: string; values: number[] } | null }[];

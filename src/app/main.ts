@@ -431,7 +431,7 @@ function draw(): void {
   const frame = shown ?? held;
   const marked = shown ? -1 : held.stats.dragged >= 0 ? held.stats.dragged : selectedDisc;
   drawFrame(ctx, transform, frame.buffers, { discs: frame.discCount, contacts: frame.contactCount, walls: frame.wallCount }, options, scales, marked,
-    { cracks, crackCount: shown ? shown.crackCount : cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [] }, drawn);
+    { cracks, crackCount: shown ? shown.crackCount : cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [], clumps: scene?.clumps ?? null }, drawn);
   const legend = drawLegend(ctx, options, scales, {
     title: legendTitle(),
     materials: (scene?.materials ?? []).map(materialName),
@@ -441,6 +441,7 @@ function draw(): void {
     fixed: strings.legendFixed,
     wall: strings.legendWall,
     circle: strings.legendCircle,
+    clump: strings.legendClump,
     breakTension: strings.legendBreakTension,
     breakShear: strings.legendBreakShear,
     load: strings.legendLoad,
@@ -757,7 +758,7 @@ function recordVtk(m: Extract<FromWorker, { type: 'frame' }>): void {
   const last = vtkFrames[vtkFrames.length - 1];
   if (framesSeen++ % VTK_EVERY_FRAMES !== 0 && last) return;
   if (last && last.step === m.stats.step) return;
-  vtkFrames.push(snapshotFromFrame(m.buffers, { discs: m.discCount, contacts: m.contactCount, walls: m.wallCount }, m.stats.step, m.stats.time));
+  vtkFrames.push(snapshotFromFrame(m.buffers, { discs: m.discCount, contacts: m.contactCount, walls: m.wallCount }, m.stats.step, m.stats.time, scene?.clumps ?? undefined));
   const floatsPer = 9 * m.discCount + 9 * m.contactCount;
   const cap = Math.max(1, Math.min(VTK_MAX_FRAMES, Math.floor(VTK_MAX_FLOATS / Math.max(1, floatsPer))));
   if (vtkFrames.length > cap) vtkFrames.splice(0, vtkFrames.length - cap);
@@ -1352,7 +1353,7 @@ $('export-png').addEventListener('click', () => {
 });
 $('export-particles').addEventListener('click', () => {
   if (!held) return;
-  const snap = snapshotFromFrame(held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, held.stats.step, held.stats.time);
+  const snap = snapshotFromFrame(held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, held.stats.step, held.stats.time, scene?.clumps ?? undefined);
   download(`${stem()}-particles-${held.stats.step}.csv`, particlesCsv(snap.step, snap.time, snap.discs, scene?.materials ?? []), 'text/csv');
 });
 $('export-vtk').addEventListener('click', () => {
@@ -1360,7 +1361,7 @@ $('export-vtk').addEventListener('click', () => {
   const frames = vtkFrames.length > 0 ? vtkFrames.slice() : [];
   const last = frames[frames.length - 1];
   if (!last || last.step !== held.stats.step) {
-    frames.push(snapshotFromFrame(held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, held.stats.step, held.stats.time));
+    frames.push(snapshotFromFrame(held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, held.stats.step, held.stats.time, scene?.clumps ?? undefined));
   }
   download(`${stem()}-vtk.zip`, zipFiles(vtkSeries(frames)), 'application/zip');
 });

@@ -46,6 +46,8 @@ export interface LegendText {
   fixed: string;
   wall: string;
   circle: string;
+  /** A clump: a rigid body of member discs (the line joining them). */
+  clump: string;
   breakTension: string;
   breakShear: string;
   load: string;
@@ -59,7 +61,7 @@ export interface LegendText {
 /**
  * What a frame drew, by class (the legend keys exactly these; the page's inspection hook lists both, and a page
  * test asserts that every class drawn has its key): `material:K` (material index K), `scale` (a colour map),
- * `chain:compression`, `chain:tension`, `fixed`, `wall`, `circle`, `break:tension`, `break:shear`, `load`,
+ * `chain:compression`, `chain:tension`, `fixed`, `wall`, `circle`, `clump`, `break:tension`, `break:shear`, `load`,
  * `velocity`, `force`.
  */
 export type Drawn = Set<string>;
@@ -293,7 +295,13 @@ export interface Overlay {
   circles: readonly { centre: readonly [number, number]; radius: number }[];
   /** Applied loads: disc id, F_x, F_y (N) per loaded disc; each drawn as an arrow pressing on its disc. */
   loads: ArrayLike<number>;
+  /** Each disc's clump id (-1: none; a clump's members are consecutive), or null: a clump is drawn as one body,
+   *  its members joined centre to centre by a line. */
+  clumps?: Int32Array | null;
 }
+
+/** The motion code of a clump's member in a frame (src/scenes/motion.ts MOTION_MEMBER): free, not ringed. */
+const MEMBER = 4;
 
 const NO_OVERLAY: Overlay = { cracks: [], crackCount: 0, circles: [], loads: [] };
 
@@ -320,7 +328,7 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   for (let i = 0; i < n; i++) {
     discKeys[i] = discColourKey(frame, i, options.colourBy, scales.colour);
     if (d[D * i + 2] * t.scale < SPLAT_RADIUS) small++;
-    if (d[D * i + 8] !== 0) fixed = true;
+    if (d[D * i + 8] !== 0 && d[D * i + 8] !== MEMBER) fixed = true;
   }
   if (options.colourBy === 'material') {
     for (let i = 0; i < n; i++) materials |= 1 << discKeys[i];
@@ -379,12 +387,28 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   ctx.beginPath();
   for (let i = 0; i < n; i++) {
     const o = D * i;
-    if (d[o + 8] === 0 && i !== dragged) continue;
+    if ((d[o + 8] === 0 || d[o + 8] === MEMBER) && i !== dragged) continue;
     const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = Math.max(d[o + 2] * t.scale - outline, 0.5);
     ctx.moveTo(px + r, py);
     ctx.arc(px, py, r, 0, 2 * Math.PI);
   }
   ctx.stroke();
+
+  // Clumps: one body, its members joined centre to centre in the outline colour.
+  const clumps = overlay.clumps;
+  if (clumps) {
+    ctx.strokeStyle = th.discOutline;
+    ctx.lineWidth = 2 * outline;
+    ctx.beginPath();
+    for (let i = 0; i + 1 < n; i++) {
+      if (clumps[i] < 0 || clumps[i + 1] !== clumps[i]) continue;
+      const o = D * i, q = D * (i + 1);
+      ctx.moveTo(t.offsetX + d[o] * t.scale, t.offsetY - d[o + 1] * t.scale);
+      ctx.lineTo(t.offsetX + d[q] * t.scale, t.offsetY - d[q + 1] * t.scale);
+    }
+    ctx.stroke();
+    drawn.add('clump');
+  }
 
   // Force chains: centre to centre, width in proportion to |F_n| (in CHAIN_BUCKETS widths, one stroke each);
   // compression and tension in their colours.
@@ -608,6 +632,7 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
       ctx.stroke();
     },
   });
+  if (drawn.has('clump')) lineMark('clump', text.clump, th.discOutline, 2 * line);
   if (drawn.has('circle')) entries.push({
     key: 'circle', label: text.circle, mark: 1.3,
     draw: (x, y, f) => {

@@ -23,7 +23,7 @@ import { decodeSceneBytes, MAX_SCENE_BYTES, parseSceneText } from '../scenes/loa
 import { SceneError } from '../scenes/errors.ts';
 import { Simulation, type Sample } from '../engine/simulation.ts';
 import { RunLoop, traceHeader } from '../engine/run.ts';
-import { CSV_HEADER, sampleToCsv, TraceWriter } from '../engine/trace.ts';
+import { csvHeader, sampleToCsv, TraceWriter } from '../engine/trace.ts';
 import { sceneOfState } from '../io/save-scene.ts';
 
 const USAGE = 'usage: npm run sim -- SCENE.json [--steps N] [--every K] [--out FILE] [--csv FILE] [--history FILE] [--vtk DIR] [--save-scene FILE [--spatial-order]]';
@@ -162,7 +162,7 @@ export async function main(argv: string[]): Promise<number> {
 
   const header = traceHeader(simulation);
   const trace = traceOut ? new TraceWriter((t) => traceOut.write(t), header) : null;
-  csvOut?.write(CSV_HEADER);
+  csvOut?.write(csvHeader(header.clump));
   historyOut?.write(historyHeader(header.wallCount).join(',') + '\n');
   const vtkEntries: { time: number; files: string[] }[] = [];
   const radius = Float64Array.from(simulation.discs.radius);
@@ -171,7 +171,7 @@ export async function main(argv: string[]): Promise<number> {
   const onSample = (sample: Sample, sim: Simulation) => {
     last = sample;
     trace?.sample(sample);
-    if (csvOut) csvOut.write(sampleToCsv(sample, header.particleCount));
+    if (csvOut) csvOut.write(sampleToCsv(sample, header.particleCount, header.clump));
     historyOut?.write(historyRow({
       step: sample.step, time: sample.time, dt: sample.dt, dtCritical: sample.dtCritical, contacts: sample.contacts,
       ratio: sample.ratio, energy: sample.energy ?? null, wallForces: (sample.wallForces ?? []).flat(),
@@ -180,7 +180,7 @@ export async function main(argv: string[]): Promise<number> {
       // The contacts are not part of a trace sample: take them right after each sampled step (its forces).
       const ends = new Float64Array(4 * sim.walls.count);
       sim.walls.copyEndpoints(ends);
-      const files = vtkFrame(snapshotFromSample(sample, radius, collectContacts(sim), ends, sim.walls.count, material), vtkEntries.length);
+      const files = vtkFrame(snapshotFromSample(sample, radius, collectContacts(sim), ends, sim.walls.count, material, header.clump), vtkEntries.length);
       for (const f of files) writeWhole(join(vtk, f.name), f.text);
       vtkEntries.push({ time: sample.time, files: files.map((f) => f.name) });
     }

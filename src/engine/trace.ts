@@ -75,17 +75,22 @@ export class TraceWriter {
 
 export const CSV_HEADER = 'step,time,id,x,y,angle,vx,vy,spin\n';
 
-/** One sample's rows of the per-disc CSV (empty without particle state). */
-export function sampleToCsv(s: Sample, particleCount: number): string {
+/** The per-disc CSV's header: with clumps a last column, each disc's clump id (docs/model-decisions.md "Clumps"). */
+export function csvHeader(clump?: ArrayLike<number>): string {
+  return clump ? 'step,time,id,x,y,angle,vx,vy,spin,clump\n' : CSV_HEADER;
+}
+
+/** One sample's rows of the per-disc CSV (empty without particle state); `clump`: the clump id column. */
+export function sampleToCsv(s: Sample, particleCount: number, clump?: ArrayLike<number>): string {
   if (!s.x || !s.y || !s.angle || !s.vx || !s.vy || !s.spin) return '';
   const rows: string[] = [];
   for (let i = 0; i < particleCount; i++) {
-    rows.push(`${s.step},${s.time},${i},${s.x[i]},${s.y[i]},${s.angle[i]},${s.vx[i]},${s.vy[i]},${s.spin[i]}\n`);
+    rows.push(`${s.step},${s.time},${i},${s.x[i]},${s.y[i]},${s.angle[i]},${s.vx[i]},${s.vy[i]},${s.spin[i]}${clump ? `,${clump[i]}` : ''}\n`);
   }
   return rows.join('');
 }
 
-/** One row per sample and disc: step,time,id,x,y,angle,vx,vy,spin. Samples without particle state are skipped. */
+/** One row per sample and disc: step,time,id,x,y,angle,vx,vy,spin (and clump). Samples without particle state are skipped. */
 export function traceToCsv(trace: Trace): string {
-  return CSV_HEADER + trace.samples.map((s) => sampleToCsv(s, trace.particleCount)).join('');
+  return csvHeader(trace.clump) + trace.samples.map((s) => sampleToCsv(s, trace.particleCount, trace.clump)).join('');
 }

@@ -11,15 +11,17 @@ function cell(v: number | null | undefined): string {
   return v === null || v === undefined || !Number.isFinite(v) ? '' : String(v);
 }
 
-/** One row per disc. The first nine columns are the trace CSV's (`npm run sim -- --csv`); then radius, material, stress. */
+/** One row per disc. The first nine columns are the trace CSV's (`npm run sim -- --csv`); then radius, material,
+ *  stress, and in a scene with clumps the clump id (-1: no member). */
 export const PARTICLE_COLUMNS = ['step', 'time', 'id', 'x', 'y', 'angle', 'vx', 'vy', 'spin', 'radius', 'material', 'mean_stress'];
 
 export function particlesCsv(step: number, time: number, d: DiscSnapshot, materialNames: string[] = []): string {
-  const rows = [PARTICLE_COLUMNS.join(',')];
+  const clump = d.clump;
+  const rows = [(clump ? [...PARTICLE_COLUMNS, 'clump'] : PARTICLE_COLUMNS).join(',')];
   for (let i = 0; i < d.count; i++) {
     const m = d.material ? d.material[i] : undefined;
     const material = m === undefined ? '' : csvText(materialNames[m] ?? String(m));
-    rows.push(`${step},${cell(time)},${i},${cell(d.x[i])},${cell(d.y[i])},${cell(d.angle[i])},${cell(d.vx[i])},${cell(d.vy[i])},${cell(d.spin[i])},${cell(d.radius[i])},${material},${d.stress ? cell(d.stress[i]) : ''}`);
+    rows.push(`${step},${cell(time)},${i},${cell(d.x[i])},${cell(d.y[i])},${cell(d.angle[i])},${cell(d.vx[i])},${cell(d.vy[i])},${cell(d.spin[i])},${cell(d.radius[i])},${material},${d.stress ? cell(d.stress[i]) : ''}${clump ? `,${clump[i]}` : ''}`);
   }
   return rows.join('\n') + '\n';
 }

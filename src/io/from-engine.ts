@@ -18,6 +18,7 @@ export function snapshotFromFrame(
   counts: { discs: number; contacts: number; walls: number },
   step: number,
   time: number,
+  clump?: ArrayLike<number>,
 ): FrameSnapshot {
   const n = counts.discs, c = counts.contacts;
   const D = DISC_STRIDE, C = CONTACT_STRIDE;
@@ -26,6 +27,7 @@ export function snapshotFromFrame(
     x: strided(frame.discs, D, 0, n), y: strided(frame.discs, D, 1, n), radius: strided(frame.discs, D, 2, n),
     angle: strided(frame.discs, D, 3, n), vx: strided(frame.discs, D, 4, n), vy: strided(frame.discs, D, 5, n),
     spin: strided(frame.discs, D, 6, n), material: strided(frame.discs, D, 7, n), stress: strided(frame.discs, D, 9, n),
+    ...(clump ? { clump } : {}),
   };
   const flags = strided(frame.contacts, C, 6, c);
   const contacts: ContactSnapshot = {
@@ -42,7 +44,7 @@ export function snapshotFromFrame(
  * A trace sample (with particle state) and the contacts collected right after its step (collectContacts): disc
  * pairs join the sample's centres; a wall contact joins the centre to its point on the wall.
  */
-export function snapshotFromSample(sample: Sample, radius: ArrayLike<number>, contacts: ContactList, wallEnds: ArrayLike<number>, wallCount: number, material?: ArrayLike<number>): FrameSnapshot {
+export function snapshotFromSample(sample: Sample, radius: ArrayLike<number>, contacts: ContactList, wallEnds: ArrayLike<number>, wallCount: number, material?: ArrayLike<number>, clump?: ArrayLike<number>): FrameSnapshot {
   if (!sample.x || !sample.y || !sample.angle || !sample.vx || !sample.vy || !sample.spin) {
     throw new Error(`sample at step ${sample.step} has no particle state (record.particles is false)`);
   }
@@ -57,7 +59,7 @@ export function snapshotFromSample(sample: Sample, radius: ArrayLike<number>, co
   return {
     step: sample.step,
     time: sample.time,
-    discs: { count: x.length, x, y, radius, angle: sample.angle, vx: sample.vx, vy: sample.vy, spin: sample.spin, material },
+    discs: { count: x.length, x, y, radius, angle: sample.angle, vx: sample.vx, vy: sample.vy, spin: sample.spin, material, ...(clump ? { clump } : {}) },
     contacts: { count: n, x1, y1, x2, y2, normalForce: contacts.normalForce, shearForce: contacts.shearForce, wall: contacts.wall, sliding: contacts.sliding },
     walls: { count: wallCount, ends: wallEnds },
   };

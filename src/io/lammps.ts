@@ -44,6 +44,8 @@ export function lammpsDeck(sim: Simulation, steps: number, every: number): Lammp
   for (const law of activeContactLaws(sim.flags)) {
     if (!EXPORTED_LAWS.has(`${law.role}/${law.name}`)) refuse(`contactModel.${law.enabledBy?.option ?? law.role}`, `the ${law.role} law "${law.name}" has no LAMMPS counterpart in the export`);
   }
+  // LAMMPS's fix rigid/small sums its atoms' masses: overlapping members would count their lens twice.
+  if (sim.clumps !== null) refuse('particles', 'clumps are not exported (fix rigid/small would count the overlaps of their members twice in the mass and inertia)');
   if (sim.growthEnd > 0) refuse('particles', 'a radius expansion is a phase of our run: relax the assembly, save it with --save-scene, export the saved scene');
   scene.walls.forEach((w, k) => {
     if (w.servo) refuse(`walls.${k}.servo`, 'servo walls are not exported');

@@ -7,7 +7,7 @@
  * `initialOverlap: "settled"` (the saved overlaps are the state's contacts).
  */
 import type { Simulation } from '../engine/simulation.ts';
-import { MOTION_FIXED, MOTION_PRESCRIBED, MOTION_REMOVED } from '../scenes/motion.ts';
+import { MOTION_FIXED, MOTION_MEMBER, MOTION_PRESCRIBED, MOTION_REMOVED } from '../scenes/motion.ts';
 import type { SceneInput } from '../scenes/schema.ts';
 import { spatialOrder } from '../scenes/spatial-order.ts';
 
@@ -18,7 +18,7 @@ export function sceneOfState(sim: Simulation, options: { spatialOrder?: boolean 
   const discs = [];
   const ids = options.spatialOrder ? spatialOrder(d.posX, d.posY, d.radius) : Int32Array.from({ length: d.count }, (_, i) => i);
   for (const i of ids) {
-    if (d.motion[i] === MOTION_REMOVED) continue;
+    if (d.motion[i] === MOTION_REMOVED || d.motion[i] === MOTION_MEMBER) continue;
     const motion = d.motion[i] === MOTION_FIXED ? 'fixed' : d.motion[i] === MOTION_PRESCRIBED ? 'prescribed' : 'free';
     const loaded = d.hasLoads && motion === 'free' && (d.sceneLoadX[i] !== 0 || d.sceneLoadY[i] !== 0);
     discs.push({
@@ -44,7 +44,28 @@ export function sceneOfState(sim: Simulation, options: { spatialOrder?: boolean 
     ...(view ? { view } : {}),
     name: `${name} at t = ${sim.time.toPrecision(6)} s`.slice(0, 200),
     description: `Saved from "${name}" after ${sim.stepIndex} steps. ${description}`.slice(0, 5000),
-    particles: discs.length > 0 ? [{ kind: 'list', material: names[0], discs }] : [],
+    particles: [...(discs.length > 0 ? [{ kind: 'list' as const, material: names[0], discs }] : []), ...clumpGroups(sim, names)],
     walls,
   };
+}
+
+/**
+ * The clumps where they are now, one `clump` group per material in clump order: each clump at its centre of mass
+ * and angle (its body frame's origin there), its members at their offsets from it, its velocity and spin at
+ * t - dt/2. Loaded again, the union's centre comes out at the origin to round-off.
+ */
+function clumpGroups(sim: Simulation, names: string[]): SceneInput['particles'] {
+  const c = sim.clumps;
+  if (c === null) return [];
+  const d = sim.discs;
+  const groups = new Map<number, { x: number; y: number; angle: number; vx: number; vy: number; spin: number; members: { x: number; y: number; radius: number }[] }[]>();
+  for (let b = 0; b < c.count; b++) {
+    const first = c.first[b], material = d.material[first];
+    const members = [];
+    for (let i = first; i < first + c.size[b]; i++) members.push({ x: c.offsetX[i], y: c.offsetY[i], radius: d.radius[i] });
+    const list = groups.get(material) ?? [];
+    list.push({ x: c.posX[b], y: c.posY[b], angle: c.angle[b], vx: c.velX[b], vy: c.velY[b], spin: c.angVel[b], members });
+    groups.set(material, list);
+  }
+  return Array.from(groups, ([material, clumps]) => ({ kind: 'clump' as const, material: names[material], clumps }));
 }

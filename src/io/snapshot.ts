@@ -17,6 +17,8 @@ export interface DiscSnapshot {
   material?: ArrayLike<number>;
   /** Mean stress per disc (Pa), optional. */
   stress?: ArrayLike<number>;
+  /** Clump id per disc (-1: no member), only in a scene with clumps (docs/model-decisions.md "Clumps"). */
+  clump?: ArrayLike<number>;
 }
 
 export interface ContactSnapshot {

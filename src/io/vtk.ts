@@ -48,6 +48,7 @@ export function discsVtp(d: DiscSnapshot): string {
     + scalarArray('id', n, (i) => i, 'Int32');
   if (d.material) pointData += scalarArray('material', n, (i) => d.material![i], 'Int32');
   if (d.stress) pointData += scalarArray('mean_stress', n, (i) => d.stress![i]);
+  if (d.clump) pointData += scalarArray('clump', n, (i) => d.clump![i], 'Int32');
   return polyData(
     `    <Piece NumberOfPoints="${n}" NumberOfVerts="${n}" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="0">\n`
     + `      <PointData Scalars="radius" Vectors="velocity">\n${pointData}      </PointData>\n`

@@ -184,6 +184,7 @@ export const en = {
   legendBreakTension: 'bond broke: tension',
   legendBreakShear: 'bond broke: shear',
   legendCircle: 'measurement circle',
+  legendClump: 'clump (one rigid grain of several discs)',
   legendLoad: 'applied load',
   legendWall: 'wall',
   legendScaleUnit: '{title} ({unit})',

@@ -182,6 +182,7 @@ export const hu: Strings = {
   legendBreakTension: 'elszakadt kötés: húzás',
   legendBreakShear: 'elszakadt kötés: nyírás',
   legendCircle: 'mérőkör',
+  legendClump: 'összetett szemcse (több korongból álló merev test)',
   legendLoad: 'terhelés',
   legendWall: 'fal',
   legendScaleUnit: '{title} ({unit})',
