@@ -4,6 +4,7 @@ import type { StringKey } from './i18n/index.ts';
 export const PRESETS: { file: string; label: StringKey }[] = [
   { file: 'pile.json', label: 'scenePile' },
   { file: 'heap.json', label: 'sceneHeap' },
+  { file: 'clumps.json', label: 'sceneClumps' },
   { file: 'hex-load.json', label: 'sceneHexLoad' },
   { file: 'slope.json', label: 'sceneSlope' },
   { file: 'cradle.json', label: 'sceneCradle' },

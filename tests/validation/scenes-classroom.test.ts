@@ -176,3 +176,31 @@ describe('two discs (two-discs.json)', () => {
     expect(Math.abs(angular() - L0)).toBeLessThan(1e-12 * Math.abs(d.mass[0] * 0.02 * 1));
   });
 });
+
+describe('why real sand stands steeper (clumps.json)', () => {
+  it('after its 12,000 steps the clumps and the rolling-resistance discs stand far steeper than the round discs', () => {
+    const sim = load('clumps.json');
+    for (let n = 0; n < 12_000; n++) sim.step();
+    const d = sim.discs, width = 0.35, bin = 2 * 0.003171;
+    const angles = [0, 1, 2].map((k) => {
+      const top = new Float64Array(Math.ceil(width / bin));
+      for (let i = 0; i < d.count; i++) {
+        const x = d.posX[i] - k * width;
+        if (x >= 0 && x < width) top[Math.floor(x / bin)] = Math.max(top[Math.floor(x / bin)], d.posY[i] + d.radius[i]);
+      }
+      // the surface's slope where it lies between 20 % and 80 % of the pile's height (as clumps-repose.test.ts)
+      const highest = Math.max(...top), xs: number[] = [], ys: number[] = [];
+      top.forEach((h, b) => { if (h > 0.2 * highest && h < 0.8 * highest) { xs.push(b * bin); ys.push(h); } });
+      const mx = xs.reduce((a, b) => a + b, 0) / xs.length, my = ys.reduce((a, b) => a + b, 0) / ys.length;
+      let sxy = 0, sxx = 0;
+      xs.forEach((x, q) => { sxy += (x - mx) * (ys[q] - my); sxx += (x - mx) ** 2; });
+      return (Math.atan(-sxy / sxx) * 180) / Math.PI;
+    });
+    // docs/teachers.md: about 12, 28 and 25 degrees; the seed-to-seed spread of such piles is about 1 degree
+    // (clumps-repose.test.ts), so each lies within 3 degrees of the notes, and the ordering holds by a wide margin
+    expect(Math.abs(angles[0] - 12)).toBeLessThan(3);
+    expect(Math.abs(angles[1] - 28)).toBeLessThan(3);
+    expect(Math.abs(angles[2] - 25)).toBeLessThan(3);
+    expect(Math.min(angles[1], angles[2]) - angles[0]).toBeGreaterThan(10);
+  }, 60_000);
+});

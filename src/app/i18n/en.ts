@@ -30,6 +30,7 @@ export const en = {
   sceneHexLoad: 'Hexagonal packing under load',
   sceneSlope: 'Rolling and sliding down a slope',
   sceneHeap: 'A heap that stands (rolling resistance)',
+  sceneClumps: 'Why real sand stands steeper (clumps)',
   sceneCradle: "Newton's cradle",
   sceneTwoDiscs: 'Two discs colliding',
   sceneBounce: 'Bouncing and restitution',

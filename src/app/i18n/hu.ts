@@ -28,6 +28,7 @@ export const hu: Strings = {
   sceneHexLoad: 'Hatszöges pakolás terhelés alatt',
   sceneSlope: 'Gördülés és csúszás a lejtőn',
   sceneHeap: 'Megálló halom (gördülési ellenállás)',
+  sceneClumps: 'Miért meredekebb a valódi homok? (összetett szemcsék)',
   sceneCradle: 'Newton-inga',
   sceneTwoDiscs: 'Két korong ütközése',
   sceneBounce: 'Pattogás és ütközési tényező',

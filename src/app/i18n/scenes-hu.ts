@@ -16,6 +16,15 @@ export const SCENES_HU: Record<string, { name: string; description: string }> = 
       + 'megáll; ha a gördülési súrlódást 0-ra állítjuk, szinte laposra terül szét: a kerek szemcsék gördülnek, '
       + 'a valódiak nem.',
   },
+  'clumps.json': {
+    name: 'miért meredekebb a valódi homok',
+    description: 'Három, egyenként 120 szemcséből álló oszlop omlik le egy érdes padlóra. Balra kerek korongok: '
+      + 'gördülnek, és a halom szinte laposra terül. Középen összetett szemcsék (clump), mindegyik két, egymásba '
+      + 'lógó, mereven összekapcsolt korong, ugyanakkora, mint a kerek szemcsék; hogy elforduljon, az összetett '
+      + 'szemcsének meg kell emelnie a másik felét, ezért a halom kb. 25 fokos rézsűvel megáll. Jobbra kerek korongok '
+      + '0,3-es gördülési ellenállással: ezzel a rövidítéssel pótolja a legtöbb modell a valódi szemcsék alakját. A '
+      + 'valódi homok azért áll meredeken, mert szemcséi nem kerekek, és egymásba akadnak.',
+  },
   'hex-load.json': {
     name: 'hatszöges pakolás terhelés alatt',
     description: 'Egyforma korongok tökéletes hatszöges pakolása egy réteg nehéz korongot hordoz. Szabályos '
@@ -110,6 +119,9 @@ export const SCENES_HU: Record<string, { name: string; description: string }> = 
 
 export const MATERIALS_HU: Record<string, string> = {
   sand: 'homok',
+  round: 'kerek szemcse',
+  clumped: 'összetett szemcse',
+  rolling: 'gördülési ellenállással',
   grain: 'szemcse',
   steel: 'acél',
   glass: 'üveg',
