@@ -209,6 +209,20 @@ describe('rigid motion and energy', () => {
     expect(errors[1]).toBeLessThan(1e-3);
   });
 
+  it('dt_crit is the clump\'s (its members\' contacts, its mass and inertia), also after a live change of stiffness', () => {
+    const clump = { x: 0, y: 0.01, members: [member(-0.008, 0, 0.01), member(0.008, 0, 0.01)] };
+    const sim = simulate(sceneWith([clump]));
+    const c = sim.clumps!;
+    // resting flat on the floor at t = 0 (touching): each member's floor contact K_n = 1e8 (series of 2e8, 2e8)
+    // counts to k_tran = 2e8, k_rot = 2 * 1e8 * rho^2 with rho = 0.008 + 0.01 (tangential none: K_s = 0)
+    const expected = Math.sqrt(Math.min(c.mass[0] / 2e8, c.inertia[0] / (2e8 * 0.018 ** 2)));
+    expect(Math.abs(sim.dtCritical / expected - 1)).toBeLessThan(1e-14);
+    sim.setParameters({ materials: { glass: { normalStiffness: 8e8 } } });
+    // the floor is glass too: K_n = 4e8 a contact (the series of 8e8 and 8e8), k_tran = 8e8
+    const stiffer = Math.sqrt(Math.min(c.mass[0] / 8e8, c.inertia[0] / (8e8 * 0.018 ** 2)));
+    expect(Math.abs(sim.dtCritical / stiffer - 1)).toBeLessThan(1e-14);
+  });
+
   it('a clump resting on the floor under gravity with local damping settles, the ratio counting the body', () => {
     const sim = simulate(sceneWith([{ x: 0, y: 0.01 + 0.008 * Math.sin(0.2) + 1e-5, angle: 0.2, members: [member(-0.008, 0, 0.01), member(0.008, 0, 0.01)] }],
       { gravity: [0, -9.81], contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 }, materials: { glass: { density: DENSITY, normalStiffness: 2e8, shearStiffness: 1e8, friction: 0.5, restitution: 0.5 } }, timeStep: { mode: 'auto', fraction: 0.5, every: 10 } }));

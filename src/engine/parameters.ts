@@ -7,6 +7,7 @@ import { SceneError } from '../scenes/errors.ts';
 import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { MaterialTable } from './materials.ts';
 import { CriticalStep } from './timestep.ts';
+import type { ClumpState } from './clumps.ts';
 import type { BondState } from './bonds.ts';
 import type { NeighborSearch } from './contacts.ts';
 import type { DiscState } from './discs.ts';
@@ -30,6 +31,7 @@ export interface ParameterContext {
   walls: WallState;
   neighbors: NeighborSearch;
   bonds: BondState | null;
+  clumps: ClumpState | null;
   flags: ModelFlags;
   dt: number;
 }
@@ -61,7 +63,7 @@ export function planParameterChange(c: ParameterContext, change: ParameterChange
   const table = new MaterialTable(next, c.scene.contactTypes.discDisc);
   const wallTable = new MaterialTable(next, c.scene.contactTypes.discWall);
   const critical = new CriticalStep(c.discs, c.walls, table, c.flags, wallTable);
-  const dtCritical = critical.estimate(c.discs, c.neighbors.discPairs, c.neighbors.wallPairs, c.walls, c.bonds);
+  const dtCritical = critical.estimate(c.discs, c.neighbors.discPairs, c.neighbors.wallPairs, c.walls, c.bonds, c.clumps);
   if (c.scene.timeStep.mode === 'fixed' && c.dt > dtCritical) {
     throw SceneError.at('materials', `with these stiffnesses the critical time step is ${dtCritical} s, below the scene's fixed dt ${c.dt} s`);
   }

@@ -315,8 +315,8 @@ export class Simulation {
    * bad value a SceneError names the field and nothing changes (src/engine/parameters.ts).
    */
   setParameters(change: ParameterChange): void {
-    const { scene, materialList, materialNames, discs, walls, neighbors, bonds, flags, dt } = this;
-    const plan = planParameterChange({ scene, materialList, materialNames, discs, walls, neighbors, bonds, flags, dt }, change);
+    const { scene, materialList, materialNames, discs, walls, neighbors, bonds, clumps, flags, dt } = this;
+    const plan = planParameterChange({ scene, materialList, materialNames, discs, walls, neighbors, bonds, clumps, flags, dt }, change);
     this.materialList = plan.materialList;
     this.materials = plan.table;
     this.pairConstants.build = -1;
