@@ -6,9 +6,8 @@
  * ClumpState, so the disc-only step runs exactly as before.
  */
 import type { ClumpSpec } from '../scenes/build.ts';
-import { localDampingForce } from '../laws/local-damping.ts';
 import type { DiscState } from './discs.ts';
-import type { MotionTotals } from './integrate.ts';
+import { integratePositions, integrateVelocities, type MotionTotals } from './integrate.ts';
 
 export class ClumpState {
   readonly count: number;
@@ -25,10 +24,23 @@ export class ClumpState {
   /** kg, kg m^2 (rho T A, rho T J of the members' union). */
   readonly mass: Float64Array;
   readonly inertia: Float64Array;
+  readonly invMass: Float64Array;
+  readonly invInertia: Float64Array;
   /** The body's force and moment sums of the step (N, N m; contacts only, as a disc's F). */
   readonly forceX: Float64Array;
   readonly forceY: Float64Array;
   readonly torque: Float64Array;
+  /** What the discs' integration pass reads besides (integrate.ts IntegratedBodies): every clump free, no load,
+   *  not periodic; `radius` (read only by its guards, which clumps do not use) each clump's reach. */
+  readonly motion: Uint8Array;
+  readonly radius: Float64Array;
+  readonly hasLoads = false;
+  readonly loadX = new Float64Array(0);
+  readonly loadY = new Float64Array(0);
+  readonly periodX = 0;
+  readonly periodY = 0;
+  readonly imageX = new Int32Array(0);
+  readonly imageY = new Int32Array(0);
   /** Per disc: its clump (-1: none), its offset from the centre of mass in the body frame, its arm R(theta) o at
    *  t (m), and its reach |o| + r (m, for the critical time step). */
   readonly clump: Int32Array;
@@ -51,6 +63,10 @@ export class ClumpState {
     this.angVel = spec.spin.slice(0, n);
     this.mass = new Float64Array(n);
     this.inertia = new Float64Array(n);
+    this.invMass = new Float64Array(n);
+    this.invInertia = new Float64Array(n);
+    this.motion = new Uint8Array(n);
+    this.radius = new Float64Array(n);
     this.forceX = new Float64Array(n);
     this.forceY = new Float64Array(n);
     this.torque = new Float64Array(n);
@@ -66,8 +82,11 @@ export class ClumpState {
       const inertia = rho * thickness * spec.polar[b];
       this.mass[b] = m;
       this.inertia[b] = inertia;
+      this.invMass[b] = 1 / m;
+      this.invInertia[b] = 1 / inertia;
       // In its contacts a member has its clump's mass (the effective mass of the dashpots).
       for (let i = this.first[b], e = i + this.size[b]; i < e; i++) {
+        if (this.reach[i] > this.radius[b]) this.radius[b] = this.reach[i];
         discs.mass[i] = m;
         discs.inertia[i] = inertia;
         discs.invMass[i] = 1 / m;
@@ -103,18 +122,17 @@ export class ClumpState {
 
   /**
    * Stages 3-4 for the clumps: each body's force and moment from its members' (members in id order, the moment
-   * about the centre of mass with the arm at t), local damping, velocities to t + dt/2, and the members'
-   * velocities from them (arm at t, so a sample's mean is the rigid body's velocity at t). Books what the discs'
-   * pass books for a free disc: kinetic and gravitational energy at t, local damping work, |F + m g|.
+   * about the centre of mass with the arm at t), then the discs' own pass over the bodies (local damping,
+   * velocities to t + dt/2, and what it books for a free disc: kinetic and gravitational energy at t, local damping
+   * work, |F + m g|), then the members' velocities from them (arm at t, so a sample's mean is the rigid body's
+   * velocity at t).
    */
   integrate(discs: DiscState, gx: number, gy: number, alpha: number, dt: number, ledger: boolean, unbalanced: boolean, totals: MotionTotals): void {
     const { forceX: memberFx, forceY: memberFy, torque: memberM, velX: memberVx, velY: memberVy, angVel: memberW } = discs;
-    const { first, size, armX, armY, mass, inertia, velX, velY, angVel } = this;
-    let kinetic = 0, gravitational = 0, localWork = 0, unbalancedSum = 0;
+    const { first, size, armX, armY, velX, velY, angVel } = this;
     for (let b = 0; b < this.count; b++) {
       let fx = 0, fy = 0, mz = 0;
-      const e = first[b] + size[b];
-      for (let i = first[b]; i < e; i++) {
+      for (let i = first[b], e = i + size[b]; i < e; i++) {
         fx += memberFx[i];
         fy += memberFy[i];
         mz += memberM[i] + (armX[i] * memberFy[i] - armY[i] * memberFx[i]);
@@ -122,50 +140,21 @@ export class ClumpState {
       this.forceX[b] = fx;
       this.forceY[b] = fy;
       this.torque[b] = mz;
-      const m = mass[b];
+    }
+    integrateVelocities(this, gx, gy, alpha, dt, ledger, unbalanced, totals);
+    for (let b = 0; b < this.count; b++) {
       const vx = velX[b], vy = velY[b], w = angVel[b];
-      let dampX = 0, dampY = 0, dampM = 0;
-      if (alpha > 0 || unbalanced) {
-        const totalX = fx + m * gx;
-        const totalY = fy + m * gy;
-        if (unbalanced) unbalancedSum += Math.sqrt(totalX * totalX + totalY * totalY);
-        if (alpha > 0) {
-          dampX = localDampingForce(alpha, totalX, vx);
-          dampY = localDampingForce(alpha, totalY, vy);
-          dampM = localDampingForce(alpha, mz, w);
-        }
-      }
-      const nvx = vx + ((fx + dampX) / m + gx) * dt;
-      const nvy = vy + ((fy + dampY) / m + gy) * dt;
-      const nw = w + (mz + dampM) / inertia[b] * dt;
-      velX[b] = nvx;
-      velY[b] = nvy;
-      angVel[b] = nw;
-      for (let i = first[b]; i < e; i++) {
-        memberVx[i] = nvx - nw * armY[i];
-        memberVy[i] = nvy + nw * armX[i];
-        memberW[i] = nw;
-      }
-      if (ledger) {
-        const mx = 0.5 * (vx + nvx), my = 0.5 * (vy + nvy), mw = 0.5 * (w + nw);
-        kinetic += 0.5 * m * (mx * mx + my * my) + 0.5 * inertia[b] * mw * mw;
-        gravitational -= m * (gx * this.posX[b] + gy * this.posY[b]);
-        localWork -= (dampX * mx + dampY * my + dampM * mw) * dt;
+      for (let i = first[b], e = i + size[b]; i < e; i++) {
+        memberVx[i] = vx - w * armY[i];
+        memberVy[i] = vy + w * armX[i];
+        memberW[i] = w;
       }
     }
-    totals.kinetic += kinetic;
-    totals.gravitational += gravitational;
-    totals.localDampingWork += localWork;
-    totals.unbalanced += unbalancedSum;
   }
 
-  /** Stage 6: the bodies to t + dt, then their members (docs "Members"). */
+  /** Stage 6: the bodies to t + dt (the discs' pass), then their members (docs "Members"). */
   move(discs: DiscState, dt: number): void {
-    for (let b = 0; b < this.count; b++) {
-      this.posX[b] += this.velX[b] * dt;
-      this.posY[b] += this.velY[b] * dt;
-      this.angle[b] += this.angVel[b] * dt;
-    }
+    integratePositions(this, dt);
     this.placeMembers(discs);
   }
 }

@@ -40,8 +40,12 @@ export function resetMotionTotals(t: MotionTotals): void {
  * runs preflight and this pass again without `guards`. One pass instead of two over the discs (on the 10,000-disc
  * bed, guards and velocities 16.4 -> 11.8 ns per disc, the caller's copy of the velocities included).
  */
+/** What the pass reads and writes of its bodies: the discs, or the clumps as rigid bodies (src/engine/clumps.ts). */
+export type IntegratedBodies = Pick<DiscState, 'count' | 'posX' | 'posY' | 'velX' | 'velY' | 'angle' | 'angVel' | 'radius' | 'mass' | 'inertia'
+  | 'invMass' | 'invInertia' | 'forceX' | 'forceY' | 'torque' | 'motion' | 'hasLoads' | 'loadX' | 'loadY' | 'periodX' | 'periodY' | 'imageX' | 'imageY'>;
+
 export function integrateVelocities(
-  discs: DiscState,
+  discs: IntegratedBodies,
   gx: number,
   gy: number,
   alpha: number,
@@ -127,7 +131,7 @@ export function integrateVelocities(
   return true;
 }
 
-export function integratePositions(discs: DiscState, dt: number): void {
+export function integratePositions(discs: Pick<DiscState, 'posX' | 'posY' | 'velX' | 'velY' | 'angle' | 'angVel' | 'count'>, dt: number): void {
   const { posX, posY, velX, velY, angle, angVel, count } = discs;
   for (let i = 0; i < count; i++) {
     posX[i] += velX[i] * dt;

@@ -148,11 +148,7 @@ const clumpSchema = z.strictObject({
   members: members.describe('member discs in body coordinates (they may overlap; none inside another)'),
 });
 
-const clumpGroup = z.strictObject({
-  kind: z.literal('clump'),
-  material: name,
-  clumps: z.array(clumpSchema).max(MAX_PARTICLES),
-});
+const clumpGroup = z.strictObject({ kind: z.literal('clump'), material: name, clumps: z.array(clumpSchema).max(MAX_PARTICLES) });
 
 const randomClumpGroup = z.strictObject({
   kind: z.literal('randomClump'),
