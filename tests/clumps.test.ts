@@ -60,8 +60,8 @@ describe('clump mass properties (the members\' union, exact)', () => {
     expect(Math.abs(g.polar / expected - 1)).toBeLessThan(1e-13);
     // and the engine's body: m = rho T A, I = rho T J (thickness 1)
     const sim = simulate(sceneWith([{ x: 0, y: 0.5, members: [member(0, 0, r1), member(d, 0, r2)] }]));
-    expect(Math.abs(sim.clumps!.mass[0] / (DENSITY * (a1 + a2)) - 1)).toBeLessThan(1e-14);
-    expect(Math.abs(sim.clumps!.inertia[0] / (DENSITY * expected) - 1)).toBeLessThan(1e-13);
+    expect(Math.abs(sim.clumps!.body.mass[0] / (DENSITY * (a1 + a2)) - 1)).toBeLessThan(1e-14);
+    expect(Math.abs(sim.clumps!.body.inertia[0] / (DENSITY * expected) - 1)).toBeLessThan(1e-13);
   });
 
   it.each([[0.01, 0.01, 0.012], [0.01, 0.015, 0.02], [0.02, 0.01, 0.0125]])('two overlapping members r = %s, %s at %s: the discs minus their lens, to round-off', (r1, r2, d) => {
@@ -135,8 +135,8 @@ describe('a rigid dumbbell dropped on a frictionless floor (elastic linear conta
       runThroughImpact(sim);
       const c = sim.clumps!;
       // symmetric: the two members' moments cancel to round-off
-      expect(Math.abs(c.angVel[0])).toBeLessThan(1e-12);
-      errors.push(Math.abs(c.velY[0] / v - 1));
+      expect(Math.abs(c.body.angVel[0])).toBeLessThan(1e-12);
+      errors.push(Math.abs(c.body.velY[0] / v - 1));
       dts.push(sim.dt);
     }
     // central differences on a conservative force: second order (as the disc-wall impact, tests/impact.test.ts)
@@ -149,7 +149,7 @@ describe('a rigid dumbbell dropped on a frictionless floor (elastic linear conta
   it('tilted 45 degrees, landing on one member: the rigid-body impulse P = 2 v / (1/m + d^2/I), the spin d P / I', () => {
     const sim = dumbbell(Math.PI / 4, v, 0.025);
     const c = sim.clumps!;
-    const m = c.mass[0], I = c.inertia[0];
+    const m = c.body.mass[0], I = c.body.inertia[0];
     const d = Math.min(c.armX[0], c.armX[1]); // the lower member's horizontal arm (the left one: negative)
     runThroughImpact(sim);
     // closed form of an instantaneous elastic frictionless impact at the arm d (the contact's point lies below the
@@ -162,14 +162,14 @@ describe('a rigid dumbbell dropped on a frictionless floor (elastic linear conta
     const turn = Math.abs(spinExact) * Math.PI * Math.sqrt(mEff / K);
     expect(turn).toBeLessThan(1e-3);
     expect(spinExact).toBeLessThan(0); // hit under its left end, it turns clockwise
-    expect(Math.sign(c.angVel[0])).toBe(-1);
-    expect(Math.abs(c.angVel[0] / spinExact - 1)).toBeLessThan(turn);
-    expect(Math.abs((c.velY[0] - vyExact) / v)).toBeLessThan(turn);
-    expect(Math.abs(c.velX[0])).toBeLessThan(1e-15); // a frictionless floor pushes straight up
+    expect(Math.sign(c.body.angVel[0])).toBe(-1);
+    expect(Math.abs(c.body.angVel[0] / spinExact - 1)).toBeLessThan(turn);
+    expect(Math.abs((c.body.velY[0] - vyExact) / v)).toBeLessThan(turn);
+    expect(Math.abs(c.body.velX[0])).toBeLessThan(1e-15); // a frictionless floor pushes straight up
     // angular and linear impulse of the one contact: I dw = d m dV_y
-    expect(Math.abs((I * c.angVel[0]) / (d * m * (c.velY[0] + v)) - 1)).toBeLessThan(turn);
+    expect(Math.abs((I * c.body.angVel[0]) / (d * m * (c.body.velY[0] + v)) - 1)).toBeLessThan(turn);
     // elastic: kinetic energy back to 1/2 m v^2, to the integrator's error (second order, < 1e-4 as above)
-    const kinetic = 0.5 * m * (c.velX[0] ** 2 + c.velY[0] ** 2) + 0.5 * I * c.angVel[0] ** 2;
+    const kinetic = 0.5 * m * (c.body.velX[0] ** 2 + c.body.velY[0] ** 2) + 0.5 * I * c.body.angVel[0] ** 2;
     expect(Math.abs(kinetic / (0.5 * m * v * v) - 1)).toBeLessThan(1e-4);
   });
 });
@@ -179,8 +179,8 @@ describe('rigid motion and energy', () => {
     const sim = simulate(sceneWith([{ x: 0, y: 0.5, vx: 0.1, spin: 3, members: [member(-0.005, 0, 0.01), member(0.005, 0, 0.01), member(0, 0.006, 0.008)] }], { walls: [] }));
     const c = sim.clumps!;
     for (let n = 0; n < 200; n++) { sim.step(); expect(sim.lastContacts).toBe(0); }
-    expect(c.velX[0]).toBe(0.1);
-    expect(c.angVel[0]).toBe(3);
+    expect(c.body.velX[0]).toBe(0.1);
+    expect(c.body.angVel[0]).toBe(3);
     // the members stay where the body puts them: their distance is the body-frame one
     const dx = sim.discs.posX[1] - sim.discs.posX[0], dy = sim.discs.posY[1] - sim.discs.posY[0];
     expect(Math.abs(Math.hypot(dx, dy) - 0.01)).toBeLessThan(1e-15);
@@ -195,12 +195,12 @@ describe('rigid motion and energy', () => {
         { x: 0.03, y: 0.503, vx: -0.05, spin: -2, members: [member(-0.006, 0, 0.01), member(0.006, 0, 0.012)] },
       ], { walls: [], timeStep: { mode: 'auto', fraction: f, every: 1_000_000 } }), { ledger: true });
       const c = sim.clumps!;
-      const energy = () => { let e = 0; for (let b = 0; b < 2; b++) e += 0.5 * c.mass[b] * (c.velX[b] ** 2 + c.velY[b] ** 2) + 0.5 * c.inertia[b] * c.angVel[b] ** 2; return e; };
+      const energy = () => { let e = 0; for (let b = 0; b < 2; b++) e += 0.5 * c.body.mass[b] * (c.body.velX[b] ** 2 + c.body.velY[b] ** 2) + 0.5 * c.body.inertia[b] * c.body.angVel[b] ** 2; return e; };
       const before = energy();
       runThroughImpact(sim, 1_000_000);
       // the ledger's kinetic energy is the bodies' (the members add none)
       expect(Math.abs(sim.energy!.kinetic / before - 1)).toBeLessThan(1e-2);
-      expect(c.angVel[0]).not.toBe(4); // the impact did turn them
+      expect(c.body.angVel[0]).not.toBe(4); // the impact did turn them
       errors.push(Math.abs(energy() / before - 1));
       dts.push(sim.dt);
     }
@@ -215,11 +215,11 @@ describe('rigid motion and energy', () => {
     const c = sim.clumps!;
     // resting flat on the floor at t = 0 (touching): each member's floor contact K_n = 1e8 (series of 2e8, 2e8)
     // counts to k_tran = 2e8, k_rot = 2 * 1e8 * rho^2 with rho = 0.008 + 0.01 (tangential none: K_s = 0)
-    const expected = Math.sqrt(Math.min(c.mass[0] / 2e8, c.inertia[0] / (2e8 * 0.018 ** 2)));
+    const expected = Math.sqrt(Math.min(c.body.mass[0] / 2e8, c.body.inertia[0] / (2e8 * 0.018 ** 2)));
     expect(Math.abs(sim.dtCritical / expected - 1)).toBeLessThan(1e-14);
     sim.setParameters({ materials: { glass: { normalStiffness: 8e8 } } });
     // the floor is glass too: K_n = 4e8 a contact (the series of 8e8 and 8e8), k_tran = 8e8
-    const stiffer = Math.sqrt(Math.min(c.mass[0] / 8e8, c.inertia[0] / (8e8 * 0.018 ** 2)));
+    const stiffer = Math.sqrt(Math.min(c.body.mass[0] / 8e8, c.body.inertia[0] / (8e8 * 0.018 ** 2)));
     expect(Math.abs(sim.dtCritical / stiffer - 1)).toBeLessThan(1e-14);
   });
 
@@ -230,10 +230,10 @@ describe('rigid motion and energy', () => {
     sim.step(null, true, 1e-9);
     // flat on the floor: both members touch, the centre of mass one radius up less the overlap m g / (2 K)
     const c = sim.clumps!;
-    expect(Math.abs(c.angle[0])).toBeLessThan(1e-6);
+    expect(Math.abs(c.body.angle[0])).toBeLessThan(1e-6);
     expect(sim.lastContacts).toBe(2);
-    const overlap = (c.mass[0] * 9.81) / 2 / 1e8;
-    expect(Math.abs(c.posY[0] - (0.01 - overlap))).toBeLessThan(1e-3 * overlap);
+    const overlap = (c.body.mass[0] * 9.81) / 2 / 1e8;
+    expect(Math.abs(c.body.posY[0] - (0.01 - overlap))).toBeLessThan(1e-3 * overlap);
     expect(sim.ratio).not.toBeNull();
     expect(sim.ratio!).toBeLessThan(1e-3);
   });
@@ -303,10 +303,10 @@ describe('exports and a saved state', () => {
     const c2 = again.clumps!;
     expect(c2.count).toBe(2);
     for (let b = 0; b < 2; b++) {
-      expect(Math.abs(c2.posX[b] - c.posX[b])).toBeLessThan(1e-15);
-      expect(Math.abs(c2.mass[b] / c.mass[b] - 1)).toBeLessThan(1e-13);
-      expect(Math.abs(c2.inertia[b] / c.inertia[b] - 1)).toBeLessThan(1e-12);
-      expect(c2.angVel[b]).toBe(c.angVel[b]);
+      expect(Math.abs(c2.body.posX[b] - c.body.posX[b])).toBeLessThan(1e-15);
+      expect(Math.abs(c2.body.mass[b] / c.body.mass[b] - 1)).toBeLessThan(1e-13);
+      expect(Math.abs(c2.body.inertia[b] / c.body.inertia[b] - 1)).toBeLessThan(1e-12);
+      expect(c2.body.angVel[b]).toBe(c.body.angVel[b]);
     }
     for (let i = 0; i < d.count; i++) expect(Math.abs(again.discs.posX[i] - d.posX[i])).toBeLessThan(1e-15);
   });

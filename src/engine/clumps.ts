@@ -7,40 +7,21 @@
  */
 import type { ClumpSpec } from '../scenes/build.ts';
 import type { DiscState } from './discs.ts';
-import { integratePositions, integrateVelocities, type MotionTotals } from './integrate.ts';
+import { integratePositions, integrateVelocities, type IntegratedBodies, type MotionTotals } from './integrate.ts';
 
 export class ClumpState {
   readonly count: number;
   /** Clump b's members are the discs first[b] .. first[b] + size[b] - 1. */
   readonly first: Int32Array;
   readonly size: Int32Array;
-  /** Centre of mass and angle at t (m, rad); velocity and spin at t - dt/2 (m/s, rad/s). */
-  readonly posX: Float64Array;
-  readonly posY: Float64Array;
-  readonly angle: Float64Array;
-  readonly velX: Float64Array;
-  readonly velY: Float64Array;
-  readonly angVel: Float64Array;
-  /** kg, kg m^2 (rho T A, rho T J of the members' union). */
-  readonly mass: Float64Array;
-  readonly inertia: Float64Array;
-  readonly invMass: Float64Array;
-  readonly invInertia: Float64Array;
-  /** The body's force and moment sums of the step (N, N m; contacts only, as a disc's F). */
-  readonly forceX: Float64Array;
-  readonly forceY: Float64Array;
-  readonly torque: Float64Array;
-  /** What the discs' integration pass reads besides (integrate.ts IntegratedBodies): every clump free, no load,
-   *  not periodic; `radius` (read only by its guards, which clumps do not use) each clump's reach. */
-  readonly motion: Uint8Array;
-  readonly radius: Float64Array;
-  readonly hasLoads = false;
-  readonly loadX = new Float64Array(0);
-  readonly loadY = new Float64Array(0);
-  readonly periodX = 0;
-  readonly periodY = 0;
-  readonly imageX = new Int32Array(0);
-  readonly imageY = new Int32Array(0);
+  /**
+   * The clumps as rigid bodies, in the fields the discs' integration passes read (integrate.ts IntegratedBodies):
+   * centre of mass and angle at t (m, rad), velocity and spin at t - dt/2 (m/s, rad/s), mass and moment of
+   * inertia (kg, kg m^2: rho T A and rho T J of the members' union) and their inverses, the step's force and moment
+   * sums (N, N m; contacts only, as a disc's F); every clump free, no load, not periodic; `radius` (read only by
+   * the pass's guards, which clumps do not use) each clump's reach.
+   */
+  readonly body: IntegratedBodies;
   /** Per disc: its clump (-1: none), its offset from the centre of mass in the body frame, its arm R(theta) o at
    *  t (m), and its reach |o| + r (m, for the critical time step). */
   readonly clump: Int32Array;
@@ -55,21 +36,15 @@ export class ClumpState {
     this.count = n;
     this.first = spec.first.slice(0, n);
     this.size = spec.size.slice(0, n);
-    this.posX = spec.x.slice(0, n);
-    this.posY = spec.y.slice(0, n);
-    this.angle = spec.angle.slice(0, n);
-    this.velX = spec.vx.slice(0, n);
-    this.velY = spec.vy.slice(0, n);
-    this.angVel = spec.spin.slice(0, n);
-    this.mass = new Float64Array(n);
-    this.inertia = new Float64Array(n);
-    this.invMass = new Float64Array(n);
-    this.invInertia = new Float64Array(n);
-    this.motion = new Uint8Array(n);
-    this.radius = new Float64Array(n);
-    this.forceX = new Float64Array(n);
-    this.forceY = new Float64Array(n);
-    this.torque = new Float64Array(n);
+    const f = () => new Float64Array(n);
+    const body: IntegratedBodies = {
+      count: n, posX: spec.x.slice(0, n), posY: spec.y.slice(0, n), angle: spec.angle.slice(0, n),
+      velX: spec.vx.slice(0, n), velY: spec.vy.slice(0, n), angVel: spec.spin.slice(0, n),
+      mass: f(), inertia: f(), invMass: f(), invInertia: f(), forceX: f(), forceY: f(), torque: f(),
+      motion: new Uint8Array(n), radius: f(), hasLoads: false, loadX: new Float64Array(0), loadY: new Float64Array(0),
+      periodX: 0, periodY: 0, imageX: new Int32Array(0), imageY: new Int32Array(0),
+    };
+    this.body = body;
     this.clump = Int32Array.from(spec.clump);
     this.offsetX = Float64Array.from(spec.offsetX);
     this.offsetY = Float64Array.from(spec.offsetY);
@@ -80,13 +55,13 @@ export class ClumpState {
       const rho = densities[discs.material[this.first[b]]];
       const m = rho * thickness * spec.area[b];
       const inertia = rho * thickness * spec.polar[b];
-      this.mass[b] = m;
-      this.inertia[b] = inertia;
-      this.invMass[b] = 1 / m;
-      this.invInertia[b] = 1 / inertia;
+      body.mass[b] = m;
+      body.inertia[b] = inertia;
+      body.invMass[b] = 1 / m;
+      body.invInertia[b] = 1 / inertia;
       // In its contacts a member has its clump's mass (the effective mass of the dashpots).
       for (let i = this.first[b], e = i + this.size[b]; i < e; i++) {
-        if (this.reach[i] > this.radius[b]) this.radius[b] = this.reach[i];
+        if (this.reach[i] > body.radius[b]) body.radius[b] = this.reach[i];
         discs.mass[i] = m;
         discs.inertia[i] = inertia;
         discs.invMass[i] = 1 / m;
@@ -100,10 +75,11 @@ export class ClumpState {
   placeMembers(discs: DiscState): void {
     const { posX, posY, velX, velY, angle, angVel } = discs;
     const { first, size, offsetX, offsetY, armX, armY } = this;
+    const body = this.body;
     for (let b = 0; b < this.count; b++) {
-      const theta = this.angle[b];
+      const theta = body.angle[b];
       const co = Math.cos(theta), si = Math.sin(theta);
-      const x = this.posX[b], y = this.posY[b], vx = this.velX[b], vy = this.velY[b], w = this.angVel[b];
+      const x = body.posX[b], y = body.posY[b], vx = body.velX[b], vy = body.velY[b], w = body.angVel[b];
       for (let i = first[b], e = i + size[b]; i < e; i++) {
         const ox = offsetX[i], oy = offsetY[i];
         const rx = co * ox - si * oy;
@@ -129,7 +105,8 @@ export class ClumpState {
    */
   integrate(discs: DiscState, gx: number, gy: number, alpha: number, dt: number, ledger: boolean, unbalanced: boolean, totals: MotionTotals): void {
     const { forceX: memberFx, forceY: memberFy, torque: memberM, velX: memberVx, velY: memberVy, angVel: memberW } = discs;
-    const { first, size, armX, armY, velX, velY, angVel } = this;
+    const { first, size, armX, armY, body } = this;
+    const { velX, velY, angVel } = body;
     for (let b = 0; b < this.count; b++) {
       let fx = 0, fy = 0, mz = 0;
       for (let i = first[b], e = i + size[b]; i < e; i++) {
@@ -137,11 +114,11 @@ export class ClumpState {
         fy += memberFy[i];
         mz += memberM[i] + (armX[i] * memberFy[i] - armY[i] * memberFx[i]);
       }
-      this.forceX[b] = fx;
-      this.forceY[b] = fy;
-      this.torque[b] = mz;
+      body.forceX[b] = fx;
+      body.forceY[b] = fy;
+      body.torque[b] = mz;
     }
-    integrateVelocities(this, gx, gy, alpha, dt, ledger, unbalanced, totals);
+    integrateVelocities(body, gx, gy, alpha, dt, ledger, unbalanced, totals);
     for (let b = 0; b < this.count; b++) {
       const vx = velX[b], vy = velY[b], w = angVel[b];
       for (let i = first[b], e = i + size[b]; i < e; i++) {
@@ -154,7 +131,7 @@ export class ClumpState {
 
   /** Stage 6: the bodies to t + dt (the discs' pass), then their members (docs "Members"). */
   move(discs: DiscState, dt: number): void {
-    integratePositions(this, dt);
+    integratePositions(this.body, dt);
     this.placeMembers(discs);
   }
 }

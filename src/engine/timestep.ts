@@ -149,8 +149,8 @@ export class CriticalStep {
           rot = Math.max(rot, out[0] * reach[i] * reach[i] + out[1]);
         }
       }
-      if (tran > 0) { const q = clumps.mass[b] / tran; if (q < least) least = q; }
-      if (rot > 0) { const q = clumps.inertia[b] / rot; if (q < least) least = q; }
+      if (tran > 0) { const q = clumps.body.mass[b] / tran; if (q < least) least = q; }
+      if (rot > 0) { const q = clumps.body.inertia[b] / rot; if (q < least) least = q; }
     }
     return least;
   }

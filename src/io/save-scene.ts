@@ -64,7 +64,7 @@ function clumpGroups(sim: Simulation, names: string[]): SceneInput['particles'] 
     const members = [];
     for (let i = first; i < first + c.size[b]; i++) members.push({ x: c.offsetX[i], y: c.offsetY[i], radius: d.radius[i] });
     const list = groups.get(material) ?? [];
-    list.push({ x: c.posX[b], y: c.posY[b], angle: c.angle[b], vx: c.velX[b], vy: c.velY[b], spin: c.angVel[b], members });
+    list.push({ x: c.body.posX[b], y: c.body.posY[b], angle: c.body.angle[b], vx: c.body.velX[b], vy: c.body.velY[b], spin: c.body.angVel[b], members });
     groups.set(material, list);
   }
   return Array.from(groups, ([material, clumps]) => ({ kind: 'clump' as const, material: names[material], clumps }));
