@@ -440,7 +440,7 @@ function draw(): void {
   const shown = replay ? replay.frames[replay.k] : null;
   const frame = shown ?? held;
   drawFrame(ctx, transform, frame.buffers, { discs: frame.discCount, contacts: frame.contactCount, walls: frame.wallCount }, options, scales, shown ? -1 : held.stats.dragged,
-    { cracks, crackCount: shown ? shown.crackCount : cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [], selected: shown ? -1 : selectedDisc }, drawn);
+    { cracks, crackCount: shown ? shown.crackCount : cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [], selected: shown ? -1 : selectedDisc, clumps: scene?.clumps ?? null }, drawn);
   const legend = drawLegend(ctx, options, scales, {
     title: legendTitle(),
     materials: (scene?.materials ?? []).map(materialName),
@@ -451,6 +451,7 @@ function draw(): void {
     selected: strings.legendSelected,
     wall: strings.legendWall,
     circle: strings.legendCircle,
+    clump: strings.legendClump,
     breakTension: strings.legendBreakTension,
     breakShear: strings.legendBreakShear,
     load: strings.legendLoad,
@@ -772,7 +773,7 @@ function recordVtk(m: Extract<FromWorker, { type: 'frame' }>): void {
   const last = vtkFrames[vtkFrames.length - 1];
   if (framesSeen++ % VTK_EVERY_FRAMES !== 0 && last) return;
   if (last && last.step === m.stats.step) return;
-  vtkFrames.push(snapshotFromFrame(m.buffers, { discs: m.discCount, contacts: m.contactCount, walls: m.wallCount }, m.stats.step, m.stats.time));
+  vtkFrames.push(snapshotFromFrame(m.buffers, { discs: m.discCount, contacts: m.contactCount, walls: m.wallCount }, m.stats.step, m.stats.time, scene?.clumps ?? undefined));
   const floatsPer = 9 * m.discCount + 9 * m.contactCount;
   const cap = Math.max(1, Math.min(VTK_MAX_FRAMES, Math.floor(VTK_MAX_FLOATS / Math.max(1, floatsPer))));
   if (vtkFrames.length > cap) vtkFrames.splice(0, vtkFrames.length - cap);
@@ -1370,7 +1371,7 @@ $('export-png').addEventListener('click', () => {
 });
 $('export-particles').addEventListener('click', () => {
   if (!held) return;
-  const snap = snapshotFromFrame(held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, held.stats.step, held.stats.time);
+  const snap = snapshotFromFrame(held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, held.stats.step, held.stats.time, scene?.clumps ?? undefined);
   download(`${stem()}-particles-${held.stats.step}.csv`, particlesCsv(snap.step, snap.time, snap.discs, scene?.materials ?? []), 'text/csv');
 });
 $('export-vtk').addEventListener('click', () => {
@@ -1378,7 +1379,7 @@ $('export-vtk').addEventListener('click', () => {
   const frames = vtkFrames.length > 0 ? vtkFrames.slice() : [];
   const last = frames[frames.length - 1];
   if (!last || last.step !== held.stats.step) {
-    frames.push(snapshotFromFrame(held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, held.stats.step, held.stats.time));
+    frames.push(snapshotFromFrame(held.buffers, { discs: held.discCount, contacts: held.contactCount, walls: held.wallCount }, held.stats.step, held.stats.time, scene?.clumps ?? undefined));
   }
   download(`${stem()}-vtk.zip`, zipFiles(vtkSeries(frames)), 'application/zip');
 });
