@@ -55,6 +55,8 @@ def group_radii(spec: dict, g: int) -> dict:
         return {"count": len(radii), "sum": math.fsum(radii), "sum_squares": math.fsum(r * r for r in radii),
                 "min": min(radii, default=math.inf), "max": max(radii, default=0.0), "bodies": bodies}
     rho = density[group["material"]]
+    if kind in ("clump", "randomClump"):
+        return _clump_radii(group, rho, at)
     if kind == "random":
         a, b = group["radius"]
         return _uniform(group["count"], a, b, rho, f"{at}.radius")
@@ -63,6 +65,29 @@ def group_radii(spec: dict, g: int) -> dict:
     n, r = group["rows"] * group["columns"], group["radius"]
     return {"count": n, "sum": n * r, "sum_squares": n * r * r, "min": r, "max": r,
             "bodies": [(r, rho, f"{at}.radius")]}
+
+
+def _clump_radii(group: dict, rho: float, at: str) -> dict:
+    """A clump group's members as discs of their radii (docs/model-decisions.md "Clumps", "Physical bounds"): an
+    explicit group's members, its least and largest; a generated group's count times the template's members, its
+    lightest the least template radius scaled by s_min, its heaviest the largest scaled by s_max, and (a reading of
+    ours) the sums of its radii as if s were uniform in [s_min, s_max]."""
+    if group["kind"] == "clump":
+        members = [(m["radius"], f"{at}.clumps.{c}.members.{k}.radius")
+                   for c, clump in enumerate(group["clumps"]) for k, m in enumerate(clump["members"])]
+        radii = [r for r, _ in members]
+        ends = dict.fromkeys([min(range(len(radii)), key=radii.__getitem__),
+                              max(range(len(radii)), key=radii.__getitem__)] if radii else [])
+        return {"count": len(radii), "sum": math.fsum(radii), "sum_squares": math.fsum(r * r for r in radii),
+                "min": min(radii, default=math.inf), "max": max(radii, default=0.0),
+                "bodies": [(members[k][0], rho, members[k][1]) for k in ends]}
+    radii = [m["radius"] for m in group["template"]]
+    s_min, s_max = group["scale"]
+    n = group["count"]
+    return {"count": n * len(radii), "sum": n * math.fsum(radii) * (s_min + s_max) / 2,
+            "sum_squares": n * math.fsum(r * r for r in radii) * (s_min * s_min + s_min * s_max + s_max * s_max) / 3,
+            "min": s_min * min(radii), "max": s_max * max(radii),
+            "bodies": [(s_min * min(radii), rho, f"{at}.template"), (s_max * max(radii), rho, f"{at}.template")]}
 
 
 def body_mass(spec: dict, r: float, rho: float) -> tuple[float, float]:
@@ -81,8 +106,15 @@ def scene_extent(spec: dict) -> float:
         if group["kind"] == "list":
             for d in group["discs"]:
                 values += [d["x"] - d["radius"], d["x"] + d["radius"], d["y"] - d["radius"], d["y"] + d["radius"]]
-        elif group["kind"] in ("random", "grading"):
+        elif group["kind"] in ("random", "grading", "randomClump"):
             values += list(group["box"])
+        elif group["kind"] == "clump":  # its members at t = 0: x + Rot(angle) p_k, to round-off
+            for c in group["clumps"]:
+                co, si = math.cos(c["angle"]), math.sin(c["angle"])
+                for m in c["members"]:
+                    x = c["x"] + (co * m["x"] - si * m["y"])
+                    y = c["y"] + (si * m["x"] + co * m["y"])
+                    values += [x - m["radius"], x + m["radius"], y - m["radius"], y + m["radius"]]
         else:
             r, (x0, y0) = group["radius"], group["origin"]
             pitch = math.sqrt(3) * r if group["kind"] == "hexagonal" else 2 * r

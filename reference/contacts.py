@@ -19,6 +19,7 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
+from .clumps import distinct_bodies
 from .laws import (damping_viscous, effective_mass, hertz_effective_radius, hertz_mindlin, hertz_wall_radius, mean,
                    series_stiffness)
 from .periodic import periodic_candidate_pairs, separation
@@ -178,6 +179,10 @@ def find_contacts(scene, position: np.ndarray, wall_from: np.ndarray, wall_to: n
     skip_pairs: keys i N + j (N the disc count) of disc pairs the contact loop leaves out: the pairs of the intact
     contact bonds (docs/model-decisions.md "Bonds"), which the bond computes instead."""
     pairs = find_disc_pairs(position, scene.radius, scene.driven, periodic=scene.periodic)
+    keep = distinct_bodies(scene, pairs.i, pairs.j)  # two members of one clump are never a contact (docs "Clumps")
+    if keep is not None:
+        pairs = DiscPairContacts(i=pairs.i[keep], j=pairs.j[keep], normal=pairs.normal[keep],
+                                 overlap=pairs.overlap[keep], point=pairs.point[keep])
     if skip_pairs is not None and skip_pairs.size and pairs.i.size:
         keep = ~np.isin(pairs.i * max(scene.particle_count, 1) + pairs.j, skip_pairs)
         pairs = DiscPairContacts(i=pairs.i[keep], j=pairs.j[keep], normal=pairs.normal[keep],

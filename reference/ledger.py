@@ -28,6 +28,7 @@ import numpy as np
 
 from .applied_loads import with_load_work
 from .burgers import with_burgers_work
+from .clumps import clump_energies, clump_out_of_balance
 from .growth import ledger_started
 from .laws import cohesion_energy
 from .periodic import unwrapped
@@ -136,22 +137,25 @@ def book_work(totals: LedgerTotals, work: StepWork) -> LedgerTotals:
 
 
 def unbalanced_ratio(scene: Scene, contact_force_sum: np.ndarray, contact_force: np.ndarray,
-                     bond_force: np.ndarray | None = None) -> float | None:
+                     bond_force: np.ndarray | None = None, clump_step=None) -> float | None:
     """ratio = mean over free discs |F_p + m_p g| / mean over contacts |F_n n + F_s t| (applied shear).
 
     F_p is the contact force sum at t (local damping excluded; with bonds it includes their forces, with applied
     loads the disc's F_load; the denominator has neither load nor weight in it). With bonds the
     denominator averages |force on j| over the contacts and the bonds that acted this step together
     (`bond_force`, in bond order after the contacts). None (undefined) without a contact (or bond), without a
-    free disc, or when every such force is zero.
+    free disc, or when every such force is zero. With clumps (`clump_step`, docs "Clumps") the numerator averages
+    over the free discs and the clumps, |F + m g| of a clump's force sum F.
     """
     free = scene.free
     if bond_force is not None and bond_force.shape[0]:
         contact_force = np.concatenate([contact_force, bond_force])
-    if contact_force.shape[0] == 0 or not free.any():
+    bodies = clump_out_of_balance(scene, clump_step)
+    if contact_force.shape[0] == 0 or not (free.any() or (bodies is not None and bodies.size)):
         return None
     out_of_balance = contact_force_sum[free] + scene.mass[free][:, None] * scene.gravity[None, :]
-    numerator = np.mean(np.sqrt(out_of_balance[:, 0] ** 2 + out_of_balance[:, 1] ** 2))
+    magnitudes = np.sqrt(out_of_balance[:, 0] ** 2 + out_of_balance[:, 1] ** 2)
+    numerator = np.mean(magnitudes if bodies is None else np.concatenate([magnitudes, bodies]))
     denominator = np.mean(np.sqrt(contact_force[:, 0] ** 2 + contact_force[:, 1] ** 2))
     if denominator == 0.0:
         return None
@@ -197,14 +201,15 @@ def step_work(scene: Scene, forces, damping_force, damping_moment, mean_velocity
 
 
 def step_ledger(scene: Scene, state: State, forces, work_forces, bonds, damping_force, damping_moment,
-                mean_velocity, mean_spin, new_velocity) -> tuple[Ledger, LedgerTotals]:
+                mean_velocity, mean_spin, new_velocity, clump_step=None) -> tuple[Ledger, LedgerTotals]:
     """Stage 5: the ledger at t (energies at t, the work of the steps before), then this step's work booked.
 
     `forces`: stage 2's ContactForces; `work_forces` the same as the boundary work reads them (a servo wall's
     velocity of this step); `bonds` the step's BondForces (None without bonds): the acting bonds' strain and dashpot
     work, and the energy released by this step's breaks, already in the ledger of this step (its strain no longer
     holds the broken bonds). With a radius expansion every term is 0 before step N_e and nothing is booked (the
-    removed energy included)."""
+    removed energy included). With clumps (`clump_step`) their bodies' kinetic and gravitational energy and local
+    damping join the free discs' (docs "Clumps", "Energy ledger"; the members add nothing themselves)."""
     contacts = forces.contacts
     strain = strain_energy(scene, contacts.kn, contacts.ks, contacts.overlap, forces.shear, contacts.elastic,
                            forces.rolling_moment, forces.rolling_stiffness, contacts.burgers, forces.burgers_strain)
@@ -214,14 +219,17 @@ def step_ledger(scene: Scene, state: State, forces, work_forces, bonds, damping_
     if bonds is not None:  # the bonds that acted (intact after this step's breaks)
         strain = strain + float(np.sum(bonds.acting_values("strain")))
         totals = replace(totals, bond_break=totals.bond_break + float(np.sum(bonds.released)))
+    clump_kinetic, clump_gravitational, clump_local = clump_energies(scene, state, clump_step)
     ledger, totals = take_ledger(
         scene, totals,
-        kinetic_energy(scene, mean_velocity, mean_spin),
-        gravitational_energy(scene, state.position, state.images),
+        kinetic_energy(scene, mean_velocity, mean_spin) + clump_kinetic,
+        gravitational_energy(scene, state.position, state.images) + clump_gravitational,
         strain,
     )
     work = step_work(scene, work_forces, damping_force, damping_moment, mean_velocity, mean_spin, state.dt,
                      new_velocity)
+    if clump_step is not None:
+        work = replace(work, local_damping=work.local_damping + clump_local)
     if bonds is not None:
         work = replace(work, dashpot=work.dashpot + float(np.sum(bonds.acting_values("dashpot"))))
     totals = book_work(totals, work)

@@ -18,15 +18,17 @@ from typing import Any
 
 import numpy as np
 
-from .assemblies import (SPATIAL_ORDER_MIN_COUNT, PlacementError, graded_assembly, grading_bin_caps,
+from .assemblies import (MAX_PLACEMENT_ATTEMPTS, SPATIAL_ORDER_MIN_COUNT, PlacementError, graded_assembly, grading_bin_caps,
                          hexagonal_packing, random_placement, spatial_order, square_packing)
 from .bounds import MIN_TIME_STEP, BoundError, check_physical_bounds
 from .bonds import MAX_BONDS, BondLimitError, initial_bond_state, contact_bond_keys, make_bonds
+from .clumps import (ClumpError, check_members, explicit_clump, make_clumps, member_rows, member_state, random_clumps,
+                     template_members, template_reach)
 from .contacts import find_contacts
 from .laws import mass_and_inertia
 from . import schema
 from .relax import relax_overlaps
-from .state import (BURGERS_KEYS, ContactType, ContactTypes, GuardSettings, Growth, Materials, Periodic,
+from .state import (BURGERS_KEYS, ClumpState, ContactType, ContactTypes, GuardSettings, Growth, Materials, Periodic,
                     RecordSettings, RunSettings, Scene, TimeStepSettings)
 from .timestep import critical_time_step
 
@@ -170,6 +172,8 @@ def _cross_field_rules(spec: dict) -> None:
                 _fail(f"{at}.box", f"narrower than 2 rmax = {2 * rmax} m (the largest disc does not fit)")
         if group["kind"] == "grading":
             _grading_rules(group, at)
+        if group["kind"] in CLUMP_KINDS:
+            _clump_rules(spec, group, at)
         total += _group_size(group)
         if not total <= MAX_PARTICLES:  # (a grading group's bound may be inf)
             _fail("particles", f"at most {MAX_PARTICLES} particles in a scene (got {total:.17g} or more)")
@@ -243,6 +247,44 @@ def _grading_rules(group: dict, at: str) -> None:
               "only with a target porosity (without one the discs are placed at their true size)")
 
 
+CLUMP_KINDS = ("clump", "randomClump")
+
+
+def _clump_rules(spec: dict, group: dict, at: str) -> None:
+    """A clump group (docs/model-decisions.md "Clumps", "Validation" and "Placement"): refused with the sphere mass
+    model, guards.outside "remove", guards.initialOverlap "relax" and periodic boundaries (path particles[k]); no
+    member within another of its clump; a generated group's box xmin < xmax, ymin < ymax, s_min <= s_max, and the
+    box at least 2 rho wide and high for the largest scale (rho the template's reach times s_max)."""
+    refusals = ((spec["massModel"] == "sphere", 'massModel "sphere" (a clump\'s mass is its union\'s area times '
+                                                'the density and the thickness: the disc mass model)'),
+                (spec["guards"]["outside"] == "remove", 'guards.outside "remove"'),
+                (spec["guards"]["initialOverlap"] == "relax", 'guards.initialOverlap "relax"'),
+                (bool(spec.get("periodic")), "periodic boundaries"))
+    for refused, what in refusals:
+        if refused:
+            _fail(at, f"clumps are refused with {what}")
+    try:
+        if group["kind"] == "clump":
+            for c, clump in enumerate(group["clumps"]):
+                check_members(template_members(clump["members"]), f"{at}.clumps[{c}].members")
+            return
+        check_members(template_members(group["template"]), f"{at}.template")
+    except ClumpError as error:
+        _fail(error.path, error.message)
+    box = group["box"]
+    if not box[0] < box[2]:
+        _fail(f"{at}.box", "xmin must be < xmax")
+    if not box[1] < box[3]:
+        _fail(f"{at}.box", "ymin must be < ymax")
+    s_min, s_max = group["scale"]
+    if not s_min <= s_max:
+        _fail(f"{at}.scale", "s_min must be <= s_max")
+    reach = template_reach(group["template"]) * s_max
+    if box[2] - box[0] < 2 * reach or box[3] - box[1] < 2 * reach:
+        _fail(f"{at}.box", f"narrower than 2 rho = {2 * reach} m (rho the template's reach times s_max: the largest "
+                           "clump does not fit)")
+
+
 def _grading_bound(group: dict) -> float:
     """The upper bound sum_k floor(T_k / (pi a^2/4) + 1/2) of a grading group's count, the particle cap is checked
     against before any draw (a float: an absurd scene gives inf or a huge number, refused by the caller)."""
@@ -261,6 +303,10 @@ def _group_size(group: dict) -> float:
         return group["count"]
     if group["kind"] == "grading":
         return _grading_bound(group)
+    if group["kind"] == "clump":  # members are discs (docs "Clumps")
+        return sum(len(clump["members"]) for clump in group["clumps"])
+    if group["kind"] == "randomClump":
+        return group["count"] * len(group["template"])
     return group["rows"] * group["columns"]
 
 
@@ -339,7 +385,8 @@ def _initial_overlaps(scene: Scene, contacts) -> tuple[int, list[tuple[int, str,
 
 # ---------------------------------------------------------------- building
 
-PER_DISC_KEYS = ("x", "y", "radius", "angle", "vx", "vy", "spin", "material", "driven", "final", "steps", "load")
+PER_DISC_KEYS = ("x", "y", "radius", "angle", "vx", "vy", "spin", "material", "driven", "final", "steps", "load",
+                 "clump")
 
 
 def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
@@ -349,16 +396,26 @@ def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
     out = {key: [] for key in PER_DISC_KEYS}
     spatial = []  # (first id, count) of the groups to renumber once the whole scene is placed
     out["assemblies"] = []  # the reports of the grading groups, in group order
+    out["bodies"], out["first"] = [], []  # the clumps (docs "Clumps") in clump order, and each one's first disc id
     attempts = 0  # random placement attempts of the whole scene (MAX_PLACEMENT_ATTEMPTS)
 
     def add(x, y, radius, material, angle=0.0, vx=0.0, vy=0.0, spin=0.0, motion="free", final=None, steps=0,
-            load=None):
+            load=None, clump=-1):
         if motion == "fixed":
             vx = vy = spin = 0.0
         for key, val in (("x", x), ("y", y), ("radius", radius), ("angle", angle), ("vx", vx), ("vy", vy),
                          ("spin", spin), ("material", material_id[material]), ("driven", motion != "free"),
-                         ("final", radius if final is None else final), ("steps", steps), ("load", load)):
+                         ("final", radius if final is None else final), ("steps", steps), ("load", load),
+                         ("clump", clump)):
             out[key].append(val)
+
+    def add_clump(body: dict, material: str) -> None:  # its members, in member order, from the body at t = 0
+        places, velocities = member_rows(body["position"], body["angle"], body["velocity"], body["spin"],
+                                         body["offsets"])
+        out["first"].append(len(out["x"]))
+        for (x, y), (vx, vy), r in zip(places, velocities, body["radius"]):
+            add(x, y, float(r), material, body["angle"], vx, vy, body["spin"], clump=len(out["bodies"]))
+        out["bodies"].append(body)
 
     for k, group in enumerate(spec["particles"]):
         path = f"particles[{k}]"
@@ -368,6 +425,21 @@ def _disc_list(spec: dict, material_id: dict) -> dict[str, list]:
             for disc in group["discs"]:
                 add(disc["x"], disc["y"], disc["radius"], disc["material"], disc["angle"], disc["vx"], disc["vy"],
                     disc["spin"], disc["motion"], load=disc.get("load"))
+            continue
+        if kind in CLUMP_KINDS:  # docs/model-decisions.md "Clumps", "Placement"
+            density = spec["materials"][group["material"]]["density"]
+            if kind == "clump":
+                bodies = [explicit_clump(clump, density, spec["thickness"]) for clump in group["clumps"]]
+            else:
+                try:
+                    bodies, attempts = random_clumps(group, np.array(out["x"], dtype=np.float64),
+                                                     np.array(out["y"], dtype=np.float64),
+                                                     np.array(out["radius"], dtype=np.float64), density,
+                                                     spec["thickness"], attempts, MAX_PLACEMENT_ATTEMPTS, path)
+                except ClumpError as error:
+                    _fail(error.path, error.message)
+            for body in bodies:
+                add_clump(body, group["material"])
             continue
         if kind == "grading":  # docs/model-decisions.md "Graded assemblies"
             try:
@@ -469,6 +541,12 @@ def build_scene(spec: dict) -> Scene:
     density = materials.density[disc_material]
     mass, inertia = mass_and_inertia(spec["massModel"], density, radius, spec["thickness"])
     driven = np.array(discs["driven"], dtype=bool)
+    clumps = None
+    if discs["bodies"]:  # docs/model-decisions.md "Clumps": a member's mass and inertia are its clump's
+        clumps = make_clumps(discs["bodies"], discs["first"], len(radius))
+        body = np.where(clumps.member, clumps.body, 0)
+        mass = np.where(clumps.member, clumps.mass[body], mass)
+        inertia = np.where(clumps.member, clumps.inertia[body], inertia)
     growth_steps = np.array(discs["steps"], dtype=np.int64)
     periodic = None
     if spec.get("periodic") is not None:  # docs/model-decisions.md "Periodic boundaries"
@@ -540,7 +618,13 @@ def build_scene(spec: dict) -> Scene:
         assemblies=tuple(discs["assemblies"]),
         periodic=periodic,
         load=load,
+        clumps=clumps,
     )
+    if clumps is not None:  # the members' state at t = 0 from their bodies', as every step sets it
+        position0, angle0, velocity0, spin0 = member_state(
+            clumps, ClumpState(clumps.position0, clumps.angle0, clumps.velocity0, clumps.spin0), scene.position0,
+            scene.angle0, scene.velocity0, scene.spin0)
+        scene = replace(scene, position0=position0, angle0=angle0, velocity0=velocity0, spin0=spin0)
     warnings = []
     if spec["guards"]["initialOverlap"] == "relax":
         # docs/model-decisions.md "Relaxing initial overlaps": before the bonds, the overlap listing and the first dt
@@ -555,8 +639,9 @@ def build_scene(spec: dict) -> Scene:
     bond_specs = spec.get("bonds", [])
     if bond_specs:  # made at load from the initial positions (docs/model-decisions.md "Bonds")
         try:
-            bonds = make_bonds(bond_specs, scene.position0, radius, driven, disc_material, names, spec["thickness"],
-                               periodic=scene.periodic)
+            # bonds join free discs only: never a driven disc, never a clump's member
+            bonds = make_bonds(bond_specs, scene.position0, radius, ~scene.free, disc_material, names,
+                               spec["thickness"], periodic=scene.periodic)
         except BondLimitError:
             _fail("bonds", f"more than {MAX_BONDS} bonds would be made (at most {MAX_BONDS})")
         scene = replace(scene, bonds=bonds)
@@ -575,7 +660,7 @@ def build_scene(spec: dict) -> Scene:
         if overlaps[0][2] > SHALLOW_OVERLAP and spec["guards"]["initialOverlap"] != "settled":
             warnings.append(message)  # "settled": a settled assembly's contacts, never warned of
     if ts["mode"] == "auto" and not math.isfinite(dt_critical):
-        _fail("timeStep.mode", "auto needs at least one free disc (the critical time step is infinite)")
+        _fail("timeStep.mode", "auto needs at least one free disc or clump (the critical time step is infinite)")
     dt = ts["fraction"] * dt_critical if ts["mode"] == "auto" else ts["dt"]
     if not (dt >= MIN_TIME_STEP and math.isfinite(dt)):  # docs/scene-format.md "Physical bounds" (m / K underflows)
         _fail("timeStep", f"the time step would be {dt:.6g} s (dt_crit {dt_critical:.6g} s): at least "

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from .run import run_scene
 from .scene import SceneError, build_scene, read_scene
-from .trace import CSV_HEADER, TraceWriter, sample_csv_rows
+from .trace import TraceWriter, csv_header, sample_csv_rows
 
 
 def _fmt(value) -> str:
@@ -90,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"warning: {warning}", file=sys.stderr)
     trace = TraceWriter(out, scene) if out is not None else None
     if csv is not None:
-        csv.write(CSV_HEADER + "\n")
+        csv.write(csv_header(scene) + "\n")
 
     def on_sample(sample) -> None:
         if trace is not None:

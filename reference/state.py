@@ -191,6 +191,48 @@ class Periodic:
 
 
 @dataclass(frozen=True)
+class Clumps:
+    """The clumps of a scene (docs/model-decisions.md "Clumps"): rigid bodies b = 0..B-1 made of member discs with
+    consecutive ids. Per disc (N,): its clump id (-1 for a disc that is no member), its body-frame offset
+    o_k = p_k - c from the body's centre of mass (m; rows of 0 for the others) and its reach
+    rho_k = |o_k| + r_k (m; 0 for the others). Per body (B,): its first member and member count, its mass
+    m = rho T A and moment of inertia I = rho T J (kg, kg m^2; A, J of the members' union), and its state at t = 0
+    (centre of mass X, Y; angle theta; velocity V and spin w taken as those at -dt/2)."""
+
+    body: np.ndarray  # (N,) int64
+    offset: np.ndarray  # (N, 2) m
+    reach: np.ndarray  # (N,) m
+    first: np.ndarray  # (B,) int64
+    count: np.ndarray  # (B,) int64
+    mass: np.ndarray  # (B,) kg
+    inertia: np.ndarray  # (B,) kg m^2
+    position0: np.ndarray  # (B, 2) m
+    angle0: np.ndarray  # (B,) rad
+    velocity0: np.ndarray  # (B, 2) m/s
+    spin0: np.ndarray  # (B,) rad/s
+
+    @property
+    def body_count(self) -> int:
+        return int(self.first.shape[0])
+
+    @property
+    def member(self) -> np.ndarray:
+        return self.body >= 0
+
+
+@dataclass(frozen=True)
+class ClumpState:
+    """The bodies' state at one instant (docs "Clumps", "Members: rigid motion from the body"): centre of mass
+    (B, 2) and angle (B,) at t, velocity (B, 2) and spin (B,) at t - dt/2. The members' disc state is a function of
+    it (clumps.member_state)."""
+
+    position: np.ndarray
+    angle: np.ndarray
+    velocity: np.ndarray
+    spin: np.ndarray
+
+
+@dataclass(frozen=True)
 class Scene:
     """Constants of a run, built from a validated scene file by `scene.build_scene`."""
 
@@ -264,6 +306,9 @@ class Scene:
     # force-app): (N, 2) N, a constant force on each free disc (rows of 0 for the discs without one; driven discs never
     # carry one). None for a scene in which no disc gives `load`.
     load: np.ndarray | None = None
+    # clumps (docs/model-decisions.md "Clumps"): None for a scene without clump groups (the trace then has no
+    # `clump`). A member's mass, inertia and their inverses above are its clump's (what its contacts use).
+    clumps: Clumps | None = None
 
     @property
     def has_burgers(self) -> bool:
@@ -291,7 +336,10 @@ class Scene:
 
     @property
     def free(self) -> np.ndarray:
-        return ~self.driven
+        """The free discs: neither driven nor a clump's member (a member moves with its clump, docs "Clumps")."""
+        if self.clumps is None:
+            return ~self.driven
+        return ~self.driven & ~self.clumps.member
 
 
 @dataclass(frozen=True)
@@ -361,3 +409,5 @@ class State:
     # periodic scenes: the image counters (N, 2) int64 n_x, n_y of each disc (unwrapped position x + n_x L); None
     # without `periodic`. The position beside them is wrapped at the start of each step (stage 0), not before.
     images: np.ndarray | None = None
+    # clumps: the bodies' state (None without clumps); the members' rows above are set from it
+    clumps: ClumpState | None = None

@@ -11,13 +11,13 @@ State at the start: positions and angles at t, velocities and spins at t - dt/2,
   4.   integrate:   v(t + dt/2) = v(t - dt/2) + ((F + F_d)/m + g) dt,   w likewise with (M + M_d)/I,
                     x(t + dt) = x(t) + v(t + dt/2) dt   (after the ledger has read x(t))
   5.   ledger and sample at t (ledger.py; velocity at t = the mean of the half steps; measure.py)
-  6.   walls to their geometry at t + dt (walls.py); t += dt
+  6.   walls to their geometry at t + dt (walls.py), clumps by V' dt and w' dt, their members from them; t += dt
   7.   auto mode: every `every` steps, dt = fraction * dt_crit of this step's contacts (timestep.py)
 
 Each optional feature lives in its own module and does nothing in a scene without it: applied loads
-(applied_loads.py), bonds, Burgers contacts (burgers.py), cohesion (cohesion.py), rolling resistance (rolling.py),
-servo walls (walls.py), periodic boundaries, radius expansion, removal of discs outside the domain, measurement
-circles.
+(applied_loads.py), bonds, Burgers contacts (burgers.py), clumps (clumps.py: the bodies' stages 3-4 and 6),
+cohesion (cohesion.py), rolling resistance (rolling.py), servo walls (walls.py), periodic boundaries, radius
+expansion, removal of discs outside the domain, measurement circles.
 """
 from __future__ import annotations
 
@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .bonds import acting_bonds, bond_pass, handed_over, initial_bond_state, skipped_pairs, step_breaks
+from .clumps import body_pass, initial_clump_state, move_clumps, with_member_velocities
 from .contacts import find_contacts
 from .forces import ContactForces, Loads, contact_forces, sum_loads
 from .growth import grown_scene
@@ -89,17 +90,22 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
     damping_force, damping_moment = local_damping_of_free_discs(scene, state, loads)
     # 4. integrate: velocities now, positions after the ledger has read x(t)
     velocity, spin = integrate_velocities(scene, state, loads, damping_force, damping_moment)
+    # 3-4 for the clumps, after the discs' pass: the members' forces summed to each body, its local damping and
+    # integration; the members' velocities from the body's (docs "Clumps")
+    clump_step = body_pass(scene, state, loads.force, loads.moment)
+    velocity, spin = with_member_velocities(scene, clump_step, velocity, spin)
     mean_velocity = 0.5 * (state.velocity + velocity)
     mean_spin = 0.5 * (state.spin + spin)
     position = state.position + velocity * state.dt
     angle = state.angle + spin * state.dt
     # 5. ledger and sample at t
     ledger, totals = step_ledger(scene, state, forces, with_servo_velocity(scene, forces, wall_velocity), bonds,
-                                 damping_force, damping_moment, mean_velocity, mean_spin, velocity)
-    result = sample(original, scene, state, forces, loads, bonds, ledger, mean_velocity, mean_spin)
+                                 damping_force, damping_moment, mean_velocity, mean_spin, velocity, clump_step)
+    result = sample(original, scene, state, forces, loads, bonds, ledger, mean_velocity, mean_spin, clump_step)
     # 6. walls to t + dt
     time = state.time + state.dt
     wall_from, wall_to, wall_pivot = move_walls(scene, state, time, wall_velocity)
+    position, angle, velocity, spin, clumps = move_clumps(scene, state, clump_step, position, angle, velocity, spin)
     # 7. time step (auto mode)
     dt_next, dt_critical = next_time_step(scene, state, forces, bonds)
     new_state = State(step=state.step + 1, time=time, dt=dt_next, dt_critical=dt_critical, position=position,
@@ -107,7 +113,7 @@ def step(scene: Scene, state: State, no_pull: bool = True) -> tuple[State, StepR
                       wall_pivot=wall_pivot, history=new_history(scene, forces), ledger=totals,
                       removed=state.removed, removals=state.removals, wall_velocity=wall_velocity,
                       bonds=bonds.state if bonds is not None else None, bond_breaks=state.bond_breaks + breaks,
-                      images=state.images)
+                      images=state.images, clumps=clumps)
     return new_state, result
 
 
@@ -142,7 +148,7 @@ def integrate_velocities(scene: Scene, state: State, loads: Loads, damping_force
 
 
 def sample(original: Scene, scene: Scene, state: State, forces: ContactForces, loads: Loads, bonds,
-           ledger: Ledger, mean_velocity: np.ndarray, mean_spin: np.ndarray) -> StepResult:
+           ledger: Ledger, mean_velocity: np.ndarray, mean_spin: np.ndarray, clump_step=None) -> StepResult:
     """Stage 5's sample at t: positions at t, velocities at t, the ratio, the wall and driven-disc forces (the
     driven discs of the scene as loaded, `original`, less the removed ones), the bonds that acted, the measurement
     circles."""
@@ -154,7 +160,8 @@ def sample(original: Scene, scene: Scene, state: State, forces: ContactForces, l
         step=state.step, time=state.time, dt=state.dt, dt_critical=state.dt_critical,
         position=state.position, angle=state.angle, velocity=mean_velocity, spin=mean_spin,
         contact_count=contacts.count,
-        ratio=unbalanced_ratio(scene, loads.force, forces.force, acting.force if acting is not None else None),
+        ratio=unbalanced_ratio(scene, loads.force, forces.force, acting.force if acting is not None else None,
+                               clump_step),
         ledger=ledger, wall_force=loads.wall_force,
         driven_force=np.column_stack([loads.force[driven_ids], loads.moment[driven_ids]]),
         bond_count=bonds.count if bonds is not None else None,
@@ -189,4 +196,5 @@ def initial_state(scene: Scene) -> State:
                  wall_pivot=scene.wall_pivot0.copy(), history=ContactHistory(), ledger=LedgerTotals(),
                  wall_velocity=scene.wall_velocity.copy() if scene.has_servo else None,
                  bonds=initial_bond_state(scene.bonds) if scene.bonds is not None else None,
-                 images=np.zeros((scene.particle_count, 2), np.int64) if scene.periodic is not None else None)
+                 images=np.zeros((scene.particle_count, 2), np.int64) if scene.periodic is not None else None,
+                 clumps=initial_clump_state(scene))

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from .bonds import bond_stiffness
+from .clumps import clump_critical_steps
 from .contacts import Contacts, burgers_parameters, contact_materials, linear_pair_parameters, sum_per_disc
 from .laws import (damping_ratio_from_restitution, hertz_effective_radius, hertz_mindlin, hertz_wall_radius, mean,
                    rolling_stiffness)
@@ -50,7 +51,7 @@ def critical_time_step(scene: Scene, contacts: Contacts, bond_intact: np.ndarray
     its one lone contact on top of its bonds'."""
     count = scene.particle_count
     free = scene.free
-    if not free.any():
+    if not free.any() and scene.clumps is None:
         return float("inf")
     radius_sq = scene.radius ** 2
     j_disc = np.where(contacts.j >= 0, contacts.j, 0)
@@ -81,14 +82,10 @@ def critical_time_step(scene: Scene, contacts: Contacts, bond_intact: np.ndarray
 
     lonely = free & (contact_count == 0)
     if lonely.any():
-        if scene.normal == "hertz":
-            best_tran, best_shear, best_rot = _lone_hertz_stiffness(scene, lonely)
-        else:
-            best_tran, best_shear, best_rot = _lone_linear_stiffness(scene, lonely)
+        # rolling "none": the largest K_s R_p^2; rolling "linear": the largest K_s R_p^2 + k_r
+        best_tran, lone_rot = _lone_stiffness(scene, lonely)
         k_tran = k_tran.copy()
         k_rot = k_rot.copy()
-        # rolling "none": the largest K_s R_p^2; rolling "linear": the largest K_s R_p^2 + k_r
-        lone_rot = best_rot if rolling else best_shear * radius_sq[lonely]
         if bonded:  # on top of the disc's bonds (its contact sums are 0: it has no contact)
             k_tran[lonely] = k_tran[lonely] + best_tran
             k_rot[lonely] = k_rot[lonely] + lone_rot
@@ -96,11 +93,28 @@ def critical_time_step(scene: Scene, contacts: Contacts, bond_intact: np.ndarray
             k_tran[lonely] = best_tran
             k_rot[lonely] = lone_rot
 
+    # clumps (docs "Clumps", "Critical time step"): each body from its members' sums, before the lone-disc rule
+    bodies = clump_critical_steps(scene, k_tran, k_rot, contact_count, lambda mask: _lone_stiffness(scene, mask))
     mass, inertia = scene.mass[free], scene.inertia[free]
     k_tran, k_rot = k_tran[free], k_rot[free]
     translation = np.where(k_tran > 0, np.sqrt(mass / np.where(k_tran > 0, k_tran, 1.0)), np.inf)
     rotation = np.where(k_rot > 0, np.sqrt(inertia / np.where(k_rot > 0, k_rot, 1.0)), np.inf)
-    return float(np.min(np.minimum(translation, rotation))) * damping_factor(scene)
+    candidates = np.minimum(translation, rotation)
+    if bodies is not None:
+        candidates = np.concatenate([candidates, bodies])
+        if candidates.size == 0:
+            return float("inf")
+    return float(np.min(candidates)) * damping_factor(scene)
+
+
+def _lone_stiffness(scene: Scene, lonely: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(k_tran, k_rot) of the one contact a disc with no contact counts, for the discs of the mask: the largest
+    K_n + K_s (K_t + K_s with Hertz) and the largest K_s R_p^2 (+ k_r with rolling resistance) of its candidates."""
+    if scene.normal == "hertz":
+        best_tran, best_shear, best_rot = _lone_hertz_stiffness(scene, lonely)
+    else:
+        best_tran, best_shear, best_rot = _lone_linear_stiffness(scene, lonely)
+    return best_tran, (best_rot if scene.rolling == "linear" else best_shear * scene.radius[lonely] ** 2)
 
 
 HERTZ_REFERENCE_OVERLAP = 0.01  # delta_ref / R_p of a lone disc's one contact (Hertz-Mindlin)

@@ -77,6 +77,8 @@ def trace_header(scene: Scene) -> dict:
         # the true radii: with a radius expansion, the sizes at its end (docs "Graded assemblies")
         "radius": _list(scene.growth.final if scene.growth is not None else scene.radius),
         "driven": [int(k) for k in np.flatnonzero(scene.driven)],
+        # each disc's clump id, -1 for a disc that is no member (docs/model-decisions.md "Clumps"); only with clumps
+        **({"clump": [int(b) for b in scene.clumps.body]} if scene.clumps is not None else {}),
         **({"assemblies": [assembly_to_trace(a) for a in scene.assemblies]} if scene.assemblies else {}),
     }
 
@@ -128,8 +130,15 @@ class TraceWriter:
 CSV_HEADER = "step,time,id,x,y,angle,vx,vy,spin"
 
 
+def csv_header(scene: Scene) -> str:
+    """The per-disc CSV's header: with clumps a last column `clump` (docs/model-decisions.md "Clumps")."""
+    return CSV_HEADER + (",clump" if scene.clumps is not None else "")
+
+
 def sample_csv_rows(scene: Scene, s: StepResult) -> str:
-    """One sample's rows of the per-disc CSV (repr of float64: round-trips), each ending in a line break."""
+    """One sample's rows of the per-disc CSV (repr of float64: round-trips), each ending in a line break; with
+    clumps each row ends in the disc's clump id."""
     columns = (s.position[:, 0], s.position[:, 1], s.angle, s.velocity[:, 0], s.velocity[:, 1], s.spin)
-    return "".join(f"{s.step},{float(s.time)!r},{disc},{','.join(repr(float(c[disc])) for c in columns)}\n"
-                   for disc in range(scene.particle_count))
+    clump = [f",{int(b)}" for b in scene.clumps.body] if scene.clumps is not None else [""] * scene.particle_count
+    return "".join(f"{s.step},{float(s.time)!r},{disc},{','.join(repr(float(c[disc])) for c in columns)}"
+                   f"{clump[disc]}\n" for disc in range(scene.particle_count))
