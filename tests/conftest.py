@@ -17,6 +17,7 @@ SLOW = {
     "tests/reference/test_bonds.py::test_energy_residual_of_an_elastic_bonded_run_is_second_order",
     "tests/reference/test_physics.py::test_disc_rolls_at_two_thirds_of_its_sliding_speed",
     "tests/reference/test_bonds.py::test_an_unbroken_compressed_sticking_contact_bond_is_the_ordinary_contact",
+    "tests/reference/test_clumps.py::test_ledger_residual_of_a_clump_drop_falls_with_dt",
 }
 
 
