@@ -237,15 +237,20 @@ class ClumpStep:
     arm: np.ndarray
 
 
+def members_in_order(clumps: Clumps):
+    """(bodies, member ids) for k = 0, 1, ...: the k-th member of every clump that has one, so that a sum over
+    these in turn adds each body's members in id order (sequential within a body, the bodies side by side)."""
+    for k in range(int(clumps.count.max()) if clumps.body_count else 0):
+        bodies = np.flatnonzero(clumps.count > k)
+        yield bodies, clumps.first[bodies] + k
+
+
 def body_sums(clumps: Clumps, arm: np.ndarray, force: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per clump, members in id order: F_x += F_kx; F_y += F_ky; M += M_k + (rx_k F_ky - ry_k F_kx), from 0
-    (sequential within each body; the bodies side by side)."""
+    """Per clump, members in id order: F_x += F_kx; F_y += F_ky; M += M_k + (rx_k F_ky - ry_k F_kx), from 0."""
     count = clumps.body_count
     total_force = np.zeros((count, 2))
     total_moment = np.zeros(count)
-    for k in range(int(clumps.count.max()) if count else 0):
-        bodies = np.flatnonzero(clumps.count > k)
-        member = clumps.first[bodies] + k
+    for bodies, member in members_in_order(clumps):
         fx, fy = force[member, 0], force[member, 1]
         total_force[bodies, 0] += fx
         total_force[bodies, 1] += fy
@@ -342,9 +347,7 @@ def clump_critical_steps(scene: Scene, k_tran: np.ndarray, k_rot: np.ndarray, co
     tran = np.zeros(count)
     rot = np.zeros(count)
     contacts = np.zeros(count)
-    for k in range(int(clumps.count.max()) if count else 0):
-        bodies = np.flatnonzero(clumps.count > k)
-        member = clumps.first[bodies] + k
+    for bodies, member in members_in_order(clumps):
         tran[bodies] += k_tran[member]
         rot[bodies] += k_tran[member] * reach_sq[member] + k_rot[member]
         contacts[bodies] += contact_count[member]

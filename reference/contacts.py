@@ -181,20 +181,14 @@ def find_contacts(scene, position: np.ndarray, wall_from: np.ndarray, wall_to: n
     pairs = find_disc_pairs(position, scene.radius, scene.driven, periodic=scene.periodic)
     keep = distinct_bodies(scene, pairs.i, pairs.j)  # two members of one clump are never a contact (docs "Clumps")
     if keep is not None:
-        pairs = DiscPairContacts(i=pairs.i[keep], j=pairs.j[keep], normal=pairs.normal[keep],
-                                 overlap=pairs.overlap[keep], point=pairs.point[keep])
+        pairs = _kept(pairs, keep)
     if skip_pairs is not None and skip_pairs.size and pairs.i.size:
-        keep = ~np.isin(pairs.i * max(scene.particle_count, 1) + pairs.j, skip_pairs)
-        pairs = DiscPairContacts(i=pairs.i[keep], j=pairs.j[keep], normal=pairs.normal[keep],
-                                 overlap=pairs.overlap[keep], point=pairs.point[keep])
+        pairs = _kept(pairs, ~np.isin(pairs.i * max(scene.particle_count, 1) + pairs.j, skip_pairs))
     walls = find_disc_wall_contacts(position, scene.radius, wall_from, wall_to, scene.driven)
     if scene.removed is not None:
         # Removed discs (guards.outside "remove") are in no contact; filtering keeps the contact order.
-        keep = ~(scene.removed[pairs.i] | scene.removed[pairs.j])
-        pairs = DiscPairContacts(i=pairs.i[keep], j=pairs.j[keep], normal=pairs.normal[keep],
-                                 overlap=pairs.overlap[keep], point=pairs.point[keep])
-        keep = ~scene.removed[walls.i]
-        walls = replace(walls, **{f.name: getattr(walls, f.name)[keep] for f in fields(walls)})
+        pairs = _kept(pairs, ~(scene.removed[pairs.i] | scene.removed[pairs.j]))
+        walls = _kept(walls, ~scene.removed[walls.i])
     materials = scene.materials
     material_i = np.concatenate([scene.disc_material[pairs.i], scene.disc_material[walls.i]])
     material_j = np.concatenate([scene.disc_material[pairs.j], scene.wall_material[walls.w]])
@@ -239,6 +233,11 @@ def find_contacts(scene, position: np.ndarray, wall_from: np.ndarray, wall_to: n
         burgers=burgers,
         burgers_params=burgers_params,
     )
+
+
+def _kept(contacts, keep: np.ndarray):
+    """The contacts (DiscPairContacts or DiscWallContacts) where `keep` is true, in their order."""
+    return replace(contacts, **{f.name: getattr(contacts, f.name)[keep] for f in fields(contacts)})
 
 
 def apply_contact_types(scene, p: int, kn=None, ks=None, friction=None, restitution=None):

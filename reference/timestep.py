@@ -17,6 +17,10 @@ Hertz-Mindlin (docs/model-decisions.md "Hertz-Mindlin"): a contact counts its ta
 K_s at max(delta, 0.01 min(R_i, R_j)) (0.01 R_i against a wall). A free disc with no contact counts one at the reference
 overlap delta_ref = 0.01 R_p: the stiffest of a like disc (R* = R_p, its own G and nu) and of each wall material
 (R* = 2 R_p, G and nu the means of the disc's and the wall's).
+
+Clumps (docs/model-decisions.md "Clumps"): members are not free discs; each clump b counts instead, from its members'
+sums over their contacts, k_tran_b = sum_k k_tran_k and k_rot_b = sum_k (k_tran_k rho_k^2 + k_rot_k) (rho_k the
+member's reach), or, with no contact on any member, the largest member's lone contact (clumps.clump_critical_steps).
 """
 from __future__ import annotations
 
