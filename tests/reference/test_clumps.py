@@ -232,6 +232,76 @@ def test_members_never_touch_each_other():
     assert result.final_state.clumps.velocity[0, 1] == pytest.approx(-9.81 * 200 * dt, rel=1e-12)
 
 
+def test_body_sums_are_the_moments_about_the_centre_of_mass():
+    # docs "One step with clumps": F = sum_k F_k, M = sum_k (M_k + (rx_k F_ky - ry_k F_kx)); with M_k =
+    # cross(x_c - x_k, f) that is sum over the members' contacts of cross(x_c - X, f), the moment about the centre of
+    # mass. Checked against that cross product from the contact list (round-off: 1e-12 of the largest term), and the
+    # body's step V' = V + ((F + Fd)/m + g) dt, w' = w + (M + Md)/I dt with Fd = -alpha sign(V) |F + m g|,
+    # Md = -alpha sign(w) |M| (exact: the same operations). A clump pressed into a floor and a disc, turning.
+    spec = make_scene(particles=[
+        {"kind": "clump", "material": "glass", "clumps": [
+            {"x": 0.0, "y": 0.0099, "vx": 0.1, "vy": -0.05, "spin": -2.0, "members": [
+                {"x": -0.006, "y": 0.0, "radius": 0.01}, {"x": 0.007, "y": 0.002, "radius": 0.012}]}]},
+        {"kind": "list", "material": "glass", "discs": [{"x": 0.0221, "y": 0.0206, "radius": 0.006}]}],
+        gravity=[0, -9.81], walls=[FLOOR], contactModel={"tangential": "coulomb", "localDamping": 0.3})
+    scene = load_scene(spec)
+    state = initial_state(scene)
+    from reference.clumps import body_pass
+    from reference.forces import contact_forces, sum_loads
+    contacts = find_contacts(scene, state.position, state.wall_from, state.wall_to)
+    assert contacts.count >= 3  # both members on the floor, one touching the disc
+    forces = contact_forces(scene, state, contacts)
+    loads = sum_loads(scene, state, forces)
+    bodies = body_pass(scene, state, loads.force, loads.moment)
+    centre = state.clumps.position[0]
+    force, moment = np.zeros(2), 0.0
+    for c in range(contacts.count):
+        on_i = -forces.force[c]  # the force on body i (a member is always i here: ids 0, 1 < the disc's 2)
+        if scene.clumps.body[contacts.i[c]] == 0:
+            arm = contacts.point[c] - centre
+            force += on_i
+            moment += arm[0] * on_i[1] - arm[1] * on_i[0]
+    assert bodies.force[0] == pytest.approx(force, rel=1e-12)
+    assert bodies.moment[0] == pytest.approx(moment, rel=1e-9, abs=1e-12 * np.abs(forces.force).max() * 0.02)
+    m, inertia, g, dt = scene.clumps.mass[0], scene.clumps.inertia[0], scene.gravity, state.dt
+    damping = -0.3 * np.sign(state.clumps.velocity[0]) * np.abs(bodies.force[0] + m * g)
+    assert bodies.damping_force[0].tolist() == damping.tolist()
+    assert bodies.velocity[0].tolist() == (state.clumps.velocity[0] + ((bodies.force[0] + damping) / m + g) * dt).tolist()
+    spin = state.clumps.spin[0] + (bodies.moment[0] - 0.3 * np.sign(-2.0) * abs(bodies.moment[0])) / inertia * dt
+    assert bodies.spin[0] == spin
+
+
+def test_a_sample_holds_the_rigid_body_velocity_of_each_member():
+    # docs "One step with clumps": a member's velocity in a sample, the mean of its two half steps, is the rigid
+    # body's at t: Vbar + wbar perp(x_k - X) with Vbar, wbar the body's means (to round-off).
+    spec = clump_scene([dumbbell(y=0.0099, vx=0.2, spin=0.5)], gravity=[0, -9.81], walls=[FLOOR],
+                       contactModel={"tangential": "coulomb"})
+    scene = load_scene(spec)
+    state = initial_state(scene)
+    touched = 0
+    for _ in range(10):
+        before = state
+        state, result = step(scene, state)
+        touched += result.contact_count
+    v = 0.5 * (before.clumps.velocity[0] + state.clumps.velocity[0])
+    w = 0.5 * (before.clumps.spin[0] + state.clumps.spin[0])
+    arm = result.position - before.clumps.position[0]
+    assert result.velocity == pytest.approx(np.column_stack([v[0] - w * arm[:, 1], v[1] + w * arm[:, 0]]), rel=1e-12)
+    assert result.spin.tolist() == [w, w] and touched > 0  # it bounced off the floor in these steps
+
+
+def test_bonds_never_join_a_member():
+    # docs "Members", "Contacts": bonds join free discs only; a member touching a free disc gets none, two free
+    # discs touching each other do.
+    spec = make_scene(particles=[
+        {"kind": "clump", "material": "glass", "clumps": [dumbbell(half=0.006)]},
+        {"kind": "list", "material": "glass", "discs": [{"x": 0.026, "y": 0.0, "radius": 0.01},
+                                                          {"x": 0.046, "y": 0.0, "radius": 0.01}]}],
+        bonds=[{"kind": "contact", "gap": 1e-6, "normalStrength": 10, "shearStrength": 10}])
+    scene = load_scene(spec)
+    assert list(zip(scene.bonds.i.tolist(), scene.bonds.j.tolist())) == [(2, 3)]
+
+
 # ---------------------------------------------------------------- impacts: rigid-body closed forms
 
 FLOOR = {"from": [-1.0, 0.0], "to": [1.0, 0.0], "material": "glass"}
