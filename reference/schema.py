@@ -18,65 +18,7 @@ MIN_POSITIVE = 1e-100  # the schema's least positive size (docs/scene-format.md,
 MAX_MAGNITUDE = 1e100  # and every number's bound
 
 
-# ---- the clump groups (docs/scene-format.md `clump`, `randomClump`), written here from the format until the
-# generated schema holds them: `with_clump_groups` adds them to a schema whose particle groups lack them, and leaves
-# a schema that has them (once regenerated from the zod schema) as it is.
-
-def _number(default=None, description=None, positive=False) -> dict:
-    out = {} if default is None else {"default": default}
-    if description:
-        out["description"] = description
-    out.update(type="number", minimum=MIN_POSITIVE if positive else -MAX_MAGNITUDE, maximum=MAX_MAGNITUDE)
-    return out
-
-
-def _tuple(size: int, positive=False, description=None) -> dict:
-    out = {"type": "array", "prefixItems": [_number(positive=positive) for _ in range(size)], "items": False,
-           "minItems": size, "maxItems": size}
-    if description:
-        out["description"] = description
-    return out
-
-
-CLUMP_MEMBERS = {"minItems": 1, "maxItems": 100, "type": "array", "items": {
-    "type": "object", "properties": {"x": _number(description="m, body coordinates"), "y": _number(description="m"),
-                                     "radius": _number(description="m", positive=True)},
-    "required": ["x", "y", "radius"], "additionalProperties": False}}
-MATERIAL_NAME = {"type": "string", "pattern": "^[A-Za-z0-9_-]{1,64}$"}
-CLUMP_GROUPS = [
-    {"type": "object", "properties": {
-        "kind": {"type": "string", "const": "clump"}, "material": MATERIAL_NAME,
-        "clumps": {"maxItems": 1000000, "type": "array", "items": {"type": "object", "properties": {
-            "x": _number(description="m, the origin of the body frame"), "y": _number(description="m"),
-            "angle": _number(0, "rad"), "vx": _number(0, "m/s, of the centre of mass"), "vy": _number(0, "m/s"),
-            "spin": _number(0, "rad/s"), "members": CLUMP_MEMBERS},
-            "required": ["x", "y", "members"], "additionalProperties": False}}},
-     "required": ["kind", "material", "clumps"], "additionalProperties": False},
-    {"type": "object", "properties": {
-        "kind": {"type": "string", "const": "randomClump"}, "material": MATERIAL_NAME, "template": CLUMP_MEMBERS,
-        "count": {"type": "integer", "minimum": 1, "maximum": 1000000},
-        "seed": {"type": "integer", "minimum": 0, "maximum": 4294967295},
-        "box": _tuple(4, description="[xmin, ymin, xmax, ymax] in m"),
-        "scale": {"default": [1, 1], **_tuple(2, positive=True, description="[s_min, s_max]")},
-        "maxAttempts": {"default": 10000, "type": "integer", "minimum": 1, "maximum": 1000000},
-        "vx": _number(0, "m/s, given to every clump of the group"), "vy": _number(0, "m/s"),
-        "spin": _number(0, "rad/s")},
-     "required": ["kind", "material", "template", "count", "seed", "box"], "additionalProperties": False},
-]
-
-
-def with_clump_groups(schema: dict) -> dict:
-    """The schema with the clump groups among the particle groups, if it lacks them."""
-    groups = schema["properties"]["particles"]["items"]["oneOf"]
-    kinds = {group["properties"]["kind"].get("const") for group in groups}
-    if "clump" in kinds:
-        return schema
-    schema = copy.deepcopy(schema)
-    schema["properties"]["particles"]["items"]["oneOf"] = groups + copy.deepcopy(CLUMP_GROUPS)
-    return schema
-
-
-SCHEMA = with_clump_groups(json.loads(SCHEMA_FILE.read_text(encoding="utf-8")))
+SCHEMA = json.loads(SCHEMA_FILE.read_text(encoding="utf-8"))
 VALIDATOR = jsonschema.validators.validator_for(SCHEMA)(SCHEMA)
 
 TYPE_WORDS = {"number": "a number", "integer": "an integer", "string": "a string", "boolean": "true or false",

@@ -106,7 +106,7 @@ def compare(ts: dict, py: dict, upto: int | None = None) -> dict[str, float]:
 
 FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster", "remove-outside", "hertz-mix", "rolling-mix", "servo-box",
             "bonded-mix", "graded-relax", "burgers-mix", "relax-overlaps", "periodic-shear", "loads-mix", "numbered-groups",
-            "staged-box"]
+            "staged-box", "clumps-drop"]
 
 
 @pytest.mark.parametrize("name", FEW_BODY)

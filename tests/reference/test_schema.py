@@ -24,13 +24,5 @@ def test_every_scene_of_the_page_loads_in_the_reference():
     """Each preset in public/scenes/ is a valid scene for the reference too (one format, two readers)."""
     from reference.scene import load_scene
 
-    # The reference reads clump groups once its side of issue 18's clumps lands (docs/model-decisions.md "Clumps",
-    # written for it); until then the preset made of them must fail to load here, and the entry goes (strict: the
-    # day it loads, this test fails until the entry is removed).
-    pending_in_reference = {"clumps.json"}
     for path in sorted((ROOT / "public" / "scenes").glob("*.json")):
-        if path.name in pending_in_reference:
-            with pytest.raises(Exception):
-                load_scene(path)
-            continue
         load_scene(path)
