@@ -110,3 +110,36 @@ def measure_circles(scene, position: np.ndarray, contacts, forces, bonds=None) -
         out.append({"name": name, "porosity": porosity, "coordination": coordination, "slidingFraction": sliding,
                     "stress": stress})
     return tuple(out)
+
+
+def inertial_number(scene) -> float | None:
+    """The inertial number I = gamma_dot d sqrt(rho / p) of a strain-controlled test at t = 0 (docs/model-decisions.md
+    "Mass scaling and stiffness softening"), or None where it is not defined: p the mean servo target stress (no servo
+    wall: None); gamma_dot = |v . n| / H of the platen (a moving wall without servo, not spinning) with the largest
+    normal speed, n its unit normal, H the free discs' extent along n (no platen: None); d the free discs' mean
+    diameter, rho their mean density as the engine computes with it (mass scaling included)."""
+    if scene.wall_servo is None or not scene.wall_servo.any():
+        return None
+    free = ~scene.driven
+    if not free.any():
+        return None
+    radius = (scene.growth.final if scene.growth is not None else scene.radius)[free]
+    position = scene.position0[free]
+    rate = 0.0
+    for k in range(scene.wall_count):
+        if scene.wall_servo[k] or scene.wall_spin[k] != 0:
+            continue
+        edge = scene.wall_to0[k] - scene.wall_from0[k]
+        normal = np.array([-edge[1], edge[0]]) / math.hypot(edge[0], edge[1])
+        speed = abs(float(scene.wall_velocity[k] @ normal))
+        if speed == 0:
+            continue
+        along = position @ normal
+        extent = float(np.max(along + radius) - np.min(along - radius))
+        if extent > 0:
+            rate = max(rate, speed / extent)
+    if rate == 0:
+        return None
+    pressure = float(np.mean(scene.wall_servo_stress[scene.wall_servo]))
+    density = float(np.mean(scene.materials.density[scene.disc_material[free]]))
+    return rate * float(np.mean(2 * radius)) * math.sqrt(density / pressure)

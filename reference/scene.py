@@ -77,6 +77,36 @@ def _first_non_finite(value, path: str) -> str | None:
 MATERIAL_REQUIRED = {"linear": ("normalStiffness", "shearStiffness"), "hertz": ("shearModulus", "poissonRatio")}
 
 
+def model_spec(spec: dict) -> dict:
+    """The validated spec with its `scaling` applied (docs/model-decisions.md "Mass scaling and stiffness
+    softening"): densities times s_m and gravity over s_m (every weight kept, every acceleration s_m times smaller);
+    every contact stiffness times s_k (the materials' and contactTypes' k_n, k_s, Hertz's G, the parallel bonds'
+    kb_n, kb_s, the Burgers elements' stiffnesses and viscosities). The spec itself when it has no `scaling`."""
+    scaling = spec.get("scaling")
+    if scaling is None or (scaling["mass"] == 1 and scaling["stiffness"] == 1):
+        return spec
+    s_m, s_k = scaling["mass"], scaling["stiffness"]
+    out = dict(spec)
+    out["materials"] = {}
+    for name, material in spec["materials"].items():
+        m = dict(material, density=material["density"] * s_m)
+        for key in ("normalStiffness", "shearStiffness", "shearModulus"):
+            if key in m:
+                m[key] = m[key] * s_k
+        if "burgers" in m:
+            m["burgers"] = {side: {key: value * s_k for key, value in element.items()}
+                            for side, element in m["burgers"].items()}
+        out["materials"][name] = m
+    out["gravity"] = [spec["gravity"][0] / s_m, spec["gravity"][1] / s_m]
+    out["contactTypes"] = {kind: {key: (value * s_k if key in ("normalStiffness", "shearStiffness") else value)
+                                  for key, value in values.items()}
+                           for kind, values in spec["contactTypes"].items()}
+    out["bonds"] = [dict(bond, normalStiffness=bond["normalStiffness"] * s_k,
+                         shearStiffness=bond["shearStiffness"] * s_k) if bond["kind"] == "parallel" else bond
+                    for bond in spec["bonds"]]
+    return out
+
+
 def validate_scene(raw: Any) -> dict:
     """Check a parsed scene file and return it with every default filled in (a plain dict): the numbers finite,
     the version, then every field against the JSON Schema (reference/schema.py), then the rules that relate fields
@@ -97,7 +127,7 @@ def validate_scene(raw: Any) -> dict:
     _cross_field_rules(spec)
     _derived(spec)
     try:  # what the engine will compute from it (docs/scene-format.md "Physical bounds")
-        check_physical_bounds(spec)
+        check_physical_bounds(model_spec(spec))  # the numbers the engine computes with
     except BoundError as error:
         _fail(error.path, str(error).removeprefix(error.path + ": "))
     return spec
@@ -444,7 +474,10 @@ def _contact_type_settings(types: dict) -> ContactTypes:
 
 def build_scene(spec: dict) -> Scene:
     """Build the Scene (constants and initial kinematics) from a validated spec; checks the time step once
-    estimated. (A test that needs a state the loader refuses builds from a spec changed after validate_scene.)"""
+    estimated. (A test that needs a state the loader refuses builds from a spec changed after validate_scene.)
+    The scene's `scaling` is applied here, once, to the numbers read (`model_spec`): the step never sees it."""
+    scaling = spec.get("scaling")
+    spec = model_spec(spec)
     names = tuple(spec["materials"])
     material_id = {name: k for k, name in enumerate(names)}
     table = spec["materials"]
@@ -540,6 +573,7 @@ def build_scene(spec: dict) -> Scene:
         assemblies=tuple(discs["assemblies"]),
         periodic=periodic,
         load=load,
+        scaling=None if scaling is None else (float(scaling["mass"]), float(scaling["stiffness"])),
     )
     warnings = []
     if spec["guards"]["initialOverlap"] == "relax":

@@ -260,6 +260,10 @@ class Scene:
     # periodic boundaries (docs/model-decisions.md "Periodic boundaries"); None for a scene without `periodic` (the
     # trace then has no `images`)
     periodic: Periodic | None = None
+    # `scaling` (docs/model-decisions.md "Mass scaling and stiffness softening"): (s_m, s_k) as the scene gives them,
+    # already applied to the materials, gravity and bonds above; None for a scene without the key (the trace then
+    # has no `scaling`)
+    scaling: tuple[float, float] | None = None
     # applied loads (docs/model-decisions.md "Bodies": `load: [F_x, F_y]` on a disc of a `list` group, PFC's
     # force-app): (N, 2) N, a constant force on each free disc (rows of 0 for the discs without one; driven discs never
     # carry one). None for a scene in which no disc gives `load`.

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .measure import inertial_number
 from .run import RunResult
 from .state import Scene
 from .step import StepResult
@@ -79,6 +80,8 @@ def trace_header(scene: Scene) -> dict:
         "radius": _list(scene.growth.final if scene.growth is not None else scene.radius),
         "driven": [int(k) for k in np.flatnonzero(scene.driven)],
         **({"assemblies": [assembly_to_trace(a) for a in scene.assemblies]} if scene.assemblies else {}),
+        **({"scaling": {"mass": scene.scaling[0], "stiffness": scene.scaling[1]}} if scene.scaling is not None else {}),
+        **({"inertialNumber": inertial} if (inertial := inertial_number(scene)) is not None else {}),
     }
 
 

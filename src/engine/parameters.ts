@@ -6,6 +6,7 @@
 import { SceneError } from '../scenes/errors.ts';
 import { materialSchema, type Material, type Scene } from '../scenes/schema.ts';
 import { MaterialTable } from './materials.ts';
+import { modelScene, scaleMaterial, type Scaling } from '../scenes/scaling.ts';
 import { CriticalStep } from './timestep.ts';
 import type { BondState } from './bonds.ts';
 import type { NeighborSearch } from './contacts.ts';
@@ -32,6 +33,8 @@ export interface ParameterContext {
   bonds: BondState | null;
   flags: ModelFlags;
   dt: number;
+  /** The scene's scaling: a change is given in the scene's own values, and the tables hold the scaled ones. */
+  scaling: Scaling;
 }
 
 /** The new material tables and critical step of a valid change; throws a SceneError naming each bad field. */
@@ -41,10 +44,10 @@ export function planParameterChange(c: ParameterContext, change: ParameterChange
   for (const [name, partial] of Object.entries(change.materials ?? {})) {
     const index = c.materialNames.indexOf(name);
     if (index < 0) { issues.push({ path: `materials.${name}`, message: `unknown material "${name}"` }); continue; }
-    const merged = materialSchema.safeParse({ ...next[index], ...partial });
+    const merged = materialSchema.safeParse({ ...scaleMaterial(next[index], c.scaling, true), ...partial });
     if (!merged.success) {
       for (const issue of merged.error.issues) issues.push({ path: ['materials', name, ...issue.path].join('.'), message: issue.message });
-    } else next[index] = merged.data;
+    } else next[index] = scaleMaterial(merged.data, c.scaling);
   }
   const finite = (v: unknown) => typeof v === 'number' && Number.isFinite(v);
   if (change.gravity !== undefined && !(Array.isArray(change.gravity) && change.gravity.length === 2 && change.gravity.every(finite))) {
@@ -58,8 +61,9 @@ export function planParameterChange(c: ParameterContext, change: ParameterChange
     else if (!(finite(change.fraction) && change.fraction > 0 && change.fraction <= 1)) issues.push({ path: 'timeStep.fraction', message: 'expected a number in (0, 1]' });
   }
   if (issues.length > 0) throw new SceneError(issues);
-  const table = new MaterialTable(next, c.scene.contactTypes.discDisc);
-  const wallTable = new MaterialTable(next, c.scene.contactTypes.discWall);
+  const model = modelScene(c.scene);
+  const table = new MaterialTable(next, model.contactTypes.discDisc);
+  const wallTable = new MaterialTable(next, model.contactTypes.discWall);
   const critical = new CriticalStep(c.discs, c.walls, table, c.flags, wallTable);
   const dtCritical = critical.estimate(c.discs, c.neighbors.discPairs, c.neighbors.wallPairs, c.walls, c.bonds);
   if (c.scene.timeStep.mode === 'fixed' && c.dt > dtCritical) {

@@ -26,6 +26,10 @@ export interface TraceHeader {
   driven: Int32Array;
   /** Only with grading groups: what each achieved beside its targets. */
   assemblies?: AssemblyReport[];
+  /** Only in a scene with `scaling`: its mass scaling and stiffness softening. */
+  scaling?: { mass: number; stiffness: number };
+  /** Only where it is defined (a servo wall and a platen): the inertial number at t = 0. */
+  inertialNumber?: number;
 }
 
 export type StoppedBy = 'steps' | 'equilibrium' | 'guard' | 'interrupted';
@@ -71,6 +75,8 @@ export function traceHeader(simulation: Simulation): TraceHeader {
     radius: Float64Array.from(simulation.finalRadius),
     driven: Int32Array.from(simulation.drivenIds),
     ...(simulation.assemblies.length > 0 ? { assemblies: simulation.assemblies } : {}),
+    ...(simulation.scene.scaling ? { scaling: { mass: simulation.scaling.mass, stiffness: simulation.scaling.stiffness } } : {}),
+    ...(simulation.inertialNumber !== null ? { inertialNumber: simulation.inertialNumber } : {}),
   };
 }
 

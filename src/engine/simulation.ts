@@ -10,6 +10,7 @@ import { SceneError } from '../scenes/errors.ts';
 import { MIN_TIME_STEP } from '../scenes/bounds.ts';
 import type { AssemblyReport } from '../scenes/grading.ts';
 import type { Material, Scene } from '../scenes/schema.ts';
+import { modelScene, scaleGravity, scaleMaterial, scalingOf, type Scaling } from '../scenes/scaling.ts';
 import { contactLayout } from '../laws/registry.ts';
 import { NeighborSearch, type PairList } from './contacts.ts';
 import { DiscState } from './discs.ts';
@@ -26,6 +27,7 @@ import { makeBonds } from './bond-make.ts';
 import { relaxOverlaps, type RelaxReport } from './relax.ts';
 import { driveDisc, drivenOf, growRadii, makePeriodic, removeOutside } from './bodies.ts';
 import { planParameterChange, type ParameterChange } from './parameters.ts';
+import { inertialNumber } from './inertial-number.ts';
 import { takeSample, type Sample, type SampleRequest } from './sample.ts';
 
 export type { EnergyLedger } from './ledger.ts';
@@ -43,7 +45,12 @@ export interface SimulationOptions {
 }
 
 export class Simulation {
+  /** The scene as the user wrote it (its `scaling` not applied: the engine computes with `modelScene(scene)`). */
   readonly scene: Scene;
+  /** The scene's mass scaling and stiffness softening (1 and 1 when it has none). */
+  readonly scaling: Scaling;
+  /** The inertial number of a strain-controlled test at t = 0, null where undefined (src/engine/inertial-number.ts). */
+  readonly inertialNumber: number | null;
   readonly discs: DiscState;
   readonly walls: WallState;
   materials: MaterialTable;
@@ -102,18 +109,21 @@ export class Simulation {
 
   constructor(scene: Scene, options: SimulationOptions = {}) {
     this.scene = scene;
-    const built = buildScene(scene);
+    this.scaling = scalingOf(scene);
+    // `scaling` applied once, here, to the numbers read from the scene (src/scenes/scaling.ts): the step never sees it
+    const model = modelScene(scene);
+    const built = buildScene(model);
     this.assemblies = built.assemblies;
     this.materialList = built.materials.map((m) => ({ ...m }));
     this.materialNames = built.materialNames;
-    this.materials = new MaterialTable(this.materialList, scene.contactTypes.discDisc);
-    this.wallMaterials = new MaterialTable(this.materialList, scene.contactTypes.discWall);
+    this.materials = new MaterialTable(this.materialList, model.contactTypes.discDisc);
+    this.wallMaterials = new MaterialTable(this.materialList, model.contactTypes.discWall);
     this.discs = new DiscState(built.discs, this.materials.density, scene.massModel, scene.thickness);
     this.walls = new WallState(scene.walls, built.wallMaterial);
     this.flags = modelFlags(scene, options.allowPull ?? false, this.materials.hasBurgers || this.wallMaterials.hasBurgers);
     this.localDamping = scene.contactModel.localDamping;
-    this.gravityX = scene.gravity[0];
-    this.gravityY = scene.gravity[1];
+    this.gravityX = model.gravity[0];
+    this.gravityY = model.gravity[1];
     this.ledgerOn = options.ledger ?? scene.record.energy;
     this.guardLimits = { maxTravel: scene.guards.maxTravel, warnTravel: scene.guards.warnTravel, domain: scene.guards.domain ?? null, warnOpen: true };
     if (scene.periodic) makePeriodic(this.discs, scene);
@@ -122,7 +132,7 @@ export class Simulation {
     if (this.relax && this.relax.after > 0) {
       this.warnings.push(`the relax phase stopped after ${this.relax.iterations} iterations with an overlap of ${this.relax.after.toPrecision(3)} of the smaller radius left (it began at ${this.relax.before.toPrecision(3)}); raise guards.relaxIterations`);
     }
-    this.bonds = makeBonds(scene, this.discs, this.walls, this.materialNames);
+    this.bonds = makeBonds(model, this.discs, this.walls, this.materialNames);
     this.growth = built.growth;
     this.growthEnd = built.growth.reduce((e, g) => Math.max(e, g.steps), 0);
     this.finalRadius = Float64Array.from(this.discs.radius);
@@ -133,6 +143,7 @@ export class Simulation {
     this.neighbors = new NeighborSearch(this.discs, this.walls, scene.neighbor.skin, layout, markBonded, this.finalRadius);
     if (this.growthEnd > 0) this.neighbors.trackGrowth(true);
     this.specialised = options.generalKernel ? null : specialisedKernel(this.flags, this.neighbors.discPairs, this.discs.periodX > 0 || this.discs.periodY > 0);
+    this.inertialNumber = inertialNumber(this.discs, this.finalRadius, this.materials.density, this.walls);
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags, this.wallMaterials);
     const n = this.discs.count;
     this.old = { x: new Float64Array(n), y: new Float64Array(n), spin: new Float64Array(n) };
@@ -301,26 +312,29 @@ export class Simulation {
    * bad value a SceneError names the field and nothing changes (src/engine/parameters.ts).
    */
   setParameters(change: ParameterChange): void {
-    const { scene, materialList, materialNames, discs, walls, neighbors, bonds, flags, dt } = this;
-    const plan = planParameterChange({ scene, materialList, materialNames, discs, walls, neighbors, bonds, flags, dt }, change);
+    const { scene, materialList, materialNames, discs, walls, neighbors, bonds, flags, dt, scaling } = this;
+    const plan = planParameterChange({ scene, materialList, materialNames, discs, walls, neighbors, bonds, flags, dt, scaling }, change);
     this.materialList = plan.materialList;
     this.materials = plan.table;
     this.pairConstants.build = -1;
     this.wallMaterials = plan.wallTable;
     this.critical = plan.critical;
     this.dtCritical = plan.dtCritical;
-    if (change.gravity) { this.gravityX = change.gravity[0]; this.gravityY = change.gravity[1]; }
+    if (change.gravity) [this.gravityX, this.gravityY] = scaleGravity(change.gravity, scaling);
     if (change.localDamping !== undefined) this.localDamping = change.localDamping;
     if (change.fraction !== undefined) this.fraction = change.fraction;
     if (this.scene.timeStep.mode === 'auto') this.dt = this.fraction * plan.dtCritical;
   }
 
-  /** The current parameters (what setParameters changes); `rolling` says whether rollingFriction is in use. */
+  /**
+   * The current parameters (what setParameters changes), in the scene's own values (`scaling` undone);
+   * `rolling` says whether rollingFriction is in use.
+   */
   parameters(): { materials: Record<string, Material>; gravity: [number, number]; localDamping: number; fraction: number | null; rolling: boolean } {
     return {
       rolling: this.flags.rolling,
-      materials: Object.fromEntries(this.materialNames.map((n, i) => [n, { ...this.materialList[i] }])),
-      gravity: [this.gravityX, this.gravityY],
+      materials: Object.fromEntries(this.materialNames.map((n, i) => [n, scaleMaterial(this.materialList[i], this.scaling, true)])),
+      gravity: scaleGravity([this.gravityX, this.gravityY], this.scaling, true),
       localDamping: this.localDamping,
       fraction: this.scene.timeStep.mode === 'auto' ? this.fraction : null,
     };

@@ -42,6 +42,7 @@ export function sceneOfState(sim: Simulation, options: { spatialOrder?: boolean 
   return {
     version, massModel, thickness, gravity, materials, contactModel, neighbor, guards, timeStep, run, record, measure, profiles, bonds,
     ...(view ? { view } : {}),
+    ...(sim.scene.scaling ? { scaling: sim.scene.scaling } : {}), // the scene's own materials, so the same factors
     name: `${name} at t = ${sim.time.toPrecision(6)} s`.slice(0, 200),
     description: `Saved from "${name}" after ${sim.stepIndex} steps. ${description}`.slice(0, 5000),
     particles: discs.length > 0 ? [{ kind: 'list', material: names[0], discs }] : [],

@@ -6,6 +6,7 @@
 import type { z } from 'zod';
 import { sceneSchema, type Scene } from './schema.ts';
 import { checkPhysicalBounds } from './bounds.ts';
+import { modelScene } from './scaling.ts';
 import { SceneError, type SceneIssue } from './errors.ts';
 
 /** Scene files above this size are refused before parsing (a 1,000,000-disc explicit list fits in it). */
@@ -62,8 +63,8 @@ export function parseScene(value: unknown): Scene {
   }
   // Then what the engine will compute from it (docs/scene-format.md "Physical bounds"). An engine test that needs
   // a state the loader refuses (a disc of 1e-80 m for the non-finite guard) builds its Simulation from a Scene
-  // object past this point.
-  checkPhysicalBounds(result.data);
+  // object past this point. The bounds are those of the numbers the engine computes with (`scaling` applied).
+  checkPhysicalBounds(modelScene(result.data));
   return result.data;
 }
 

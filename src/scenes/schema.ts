@@ -18,6 +18,8 @@ export const MAX_WALLS = 10_000;
 export const MAX_MAGNITUDE = 1e100;
 export const MIN_WALL_LENGTH = 1e-40;
 export const MIN_POSITIVE = 1e-100;
+/** The largest mass scaling and the inverse of the least stiffness scaling (`scaling`): beyond them a run is not a scaled run of the scene but another scene. */
+export const MAX_SCALING = 1e12;
 const finite = () => z.number().gte(-MAX_MAGNITUDE).lte(MAX_MAGNITUDE);
 const positive = (unit: string) => z.number().gt(0).gte(MIN_POSITIVE).lte(MAX_MAGNITUDE).describe(unit);
 const nonNegative = (unit: string) => z.number().gte(0).lte(MAX_MAGNITUDE).describe(unit);
@@ -238,6 +240,13 @@ export const sceneSchema = z
       .optional()
       .describe('presentation only: how the page opens the scene (a millisecond collision wants slow motion)'),
     bonds: z.array(bondSchema).max(100).default([]).describe('bond specs (docs/model-decisions.md "Bonds"); the first matching spec bonds a pair'),
+    scaling: z
+      .strictObject({
+        mass: z.number().gte(1).lte(MAX_SCALING).default(1).describe('s_m in [1, 1e12]: inertial mass scaling: every density multiplied by s_m and gravity divided by it (weights kept, dt_crit x sqrt(s_m))'),
+        stiffness: z.number().gte(1 / MAX_SCALING).lte(1).default(1).describe('s_k in [1e-12, 1]: softening: every contact stiffness (and Hertz G, parallel-bond and Burgers stiffnesses) multiplied by s_k (dt_crit x 1/sqrt(s_k))'),
+      })
+      .optional()
+      .describe('quasi-static scaling, applied once when the materials are read (docs/model-decisions.md "Mass scaling and stiffness softening")'),
     neighbor: z.strictObject({ skin: nonNegative('m, Verlet skin; 0 rebuilds every step').default(0) }).default({ skin: 0 }),
     guards: z
       .strictObject({

@@ -104,7 +104,7 @@ def compare(ts: dict, py: dict, upto: int | None = None) -> dict[str, float]:
 
 
 FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster", "remove-outside", "hertz-mix", "rolling-mix", "servo-box",
-            "bonded-mix", "graded-relax", "burgers-mix", "relax-overlaps", "periodic-shear", "loads-mix", "numbered-groups"]
+            "bonded-mix", "graded-relax", "burgers-mix", "relax-overlaps", "periodic-shear", "loads-mix", "numbered-groups", "scaled-mix"]
 
 
 @pytest.mark.parametrize("name", FEW_BODY)
@@ -121,6 +121,10 @@ def test_few_body_scenes_agree_to_round_off(name: str, tmp_path: Path) -> None:
         a, b = ts["summary"]["relax"], py["summary"]["relax"]
         assert a["iterations"] == b["iterations"]
         assert abs(a["before"] - b["before"]) <= 1e-10 * a["before"] and abs(a["after"] - b["after"]) <= 1e-10
+    assert ts.get("scaling") == py.get("scaling")  # the header says the run is scaled, in both (docs/trace-format.md)
+    assert ("inertialNumber" in ts) == ("inertialNumber" in py)
+    if "inertialNumber" in ts:
+        assert abs(ts["inertialNumber"] - py["inertialNumber"]) <= 1e-12 * ts["inertialNumber"]
     worst = compare(ts, py)
     print(name, json.dumps({k: f"{v:.2e}" for k, v in worst.items()}))
     # The energy residual is itself a small difference of large terms: compare it on the scale of the energies.

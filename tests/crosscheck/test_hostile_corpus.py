@@ -93,6 +93,19 @@ CORPUS: dict[str, tuple[bytes, str]] = {
         "refused"),
     "maxTravel 100 (tunnelling)": (scene(guards={"maxTravel": 100}), "refused"),
     "maxOverlap 1": (scene(guards={"maxOverlap": 1}), "refused"),
+    # scaling (docs/scene-format.md "scaling"): the factors' ranges, and the bounds on the scaled numbers
+    "valid scaling": (scene(scaling={"mass": 100, "stiffness": 0.01}), "accepted"),
+    "scaling.mass 0.5": (scene(scaling={"mass": 0.5}), "refused"),
+    "scaling.stiffness 2": (scene(scaling={"stiffness": 2}), "refused"),
+    "scaling.stiffness 0": (scene(scaling={"stiffness": 0}), "refused"),
+    "scaling.mass 1e13": (scene(scaling={"mass": 1e13}), "refused"),
+    # discs of 3e49 m at 1e100 kg/m^3 are within the bounds (I = 3e298 kg m^2); mass scaling 1e12 puts I past 1e300
+    "huge discs unscaled": (scene(materials__glass__density=1e100, particles__0__discs__0__radius=3e49,
+                                  particles__0__discs__1__radius=3e49, particles__0__discs__0__x=-6.1e49,
+                                  particles__0__discs__1__x=6.1e49), "accepted"),
+    "huge discs scaled past the inertia bound": (scene(materials__glass__density=1e100, particles__0__discs__0__radius=3e49,
+                                                       particles__0__discs__1__radius=3e49, particles__0__discs__0__x=-6.1e49,
+                                                       particles__0__discs__1__x=6.1e49, scaling={"mass": 1e12}), "refused"),
 }
 
 
