@@ -16,14 +16,14 @@ export const BIAXIAL = { width: 0.08, height: 0.16, confining: 1e5, lidSpeed: 0.
 const SAND = { density: 2650, normalStiffness: 2e7, shearStiffness: 1e7, friction: 0.5, restitution: 0.5 };
 
 /** Consolidated sample: grown to porosity 0.2 in the box, then brought to sigma_3 on all sides by two servo walls. */
-function consolidated(friction: number): Simulation {
-  const { width: W, height: H, confining } = BIAXIAL;
+function consolidated(friction: number, W: number, H: number, seed: number): Simulation {
+  const { confining } = BIAXIAL;
   const servo = { stress: confining, gain: 1.5e-5, maxSpeed: 0.2 };
   const scene: SceneInput = {
     version: 1, name: 'biaxial-consolidation', gravity: [0, 0],
     materials: { sand: { ...SAND, friction } },
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
-    particles: [{ kind: 'grading', material: 'sand', seed: 35, box: [0, 0, W, H], curve: [[0.003, 0], [0.0045, 50], [0.006, 100]], porosity: 0.2, expansionSteps: 2000 }],
+    particles: [{ kind: 'grading', material: 'sand', seed, box: [0, 0, W, H], curve: [[0.003, 0], [0.0045, 50], [0.006, 100]], porosity: 0.2, expansionSteps: 2000 }],
     walls: [
       { from: [0, 0], to: [W, 0], material: 'sand' },
       { from: [W, 0], to: [W, H], material: 'sand', servo },
@@ -36,9 +36,10 @@ function consolidated(friction: number): Simulation {
   return settle(scene, 'the biaxial sample');
 }
 
-function biaxialScene(kind: 'dense' | 'loose'): SceneInput {
+/** The preset; `width`, `height` (m) and `seed` make smaller samples and other packings (bench/accuracy/). */
+export function biaxialScene(kind: 'dense' | 'loose', o: { width?: number; height?: number; seed?: number } = {}): SceneInput {
   // dense: consolidated frictionless, so the grains pack tight; loose: with friction, so they lock in open arches
-  const sim = consolidated(kind === 'dense' ? 0 : 0.5);
+  const sim = consolidated(kind === 'dense' ? 0 : 0.5, o.width ?? BIAXIAL.width, o.height ?? BIAXIAL.height, o.seed ?? 35);
   const d = sim.discs;
   const w = sim.walls;
   const right = w.startX[1], top = w.startY[2];

@@ -18,15 +18,14 @@ const ROCK = { density: 2650, normalStiffness: 2e10, shearStiffness: 1e10, frict
  * jamming in a box, then brought to equilibrium at a low isotropic stress (0.1 MPa) by two servo walls, so that
  * the cut specimen holds almost no locked-in strain (it would burst its bonds at once).
  */
-function relaxedBox(): Simulation {
-  const L = 0.07;
+function relaxedBox(L: number, seed: number): Simulation {
   const corners: [number, number][] = [[0, 0], [L, 0], [L, L], [0, L]];
   const servo = { stress: 1e5, gain: 2e-7, maxSpeed: 0.1 };
   const scene: SceneInput = {
     version: 1, name: 'brazilian-assembly', gravity: [0, 0],
     materials: { rock: { ...ROCK, friction: 0 } },
     contactModel: { normal: 'linear', tangential: 'none', damping: 'none', localDamping: 0.7 },
-    particles: [{ kind: 'grading', material: 'rock', seed: 2014, box: [0, 0, L, L], curve: [[0.0016, 0], [0.0024, 50], [0.0032, 100]], porosity: 0.18, expansionSteps: 2000 }],
+    particles: [{ kind: 'grading', material: 'rock', seed, box: [0, 0, L, L], curve: [[0.0016, 0], [0.0024, 50], [0.0032, 100]], porosity: 0.18, expansionSteps: 2000 }],
     // bottom and left fixed; right and top servo-controlled (their left normals point into the box)
     walls: corners.map((from, k) => ({ from, to: corners[(k + 1) % 4], material: 'rock', ...(k === 1 || k === 2 ? { servo } : {}) })),
     neighbor: { skin: 0.0002 },
@@ -35,10 +34,16 @@ function relaxedBox(): Simulation {
   return settle(scene, 'the Brazilian box');
 }
 
-export function brazilianScene(): SceneInput {
-  const box = relaxedBox();
-  const [cx, cy] = BRAZILIAN.centre;
-  const R = BRAZILIAN.diameter / 2;
+/**
+ * The preset; `diameter` (m) and `seed` make smaller specimens and other packings of it (the speed-accuracy study,
+ * bench/accuracy/): the box is 1 cm wider than the disc, the disc at its centre.
+ */
+export function brazilianScene(o: { diameter?: number; seed?: number } = {}): SceneInput {
+  const diameter = o.diameter ?? BRAZILIAN.diameter;
+  const L = o.diameter === undefined ? 0.07 : diameter + 0.01; // (0.06 + 0.01 is not 0.07 in float64)
+  const box = relaxedBox(L, o.seed ?? 2014);
+  const [cx, cy] = o.diameter === undefined ? BRAZILIAN.centre : [L / 2, L / 2];
+  const R = diameter / 2;
   const d = box.discs;
   const discs: { x: number; y: number; radius: number; motion?: 'prescribed'; vy?: number }[] = [];
   let top = -Infinity, bottom = Infinity;

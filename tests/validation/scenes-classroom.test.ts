@@ -3,6 +3,7 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { parseScene } from '../../src/scenes/load.ts';
 import { Simulation } from '../../src/engine/simulation.ts';
+import { reposeAngle } from '../../src/lab/repose.ts';
 import { dampingRatioFromRestitution } from '../../src/laws/damping-viscous.ts';
 import { springDashpotImpact } from '../support/analytic.ts';
 
@@ -101,29 +102,12 @@ describe('rolling and sliding down a slope (slope.json)', () => {
 
 describe('pile and angle of repose (heap.json)', () => {
   /** The heap's angle (degrees): lines fitted to the top of each 12 mm column between 20 % and 80 % of its height. */
-  function reposeAngle(friction: number, rollingFriction: number): number {
+  function heapAngle(friction: number, rollingFriction: number): number {
     const scene = JSON.parse(readFileSync(new URL('../../public/scenes/heap.json', import.meta.url), 'utf8'));
     for (const m of Object.values<{ friction: number; rollingFriction: number }>(scene.materials)) { m.friction = friction; m.rollingFriction = rollingFriction; }
     const sim = new Simulation(parseScene(scene));
     for (let n = 0; n < 40_000; n++) sim.step();
-    const d = sim.discs, bin = 0.012, tops = new Map<number, number>();
-    for (let i = 0; i < d.count; i++) {
-      if (sim.removed.some((r) => r.id === i)) continue;
-      const b = Math.floor(d.posX[i] / bin);
-      tops.set(b, Math.max(tops.get(b) ?? 0, d.posY[i] + d.radius[i]));
-    }
-    const bins = [...tops.keys()].sort((a, b) => a - b);
-    const H = Math.max(...tops.values());
-    const peak = bins.find((b) => tops.get(b) === H)!;
-    const flankAngle = (side: number) => {
-      const sel = bins.filter((b) => (side < 0 ? b < peak : b > peak) && tops.get(b)! > 0.2 * H && tops.get(b)! < 0.8 * H);
-      const xs = sel.map((b) => (b + 0.5) * bin), ys = sel.map((b) => tops.get(b)!);
-      const mx = xs.reduce((a, b) => a + b) / xs.length, my = ys.reduce((a, b) => a + b) / ys.length;
-      let num = 0, den = 0;
-      xs.forEach((x, k) => { num += (x - mx) * (ys[k] - my); den += (x - mx) ** 2; });
-      return (Math.atan(Math.abs(num / den)) * 180) / Math.PI;
-    };
-    return (flankAngle(-1) + flankAngle(1)) / 2;
+    return reposeAngle(sim, 0.012);
   }
 
   it('stands steeper with more friction and with rolling resistance', () => {
@@ -131,9 +115,9 @@ describe('pile and angle of repose (heap.json)', () => {
     // roll away and make a flat heap; rolling resistance and friction each raise the angle. Measured here:
     // 22.5 degrees (mu 0.6, mu_r 0.3), 10.7 (mu_r 0), 9.7 (mu 0.2). A 5 degree margin is well above the
     // few-degree scatter of a 300-grain heap's flanks.
-    const both = reposeAngle(0.6, 0.3);
-    expect(both).toBeGreaterThan(reposeAngle(0.6, 0) + 5);
-    expect(both).toBeGreaterThan(reposeAngle(0.2, 0.3) + 5);
+    const both = heapAngle(0.6, 0.3);
+    expect(both).toBeGreaterThan(heapAngle(0.6, 0) + 5);
+    expect(both).toBeGreaterThan(heapAngle(0.2, 0.3) + 5);
   });
 });
 
