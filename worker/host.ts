@@ -366,6 +366,8 @@ export class EngineHost {
       wallLabels: wallLabels(next.scene.walls, cx, cy),
       bonds: next.bonds !== null,
       settling: !this.driven,
+      scaling: next.scene.scaling ? { mass: next.scaling.mass, stiffness: next.scaling.stiffness } : null,
+      inertialNumber: next.inertialNumber,
       platenRoles: Array.from({ length: groups.size }, (_, p): PlatenRole => platenRole(platenSum[3 * p] / platenSum[3 * p + 2], platenSum[3 * p + 1] / platenSum[3 * p + 2], cx, cy)),
     });
     this.dirty = true;

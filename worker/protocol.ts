@@ -181,6 +181,10 @@ export type FromWorker =
     bonds: boolean;
     /** The scene settles (no platen, moving or servo wall loads it), so it can reach equilibrium. */
     settling: boolean;
+    /** The scene's mass scaling and stiffness softening (scene `scaling`), null when it has none. */
+    scaling: { mass: number; stiffness: number } | null;
+    /** The inertial number of a strain-controlled test at t = 0 (src/engine/inertial-number.ts), null elsewhere. */
+    inertialNumber: number | null;
   }
   /** A large scene (from a file or a link) waits to be built: its discs, its estimated memory (bytes) and step
    *  rate on this engine; the page asks its user and answers with `confirm`. */

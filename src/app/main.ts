@@ -22,6 +22,7 @@ import type { CheckResult } from '../verify/checks.ts';
 import type { PlatenRole, WallRole } from '../scenes/wall-roles.ts';
 import { nextScaleMax } from './scale.ts';
 import { PRESETS } from './scenes.ts';
+import { Dial } from './dial.ts';
 import { keepOffline, plotImage, presetText, startEngineWorker } from './platform.ts';
 import { TEACHER_SOURCES, teacherNotes, type Span } from './teachers.ts';
 import { LABELS_HU, MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
@@ -589,10 +590,16 @@ worker.onerror = (event) => showError(strings.errorStep, event.message || 'the w
 /** Scenes made ready so far (the inspection hook's `readyCount`: a test waits for a new one). */
 let readyCount = 0;
 
+// the speed-accuracy dial (src/app/dial.ts): a position reopens the preset with the study's knobs
+let dialOpening = false;
+const dial = new Dial($('dial'), (file, patch) => { dialOpening = true; void loadPreset(file, patch); });
+
 function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   readyCount++;
   const edited = m.edited && scene !== null;
   scene = m;
+  dial.show(presetFile(), m.scaling, m.inertialNumber, dialOpening, strings, language);
+  dialOpening = false;
   if (edited) {
     // a sandbox edit: the same run goes on with one more disc or wall; history, view and cracks stay
     plots.configure(plotSettings());
@@ -771,9 +778,9 @@ function renderPicker(): void {
   if (scene) picker.value = scene.source;
 }
 
-async function loadPreset(file: string): Promise<void> {
+async function loadPreset(file: string, patch?: Json): Promise<void> {
   try {
-    send({ type: 'init', sceneText: await presetText(file), source: `preset:${file}` });
+    send({ type: 'init', sceneText: await presetText(file), source: `preset:${file}`, ...(patch !== undefined ? { patch } : {}) });
   } catch (error) {
     showError(format(strings.errorFetch, { name: file, reason: String((error as Error).message ?? error) }), '');
   }
@@ -1331,6 +1338,7 @@ function applyLanguage(next: Language): void {
   document.title = strings.pageTitle;
   languageSelect.value = next;
   applyStrings(document, strings);
+  dial.render(strings, language);
   setPlaying(playing);
   buildStats();
   if (held) renderStats(held.stats, held.discCount);

@@ -45,36 +45,38 @@ describe('bench/page-bench.ts (smoke)', () => {
   }, 240_000);
 });
 
-/** The report's error cells: scene name -> time-step fraction -> the "relative error" cell as printed. */
-function reportErrors(markdown: string): Map<string, Map<string, string>> {
+/** A report's answer cells: question (section title) -> "knob = value" -> the "answer" cell as printed. */
+function reportAnswers(markdown: string): Map<string, Map<string, string>> {
   const out = new Map<string, Map<string, string>>();
-  let scene: Map<string, string> | null = null;
+  let section: Map<string, string> | null = null;
   for (const line of markdown.split('\n')) {
-    if (line.startsWith('## ')) { scene = new Map(); out.set(line.slice(3), scene); continue; }
+    if (line.startsWith('## ')) { section = new Map(); out.set(line.slice(3), section); continue; }
     const cells = line.split('|').map((c) => c.trim());
-    if (scene && cells.length > 3 && /^[\d.]+$/.test(cells[1])) scene.set(cells[1], cells[2]);
+    if (section && cells.length > 10 && /^(reference|f|s_k|s_m|alpha|ratio|u)$/.test(cells[1])) section.set(`${cells[1]} = ${cells[2]}`, cells[3]);
   }
   return out;
 }
 
-describe('bench/speed-vs-error.ts (smoke)', () => {
-  // The committed report (docs/speed-vs-error.md, written by npm run bench) is what the code computes: a part of
-  // the sweep, run once per point, gives the same error in every scene to the printed digit (the errors are
-  // deterministic: the same scene and dt give the same bits; only the costs are timings).
-  it('reproduces the committed report\'s errors at f = 0.6, 1 and 3 (stable, at the limit, unstable)', () => {
-    const dir = mkdtempSync(join(tmpdir(), 'dem2d-sve-'));
+describe('bench/accuracy.ts (smoke)', () => {
+  // The committed study (docs/speed-vs-error.md, written by npm run bench:accuracy) is what the code computes: the
+  // smoke questions (the two impacts and the chain, the smallest scenes), each at its reference and the first value
+  // of every knob, run afresh give the same answers to the six printed digits (the answers are deterministic: the
+  // same scene and setting give the same bits; only the costs are timings).
+  it("reproduces the committed report's answers at the reference and one value per knob", () => {
+    const dir = mkdtempSync(join(tmpdir(), 'dem2d-accuracy-'));
     try {
-      const r = tsx(['bench/speed-vs-error.ts', '--fractions', '0.6,1,3', '--once', '--out', dir]);
+      const r = tsx(['bench/accuracy.ts', '--smoke', '--out', dir]);
+      expect(r.stderr).toBe('');
       expect(r.status).toBe(0);
-      const fresh = reportErrors(readFileSync(join(dir, 'speed-vs-error.md'), 'utf8'));
-      const committed = reportErrors(readFileSync(join(root, 'docs', 'speed-vs-error.md'), 'utf8'));
-      expect([...fresh.keys()]).toEqual([...committed.keys()]);
-      expect(fresh.size).toBeGreaterThanOrEqual(5);
-      for (const [scene, errors] of fresh) {
-        expect([...errors.keys()]).toEqual(['0.6', '1', '3']);
-        for (const [f, cell] of errors) expect(`${scene}, f = ${f}: ${cell}`).toBe(`${scene}, f = ${f}: ${committed.get(scene)!.get(f)}`);
+      const fresh = reportAnswers(readFileSync(join(dir, 'speed-vs-error.md'), 'utf8'));
+      const committed = reportAnswers(readFileSync(join(root, 'docs', 'speed-vs-error.md'), 'utf8'));
+      const questions = [...fresh.entries()].filter(([, rows]) => rows.size > 0);
+      expect(questions.map(([q]) => q)).toEqual(['head-on impact', 'oblique impact', 'wave speed in a chain']);
+      for (const [question, rows] of questions) {
+        // the reference and two settings per knob at least: the reference and the first of each sweep
+        expect(rows.size, question).toBeGreaterThanOrEqual(4);
+        for (const [setting, answer] of rows) expect(`${question}, ${setting}: ${answer}`).toBe(`${question}, ${setting}: ${committed.get(question)?.get(setting)}`);
       }
-      expect([...fresh.values()].some((e) => e.get('3')!.startsWith('unstable'))).toBe(true);
     } finally {
       rmSync(dir, { recursive: true, force: true });
     }

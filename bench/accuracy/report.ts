@@ -1,0 +1,142 @@
+/**
+ * The study's outputs: docs/speed-vs-error.md (a summary table, then a section per question with its plot and its
+ * table), one SVG per question, and the page's dial (public/plots/dial.json: per preset, the exact / classroom /
+ * fast settings with the cost and error the study measured). Numbers in the tables are printed to fixed digits so
+ * the CI smoke (tests/validation/bench-smoke.test.ts) can compare them with a fresh run's.
+ */
+import { svgPlot, type PlotSeries } from '../svg-plot.ts';
+import { DIAL_KNOBS, KNOBS, cheapest, expectedParticleSteps, particleSteps, relativeError, type Answer, type KnobName, type Result, type Setting } from './study.ts';
+
+export const value6 = (v: number) => (Number.isFinite(v) ? v.toPrecision(6) : 'failed');
+const error3 = (e: number) => (Number.isFinite(e) ? e.toExponential(2) : '-');
+const percent = (e: number) => `${(100 * e).toPrecision(2)} %`;
+const knobLabel = (k: KnobName) => KNOBS.find((x) => x.name === k)!.symbol;
+
+/** The knobs that differ from the reference, as `f = 0.5, s_k = 0.1` (or "reference"). */
+export function describeSetting(s: Setting, reference: Setting): string {
+  const parts = KNOBS.filter((k) => s[k.name] !== reference[k.name]).map((k) => `${k.symbol} = ${s[k.name]}`);
+  return parts.length ? parts.join(', ') : 'the reference';
+}
+
+function settingText(s: Setting, r: Result): string {
+  return KNOBS.filter((k) => r.question.knobs[k.name] !== undefined || k.name === 'fraction').map((k) => `${k.symbol} = ${s[k.name]}`).join(', ');
+}
+
+const speedup = (a: Answer, reference: Answer) => particleSteps(reference) / particleSteps(a);
+
+/** The plot of one question: each knob's error against its wall seconds per simulated second, the seed spread as a line. */
+export function questionPlot(r: Result): string {
+  const cost = (a: Answer) => particleSteps(a);
+  const series: PlotSeries[] = KNOBS.filter((k) => r.rows.some((row) => row.knob === k.name)).map((k) => ({
+    name: k.label,
+    points: [{ cost: cost(r.reference), error: 0, label: 'ref' }, ...r.rows.filter((row) => row.knob === k.name && !row.answer.failed).map((row) => ({ cost: cost(row.answer), error: row.error, label: String(row.setting) }))],
+  }));
+  const lines = [{ value: 0.01, label: '1 %', colour: '#999' }];
+  if (r.spread) lines.push({ value: r.spread.relative, label: `seed spread ${percent(r.spread.relative)}`, colour: '#c0392b' });
+  return svgPlot(r.question.title, series, { xLabel: 'particle-steps (cost)', yLabel: 'relative error against the reference', lines });
+}
+
+export function summaryCell(r: Result, tolerance: number): string {
+  const best = cheapest(r.rows, r.reference, tolerance);
+  if (!best) return 'only the reference';
+  return `${knobLabel(best.knob)} = ${best.setting}: ${speedup(best.answer, r.reference).toPrecision(2)}x cheaper (error ${percent(best.error)})`;
+}
+
+export function reportMarkdown(results: Result[], notCovered: string[], totalWall: number): string {
+  const lines = [
+    '# Speed against error: what each knob costs in the answer',
+    '',
+    'Written by `npm run bench:accuracy` (bench/accuracy.ts, a module per question in bench/accuracy/). For each',
+    'question a scene answers, the answer at the strictest setting (the reference) against the answer with one knob',
+    'turned at a time: the time step f = dt/dt_crit, stiffness softening s_k and mass scaling s_m (the scene option',
+    '`scaling`, docs/scene-format.md), local damping alpha, the equilibrium threshold and grain upscaling u (where the',
+    'scene has them). Cost is counted in particle-steps (free discs x steps: deterministic, so the choice of the',
+    'cheapest setting does not depend on the machine\'s noise) and measured in wall seconds on one core of a shared',
+    'machine (noisy: compare within one run). "Expected" is N T_ref / dt, the cost the time step alone predicts.',
+    'A granular answer is one draw from a random packing: its spread over 5 seeds at the reference is shown beside',
+    'each knob\'s error, and a knob whose error is below it is **free** for that question.',
+    '',
+    `The whole study took ${(totalWall / 60).toFixed(1)} min of wall time.`,
+    '',
+    '## Summary: the cheapest single knob within 1 %, 5 %, 10 % of the reference',
+    '',
+    '| question | reference | seed spread | within 1 % | within 5 % | within 10 % | free (cheapest) | not free (strictest) |',
+    '|---|---|---|---|---|---|---|---|',
+  ];
+  for (const r of results) {
+    const bar = r.spread ? r.spread.relative : 1e-3;
+    const free: string[] = [], notFree: string[] = [];
+    for (const k of KNOBS) {
+      const rows = r.rows.filter((row) => row.knob === k.name);
+      const cheapestFree = rows.filter((row) => row.error <= bar).sort((a, b) => particleSteps(a.answer) - particleSteps(b.answer))[0];
+      const firstNot = rows.find((row) => !(row.error <= bar));
+      if (cheapestFree) free.push(`${k.symbol} = ${cheapestFree.setting}`);
+      if (firstNot) notFree.push(`${k.symbol} = ${firstNot.setting}`);
+    }
+    lines.push(`| ${r.question.title} | ${value6(r.reference.value)} ${r.question.unit} | ${r.spread ? percent(r.spread.relative) : '- (deterministic)'} | ${summaryCell(r, 0.01)} | ${summaryCell(r, 0.05)} | ${summaryCell(r, 0.1)} | ${free.join(', ') || '-'} | ${notFree.join(', ') || '-'} |`);
+  }
+  lines.push('', '"Free": the cheapest value of each knob whose error is within the seed spread (0.1 % for a deterministic',
+    'answer): there the knob costs less than a new packing would change. "Not free": the strictest value of each knob',
+    'that leaves it. A granular answer against its reference compares two draws of a chaotic run: read its errors',
+    'against the seed spread, not against zero.', '');
+  if (notCovered.length) lines.push('## Not yet covered', '', ...notCovered.map((n) => `- ${n}`), '');
+  lines.push('## The dial (the page\'s exact / classroom / fast)', '', 'Each position combines, for the knobs the page can set (f, s_k, s_m, alpha), each knob\'s cheapest value within',
+    '1 % (exact), 5 % or the seed spread (classroom), 10 % or twice the seed spread (fast) alone; the combination is then', 'run and its own error measured (the errors of combined knobs need not stay within the bound). `public/plots/dial.json`',
+    'holds these numbers for the page, which labels each position with them.', '',
+    '| question | position | setting | error | particle-steps saved |', '|---|---|---|---|---|');
+  for (const r of results) for (const c of r.combos) lines.push(`| ${r.question.title} | ${c.name} | ${describeSetting(c.setting, r.question.reference)} | ${percent(c.error)} | ${speedup(c.answer, r.reference).toPrecision(3)}x |`);
+  lines.push('');
+  for (const r of results) lines.push(...questionSection(r));
+  return lines.join('\n');
+}
+
+function questionSection(r: Result): string[] {
+  const q = r.question;
+  const inertial = r.reference.inertial !== null;
+  const digits = r.second.difference > 0 ? Math.floor(-Math.log10(r.second.difference)) : 15;
+  const out = [
+    `## ${q.title}`,
+    '',
+    `${q.what}. Scene: ${q.presets.join(', ')}${q.smaller ? `; smaller than the preset: ${q.smaller}` : ''}.`,
+    '',
+    `- Reference (${settingText(q.reference, r)}): ${value6(r.reference.value)} ${q.unit}.`,
+    `- Converged: the next-strictest setting (${describeSetting(r.second.setting, q.reference)}) gives ${value6(r.second.answer.value)}, a relative difference of ${error3(r.second.difference)}: the two strictest settings agree to ${digits} significant digit${digits === 1 ? '' : 's'}${r.spread ? `; ${r.second.difference <= r.spread.relative ? 'within' : 'beyond'} the seed spread of ${error3(r.spread.relative)}, which bounds what one packing can say` : ''}.`,
+  ];
+  if (q.closedForm) out.push(`- Closed form: ${value6(q.closedForm.value)} ${q.unit} (${q.closedForm.source}); the reference is ${error3(relativeError(r.reference.value, q.closedForm.value))} from it.`);
+  if (r.spread) out.push(`- Seeds at the reference (${q.seeds.join(', ')}): ${r.spread.values.map(value6).join(', ')}; mean ${value6(r.spread.mean)}, standard deviation ${value6(r.spread.sd)} (${percent(r.spread.relative)}).`);
+  out.push('', `![${q.title}](plots/${q.id}.svg)`, '',
+    `| knob | value | answer | error vs reference | vs closed form | free? | steps | particle-steps | expected | cheaper by | wall s | wall s per simulated s | M particle-steps/s |${inertial ? ' inertial number I |' : ''}`,
+    `|---|---|---|---|---|---|---|---|---|---|---|---|---|${inertial ? '---|' : ''}`);
+  const row = (knob: string, v: string, a: Answer, error: number) => {
+    const closed = q.closedForm ? error3(relativeError(a.value, q.closedForm.value)) : '-';
+    const free = a === r.reference ? '' : r.spread ? (error <= r.spread.relative ? 'free' : 'no') : (error <= 1e-3 ? 'free' : 'no');
+    const expected = expectedParticleSteps(a, r.reference);
+    return `| ${knob} | ${v} | ${a.failed ? `unstable (${a.failed})` : value6(a.value)} | ${a === r.reference ? '0' : error3(error)} | ${a.failed ? '-' : closed} | ${free} | ${a.steps} | ${particleSteps(a)} | ${Number.isFinite(expected) ? expected.toPrecision(3) : '-'} | ${speedup(a, r.reference).toPrecision(3)}x | ${a.wall.toFixed(2)} | ${a.simulated > 0 ? (a.wall / a.simulated).toPrecision(3) : '-'} | ${a.wall > 0 ? (particleSteps(a) / a.wall / 1e6).toFixed(2) : '-'} |${inertial ? ` ${a.inertial === null ? '-' : a.inertial.toExponential(2)} |` : ''}`;
+  };
+  out.push(row('reference', '-', r.reference, 0));
+  for (const x of r.rows) out.push(row(knobLabel(x.knob), String(x.setting), x.answer, x.error));
+  out.push('');
+  return out;
+}
+
+/** The page's dial: preset file -> the question it answers and its three positions. */
+export function dialJson(results: Result[]): unknown {
+  const scenes: Record<string, unknown> = {};
+  for (const r of results) {
+    for (const preset of r.question.presets) {
+      if (preset in scenes || r.combos.length === 0) continue;
+      scenes[preset] = {
+        question: r.question.id, title: r.question.title,
+        positions: r.combos.map((c) => ({
+          name: c.name,
+          // the time step always; the other knobs only where the position turns them from the reference
+          setting: Object.fromEntries(DIAL_KNOBS.filter((k) => k === 'fraction' || c.setting[k] !== r.question.reference[k]).map((k) => [k, c.setting[k]])),
+          errorPercent: Number((100 * c.error).toPrecision(2)), // as the report's dial table prints it
+          speedup: Number(speedup(c.answer, r.reference).toPrecision(3)),
+        })),
+      };
+    }
+  }
+  return { generatedBy: 'npm run bench:accuracy (bench/accuracy.ts): docs/speed-vs-error.md "The dial"', scenes };
+}
+
