@@ -54,6 +54,25 @@ function chainKeys(page: Page): Promise<string[]> {
 }
 
 describe('the page in Chromium', () => {
+  it("the speed-accuracy dial reopens the preset with the study's knobs and says the run is scaled", async () => {
+    // public/plots/dial.json: the Brazilian test's "classroom" position is f = 1 with mass scaling 100 (and local
+    // damping 0.3), 54x fewer particle-steps for a strength within 3.6 % (docs/speed-vs-error.md "The dial")
+    const { page, problems } = await open();
+    await page.selectOption('#scene-picker', 'preset:brazilian.json');
+    await page.waitForFunction(() => /tensile strength/.test(document.querySelector('#dial p.note')!.textContent ?? ''));
+    expect(await page.textContent('#dial [role="status"]')).toBe('This run is not scaled.');
+    await page.click('#dial [data-position="classroom"]');
+    await page.waitForFunction(() => /masses x100/.test(document.querySelector('#dial [role="status"]')!.textContent ?? ''));
+    expect(await page.getAttribute('#dial [data-position="classroom"]', 'aria-pressed')).toBe('true');
+    expect(await page.textContent('#dial p.note')).toMatch(/^classroom: 54x fewer steps .* the tensile strength within 3\.6 % of it/);
+    expect(await stat(page, 'statDtRatio')).toMatch(/^1(\.0+)?$/);
+    // the biaxial test states its inertial number (quasi-static as it stands)
+    await page.selectOption('#scene-picker', 'preset:biaxial-dense.json');
+    await page.waitForFunction(() => /Inertial number I = .*quasi-static/.test(document.querySelector('#dial [role="status"]')!.textContent ?? ''));
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 60_000);
+
   it('the built page has a CSP without unsafe-eval or inline scripts', () => {
     const html = readFileSync(join(fixture.site.dir, 'index.html'), 'utf8');
     const csp = html.match(/http-equiv="Content-Security-Policy" content="([^"]+)"/)?.[1] ?? '';
