@@ -14,6 +14,16 @@ function sim(args: string[]) {
 }
 
 describe('npm run sim', () => {
+  it('says a run is scaled and prints its inertial number (docs/model-decisions.md "Mass scaling and stiffness softening")', () => {
+    const r = sim(['tests/crosscheck/scenes/scaled-mix.json', '--steps', '5']);
+    expect(r.status).toBe(0);
+    expect(r.stdout).toMatch(/^scaling +masses x40 \(gravity \/ 40, weights kept\), contact stiffnesses x0\.05$/m);
+    // I = (v / H) d sqrt(rho s_m / p) = 0.004 / 0.03626 x 0.01 x sqrt(2600 x 40 / 2e4) = 2.5156e-3: H the discs'
+    // extent (0 to the top row's centre 0.0226 + sqrt(3) R, plus R), rho the mean of 2500 and 2700
+    expect(r.stdout).toMatch(/^inertial +I = 2\.516e-3 at t = 0/m);
+    expect(sim(['public/scenes/two-discs.json', '--steps', '5']).stdout).not.toMatch(/^(scaling|inertial) /m);
+  });
+
   it('runs a scene, prints the summary and writes the trace in the documented format', () => {
     const dir = mkdtempSync(join(tmpdir(), 'dem2d-'));
     const out = join(dir, 'trace.json');

@@ -222,6 +222,9 @@ export async function main(argv: string[]): Promise<number> {
     `contacts   ${s.lastContacts}`,
     `ratio      ${s.ratio === null ? 'undefined (no contacts)' : s.ratio.toExponential(3)}`,
   ];
+  // a scaled run says so (docs/model-decisions.md "Mass scaling and stiffness softening")
+  if (s.scene.scaling) lines.push(`scaling    masses x${s.scaling.mass} (gravity / ${s.scaling.mass}, weights kept), contact stiffnesses x${s.scaling.stiffness}`);
+  if (s.inertialNumber !== null) lines.push(`inertial   I = ${s.inertialNumber.toExponential(3)} at t = 0 (quasi-static below about 1e-3)`);
   if (e) {
     lines.push(
       `energy     kinetic ${e.kinetic.toExponential(4)}  gravitational ${e.gravitational.toExponential(4)}  strain ${e.strain.toExponential(4)} J`,
