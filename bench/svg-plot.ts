@@ -11,7 +11,7 @@ export interface PlotLine { value: number; label: string; colour: string }
 const COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#17becf'];
 
 export function svgPlot(title: string, series: PlotSeries[], options: { xLabel: string; yLabel: string; lines?: PlotLine[]; note?: string }): string {
-  const w = 560, h = 340, left = 70, right = 150, top = 30, bottom = 50;
+  const w = 600, h = 340, left = 70, right = 175, top = 30, bottom = 50;
   const all = series.flatMap((s) => s.points).filter((p) => p.cost > 0 && Number.isFinite(p.error));
   const positive = all.map((p) => p.error).concat((options.lines ?? []).map((l) => l.value)).filter((e) => e > 0);
   const xs = all.map((p) => Math.log10(p.cost));
