@@ -275,12 +275,13 @@ describe('the page in Chromium', () => {
     await page.close();
   });
 
-  it('shows the speed-against-error plots (npm run bench) in its time-step panel', async () => {
+  it('shows the speed-against-error plots (npm run bench:accuracy) in its speed-against-error panel', async () => {
     const { page, problems } = await open();
     await page.click('#timestep-help summary');
+    // six of the study's plots (index.html): the impacts, rolling, the column, the heap and the biaxial test
     await page.waitForFunction(() => {
       const imgs = [...document.querySelectorAll<HTMLImageElement>('#timestep-help img')];
-      return imgs.length === 5 && imgs.every((img) => img.complete && img.naturalWidth > 0);
+      return imgs.length === 6 && imgs.every((img) => img.complete && img.naturalWidth > 0);
     });
     expect(problems).toEqual([]);
     await page.close();
