@@ -3,7 +3,7 @@
  * friction coefficient, its angle of repose measured after the pour. `npx tsx examples/repose-sweep.ts [--quick]`.
  * Prints a table: friction, rolling friction, angle (degrees), steps, simulated time (s).
  */
-import { heapAngle, loadSceneFile, run, setParameters, Simulation } from 'dem2d';
+import { loadSceneFile, reposeAngle, run, setParameters, Simulation } from 'dem2d';
 
 const quick = process.argv.includes('--quick');
 const file = new URL('../public/scenes/heap.json', import.meta.url).pathname;
@@ -18,5 +18,5 @@ for (const friction of frictions) {
   setParameters(sim, { materials });
   const result = run(sim, { until: { steps: 40_000 } });
   if (result.stoppedBy === 'guard') throw new Error(`friction ${friction}: ${result.message}`);
-  console.log(`${friction.toFixed(2).padStart(8)}  ${rolling.toFixed(2).padStart(15)}  ${heapAngle(sim.discs, 0.012).toFixed(1).padStart(9)}  ${result.steps}  ${result.time.toFixed(3)}`);
+  console.log(`${friction.toFixed(2).padStart(8)}  ${rolling.toFixed(2).padStart(15)}  ${reposeAngle(sim, 0.012).toFixed(1).padStart(9)}  ${result.steps}  ${result.time.toFixed(3)}`);
 }

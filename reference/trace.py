@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from .measure import inertial_number
 from .run import RunResult
 from .state import Scene
 from .step import StepResult
@@ -83,6 +84,8 @@ def trace_header(scene: Scene) -> dict:
         # each disc's clump id, -1 for a disc that is no member (docs/model-decisions.md "Clumps"); only with clumps
         **({"clump": [int(b) for b in scene.clumps.body]} if scene.clumps is not None else {}),
         **({"assemblies": [assembly_to_trace(a) for a in scene.assemblies]} if scene.assemblies else {}),
+        **({"scaling": {"mass": scene.scaling[0], "stiffness": scene.scaling[1]}} if scene.scaling is not None else {}),
+        **({"inertialNumber": inertial} if (inertial := inertial_number(scene)) is not None else {}),
     }
 
 

@@ -24,7 +24,7 @@ export { SceneError, type SceneIssue } from './scenes/errors.ts';
 export type { Bond, Material, ParticleGroup, Scene, SceneInput, Wall } from './scenes/schema.ts';
 export type { EnergyLedger, Measurement, ParameterChange, Sample };
 export { MOTION_FIXED, MOTION_FREE, MOTION_PRESCRIBED, MOTION_REMOVED } from './scenes/motion.ts';
-export { heapAngle } from './lab/heap-angle.ts';
+export { reposeAngle } from './lab/repose.ts';
 
 /** A scene from its JSON text, its file's bytes or a parsed object, checked (a SceneError names each bad field). */
 export function loadScene(source: string | Uint8Array | SceneInput): Scene {

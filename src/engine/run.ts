@@ -29,6 +29,10 @@ export interface TraceHeader {
   clump?: Int32Array;
   /** Only with grading groups: what each achieved beside its targets. */
   assemblies?: AssemblyReport[];
+  /** Only in a scene with `scaling`: its mass scaling and stiffness softening. */
+  scaling?: { mass: number; stiffness: number };
+  /** Only where it is defined (a servo wall and a platen): the inertial number at t = 0. */
+  inertialNumber?: number;
 }
 
 export type StoppedBy = 'steps' | 'equilibrium' | 'stages' | 'guard' | 'interrupted';
@@ -79,6 +83,8 @@ export function traceHeader(simulation: Simulation): TraceHeader {
     driven: Int32Array.from(simulation.drivenIds),
     ...(simulation.clumps !== null ? { clump: Int32Array.from(simulation.clumps.clump) } : {}),
     ...(simulation.assemblies.length > 0 ? { assemblies: simulation.assemblies } : {}),
+    ...(simulation.scene.scaling ? { scaling: { mass: simulation.scaling.mass, stiffness: simulation.scaling.stiffness } } : {}),
+    ...(simulation.inertialNumber !== null ? { inertialNumber: simulation.inertialNumber } : {}),
   };
 }
 

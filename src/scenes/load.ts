@@ -6,6 +6,7 @@
 import type { z } from 'zod';
 import { sceneSchema, type Scene } from './schema.ts';
 import { checkPhysicalBounds } from './bounds.ts';
+import { modelScene } from './scaling.ts';
 import { SceneError, type SceneIssue } from './errors.ts';
 
 /** Scene files above this size are refused before parsing (a 1,000,000-disc explicit list fits in it). */
@@ -68,7 +69,8 @@ export function parseScene(value: unknown): Scene {
   if (result.data.stages !== undefined && Object.hasOwn(value as object, 'run')) {
     throw SceneError.at('run', 'a scene with stages ends by its stages: remove run (a stage\'s until and maxSteps say when each ends)');
   }
-  checkPhysicalBounds(result.data);
+  // The bounds are those of the numbers the engine computes with (`scaling` applied).
+  checkPhysicalBounds(modelScene(result.data));
   return result.data;
 }
 

@@ -19,7 +19,7 @@ function phi(sim: Simulation): number {
 
 /** The builder's preset, sheared for its run, the angle read 40 times: the peak. */
 export function builderPeak(seed: number): number {
-  const scene = parseScene(biaxialScene('dense', seed));
+  const scene = parseScene(biaxialScene('dense', { seed }));
   const sim = new Simulation(scene);
   const steps = (scene.run as { steps: number }).steps;
   let peak = -Infinity;
