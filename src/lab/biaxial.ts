@@ -6,7 +6,7 @@
  * `npm run scenes` writes public/scenes/biaxial-dense.json and biaxial-loose.json.
  */
 import { parseScene } from '../scenes/load.ts';
-import type { SceneInput } from '../scenes/schema.ts';
+import type { MaterialInput, SceneInput } from '../scenes/schema.ts';
 import { Simulation } from '../engine/simulation.ts';
 import { settle } from './settle.ts';
 
@@ -15,25 +15,63 @@ export const BIAXIAL = { width: 0.08, height: 0.16, confining: 1e5, lidSpeed: 0.
 
 const SAND = { density: 2650, normalStiffness: 2e7, shearStiffness: 1e7, friction: 0.5, restitution: 0.5 };
 
-/** Consolidated sample: grown to porosity 0.2 in the box, then brought to sigma_3 on all sides by two servo walls. */
-function consolidated(friction: number): Simulation {
-  const { width: W, height: H, confining } = BIAXIAL;
-  const servo = { stress: confining, gain: 1.5e-5, maxSpeed: 0.2 };
+/**
+ * A specimen to consolidate (the biaxial test's and the calibration's, src/lab/calibrate.ts): a graded assembly grown
+ * to `porosity` in the box 0 <= x <= width, 0 <= y <= height, then brought to `confining` on all sides by two servo
+ * walls (right and top; floor and left fixed), run to equilibrium.
+ */
+export interface SpecimenSpec {
+  /** The material of the grains and the walls (a scene material); consolidated with its friction. */
+  material: MaterialInput;
+  /** Box (m). */
+  width: number;
+  height: number;
+  /** Sieve curve [[diameter m, percent passing], ...] (docs/scene-format.md "Particle groups"). */
+  curve: [number, number][];
+  porosity: number;
+  seed: number;
+  /** Confining stress sigma_3 (Pa, > 0). */
+  confining: number;
+  /** Servo gain (m/s per Pa) and speed cap (m/s) of the consolidating walls. */
+  gain: number;
+  maxSpeed: number;
+  /** Verlet skin (m), and the equilibrium: mean unbalanced force ratio and the step cap. */
+  skin: number;
+  ratio: number;
+  maxSteps: number;
+  expansionSteps: number;
+  /** Friction of the disc-wall contacts, if not the material's (a calibration's walls are frictionless). */
+  wallFriction?: number;
+}
+
+export function consolidatedSpecimen(spec: SpecimenSpec): Simulation {
+  const { width: W, height: H, confining } = spec;
+  const servo = { stress: confining, gain: spec.gain, maxSpeed: spec.maxSpeed };
   const scene: SceneInput = {
     version: 1, name: 'biaxial-consolidation', gravity: [0, 0],
-    materials: { sand: { ...SAND, friction } },
+    materials: { sand: spec.material },
+    ...(spec.wallFriction === undefined ? {} : { contactTypes: { discWall: { friction: spec.wallFriction } } }),
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
-    particles: [{ kind: 'grading', material: 'sand', seed: 35, box: [0, 0, W, H], curve: [[0.003, 0], [0.0045, 50], [0.006, 100]], porosity: 0.2, expansionSteps: 2000 }],
+    particles: [{ kind: 'grading', material: 'sand', seed: spec.seed, box: [0, 0, W, H], curve: spec.curve, porosity: spec.porosity, expansionSteps: spec.expansionSteps }],
     walls: [
       { from: [0, 0], to: [W, 0], material: 'sand' },
       { from: [W, 0], to: [W, H], material: 'sand', servo },
       { from: [W, H], to: [0, H], material: 'sand', servo },
       { from: [0, H], to: [0, 0], material: 'sand' },
     ],
-    neighbor: { skin: 0.0005 },
-    run: { untilEquilibrium: true, ratio: 1e-4, maxSteps: 40_000 },
+    neighbor: { skin: spec.skin },
+    run: { untilEquilibrium: true, ratio: spec.ratio, maxSteps: spec.maxSteps },
   };
   return settle(scene, 'the biaxial sample');
+}
+
+/** Consolidated sample: grown to porosity 0.2 in the box, then brought to sigma_3 on all sides by two servo walls. */
+function consolidated(friction: number): Simulation {
+  const { width, height, confining } = BIAXIAL;
+  return consolidatedSpecimen({
+    material: { ...SAND, friction }, width, height, curve: [[0.003, 0], [0.0045, 50], [0.006, 100]], porosity: 0.2, seed: 35,
+    confining, gain: 1.5e-5, maxSpeed: 0.2, skin: 0.0005, ratio: 1e-4, maxSteps: 40_000, expansionSteps: 2000,
+  });
 }
 
 function biaxialScene(kind: 'dense' | 'loose'): SceneInput {

@@ -31,7 +31,7 @@ function describe(issue: z.core.$ZodIssue): string {
  * zod's issues as messages with paths. A union that no form matches says only "Invalid input": its messages are
  * those of the form it came nearest to (fewest issues; the first on a tie), under the union's path.
  */
-function issuesOf(issues: readonly z.core.$ZodIssue[], prefix: readonly PropertyKey[] = []): SceneIssue[] {
+export function issuesOf(issues: readonly z.core.$ZodIssue[], prefix: readonly PropertyKey[] = []): SceneIssue[] {
   const out: SceneIssue[] = [];
   for (const issue of issues) {
     const path = [...prefix, ...issue.path];

@@ -398,6 +398,8 @@ export type SceneInput = z.input<typeof sceneSchema>;
 /** A validated scene with every default filled in. */
 export type Scene = z.output<typeof sceneSchema>;
 export type Material = z.output<typeof materialSchema>;
+export type MaterialInput = z.input<typeof materialSchema>;
+export type BondInput = z.input<typeof bondSchema>;
 export type ParticleGroup = z.output<typeof particleGroupSchema>;
 export type Wall = z.output<typeof wallSchema>;
 export type Bond = z.output<typeof bondSchema>;
