@@ -45,7 +45,8 @@ function main(argv: string[]): number {
       },
       converged: r.converged, poissonReachable: r.poissonReachable, note: r.note,
       trials: r.trials.map((t) => ({
-        normalStiffness: round(t.parameters.normalStiffness), ratio: round(t.parameters.ratio),
+        round: t.round + 1, normalStiffness: round(t.parameters.normalStiffness), ratio: round(t.parameters.ratio),
+        consolidatedAt: { normalStiffness: round(t.network.normalStiffness), ratio: round(t.network.ratio) },
         modulus: round(t.modulus.mean), modulusSpread: round(t.modulus.spread), poisson: round(t.poisson.mean), poissonSpread: round(t.poisson.spread),
         modulusValues: t.modulus.values.map(round), poissonValues: t.poisson.values.map(round), seconds: Number(t.seconds.toFixed(1)),
       })),

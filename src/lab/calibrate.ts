@@ -51,6 +51,8 @@ const materialSpec = z.strictObject({
   confining: positive('sigma_3 of the test (Pa)'),
   stressSteps: z.tuple([z.number().gte(0).describe('B: Delta sigma_1 / sigma_3 (-)'), positive('C: Delta sigma_1 / sigma_3 (-)')]).refine(([a, b]) => a < b && b <= 1000, 'B < C <= 1000').default([0.02, 0.1]).describe('the lid\'s stress steps over sigma_3 at B and C, fractions of sigma_3'),
   loadingTime: positive('creep time (s) of a viscoelastic material').optional(),
+  ratioRange: z.tuple([positive('r min'), positive('r max')]).refine(([a, b]) => a < b, 'min < max').optional().describe('this material\'s range of K_s/K_n (default the spec\'s)'),
+  maxTrials: z.number().int().gte(1).lte(50).optional().describe('this material\'s trials at most (default the spec\'s)'),
 });
 
 export const calibrationSpecSchema = z.strictObject({
@@ -117,6 +119,9 @@ export function trialMaterial(spec: MaterialSpec, p: TrialParameters): { materia
 
 export interface Trial {
   parameters: TrialParameters;
+  /** The round (from 0) and the parameters its packings were consolidated at (src/lab/calibrate.ts rounds). */
+  round: number;
+  network: TrialParameters;
   /** Mean and sample standard deviation over the seeds, and each seed's value. */
   modulus: { mean: number; spread: number; values: number[] };
   poisson: { mean: number; spread: number; values: number[] };
@@ -153,25 +158,46 @@ const mean = (v: number[]) => v.reduce((a, b) => a + b, 0) / v.length;
 const spread = (v: number[]) => (v.length < 2 ? 0 : Math.sqrt(v.reduce((a, b) => a + (b - mean(v)) ** 2, 0) / (v.length - 1)));
 
 /** The specimens of a material, one per seed (a square lattice: one, the seeds would give the same). */
-export function specimenSources(spec: CalibrationSpec, m: MaterialSpec): SpecimenSource[] {
+/**
+ * The specimens of a material, one per seed (a square lattice: one, the seeds would give the same), consolidated
+ * with `network`'s stiffnesses (an unbonded material) or the spec's starting material (a bonded one).
+ */
+export function specimenSources(spec: CalibrationSpec, m: MaterialSpec, network: TrialParameters): SpecimenSource[] {
   const p = m.packing;
   if (p.kind === 'square') return [{ kind: 'square', radius: p.radius, rows: p.rows, columns: p.columns }];
+  const material = m.bond ? m.material : trialMaterial(m, network).material;
   return spec.seeds.map((seed) => ({
-    kind: 'grading', friction: p.friction,
-    spec: { width: p.width, height: p.height, curve: p.curve, porosity: p.porosity, seed, maxSpeed: 1, skin: 0.05 * p.curve[0][0], ratio: 1e-4, maxSteps: p.maxSteps, expansionSteps: p.expansionSteps },
+    kind: 'grading', friction: p.friction, material,
+    spec: { width: p.width, height: p.height, curve: p.curve, porosity: p.porosity, seed, confining: m.confining, maxSpeed: 1, skin: 0.05 * p.curve[0][0], ratio: 1e-4, maxSteps: p.maxSteps, expansionSteps: p.expansionSteps },
   }));
 }
 
-export function runTrial(spec: CalibrationSpec, m: MaterialSpec, sources: SpecimenSource[], p: TrialParameters): Trial {
+/** Whether a material's contact network is the same at every trial (bonds made once; a lattice), so that its E'
+ *  scales with k_n exactly, rather than made anew by each round's consolidation. */
+const fixedNetwork = (m: MaterialSpec) => m.bond !== undefined || m.packing.kind === 'square';
+
+/**
+ * One trial at p, on the packings of `network`. An unbonded material is tested at the network's k_n and p's r, and
+ * its E' scaled by k_n / k_n,network: exact for linear contacts at a fixed contact network (forces, stresses and
+ * stiffness all scale with k_n at sigma_3 / k_n fixed), so that the trials of a round differ only where r does.
+ * A bonded graded material is tested at p on the packings consolidated at the start's k_n,0, under
+ * sigma_3 k_n / k_n,0: its contacts start as they were consolidated (sigma_3 / k_n fixed), none opens or closes
+ * when the bonds are made, and the stress steps (sigma_3 s_B, sigma_3 s_C of the spec's sigma_3) load the same
+ * network at every trial.
+ */
+export function runTrial(spec: CalibrationSpec, m: MaterialSpec, p: TrialParameters, network: TrialParameters, round: number): Trial {
   const t0 = performance.now();
   const target = planeStrainTarget(m.target);
-  const results: ElasticResult[] = sources.map((source) => elasticTest(source, trialMaterial(m, p), {
-    confining: m.confining, targetModulus: target.modulus, stressSteps: m.stressSteps, loadingTime: m.loadingTime ?? null,
-    ratio: spec.equilibrium.ratio, maxSteps: spec.equilibrium.maxSteps,
+  const tested = fixedNetwork(m) ? p : { normalStiffness: network.normalStiffness, ratio: p.ratio };
+  const scale = p.normalStiffness / tested.normalStiffness;
+  const confining = m.bond && m.packing.kind === 'grading' ? (m.confining * p.normalStiffness) / m.material.normalStiffness! : m.confining;
+  const results: ElasticResult[] = specimenSources(spec, m, network).map((source) => elasticTest(source, trialMaterial(m, tested), {
+    confining, targetModulus: target.modulus, stressSteps: [m.stressSteps[0] * m.confining, m.stressSteps[1] * m.confining],
+    loadingTime: m.loadingTime ?? null, ratio: spec.equilibrium.ratio, maxSteps: spec.equilibrium.maxSteps,
   }));
-  const E = results.map((r) => r.modulus), nu = results.map((r) => r.poisson);
+  const E = results.map((r) => r.modulus * scale), nu = results.map((r) => r.poisson);
   return {
-    parameters: p,
+    parameters: p, round, network,
     modulus: { mean: mean(E), spread: spread(E), values: E },
     poisson: { mean: mean(nu), spread: spread(nu), values: nu },
     discs: mean(results.map((r) => r.discs)),
@@ -179,25 +205,32 @@ export function runTrial(spec: CalibrationSpec, m: MaterialSpec, sources: Specim
   };
 }
 
-/** Calibrates one material of the spec; `log` gets a line per trial. */
+/**
+ * Calibrates one material of the spec; `log` gets a line per trial. Rounds: within a round the packings are those
+ * consolidated at the round's parameters, and Newton's steps run on them; a round whose trial meets the targets at
+ * parameters other than its own starts the next round at them (new packings, consolidated at the calibrated
+ * stiffness, as the road's layer would be built): its first trial checks the result on them.
+ */
 export function calibrateMaterial(spec: CalibrationSpec, name: string, log: (line: string) => void = () => {}): MaterialCalibration {
   const m = spec.materials[name];
   const target = planeStrainTarget(m.target);
-  const sources = specimenSources(spec, m);
-  const [rMin, rMax] = spec.ratioRange;
+  const [rMin, rMax] = m.ratioRange ?? spec.ratioRange;
   const clampRatio = (r: number) => Math.min(rMax, Math.max(rMin, r));
   let p: TrialParameters = { normalStiffness: m.material.normalStiffness!, ratio: clampRatio(m.material.shearStiffness! / m.material.normalStiffness!) };
+  let network = p, round = 0;
   const trials: Trial[] = [];
   const J = J0.map((row) => [...row]);
   let poissonReachable = true, converged = false;
   const clamp = (v: number, [lo, hi]: number[]) => Math.min(hi, Math.max(lo, v));
-  for (let k = 0; k < spec.maxTrials; k++) {
-    const trial = runTrial(spec, m, sources, p);
+  const own = (t: Trial) => fixedNetwork(m) || (t.parameters.normalStiffness === t.network.normalStiffness && t.parameters.ratio === t.network.ratio);
+  for (let k = 0; k < (m.maxTrials ?? spec.maxTrials); k++) {
+    const trial = runTrial(spec, m, p, network, round);
     trials.push(trial);
-    log(`${name} trial ${k + 1}: k_n ${p.normalStiffness.toPrecision(4)} N/m, K_s/K_n ${p.ratio.toPrecision(3)} -> E' ${(trial.modulus.mean / 1e6).toPrecision(4)} +- ${(trial.modulus.spread / 1e6).toPrecision(2)} MPa (target ${(target.modulus / 1e6).toPrecision(4)}), nu' ${trial.poisson.mean.toFixed(3)} +- ${trial.poisson.spread.toFixed(3)} (target ${target.poisson.toFixed(3)}), ${sources.length} packings, ${trial.seconds.toFixed(1)} s`);
-    if (k > 0) {
-      // Broyden: J += (df - J dx) dx^T / (dx^T dx), from the last two trials
-      const prev = trials[k - 1], dx = [Math.log(p.normalStiffness / prev.parameters.normalStiffness), Math.log(p.ratio / prev.parameters.ratio)];
+    log(`${name} trial ${k + 1} (round ${round + 1}${own(trial) ? '' : ', on its packings'}): k_n ${p.normalStiffness.toPrecision(4)} N/m, K_s/K_n ${p.ratio.toPrecision(3)} -> E' ${(trial.modulus.mean / 1e6).toPrecision(4)} +- ${(trial.modulus.spread / 1e6).toPrecision(2)} MPa (target ${(target.modulus / 1e6).toPrecision(4)}), nu' ${trial.poisson.mean.toFixed(3)} +- ${trial.poisson.spread.toFixed(3)} (target ${target.poisson.toFixed(3)}), ${trial.modulus.values.length} packings, ${trial.seconds.toFixed(1)} s`);
+    const prev = k > 0 && trials[k - 1].round === round ? trials[k - 1] : null;
+    if (prev) {
+      // Broyden: J += (df - J dx) dx^T / (dx^T dx), from the last two trials on the same packings
+      const dx = [Math.log(p.normalStiffness / prev.parameters.normalStiffness), Math.log(p.ratio / prev.parameters.ratio)];
       const df = [Math.log(trial.modulus.mean / prev.modulus.mean), trial.poisson.mean - prev.poisson.mean];
       const norm = dx[0] ** 2 + dx[1] ** 2;
       if (norm > 1e-12) for (let i = 0; i < 2; i++) {
@@ -214,11 +247,16 @@ export function calibrateMaterial(spec: CalibrationSpec, name: string, log: (lin
     const atBound = ratio !== p.ratio * Math.exp(dlnr) && Math.abs(Math.log(ratio / p.ratio)) < 1e-9;
     if (!poissonOk && atBound) poissonReachable = false;
     dlnr = Math.log(ratio / p.ratio);
-    if (modulusOk && (poissonOk || !poissonReachable)) { converged = poissonOk; break; }
+    if (modulusOk && (poissonOk || !poissonReachable)) {
+      if (own(trial)) { converged = poissonOk; break; }
+      network = p; round++; // the check on packings consolidated at p
+      continue;
+    }
     const dlnk = clamp((fE - J[0][1] * dlnr) / J[0][0], [-MAX_STEP[0], MAX_STEP[0]]);
     p = { normalStiffness: p.normalStiffness * Math.exp(dlnk), ratio };
   }
-  const best = trials[trials.length - 1];
+  // the result: the last trial on packings consolidated at its own parameters (the others are scaled from them)
+  const best = [...trials].reverse().find(own) ?? trials[trials.length - 1];
   const modulusOk = Math.abs(best.modulus.mean / target.modulus - 1) <= spec.tolerance.modulus;
   const note = converged ? 'both within tolerance'
     : !poissonReachable ? `nu' ${target.poisson.toFixed(3)} is out of reach: K_s/K_n at the end of its range (${best.parameters.ratio}) and nu' still ${best.poisson.mean.toFixed(3)}, the closest${modulusOk ? '' : `; E' not within tolerance after ${trials.length} trials`}`

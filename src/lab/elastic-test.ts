@@ -6,9 +6,9 @@
  *   E' = (sigma_1,C - sigma_1,B) / (eps_1,C - eps_1,B),   nu' = -(eps_3,C - eps_3,B) / (eps_1,C - eps_1,B)
  *
  * between two states B and C (sigma_3 held). A linear material (`loadingTime` null): B and C are equilibria at lid
- * stresses sigma_3 (1 + f_B) and sigma_3 (1 + f_C) (default f = 0.02 and 0.1: small steps, as the response of a
- * contact packing stays elastic only while few contacts open or slide). A viscoelastic one (Burgers contacts): B is
- * the isotropic equilibrium and C the state `loadingTime` after the lid's stress is stepped to sigma_3 (1 + f_C):
+ * stresses sigma_3 + s_B and sigma_3 + s_C (small steps, as the response of a contact packing stays elastic only
+ * while few contacts open or slide). A viscoelastic one (Burgers contacts): B is the isotropic equilibrium and C
+ * the state `loadingTime` after the lid's stress is stepped to sigma_3 + s_C:
  * the secant creep modulus at that time (the pavement's tyre is a step load read at its loading time).
  *
  * Stresses: the servo walls' (force over length; compression positive). Strains: the affine fit (least squares) of
@@ -39,12 +39,12 @@ export interface ElasticTestOptions {
   confining: number;
   /** The target plane-strain modulus E'_t (Pa): it sets the servo gain. */
   targetModulus: number;
-  /** The lid's stress steps over sigma_3 at B and C, as fractions of sigma_3 (-), B < C. */
+  /** The lid's stress steps over sigma_3 at B and C (Pa), B < C. */
   stressSteps: [number, number];
   /** Null: read at equilibrium (linear material); else the creep time (s) after the step at which C is read. */
   loadingTime: number | null;
   /** Equilibrium: mean unbalanced force ratio below this, and the servo walls within 0.2 % of the stress step of
-   *  their targets; at most maxSteps steps per stage. */
+   *  their targets (creeping: within 5 % of sigma_3); at most maxSteps steps per stage. */
   ratio: number;
   maxSteps: number;
 }
@@ -97,27 +97,28 @@ export function elasticTestScene(specimen: Specimen, trial: TestMaterial, option
 }
 
 /**
- * Where the test's specimen comes from: a graded assembly (`spec`) consolidated to sigma_3 with the trial's own
- * stiffnesses at the friction `friction`, as a road's layer is built with its material (the contact network of
- * a packing depends on sigma_3 / k_n: a packing consolidated at one stiffness and tested at another first loads or
- * unloads itself, opening or closing contacts); or a square lattice.
+ * Where the test's specimen comes from: a graded assembly (`spec`) consolidated to `spec.confining` at the friction
+ * `friction` with `material`'s stiffnesses (default the trial's), or a square lattice.
  */
 export type SpecimenSource =
-  | { kind: 'grading'; spec: Omit<SpecimenSpec, 'material' | 'confining' | 'gain'>; friction: number }
+  | { kind: 'grading'; spec: Omit<SpecimenSpec, 'material' | 'gain'>; friction: number; material?: MaterialInput }
   | { kind: 'square'; radius: number; rows: number; columns: number };
 
 /**
  * The test's simulation: a graded specimen consolidated (src/lab/biaxial.ts), or a square lattice as placed. With
- * linear contacts the test goes on in the consolidation's run at the test's friction, its contact histories (the
- * shear forces) kept. Bonds are made only at a scene's start, and a Burgers contact's force is its history: then a
- * new scene of the consolidated discs, settled again under sigma_3 (as the pavement's asphalt is bonded at rest).
+ * linear contacts the test goes on in the consolidation's run, its contact histories (the shear forces) kept, at
+ * the trial's shear stiffness and friction; its normal stiffness must be the consolidation's (a packing
+ * consolidated at one k_n and tested at another first loads or unloads itself: its contact network depends on
+ * sigma_3 / k_n). Bonds are made only at a scene's start, and a Burgers contact's force is its history: then a new
+ * scene of the consolidated discs, settled again under sigma_3 (as the pavement's asphalt is bonded at rest).
  */
 function testSimulation(source: SpecimenSource, trial: TestMaterial, options: ElasticTestOptions): Simulation {
   if (source.kind === 'square') return new Simulation(parseScene(elasticTestScene(squareSpecimen(source.radius, source.rows, source.columns), trial, options)));
-  const { burgers: _, ...linear } = trial.material; // consolidation is geometry: the linear contacts only
-  const sim = consolidatedSpecimen({ ...source.spec, wallFriction: 0, material: { ...linear, friction: source.friction }, confining: options.confining, gain: servoGain(trial, options) });
+  const { burgers: _, ...linear } = source.material ?? trial.material; // consolidation is geometry: linear contacts
+  const sim = consolidatedSpecimen({ ...source.spec, wallFriction: 0, material: { ...linear, friction: source.friction }, gain: servoGain(trial, options) });
   if (!trial.bond && !trial.material.burgers) {
-    sim.setParameters({ materials: { [MATERIAL]: { friction: trial.material.friction } } });
+    if (trial.material.normalStiffness !== linear.normalStiffness || options.confining !== source.spec.confining) throw new Error(`the test's normal stiffness and sigma_3 (${trial.material.normalStiffness} N/m, ${options.confining} Pa) are not the consolidation's (${linear.normalStiffness} N/m, ${source.spec.confining} Pa)`);
+    sim.setParameters({ materials: { [MATERIAL]: { shearStiffness: trial.material.shearStiffness, friction: trial.material.friction } } });
     return sim;
   }
   const d = sim.discs;
@@ -138,8 +139,10 @@ export function elasticTest(source: SpecimenSource, trial: TestMaterial, options
   const w = sim.walls, thickness = sim.scene.thickness;
   const length = (k: number) => Math.hypot(w.endX[k] - w.startX[k], w.endY[k] - w.startY[k]);
   const stress = (k: number) => (k === LID ? w.forceY[k] : w.forceX[k]) / (length(k) * thickness);
-  const [stepB, stepC] = options.stressSteps.map((f) => f * options.confining);
-  const tolerance = 2e-3 * (stepC - stepB);
+  const [stepB, stepC] = options.stressSteps;
+  // A creeping specimen never stops: its servo walls follow the creep at a steady lag v/G, so under sigma_3 they
+  // are held to 5 % of sigma_3 only (of a stress step 10 to 100 times larger).
+  const tolerance = options.loadingTime === null ? 2e-3 * (stepC - stepB) : 0.05 * options.confining;
   let steps = 0;
   const settle = (stage: string) => {
     for (let n = 0; ; n++) {
