@@ -2,9 +2,10 @@
  * `npm run calibrate -- SPEC.json [--out FILE] [--only NAME,...]`: calibrates each material of the spec
  * (src/lab/calibrate.ts; the format in docs/calibration.md), prints every trial, and writes the materials block
  * (and each material's trials, targets and achieved values with their seed-to-seed spread) as JSON to FILE
- * (default: SPEC's name with .calibrated.json). A bad spec is refused with each offending field named (exit 2).
+ * (default: SPEC's name with .calibrated.json; an existing FILE of the same spec keeps the materials not calibrated
+ * this time). A bad spec is refused with each offending field named (exit 2).
  */
-import { readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { CalibrationSpecError, calibrateMaterial, parseCalibrationSpec, type MaterialCalibration } from '../src/lab/calibrate.ts';
 
 function main(argv: string[]): number {
@@ -52,6 +53,13 @@ function main(argv: string[]): number {
       })),
     }])),
   };
+  // an existing calibration file keeps its other materials (a spec calibrated part by part with --only)
+  if (existsSync(out)) {
+    const old = JSON.parse(readFileSync(out, 'utf8'));
+    if (old.format === document.format && old.spec === document.spec) {
+      for (const key of ['materials', 'bonds', 'calibration'] as const) Object.assign(document[key], { ...old[key], ...document[key] });
+    }
+  }
   writeFileSync(out, JSON.stringify(document, null, 1) + '\n');
   console.log(`wrote ${out}`);
   return 0;

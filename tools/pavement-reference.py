@@ -5,7 +5,7 @@ moduli, and writes public/scenes/reference/pavement.layered.json: the fields at 
 their means over the circles, along depth lines under a tyre and between the tyres, and across planes aa (the
 surface), bb (asphalt/base) and cc (base/subgrade).
 
-    .venv/bin/python tools/pavement-reference.py [--scene FILE] [--out FILE] [--check]
+    .venv/bin/python tools/pavement-reference.py [--scene FILE] [--out FILE] [--check] [--moduli JSON]
 
 --check recomputes and exits 1 when the committed file differs (tests/reference/test_layered_elastic.py does the
 same). About 2 s.
@@ -181,8 +181,16 @@ def main() -> int:
     parser.add_argument("--scene", type=Path, default=SCENE)
     parser.add_argument("--out", type=Path, default=OUT)
     parser.add_argument("--check", action="store_true", help="exit 1 if the written file is stale")
+    parser.add_argument("--moduli", type=str, default=None,
+                        help='JSON {"asphalt": [E, nu], "base": ..., "subgrade": ...} (Pa, -; 3D constants) in place of '
+                             'table 3, with --moduli-source saying where they come from')
+    parser.add_argument("--moduli-source", type=str, default="given on the command line")
     args = parser.parse_args()
-    data = compute(json.loads(args.scene.read_text()), args.scene.name)
+    moduli = None
+    if args.moduli is not None:
+        moduli = {k: (float(v[0]), float(v[1])) for k, v in json.loads(args.moduli).items()}
+    data = compute(json.loads(args.scene.read_text()), args.scene.name,
+                   **({} if moduli is None else {"moduli": moduli, "moduli_source": args.moduli_source}))
     text = json.dumps(data, indent=1) + "\n"
     if args.check:
         if not args.out.exists() or not same(json.loads(args.out.read_text()), data):

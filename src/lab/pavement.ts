@@ -12,7 +12,7 @@
  * the mean of two roads (bench/pavement-ensemble.ts of more; other placement seeds) against the half-plane: one road is one draw of its force chains (19 to 54 % RMS from it).
  * Build: about 25 s, 1,875 discs, 1,568 parallel bonds.
  */
-import type { SceneInput } from '../scenes/schema.ts';
+import type { BondInput, MaterialInput, SceneInput } from '../scenes/schema.ts';
 import type { Simulation } from '../engine/simulation.ts';
 import { settle } from './settle.ts';
 import { sceneOfState } from '../io/save-scene.ts';
@@ -30,7 +30,7 @@ export const PAVEMENT = {
 };
 
 /** Per-body stiffnesses (N/m; a contact takes half, in series) giving 2D moduli near table 3's: E ~ k_n / t. */
-const MATERIALS = {
+export const MATERIALS: Record<'asphalt' | 'base' | 'subgrade' | 'steel', MaterialInput> = {
   asphalt: {
     density: 2400, normalStiffness: 4.4e9, shearStiffness: 1.5e9, friction: 0.8, restitution: 0.5,
     // seed table 1's Burgers parameters in the ratios it gives (K_0 : c_inf : K_1 : C_1 = 1 : 5e-2 s : 0.1 : 5e-3 s),
@@ -45,18 +45,25 @@ const MATERIALS = {
   steel: { density: 7800, normalStiffness: 2e10, shearStiffness: 2e9, friction: 0.8, restitution: 0.5 },
 };
 
+/** The asphalt's parallel bonds. */
+export const ASPHALT_BOND: BondInput = { kind: 'parallel', gap: 1e-4, radiusMultiplier: 0.8, normalStiffness: 2e11, shearStiffness: 7e10, tensileStrength: 8e6, shearStrength: 1.6e7 };
+
+/** A road's materials: the preset's, or calibrated ones (npm run calibrate; docs/calibration.md). */
+export interface RoadMaterials { materials: Record<string, MaterialInput>; bond: BondInput }
+const PRESET: RoadMaterials = { materials: MATERIALS, bond: ASPHALT_BOND };
+
 /** The placement seeds of the base's and the asphalt's grains: one road of many (the page's: 2007 and 2014). */
 export interface RoadSeeds { base: number; asphalt: number }
 const PAGE_ROAD: RoadSeeds = { base: 2007, asphalt: 2014 };
 
-function settledLayers(seeds: RoadSeeds): Simulation {
+function settledLayers(seeds: RoadSeeds, road: RoadMaterials): Simulation {
   const { width: W, subgrade, base, asphalt } = PAVEMENT;
   const top = subgrade + base + asphalt;
   const R = 0.0125;
   const scene: SceneInput = {
     version: 1, name: 'pavement-layers', gravity: [0, -9.81],
     // built with little friction (0.2), so the grown layers pack densely without locking in high stresses
-    materials: Object.fromEntries(Object.entries(MATERIALS).map(([k, m]) => [k, { ...m, friction: 0.2 }])),
+    materials: Object.fromEntries(Object.entries(road.materials).map(([k, m]) => [k, { ...m, friction: 0.2 }])),
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
     particles: [
       { kind: 'square', material: 'subgrade', origin: [R, R], rows: 2, columns: Math.floor(W / (2 * R)), radius: R },
@@ -78,19 +85,19 @@ function settledLayers(seeds: RoadSeeds): Simulation {
 }
 
 /** The scene without tyres: the settled layers, the asphalt bonded, the lid off, brought to rest again. */
-function bondedAtRest(seeds: RoadSeeds): SceneInput {
-  const scene = loaded(sceneOfState(settledLayers(seeds)), false);
+function bondedAtRest(seeds: RoadSeeds, road: RoadMaterials): SceneInput {
+  const scene = loaded(sceneOfState(settledLayers(seeds, road)), false, road);
   scene.run = { untilEquilibrium: true, ratio: 1e-3, maxSteps: 40_000 };
   // the bonds stand (saved with the scene, remade between the same grains at their new places)
   return sceneOfState(settle(scene, 'the bonded layers'));
 }
 
-export function pavementScene(seeds: RoadSeeds = PAGE_ROAD): SceneInput {
-  return loaded(bondedAtRest(seeds), true);
+export function pavementScene(seeds: RoadSeeds = PAGE_ROAD, road: RoadMaterials = PRESET): SceneInput {
+  return loaded(bondedAtRest(seeds, road), true, road);
 }
 
 /** A saved state of the layers as the scene: surface found, loose grains swept off, the tyres' loads if `tyres`. */
-function loaded(saved: SceneInput, tyres: boolean): SceneInput {
+function loaded(saved: SceneInput, tyres: boolean, road: RoadMaterials): SceneInput {
   const group = saved.particles[0];
   if (group.kind !== 'list') throw new Error('the saved state is a list');
   for (const disc of group.discs) {
@@ -152,11 +159,11 @@ function loaded(saved: SceneInput, tyres: boolean): SceneInput {
       'of several roads follows it).',
     view: { eventDuration: 0.086, plots: ['profiles', 'walls'] },
     gravity: [0, -9.81],
-    materials: MATERIALS,
+    materials: road.materials,
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
     particles: [group],
     walls: [...saved.walls!.slice(0, 3).map((w) => ({ from: w.from, to: w.to, material: w.material }))],
-    bonds: [{ kind: 'parallel', gap: 1e-4, radiusMultiplier: 0.8, normalStiffness: 2e11, shearStiffness: 7e10, tensileStrength: 8e6, shearStrength: 1.6e7, materials: ['asphalt'] }],
+    bonds: [{ ...road.bond, materials: ['asphalt'] }],
     measure: circles,
     // the depth profiles of the page: the mean of both tyres' circles, and the circles between the tyres, beside the
     // half-plane's sigma_z averaged over the same circles

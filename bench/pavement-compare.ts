@@ -1,0 +1,247 @@
+/**
+ * The seed's comparison (issue 15, part 3; `npm run bench:pavement`): DEM roads built with calibrated materials
+ * (src/lab/pavement.ts; the materials and their measured plane-strain moduli from a calibration file, npm run
+ * calibrate) loaded by the twin tyre, against the layered elastic solution of the same box with those moduli
+ * (tools/pavement-reference.py, reference/elastic/layered.py). Measurement circles across planes aa (below the
+ * surface), bb (asphalt/base) and cc (base/subgrade) and along the axis of tyre A and the twin's centre line; the
+ * change of stress the load makes, mean and spread over the roads; the surface's deflection bowl. Writes
+ * docs/pavement.md and docs/plots/pavement-*.svg.
+ * Options: --calibration FILE (public/scenes/reference/pavement.calibrated.json)  --roads N (5; base seeds 11, 21,
+ * ..., asphalt seed base + 1)  --steps S (LOADING_STEPS of tests/support/pavement.ts: 20,000)  --out DIR (docs/).
+ * About 2 min per road on this machine (its build and its loading).
+ */
+import { spawnSync } from 'node:child_process';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { parseScene } from '../src/scenes/load.ts';
+import type { SceneInput } from '../src/scenes/schema.ts';
+import { pavementScene, PAVEMENT, type RoadMaterials } from '../src/lab/pavement.ts';
+import { measureCircles } from '../src/engine/measure.ts';
+import { Simulation } from '../src/engine/simulation.ts';
+import { option } from './options.ts';
+
+const root = new URL('..', import.meta.url).pathname;
+const calibrationFile = option('--calibration', join(root, 'public/scenes/reference/pavement.calibrated.json'));
+const roadCount = Number(option('--roads', '5'));
+const steps = Number(option('--steps', '20000'));
+const outDir = option('--out', join(root, 'docs'));
+
+/** The comparison's circles: planes across x = 0.4 ... 1.6 m, axes every 5 cm of depth. */
+const PLANE_X = Array.from({ length: 13 }, (_, k) => 0.4 + 0.1 * k);
+const PLANES = [
+  { name: 'aa', what: 'below the surface (depth 5 cm)', depth: 0.05, radius: 0.04 },
+  { name: 'bb', what: 'asphalt/base (depth 0.23 m)', depth: PAVEMENT.asphalt, radius: 0.04 },
+  { name: 'cc', what: 'base/subgrade (depth 0.53 m)', depth: PAVEMENT.asphalt + PAVEMENT.base, radius: 0.04 },
+];
+const AXIS_DEPTHS = Array.from({ length: 10 }, (_, k) => 0.05 + 0.05 * k);
+const TYRE_A = PAVEMENT.width / 2 - PAVEMENT.tyre.gap / 2 - PAVEMENT.tyre.width / 2, CENTRE = PAVEMENT.width / 2;
+const AXES = [{ name: 'tyre A', key: 'axA', x: TYRE_A }, { name: 'centre line', key: 'axC', x: CENTRE }];
+const AXIS_RADIUS = 0.04;
+/** Steps at which each road's values under tyre A are also printed: what the smoke test
+ * (tests/validation/pavement-bench-smoke.test.ts) reproduces with `--roads 1 --steps 2000`. */
+const CHECKPOINT = 2000;
+const COMPONENTS = [['sigma_yy', 3, 'vertical'], ['sigma_xx', 0, 'horizontal'], ['sigma_xy', 1, 'shear']] as const;
+
+interface Calibration {
+  materials: RoadMaterials['materials'];
+  bonds: Record<string, RoadMaterials['bond']>;
+  calibration: Record<string, { achieved: { modulus: number; poisson: number; modulusSpread: number; poissonSpread: number }; targetPlaneStrain: { modulus: number; poisson: number } }>;
+}
+
+/** Per circle: the change of [s_xx, s_xy, s_yx, s_yy] the load made (Pa); the reference's mean over it. */
+interface Road { name: string; checkpoint: Map<string, number[]>; dem: Map<string, number[]>; reference: Map<string, number[]>; bowl: { x: number; dem: number; reference: number }[]; seconds: number }
+
+function circlesOf(surface: number) {
+  const c: { name: string; centre: [number, number]; radius: number }[] = [];
+  for (const p of PLANES) PLANE_X.forEach((x, k) => c.push({ name: `${p.name}${k}`, centre: [x, surface - p.depth], radius: p.radius }));
+  for (const a of AXES) AXIS_DEPTHS.forEach((z, k) => c.push({ name: `${a.key}${k}`, centre: [a.x, surface - z], radius: AXIS_RADIUS }));
+  return c;
+}
+
+/** The layered reference of a road's scene (tools/pavement-reference.py with the calibrated moduli). */
+function reference(scene: SceneInput, moduli: Record<string, [number, number]>): { circles: { name: string; mean: Record<string, number> }[]; planes: { name: string; u_y: number[]; y: number }[]; box: { left: number } } {
+  const dir = mkdtempSync(join(tmpdir(), 'dem2d-pav-'));
+  try {
+    writeFileSync(join(dir, 'scene.json'), JSON.stringify(scene));
+    const r = spawnSync(join(root, '.venv/bin/python'), [join(root, 'tools/pavement-reference.py'), '--scene', join(dir, 'scene.json'), '--out', join(dir, 'ref.json'), '--moduli', JSON.stringify(moduli), '--moduli-source', 'calibrated'], { encoding: 'utf8' });
+    if (r.status !== 0) throw new Error(`tools/pavement-reference.py failed: ${r.stderr}`);
+    return JSON.parse(readFileSync(join(dir, 'ref.json'), 'utf8'));
+  } finally { rmSync(dir, { recursive: true, force: true }); }
+}
+
+/** E, nu (3D, what the layered module takes) from plane-strain E', nu': nu = nu'/(1 + nu'), E = E'(1 - nu^2). */
+const fromPlaneStrain = (E2: number, nu2: number): [number, number] => { const nu = nu2 / (1 + nu2); return [E2 * (1 - nu * nu), nu]; };
+
+function runRoad(name: string, built: SceneInput, moduli: Record<string, [number, number]>): Road {
+  const t0 = performance.now();
+  const surface = built.profiles![0].surface;
+  const scene: SceneInput = { ...built, measure: [...(built.measure ?? []), ...circlesOf(surface)] };
+  const sim = new Simulation(parseScene(scene));
+  const top = surfaceGrains(sim, surface);
+  const y0 = top.map((i) => sim.discs.posY[i]);
+  const before = measureCircles(sim);
+  const change = () => new Map(measureCircles(sim).map((c, k) => [c.name, c.stress.map((s, j) => s - before[k].stress[j])]));
+  let checkpoint = new Map<string, number[]>();
+  for (let n = 1; n <= steps; n++) {
+    sim.step();
+    if (n === CHECKPOINT) checkpoint = change();
+  }
+  const dem = change();
+  const ref = reference(scene, moduli);
+  const refMap = new Map(ref.circles.map((c) => [c.name, [c.mean.sigma_xx, c.mean.sigma_xy, c.mean.sigma_xy, c.mean.sigma_yy]]));
+  const aa = ref.planes.find((p) => p.name === 'aa')!;
+  const bowl = top.map((i, k) => {
+    const x = sim.discs.posX[i], j = Math.min(aa.u_y.length - 1, Math.max(0, Math.round((x - ref.box.left - 0.01) / 0.01)));
+    return { x, dem: sim.discs.posY[i] - y0[k], reference: aa.u_y[j] };
+  });
+  return { name, checkpoint, dem, reference: refMap, bowl, seconds: (performance.now() - t0) / 1000 };
+}
+
+/** The highest asphalt grain of each 5 cm column (the surface's grains; their settlement is the bowl). */
+function surfaceGrains(sim: Simulation, surface: number): number[] {
+  const d = sim.discs, best = new Map<number, number>();
+  for (let i = 0; i < d.count; i++) {
+    if (d.posY[i] + d.radius[i] < surface - 0.03) continue;
+    const c = Math.floor(d.posX[i] / 0.05), j = best.get(c);
+    if (j === undefined || d.posY[i] + d.radius[i] > d.posY[j] + d.radius[j]) best.set(c, i);
+  }
+  return [...best.entries()].sort((a, b) => a[0] - b[0]).map(([, i]) => i);
+}
+
+const mean = (v: number[]) => v.reduce((a, b) => a + b, 0) / v.length;
+const sd = (v: number[]) => (v.length < 2 ? 0 : Math.sqrt(v.reduce((a, b) => a + (b - mean(v)) ** 2, 0) / (v.length - 1)));
+const kPa = (v: number) => (v / 1e3).toFixed(1);
+
+/** Per circle name and component: mean and spread over the roads of the DEM, mean of the references. */
+function stats(roads: Road[], name: string, j: number) {
+  const dem = roads.map((r) => r.dem.get(name)![j]), ref = roads.map((r) => r.reference.get(name)![j]);
+  return { dem: mean(dem), spread: sd(dem), ref: mean(ref) };
+}
+
+/** A line's agreement: the sum of the DEM's means over the sum of the reference's, minus 1, over the points where
+ * the reference exceeds 10 % of its largest value on the line (the loaded part), and the RMS deviation over all
+ * points as a fraction of that largest value. */
+function agreement(points: { dem: number; ref: number }[]): { bias: number; rms: number } {
+  const peak = Math.max(...points.map((p) => Math.abs(p.ref)));
+  const loaded = points.filter((p) => Math.abs(p.ref) > 0.1 * peak);
+  const bias = loaded.reduce((s, p) => s + p.dem, 0) / loaded.reduce((s, p) => s + p.ref, 0) - 1;
+  const rms = Math.sqrt(mean(points.map((p) => ((p.dem - p.ref) / peak) ** 2)));
+  return { bias, rms };
+}
+
+function svgLines(title: string, xLabel: string, xs: number[], series: { label: string; colour: string; y: number[]; spread?: number[]; dashed?: boolean }[], yLabel = 'kPa'): string {
+  const w = 560, h = 320, left = 60, right = 150, top = 30, bottom = 45;
+  const all = series.flatMap((s) => s.y.map((v, k) => [v - (s.spread?.[k] ?? 0), v + (s.spread?.[k] ?? 0)]).flat());
+  const y0 = Math.min(0, ...all), y1 = Math.max(0, ...all), x0 = Math.min(...xs), x1 = Math.max(...xs);
+  const px = (v: number) => left + ((v - x0) / (x1 - x0 || 1)) * (w - left - right);
+  const py = (v: number) => top + (1 - (v - y0) / (y1 - y0 || 1)) * (h - top - bottom);
+  const parts = [
+    `<svg xmlns="http://www.w3.org/2000/svg" width="${w}" height="${h}" viewBox="0 0 ${w} ${h}" font-family="sans-serif" font-size="11">`,
+    `<rect width="${w}" height="${h}" fill="white"/>`, `<text x="${(w - right + left) / 2}" y="18" text-anchor="middle" font-size="13">${title}</text>`,
+    `<line x1="${left}" y1="${py(0)}" x2="${w - right}" y2="${py(0)}" stroke="#999"/>`,
+    `<text x="${(w - right + left) / 2}" y="${h - 10}" text-anchor="middle">${xLabel}</text>`,
+    `<text x="14" y="${h / 2}" text-anchor="middle" transform="rotate(-90 14 ${h / 2})">${yLabel}</text>`,
+    `<text x="${left - 4}" y="${py(y1) + 4}" text-anchor="end">${y1.toPrecision(3)}</text><text x="${left - 4}" y="${py(y0) + 4}" text-anchor="end">${y0.toPrecision(3)}</text>`,
+    `<text x="${left}" y="${h - bottom + 14}" text-anchor="middle">${x0.toFixed(2)}</text><text x="${w - right}" y="${h - bottom + 14}" text-anchor="middle">${x1.toFixed(2)}</text>`,
+  ];
+  series.forEach((s, q) => {
+    if (s.spread) s.y.forEach((v, k) => parts.push(`<line x1="${px(xs[k])}" y1="${py(v - s.spread![k])}" x2="${px(xs[k])}" y2="${py(v + s.spread![k])}" stroke="${s.colour}" opacity="0.5"/>`));
+    parts.push(`<polyline fill="none" stroke="${s.colour}" stroke-width="1.5"${s.dashed ? ' stroke-dasharray="5 3"' : ''} points="${s.y.map((v, k) => `${px(xs[k])},${py(v)}`).join(' ')}"/>`);
+    parts.push(`<line x1="${w - right + 10}" y1="${top + 10 + 16 * q}" x2="${w - right + 30}" y2="${top + 10 + 16 * q}" stroke="${s.colour}" stroke-width="2"${s.dashed ? ' stroke-dasharray="5 3"' : ''}/><text x="${w - right + 34}" y="${top + 14 + 16 * q}">${s.label}</text>`);
+  });
+  parts.push('</svg>');
+  return parts.join('\n');
+}
+
+function main(): void {
+  const cal: Calibration = JSON.parse(readFileSync(calibrationFile, 'utf8'));
+  const road: RoadMaterials = { materials: { ...cal.materials, steel: { density: 7800, normalStiffness: 2e10, shearStiffness: 2e9, friction: 0.8, restitution: 0.5 } }, bond: cal.bonds.asphalt };
+  const moduli = Object.fromEntries(['asphalt', 'base', 'subgrade'].map((n) => [n, fromPlaneStrain(cal.calibration[n].achieved.modulus, cal.calibration[n].achieved.poisson)])) as Record<string, [number, number]>;
+  const roads: Road[] = [];
+  for (let k = 0; k < roadCount; k++) {
+    const base = 11 + 10 * k;
+    const t0 = performance.now();
+    const built = pavementScene({ base, asphalt: base + 1 }, road);
+    const r = runRoad(`base ${base}, asphalt ${base + 1}`, built, moduli);
+    console.log(`road ${r.name}: built and loaded in ${((performance.now() - t0) / 1000).toFixed(0)} s`);
+    roads.push(r);
+  }
+  mkdirSync(join(outDir, 'plots'), { recursive: true });
+  const md: string[] = [];
+  const p = PAVEMENT.tyre.pressure;
+  md.push('# The pavement against the layered elastic solution (issue 15, part 3)', '',
+    `Written by \`npm run bench:pavement\` (bench/pavement-compare.ts; ${roads.length} roads, ${steps} steps of loading, options \`--roads ${roadCount} --steps ${steps}\`). ` +
+    'The seed\'s question (Dondi et al. 2007, seed section 4): how do the DEM results and layered elastic theory relate? ' +
+    'Here in 2D: DEM roads built by src/lab/pavement.ts with the calibrated materials (`' + calibrationFile.replace(root, '') + '`, npm run calibrate; docs/calibration.md), ' +
+    'each loaded by the twin tyre (two strips of 0.8 MPa, 0.218 m wide, 0.10 m apart); the change of stress the load makes in measurement circles, ' +
+    'against the layered solution of the same box (rigid floor, side rollers; reference/elastic/layered.py) with the moduli the calibration measured, ' +
+    'averaged over the same circles. Stresses compression positive, y up; sigma_xy = -tau_xz of the layered module.', '',
+    '## The moduli', '', '| layer | target E\', nu\' (table 3, plane strain) | measured E\' (MPa) | nu\' | the reference\'s E (MPa), nu |', '|---|---|---|---|---|');
+  for (const n of ['asphalt', 'base', 'subgrade']) {
+    const c = cal.calibration[n];
+    md.push(`| ${n} | ${(c.targetPlaneStrain.modulus / 1e6).toFixed(0)} MPa, ${c.targetPlaneStrain.poisson.toFixed(3)} | ${(c.achieved.modulus / 1e6).toFixed(0)} +- ${(c.achieved.modulusSpread / 1e6).toFixed(0)} | ${c.achieved.poisson.toFixed(3)} +- ${c.achieved.poissonSpread.toFixed(3)} | ${(moduli[n][0] / 1e6).toFixed(0)}, ${moduli[n][1].toFixed(3)} |`);
+  }
+  md.push('', '## Across the planes', '', `Circles every 0.1 m from x = 0.4 to 1.6 m (tyres at ${TYRE_A.toFixed(3)} and ${(PAVEMENT.width - TYRE_A).toFixed(3)} m). ` +
+    '"mean/ref - 1": the DEM\'s mean over roads summed over the loaded points (where the reference exceeds 10 % of its peak on the line) against the reference\'s; ' +
+    '"RMS": the RMS of (DEM mean - reference) over all points, as a fraction of the reference\'s peak on the line.', '',
+    '| plane | component | mean/ref - 1 | RMS / peak | reference peak (kPa) |', '|---|---|---|---|---|');
+  const summary: string[] = [];
+  for (const plane of PLANES) {
+    for (const [label, j, what] of COMPONENTS) {
+      const pts = PLANE_X.map((_, k) => stats(roads, `${plane.name}${k}`, j));
+      const a = agreement(pts);
+      md.push(`| ${plane.name} (${plane.what}) | ${label} (${what}) | ${(100 * a.bias).toFixed(0)} % | ${(100 * a.rms).toFixed(0)} % | ${kPa(Math.max(...pts.map((q) => Math.abs(q.ref))))} |`);
+      if (label === 'sigma_yy') summary.push(`${plane.name}: ${(100 * a.bias).toFixed(0)} %`);
+      if (label !== 'sigma_xy') {
+        const file = `plots/pavement-${plane.name}-${label}.svg`;
+        writeFileSync(join(outDir, file), svgLines(`${label} across ${plane.name}`, 'x (m)', PLANE_X, [
+          { label: `DEM (${roads.length} roads)`, colour: '#1f77b4', y: pts.map((q) => q.dem / 1e3), spread: pts.map((q) => q.spread / 1e3) },
+          { label: 'layered elastic', colour: '#d62728', y: pts.map((q) => q.ref / 1e3), dashed: true },
+        ]));
+      }
+    }
+  }
+  for (const plane of PLANES) md.push('', `![sigma_yy across ${plane.name}](plots/pavement-${plane.name}-sigma_yy.svg) ![sigma_xx across ${plane.name}](plots/pavement-${plane.name}-sigma_xx.svg)`);
+  md.push('', '## Along the axes', '', 'Circles every 5 cm of depth from 5 cm to 0.50 m, radius 4 cm.', '', '| axis | component | mean/ref - 1 | RMS / peak | reference peak (kPa) |', '|---|---|---|---|---|');
+  for (const axis of AXES) {
+    for (const [label, j, what] of COMPONENTS) {
+      const pts = AXIS_DEPTHS.map((_, k) => stats(roads, `${axis.key}${k}`, j));
+      const a = agreement(pts);
+      md.push(`| ${axis.name} (x = ${axis.x.toFixed(3)} m) | ${label} (${what}) | ${(100 * a.bias).toFixed(0)} % | ${(100 * a.rms).toFixed(0)} % | ${kPa(Math.max(...pts.map((q) => Math.abs(q.ref))))} |`);
+      const file = `plots/pavement-${axis.key}-${label}.svg`;
+      writeFileSync(join(outDir, file), svgLines(`${label} along the ${axis.name}`, 'depth (m)', AXIS_DEPTHS, [
+        { label: `DEM (${roads.length} roads)`, colour: '#1f77b4', y: pts.map((q) => q.dem / 1e3), spread: pts.map((q) => q.spread / 1e3) },
+        { label: 'layered elastic', colour: '#d62728', y: pts.map((q) => q.ref / 1e3), dashed: true },
+      ]));
+    }
+    md.push('', ...COMPONENTS.map(([label]) => `![${label} along the ${axis.name}](plots/pavement-${axis.key}-${label}.svg)`));
+  }
+  // the deflection bowl: each road's surface grains binned at 5 cm
+  const bins = new Map<number, { dem: number[]; ref: number[] }>();
+  for (const r of roads) for (const b of r.bowl) {
+    const k = Math.round(b.x / 0.05);
+    const e = bins.get(k) ?? { dem: [], ref: [] };
+    e.dem.push(b.dem); e.ref.push(b.reference); bins.set(k, e);
+  }
+  const bx = [...bins.keys()].sort((a, b) => a - b);
+  const bowlDem = bx.map((k) => mean(bins.get(k)!.dem) * 1e3), bowlRef = bx.map((k) => mean(bins.get(k)!.ref) * 1e3);
+  writeFileSync(join(outDir, 'plots/pavement-bowl.svg'), svgLines('surface deflection bowl', 'x (m)', bx.map((k) => k * 0.05), [
+    { label: `DEM (${roads.length} roads)`, colour: '#1f77b4', y: bowlDem, spread: bx.map((k) => sd(bins.get(k)!.dem) * 1e3) },
+    { label: 'layered elastic', colour: '#d62728', y: bowlRef, dashed: true },
+  ], 'u_y (mm)'));
+  const under = bx.map((k, q) => ({ x: k * 0.05, q })).filter(({ x }) => Math.abs(x - TYRE_A) < 0.1 || Math.abs(x - (PAVEMENT.width - TYRE_A)) < 0.1);
+  const bowlRatio = under.reduce((s, { q }) => s + bowlDem[q], 0) / under.reduce((s, { q }) => s + bowlRef[q], 0);
+  md.push('', '## Surface deflection bowl', '', `The settlement of the highest asphalt grain of each 5 cm column (mean over roads) against u_y at the surface. ` +
+    `Under the tyres (within 0.1 m of their centres) the DEM settles ${bowlRatio.toFixed(2)} times the layered solution's ` +
+    `(${(-mean(under.map(({ q }) => bowlDem[q]))).toFixed(3)} mm against ${(-mean(under.map(({ q }) => bowlRef[q]))).toFixed(3)} mm).`, '', '![deflection bowl](plots/pavement-bowl.svg)');
+  md.push('', '## Per road', '', `The vertical stress change at the circle under tyre A at bb and cc (kPa), each road (the draw of force chains one road is), after ${steps} steps and after ${CHECKPOINT} (deterministic: tests/validation/pavement-bench-smoke.test.ts rebuilds the first road and checks these to the printed digit).`, '', `| road | bb under tyre A | cc under tyre A | bb at ${CHECKPOINT} steps | cc at ${CHECKPOINT} steps | seconds |`, '|---|---|---|---|---|---|');
+  const kA = PLANE_X.findIndex((x) => Math.abs(x - TYRE_A) < 0.05);
+  const at = (m: Map<string, number[]>, name: string) => (m.has(name) ? kPa(m.get(name)![3]) : '-');
+  for (const r of roads) md.push(`| ${r.name} | ${at(r.dem, `bb${kA}`)} | ${at(r.dem, `cc${kA}`)} | ${at(r.checkpoint, `bb${kA}`)} | ${at(r.checkpoint, `cc${kA}`)} | ${r.seconds.toFixed(0)} |`);
+  md.push('', `Summary (sigma_yy, mean/ref - 1 over the loaded points): ${summary.join('; ')}. p = ${p / 1e6} MPa.`, '');
+  writeFileSync(join(outDir, 'pavement.md'), md.join('\n'));
+  console.log(md.join('\n'));
+}
+
+main();
