@@ -205,6 +205,13 @@ export function runTrial(spec: CalibrationSpec, m: MaterialSpec, p: TrialParamet
   };
 }
 
+/** A trial on the same packings and r as `last`, at p's k_n: E' scaled by k_n / k_n,last (runTrial's scaling). */
+function scaledTrial(last: Trial, p: TrialParameters): Trial {
+  const f = p.normalStiffness / last.parameters.normalStiffness;
+  const values = last.modulus.values.map((v) => v * f);
+  return { ...last, parameters: p, modulus: { mean: last.modulus.mean * f, spread: last.modulus.spread * f, values }, seconds: 0 };
+}
+
 /**
  * Calibrates one material of the spec; `log` gets a line per trial. Rounds: within a round the packings are those
  * consolidated at the round's parameters, and Newton's steps run on them; a round whose trial meets the targets at
@@ -224,7 +231,11 @@ export function calibrateMaterial(spec: CalibrationSpec, name: string, log: (lin
   const clamp = (v: number, [lo, hi]: number[]) => Math.min(hi, Math.max(lo, v));
   const own = (t: Trial) => fixedNetwork(m) || (t.parameters.normalStiffness === t.network.normalStiffness && t.parameters.ratio === t.network.ratio);
   for (let k = 0; k < (m.maxTrials ?? spec.maxTrials); k++) {
-    const trial = runTrial(spec, m, p, network, round);
+    // on one round's packings a step in k_n alone is exact scaling: the last trial's E' times the ratio, nothing run
+    const last = trials.at(-1);
+    const trial = !fixedNetwork(m) && last && last.round === round && last.parameters.ratio === p.ratio
+      ? scaledTrial(last, p)
+      : runTrial(spec, m, p, network, round);
     trials.push(trial);
     log(`${name} trial ${k + 1} (round ${round + 1}${own(trial) ? '' : ', on its packings'}): k_n ${p.normalStiffness.toPrecision(4)} N/m, K_s/K_n ${p.ratio.toPrecision(3)} -> E' ${(trial.modulus.mean / 1e6).toPrecision(4)} +- ${(trial.modulus.spread / 1e6).toPrecision(2)} MPa (target ${(target.modulus / 1e6).toPrecision(4)}), nu' ${trial.poisson.mean.toFixed(3)} +- ${trial.poisson.spread.toFixed(3)} (target ${target.poisson.toFixed(3)}), ${trial.modulus.values.length} packings, ${trial.seconds.toFixed(1)} s`);
     const prev = k > 0 && trials[k - 1].round === round ? trials[k - 1] : null;

@@ -5,7 +5,8 @@
  *
  *   E' = (sigma_1,C - sigma_1,B) / (eps_1,C - eps_1,B),   nu' = -(eps_3,C - eps_3,B) / (eps_1,C - eps_1,B)
  *
- * between two states B and C (sigma_3 held). A linear material (`loadingTime` null): B and C are equilibria at lid
+ * between two states B and C (sigma_3 held; solved with the measured change of sigma_3 too, plane-strain Hooke's
+ * law eps_1 = (s_1 - nu' s_3)/E', eps_3 = (s_3 - nu' s_1)/E', so that the servo's lag does not enter). A linear material (`loadingTime` null): B and C are equilibria at lid
  * stresses sigma_3 + s_B and sigma_3 + s_C (small steps, as the response of a contact packing stays elastic only
  * while few contacts open or slide). A viscoelastic one (Burgers contacts): B is the isotropic equilibrium and C
  * the state `loadingTime` after the lid's stress is stepped to sigma_3 + s_C:
@@ -140,9 +141,10 @@ export function elasticTest(source: SpecimenSource, trial: TestMaterial, options
   const length = (k: number) => Math.hypot(w.endX[k] - w.startX[k], w.endY[k] - w.startY[k]);
   const stress = (k: number) => (k === LID ? w.forceY[k] : w.forceX[k]) / (length(k) * thickness);
   const [stepB, stepC] = options.stressSteps;
-  // A creeping specimen never stops: its servo walls follow the creep at a steady lag v/G, so under sigma_3 they
-  // are held to 5 % of sigma_3 only (of a stress step 10 to 100 times larger).
-  const tolerance = options.loadingTime === null ? 2e-3 * (stepC - stepB) : 0.05 * options.confining;
+  // The servo walls' lag only has to be small: the constants are solved from both measured stress changes. A
+  // creeping specimen never stops (its walls follow the creep at a steady lag v/G): under sigma_3 its walls are
+  // held to 5 % of sigma_3 (of a stress step 10 to 100 times larger).
+  const tolerance = options.loadingTime === null ? 0.05 * (stepC - stepB) : 0.05 * options.confining;
   let steps = 0;
   const settle = (stage: string) => {
     for (let n = 0; ; n++) {
@@ -153,7 +155,7 @@ export function elasticTest(source: SpecimenSource, trial: TestMaterial, options
       if (n >= options.maxSteps) throw new Error(`the elastic test did not reach equilibrium ${stage} in ${options.maxSteps} steps (ratio ${sim.ratio}, walls ${stress(RIGHT)} and ${stress(LID)} Pa against ${w.servoStress[RIGHT]} and ${w.servoStress[LID]})`);
     }
   };
-  const state = () => ({ x: Float64Array.from(sim.discs.posX), y: Float64Array.from(sim.discs.posY), right: w.startX[RIGHT], lid: w.startY[LID], sigma1: stress(LID) });
+  const state = () => ({ x: Float64Array.from(sim.discs.posX), y: Float64Array.from(sim.discs.posY), right: w.startX[RIGHT], lid: w.startY[LID], sigma1: stress(LID), sigma3: stress(RIGHT) });
   settle('under sigma_3');
   let b = state();
   if (options.loadingTime === null) {
@@ -169,9 +171,13 @@ export function elasticTest(source: SpecimenSource, trial: TestMaterial, options
   }
   const c = state();
   const strain = interiorStrain(sim, b, c);
+  // plane-strain Hooke with both stress changes (compression positive): eps_1 = a s_1 - b s_3, eps_3 = a s_3 - b s_1,
+  // a = 1/E', b = nu'/E' (with s_3 = 0 it is E' = s_1/eps_1, nu' = -eps_3/eps_1)
+  const s1 = c.sigma1 - b.sigma1, s3 = c.sigma3 - b.sigma3, det = s3 * s3 - s1 * s1;
+  const a = (s3 * strain.lateral - s1 * strain.axial) / det, bb = (s1 * strain.lateral - s3 * strain.axial) / det;
   return {
-    modulus: (c.sigma1 - b.sigma1) / strain.axial,
-    poisson: -strain.lateral / strain.axial,
+    modulus: 1 / a,
+    poisson: bb / a,
     strain,
     wallStrain: { axial: (b.lid - c.lid) / b.lid, lateral: (b.right - c.right) / b.right },
     steps,
