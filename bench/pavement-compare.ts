@@ -7,7 +7,7 @@
  * change of stress the load makes, mean and spread over the roads; the surface's deflection bowl. Writes
  * docs/pavement.md and docs/plots/pavement-*.svg.
  * Options: --calibration FILE (public/scenes/reference/pavement.calibrated.json)  --roads N (5; base seeds 11, 21,
- * ..., asphalt seed base + 1)  --steps S (LOADING_STEPS of tests/support/pavement.ts: 20,000)  --out DIR (docs/).
+ * ..., asphalt seed base + 1)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/).
  * About 2 min per road on this machine (its build and its loading).
  */
 import { spawnSync } from 'node:child_process';
@@ -24,7 +24,10 @@ import { option } from './options.ts';
 const root = new URL('..', import.meta.url).pathname;
 const calibrationFile = option('--calibration', join(root, 'public/scenes/reference/pavement.calibrated.json'));
 const roadCount = Number(option('--roads', '5'));
-const steps = Number(option('--steps', '20000'));
+/** Loading: for `--time` seconds (default 0.034 s, the preset's 20,000 steps; the asphalt's Burgers modulus is
+ * calibrated at this loading time), or for `--steps` steps when given. */
+const loadingTime = Number(option('--time', '0.034'));
+const fixedSteps = option('--steps', '') === '' ? null : Number(option('--steps', ''));
 const outDir = option('--out', join(root, 'docs'));
 
 /** The comparison's circles: planes across x = 0.4 ... 1.6 m, axes every 5 cm of depth. */
@@ -50,7 +53,7 @@ interface Calibration {
 }
 
 /** Per circle: the change of [s_xx, s_xy, s_yx, s_yy] the load made (Pa); the reference's mean over it. */
-interface Road { name: string; checkpoint: Map<string, number[]>; dem: Map<string, number[]>; reference: Map<string, number[]>; bowl: { x: number; dem: number; reference: number }[]; seconds: number }
+interface Road { name: string; checkpoint: Map<string, number[]>; dem: Map<string, number[]>; reference: Map<string, number[]>; bowl: { x: number; dem: number; reference: number }[]; steps: number; time: number; seconds: number }
 
 function circlesOf(surface: number) {
   const c: { name: string; centre: [number, number]; radius: number }[] = [];
@@ -83,7 +86,7 @@ function runRoad(name: string, built: SceneInput, moduli: Record<string, [number
   const before = measureCircles(sim);
   const change = () => new Map(measureCircles(sim).map((c, k) => [c.name, c.stress.map((s, j) => s - before[k].stress[j])]));
   let checkpoint = new Map<string, number[]>();
-  for (let n = 1; n <= steps; n++) {
+  for (let n = 1; fixedSteps === null ? sim.time < loadingTime : n <= fixedSteps; n++) {
     sim.step();
     if (n === CHECKPOINT) checkpoint = change();
   }
@@ -95,7 +98,7 @@ function runRoad(name: string, built: SceneInput, moduli: Record<string, [number
     const x = sim.discs.posX[i], j = Math.min(aa.u_y.length - 1, Math.max(0, Math.round((x - ref.box.left - 0.01) / 0.01)));
     return { x, dem: sim.discs.posY[i] - y0[k], reference: aa.u_y[j] };
   });
-  return { name, checkpoint, dem, reference: refMap, bowl, seconds: (performance.now() - t0) / 1000 };
+  return { name, checkpoint, dem, reference: refMap, bowl, steps: sim.stepIndex, time: sim.time, seconds: (performance.now() - t0) / 1000 };
 }
 
 /** The highest asphalt grain of each 5 cm column (the surface's grains; their settlement is the bowl). */
@@ -171,7 +174,7 @@ function main(): void {
   const md: string[] = [];
   const p = PAVEMENT.tyre.pressure;
   md.push('# The pavement against the layered elastic solution (issue 15, part 3)', '',
-    `Written by \`npm run bench:pavement\` (bench/pavement-compare.ts; ${roads.length} roads, ${steps} steps of loading, options \`--roads ${roadCount} --steps ${steps}\`). ` +
+    `Written by \`npm run bench:pavement\` (bench/pavement-compare.ts; ${roads.length} roads, loaded ${fixedSteps === null ? `for ${loadingTime} s` : `${fixedSteps} steps`}: ${roads[0].steps} steps, ${roads[0].time.toFixed(4)} s in the first road). ` +
     'The seed\'s question (Dondi et al. 2007, seed section 4): how do the DEM results and layered elastic theory relate? ' +
     'Here in 2D: DEM roads built by src/lab/pavement.ts with the calibrated materials (`' + calibrationFile.replace(root, '') + '`, npm run calibrate; docs/calibration.md), ' +
     'each loaded by the twin tyre (two strips of 0.8 MPa, 0.218 m wide, 0.10 m apart); the change of stress the load makes in measurement circles, ' +
@@ -235,11 +238,14 @@ function main(): void {
   md.push('', '## Surface deflection bowl', '', `The settlement of the highest asphalt grain of each 5 cm column (mean over roads) against u_y at the surface. ` +
     `Under the tyres (within 0.1 m of their centres) the DEM settles ${bowlRatio.toFixed(2)} times the layered solution's ` +
     `(${(-mean(under.map(({ q }) => bowlDem[q]))).toFixed(3)} mm against ${(-mean(under.map(({ q }) => bowlRef[q]))).toFixed(3)} mm).`, '', '![deflection bowl](plots/pavement-bowl.svg)');
-  md.push('', '## Per road', '', `The vertical stress change at the circle under tyre A at bb and cc (kPa), each road (the draw of force chains one road is), after ${steps} steps and after ${CHECKPOINT} (deterministic: tests/validation/pavement-bench-smoke.test.ts rebuilds the first road and checks these to the printed digit).`, '', `| road | bb under tyre A | cc under tyre A | bb at ${CHECKPOINT} steps | cc at ${CHECKPOINT} steps | seconds |`, '|---|---|---|---|---|---|');
+  md.push('', '## Per road', '', `The vertical stress change at the circle under tyre A at bb and cc (kPa), each road (the draw of force chains one road is), after the loading and after ${CHECKPOINT} steps (deterministic: tests/validation/pavement-bench-smoke.test.ts rebuilds the first road and checks these to the printed digit).`, '', `| road | bb under tyre A | cc under tyre A | bb at ${CHECKPOINT} steps | cc at ${CHECKPOINT} steps | seconds |`, '|---|---|---|---|---|---|');
   const kA = PLANE_X.findIndex((x) => Math.abs(x - TYRE_A) < 0.05);
   const at = (m: Map<string, number[]>, name: string) => (m.has(name) ? kPa(m.get(name)![3]) : '-');
   for (const r of roads) md.push(`| ${r.name} | ${at(r.dem, `bb${kA}`)} | ${at(r.dem, `cc${kA}`)} | ${at(r.checkpoint, `bb${kA}`)} | ${at(r.checkpoint, `cc${kA}`)} | ${r.seconds.toFixed(0)} |`);
-  md.push('', `Summary (sigma_yy, mean/ref - 1 over the loaded points): ${summary.join('; ')}. p = ${p / 1e6} MPa.`, '');
+  const bias = (plane: string) => Math.abs(agreement(PLANE_X.map((_, k) => stats(roads, `${plane}${k}`, 3))).bias);
+  md.push('', '## The seed\'s finding', '', `Summary (sigma_yy, mean/ref - 1 over the loaded points): ${summary.join('; ')}. p = ${p / 1e6} MPa. ` +
+    `The seed (Dondi et al. 2007) found the best agreement at bb and a worse one at cc: here the vertical stress agrees ${bias('bb') < bias('cc') ? 'better at bb than at cc, as in the seed' : 'better at cc than at bb, unlike the seed'} ` +
+    `(${(100 * bias('bb')).toFixed(0)} % against ${(100 * bias('cc')).toFixed(0)} %).`, '');
   writeFileSync(join(outDir, 'pavement.md'), md.join('\n'));
   console.log(md.join('\n'));
 }
