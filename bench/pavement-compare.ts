@@ -6,7 +6,7 @@
  * surface), bb (asphalt/base) and cc (base/subgrade) and along the axis of tyre A and the twin's centre line; the
  * change of stress the load makes, mean and spread over the roads; the surface's deflection bowl. Writes
  * docs/pavement.md and docs/plots/pavement-*.svg.
- * Options: --calibration FILE (public/scenes/reference/pavement.calibrated.json)  --roads N (5; base seeds 11, 21,
+ * Options: --calibration FILE (public/scenes/reference/pavement.preset-moduli.json: the preset's materials, measured)  --roads N (5; base seeds 11, 21,
  * ..., asphalt seed base + 1)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/).
  * About 2 min per road on this machine (its build and its loading).
  */
@@ -22,7 +22,7 @@ import { Simulation } from '../src/engine/simulation.ts';
 import { option } from './options.ts';
 
 const root = new URL('..', import.meta.url).pathname;
-const calibrationFile = option('--calibration', join(root, 'public/scenes/reference/pavement.calibrated.json'));
+const calibrationFile = option('--calibration', join(root, 'public/scenes/reference/pavement.preset-moduli.json'));
 const roadCount = Number(option('--roads', '5'));
 /** Loading: for `--time` seconds (default 0.034 s, the preset's 20,000 steps; the asphalt's Burgers modulus is
  * calibrated at this loading time), or for `--steps` steps when given. */
@@ -123,15 +123,19 @@ function stats(roads: Road[], name: string, j: number) {
 }
 
 /** A line's agreement: the sum of the DEM's means over the sum of the reference's, minus 1, over the points where
- * the reference exceeds 10 % of its largest value on the line (the loaded part), and the RMS deviation over all
- * points as a fraction of that largest value. */
-function agreement(points: { dem: number; ref: number }[]): { bias: number; rms: number } {
+ * the reference exceeds 10 % of its largest value on the line (the loaded part; null for the shear, which changes
+ * sign along a line); the RMS of (DEM mean - reference) over all points and the mean road-to-road standard
+ * deviation, both as fractions of the reference's largest value on the line, floored at 0.05 p (the shear on the
+ * centre line is zero by symmetry). */
+function agreement(points: { dem: number; ref: number; spread: number }[], signed = false): { bias: number | null; rms: number; spread: number; scale: number } {
   const peak = Math.max(...points.map((p) => Math.abs(p.ref)));
+  const scale = Math.max(peak, 0.05 * PAVEMENT.tyre.pressure);
   const loaded = points.filter((p) => Math.abs(p.ref) > 0.1 * peak);
-  const bias = loaded.reduce((s, p) => s + p.dem, 0) / loaded.reduce((s, p) => s + p.ref, 0) - 1;
-  const rms = Math.sqrt(mean(points.map((p) => ((p.dem - p.ref) / peak) ** 2)));
-  return { bias, rms };
+  const bias = signed ? null : loaded.reduce((s, p) => s + p.dem, 0) / loaded.reduce((s, p) => s + p.ref, 0) - 1;
+  const rms = Math.sqrt(mean(points.map((p) => ((p.dem - p.ref) / scale) ** 2)));
+  return { bias, rms, spread: mean(points.map((p) => p.spread)) / scale, scale };
 }
+const percent = (v: number | null) => (v === null ? '-' : `${(100 * v).toFixed(0)} %`);
 
 function svgLines(title: string, xLabel: string, xs: number[], series: { label: string; colour: string; y: number[]; spread?: number[]; dashed?: boolean }[], yLabel = 'kPa'): string {
   const w = 560, h = 320, left = 60, right = 150, top = 30, bottom = 45;
@@ -176,9 +180,9 @@ function main(): void {
   md.push('# The pavement against the layered elastic solution (issue 15, part 3)', '',
     `Written by \`npm run bench:pavement\` (bench/pavement-compare.ts; ${roads.length} roads, loaded ${fixedSteps === null ? `for ${loadingTime} s` : `${fixedSteps} steps`}: ${roads[0].steps} steps, ${roads[0].time.toFixed(4)} s in the first road). ` +
     'The seed\'s question (Dondi et al. 2007, seed section 4): how do the DEM results and layered elastic theory relate? ' +
-    'Here in 2D: DEM roads built by src/lab/pavement.ts with the calibrated materials (`' + calibrationFile.replace(root, '') + '`, npm run calibrate; docs/calibration.md), ' +
+    'Here in 2D: DEM roads built by src/lab/pavement.ts with the materials of `' + calibrationFile.replace(root, '') + '` (their moduli measured by the calibration\'s elastic biaxial test, npm run calibrate; docs/calibration.md), ' +
     'each loaded by the twin tyre (two strips of 0.8 MPa, 0.218 m wide, 0.10 m apart); the change of stress the load makes in measurement circles, ' +
-    'against the layered solution of the same box (rigid floor, side rollers; reference/elastic/layered.py) with the moduli the calibration measured, ' +
+    'against the layered solution of the same box (rigid floor, side rollers; reference/elastic/layered.py) with those moduli, ' +
     'averaged over the same circles. Stresses compression positive, y up; sigma_xy = -tau_xz of the layered module.', '',
     '## The moduli', '', '| layer | target E\', nu\' (table 3, plane strain) | measured E\' (MPa) | nu\' | the reference\'s E (MPa), nu |', '|---|---|---|---|---|');
   for (const n of ['asphalt', 'base', 'subgrade']) {
@@ -187,15 +191,16 @@ function main(): void {
   }
   md.push('', '## Across the planes', '', `Circles every 0.1 m from x = 0.4 to 1.6 m (tyres at ${TYRE_A.toFixed(3)} and ${(PAVEMENT.width - TYRE_A).toFixed(3)} m). ` +
     '"mean/ref - 1": the DEM\'s mean over roads summed over the loaded points (where the reference exceeds 10 % of its peak on the line) against the reference\'s; ' +
-    '"RMS": the RMS of (DEM mean - reference) over all points, as a fraction of the reference\'s peak on the line.', '',
-    '| plane | component | mean/ref - 1 | RMS / peak | reference peak (kPa) |', '|---|---|---|---|---|');
+    '"RMS": the RMS of (DEM mean - reference) over all points, "spread": the mean standard deviation over the roads (one road\'s scatter; the mean\'s is this over sqrt ' + roads.length + '), both as fractions of the reference\'s peak on the line (at least 0.05 p). ' +
+    'The shear changes sign along a line: its sum means nothing, its RMS does.', '',
+    '| plane | component | mean/ref - 1 | RMS / peak | spread / peak | reference peak (kPa) |', '|---|---|---|---|---|---|');
   const summary: string[] = [];
   for (const plane of PLANES) {
     for (const [label, j, what] of COMPONENTS) {
       const pts = PLANE_X.map((_, k) => stats(roads, `${plane.name}${k}`, j));
-      const a = agreement(pts);
-      md.push(`| ${plane.name} (${plane.what}) | ${label} (${what}) | ${(100 * a.bias).toFixed(0)} % | ${(100 * a.rms).toFixed(0)} % | ${kPa(Math.max(...pts.map((q) => Math.abs(q.ref))))} |`);
-      if (label === 'sigma_yy') summary.push(`${plane.name}: ${(100 * a.bias).toFixed(0)} %`);
+      const a = agreement(pts, label === 'sigma_xy');
+      md.push(`| ${plane.name} (${plane.what}) | ${label} (${what}) | ${percent(a.bias)} | ${percent(a.rms)} | ${percent(a.spread)} | ${kPa(Math.max(...pts.map((q) => Math.abs(q.ref))))} |`);
+      if (label === 'sigma_yy') summary.push(`${plane.name}: ${percent(a.bias)} (RMS ${percent(a.rms)})`);
       if (label !== 'sigma_xy') {
         const file = `plots/pavement-${plane.name}-${label}.svg`;
         writeFileSync(join(outDir, file), svgLines(`${label} across ${plane.name}`, 'x (m)', PLANE_X, [
@@ -206,12 +211,12 @@ function main(): void {
     }
   }
   for (const plane of PLANES) md.push('', `![sigma_yy across ${plane.name}](plots/pavement-${plane.name}-sigma_yy.svg) ![sigma_xx across ${plane.name}](plots/pavement-${plane.name}-sigma_xx.svg)`);
-  md.push('', '## Along the axes', '', 'Circles every 5 cm of depth from 5 cm to 0.50 m, radius 4 cm.', '', '| axis | component | mean/ref - 1 | RMS / peak | reference peak (kPa) |', '|---|---|---|---|---|');
+  md.push('', '## Along the axes', '', 'Circles every 5 cm of depth from 5 cm to 0.50 m, radius 4 cm.', '', '| axis | component | mean/ref - 1 | RMS / peak | spread / peak | reference peak (kPa) |', '|---|---|---|---|---|---|');
   for (const axis of AXES) {
     for (const [label, j, what] of COMPONENTS) {
       const pts = AXIS_DEPTHS.map((_, k) => stats(roads, `${axis.key}${k}`, j));
-      const a = agreement(pts);
-      md.push(`| ${axis.name} (x = ${axis.x.toFixed(3)} m) | ${label} (${what}) | ${(100 * a.bias).toFixed(0)} % | ${(100 * a.rms).toFixed(0)} % | ${kPa(Math.max(...pts.map((q) => Math.abs(q.ref))))} |`);
+      const a = agreement(pts, label === 'sigma_xy');
+      md.push(`| ${axis.name} (x = ${axis.x.toFixed(3)} m) | ${label} (${what}) | ${percent(a.bias)} | ${percent(a.rms)} | ${percent(a.spread)} | ${kPa(Math.max(...pts.map((q) => Math.abs(q.ref))))} |`);
       const file = `plots/pavement-${axis.key}-${label}.svg`;
       writeFileSync(join(outDir, file), svgLines(`${label} along the ${axis.name}`, 'depth (m)', AXIS_DEPTHS, [
         { label: `DEM (${roads.length} roads)`, colour: '#1f77b4', y: pts.map((q) => q.dem / 1e3), spread: pts.map((q) => q.spread / 1e3) },
@@ -238,14 +243,17 @@ function main(): void {
   md.push('', '## Surface deflection bowl', '', `The settlement of the highest asphalt grain of each 5 cm column (mean over roads) against u_y at the surface. ` +
     `Under the tyres (within 0.1 m of their centres) the DEM settles ${bowlRatio.toFixed(2)} times the layered solution's ` +
     `(${(-mean(under.map(({ q }) => bowlDem[q]))).toFixed(3)} mm against ${(-mean(under.map(({ q }) => bowlRef[q]))).toFixed(3)} mm).`, '', '![deflection bowl](plots/pavement-bowl.svg)');
-  md.push('', '## Per road', '', `The vertical stress change at the circle under tyre A at bb and cc (kPa), each road (the draw of force chains one road is), after the loading and after ${CHECKPOINT} steps (deterministic: tests/validation/pavement-bench-smoke.test.ts rebuilds the first road and checks these to the printed digit).`, '', `| road | bb under tyre A | cc under tyre A | bb at ${CHECKPOINT} steps | cc at ${CHECKPOINT} steps | seconds |`, '|---|---|---|---|---|---|');
+  md.push('', '## Per road', '', `The vertical stress change at the circle under tyre A at bb and cc (kPa), each road (the draw of force chains one road is), after the loading and after ${CHECKPOINT} steps (deterministic: tests/validation/pavement-bench-smoke.test.ts rebuilds the first road and checks these to the printed digit).`, '', `| road | bb under tyre A | cc under tyre A | bb at ${CHECKPOINT} steps | cc at ${CHECKPOINT} steps | s of loading |`, '|---|---|---|---|---|---|');
   const kA = PLANE_X.findIndex((x) => Math.abs(x - TYRE_A) < 0.05);
   const at = (m: Map<string, number[]>, name: string) => (m.has(name) ? kPa(m.get(name)![3]) : '-');
   for (const r of roads) md.push(`| ${r.name} | ${at(r.dem, `bb${kA}`)} | ${at(r.dem, `cc${kA}`)} | ${at(r.checkpoint, `bb${kA}`)} | ${at(r.checkpoint, `cc${kA}`)} | ${r.seconds.toFixed(0)} |`);
-  const bias = (plane: string) => Math.abs(agreement(PLANE_X.map((_, k) => stats(roads, `${plane}${k}`, 3))).bias);
+  const spreadOf = (plane: string) => agreement(PLANE_X.map((_, k) => stats(roads, `${plane}${k}`, 3))).spread;
+  const bias = (plane: string) => Math.abs(agreement(PLANE_X.map((_, k) => stats(roads, `${plane}${k}`, 3))).bias!);
   md.push('', '## The seed\'s finding', '', `Summary (sigma_yy, mean/ref - 1 over the loaded points): ${summary.join('; ')}. p = ${p / 1e6} MPa. ` +
     `The seed (Dondi et al. 2007) found the best agreement at bb and a worse one at cc: here the vertical stress agrees ${bias('bb') < bias('cc') ? 'better at bb than at cc, as in the seed' : 'better at cc than at bb, unlike the seed'} ` +
-    `(${(100 * bias('bb')).toFixed(0)} % against ${(100 * bias('cc')).toFixed(0)} %).`, '');
+    `(${(100 * bias('bb')).toFixed(0)} % against ${(100 * bias('cc')).toFixed(0)} %). But one road scatters by ${percent(spreadOf('bb'))} of the peak at bb and ${percent(spreadOf('cc'))} at cc ` +
+    `(the base's force chains: a tyre is about seven base grains wide), so the mean of ${roads.length} roads is known to about ${percent(spreadOf('bb') / Math.sqrt(roads.length))} and ${percent(spreadOf('cc') / Math.sqrt(roads.length))}: ` +
+    'the ranking is within that scatter; what does hold is the seed\'s reason, the scatter of the granular layers growing with depth.', '');
   writeFileSync(join(outDir, 'pavement.md'), md.join('\n'));
   console.log(md.join('\n'));
 }
