@@ -18,6 +18,9 @@ SLOW = {
     "tests/reference/test_physics.py::test_disc_rolls_at_two_thirds_of_its_sliding_speed",
     "tests/reference/test_bonds.py::test_an_unbroken_compressed_sticking_contact_bond_is_the_ordinary_contact",
     "tests/reference/test_clumps.py::test_ledger_residual_of_a_clump_drop_falls_with_dt",
+    # the streamed trace's memory bars (issue 19): each CLI records a large run twice (47-74 s of a 317 s fast tier)
+    "tests/crosscheck/test_trace_streaming.py::test_memory_stays_flat_however_many_samples[typescript]",
+    "tests/crosscheck/test_trace_streaming.py::test_memory_stays_flat_however_many_samples[numpy]",
 }
 
 
