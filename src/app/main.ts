@@ -463,7 +463,8 @@ function draw(): void {
   legendKeys = legend.keys;
   drawMeasures(options.theme);
   chainKeys = legend.keys.filter((k) => k.startsWith('chain:') && k !== 'chain:scale').map((k) => (k === 'chain:compression' ? strings.legendCompression : strings.legendTension));
-  if (legend.rows !== legendRows && legend.rows > 0) {
+  // (not while a disc is held: the key it adds must not rescale the view under the pointer)
+  if (legend.rows !== legendRows && legend.rows > 0 && held.stats.dragged < 0) {
     // the legend wrapped to another number of rows: fit the view below it (next frame)
     legendRows = legend.rows;
     requestAnimationFrame(resize);
