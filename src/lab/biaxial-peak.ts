@@ -1,12 +1,12 @@
 /**
  * The peak friction angle of the dense biaxial test, from the builder's preset and from the staged scene
- * (tests/validation/biaxial-stages.test.ts; also run alone: npx tsx tests/support/biaxial-peak.ts staged 35).
+ * (tests/validation/biaxial-stages.test.ts and bench/biaxial-stages.ts).
  */
-import { parseScene } from '../../src/scenes/load.ts';
-import type { SceneInput } from '../../src/scenes/schema.ts';
-import { Simulation } from '../../src/engine/simulation.ts';
-import { StageRunner } from '../../src/engine/stages.ts';
-import { biaxialScene, biaxialStaged } from '../../src/lab/biaxial.ts';
+import { parseScene } from '../scenes/load.ts';
+import type { SceneInput } from '../scenes/schema.ts';
+import { Simulation } from '../engine/simulation.ts';
+import { StageRunner } from '../engine/stages.ts';
+import { biaxialScene, biaxialStaged } from './biaxial.ts';
 
 /** The mobilised friction angle asin((s1 - s3)/(s1 + s3)) (degrees) from the lid's (wall 2) and the right wall's
  *  (wall 1) forces over the sample's width and height, as tests/validation/scene-biaxial.test.ts reads it. */
@@ -45,12 +45,4 @@ export function stagedPeak(seed: number): number {
     if (n % Math.round(steps / 40) === 0 && sim.walls.startY[2] - sim.walls.startY[0] > 0.9 * h0) peak = Math.max(peak, phi(sim));
   }
   return peak;
-}
-
-
-if (process.argv[1]?.endsWith('biaxial-peak.ts')) {
-  const [which, seed] = [process.argv[2], Number(process.argv[3])];
-  const started = Date.now();
-  const peak = (which === 'staged' ? stagedPeak : builderPeak)(seed);
-  console.log(which, seed, peak.toFixed(3), `${((Date.now() - started) / 1000).toFixed(0)} s`);
 }
