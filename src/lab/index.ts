@@ -12,3 +12,9 @@ export const BUILT_SCENES: Record<string, () => SceneInput> = {
   'silo.json': () => siloScene(),
   'pavement.json': () => pavementScene(),
 };
+
+/** Scenes made by code for the tests only (tests/fixtures/built/, written by `npm run scenes` with the presets and
+ *  in the same lock): the pavement ensemble's second road, whose build (settling the layers) took 25-50 s a run. */
+export const BUILT_FIXTURES: Record<string, () => SceneInput> = {
+  'pavement-road2.json': () => pavementScene({ base: 11, asphalt: 12 }),
+};

@@ -3,11 +3,12 @@
 // file written; one scene is rebuilt in full to show that a build gives those bits here too.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { BUILT_SCENES } from '../../src/lab/index.ts';
+import { BUILT_FIXTURES, BUILT_SCENES } from '../../src/lab/index.ts';
 import { LOCK_PATH, sha256, sourcesHash, type BuiltLock } from '../../tools/built-lock.ts';
 
 const lock = JSON.parse(readFileSync(LOCK_PATH, 'utf8')) as BuiltLock;
-const committed = (file: string) => readFileSync(new URL(`../../public/scenes/${file}`, import.meta.url), 'utf8');
+const committed = (file: string) => readFileSync(new URL(file.startsWith('fixtures/') ? `../fixtures/built/${file.slice(9)}` : `../../public/scenes/${file}`, import.meta.url), 'utf8');
+const ALL = [...Object.keys(BUILT_SCENES), ...Object.keys(BUILT_FIXTURES).map((f) => `fixtures/${f}`)];
 
 describe('built scenes', () => {
   it('were built from the sources in the tree (else: npm run scenes)', () => {
@@ -17,8 +18,8 @@ describe('built scenes', () => {
   });
 
   it('are the files that build wrote, every one of them (none edited by hand)', () => {
-    expect(Object.keys(lock.files).sort()).toEqual(Object.keys(BUILT_SCENES).sort());
-    for (const file of Object.keys(BUILT_SCENES)) expect(sha256(committed(file)), file).toBe(lock.files[file]);
+    expect(Object.keys(lock.files).sort()).toEqual([...ALL].sort());
+    for (const file of ALL) expect(sha256(committed(file)), file).toBe(lock.files[file]);
   });
 
   it('public/scenes/silo.json is what its builder makes here, to the bit', () => {

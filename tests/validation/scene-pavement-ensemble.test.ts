@@ -6,7 +6,6 @@
 import { readFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { parseScene } from '../../src/scenes/load.ts';
-import { pavementScene } from '../../src/lab/pavement.ts';
 import { loadRoad, type LoadedRoad } from '../support/pavement.ts';
 
 /**
@@ -18,7 +17,8 @@ const ENSEMBLE_STEPS = 5000;
 const roads: LoadedRoad[] = [];
 beforeAll(() => {
   roads.push(loadRoad(parseScene(JSON.parse(readFileSync(new URL('../../public/scenes/pavement.json', import.meta.url), 'utf8'))), ENSEMBLE_STEPS));
-  roads.push(loadRoad(parseScene(pavementScene({ base: 11, asphalt: 12 })), ENSEMBLE_STEPS));
+  // the second road (pavementScene({ base: 11, asphalt: 12 })), built by npm run scenes into its fixture
+  roads.push(loadRoad(parseScene(JSON.parse(readFileSync(new URL('../fixtures/built/pavement-road2.json', import.meta.url), 'utf8'))), ENSEMBLE_STEPS));
 }, 600_000);
 
 /** RMS over the profiles' points of (mean of the roads' values) / (mean of their references) - 1. */
