@@ -135,7 +135,7 @@ export const en = {
   seriesSlip: 'dissipated: slip',
   seriesLocal: 'dissipated: local damping',
   seriesBoundary: 'work of walls and drags',
-  seriesResidual: 'residual (integration error, shrinks with dt)',
+  seriesResidual: 'residual (integration error)',
   seriesRatio: 'ratio',
   seriesPlaten: 'platen {k}',
   seriesWall: 'wall {k}',

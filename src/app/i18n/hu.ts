@@ -133,7 +133,7 @@ export const hu: Strings = {
   seriesSlip: 'disszipált: csúszás',
   seriesLocal: 'disszipált: lokális csillapítás',
   seriesBoundary: 'falak és húzás munkája',
-  seriesResidual: 'maradék (integrálási hiba, dt-vel csökken)',
+  seriesResidual: 'maradék (integrálási hiba)',
   seriesRatio: 'hányad',
   seriesPlaten: 'terhelőlap {k}',
   seriesWall: '{k}. fal',
