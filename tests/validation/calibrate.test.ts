@@ -1,8 +1,8 @@
 // The calibration (issue 15, part 2; docs/calibration.md): the elastic biaxial test against a lattice's closed
 // forms, a tiny calibration that must converge to its own tolerance, and spec files refused field by field.
 import { describe, expect, it } from 'vitest';
-import { elasticTest } from '../src/lab/elastic-test.ts';
-import { calibrateMaterial, CalibrationSpecError, parseCalibrationSpec, planeStrainTarget } from '../src/lab/calibrate.ts';
+import { elasticTest } from '../../src/lab/elastic-test.ts';
+import { calibrateMaterial, CalibrationSpecError, parseCalibrationSpec, planeStrainTarget } from '../../src/lab/calibrate.ts';
 
 const LATTICE = { kind: 'square' as const, radius: 0.0125, rows: 10, columns: 10 };
 const TEST = { confining: 1e5, stressSteps: [2e3, 1e4] as [number, number], loadingTime: null, ratio: 1e-5, maxSteps: 300_000 };
