@@ -7,7 +7,7 @@
  */
 import { readFileSync } from 'node:fs';
 import { decodeSceneBytes, parseScene, parseSceneText } from './scenes/load.ts';
-import { discsMiddle, wallLabels } from './scenes/wall-roles.ts';
+import { discBounds, discsMiddle, wallLabels } from './scenes/wall-roles.ts';
 import type { Scene, SceneInput } from './scenes/schema.ts';
 import { Simulation } from './engine/simulation.ts';
 import { SimulationError } from './engine/errors.ts';
@@ -157,7 +157,7 @@ export interface WallRecord {
 export function walls(simulation: Simulation): WallRecord[] {
   const w = simulation.walls;
   const scene = simulation.scene;
-  const [cx, cy] = discsMiddle(simulation.discs);
+  const [cx, cy] = discsMiddle(discBounds(simulation.discs));
   const labels = wallLabels(scene.walls, cx, cy);
   return Array.from({ length: w.count }, (_, k) => ({
     index: k,

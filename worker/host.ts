@@ -13,6 +13,7 @@
  * A step that throws, or a state that is no longer finite, pauses the run, posts an error and keeps the state.
  */
 import { stateHash } from '../src/engine/hash.ts';
+import { MOTION_FREE } from '../src/scenes/motion.ts';
 import { decodeSceneBytes, parseSceneText } from '../src/scenes/load.ts';
 import { SceneError } from '../src/scenes/errors.ts';
 import { sceneSize } from '../src/scenes/bounds.ts';
@@ -21,7 +22,7 @@ import { StageRunner } from '../src/engine/stages.ts';
 import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
 import { measureCircles } from '../src/engine/measure.ts';
 import { sceneOfState } from '../src/io/save-scene.ts';
-import { platenRole, wallLabels, type PlatenRole } from '../src/scenes/wall-roles.ts';
+import { discBounds, discsMiddle, platenRole, wallLabels, type PlatenRole } from '../src/scenes/wall-roles.ts';
 import { applyMergePatch, mergePatch, type Json } from '../src/io/merge-patch.ts';
 import { CHECK_LIST, runCheck } from '../src/verify/checks.ts';
 import { SPEED_RATES, speedRate, type FrameBuffers, type FromWorker, type LiveParameters, type ParameterChange, type RunEvent, type Speed, type ToWorker } from './protocol.ts';
@@ -33,19 +34,19 @@ const CLOCK_WINDOW = 0.5;
 /** Events the host reports: the peak load is passed once the load falls below this fraction of its maximum. */
 export const PEAK_DROP = 0.8;
 /** Equilibrium is reached when the unbalanced force ratio falls below this (PFC's usual 1e-3 for a settled state)
- *  and every free disc is at rest (restSpeed): a disc rolling at a steady speed has a ratio near 0 but is not. */
+ *  and every free disc is at rest (atRest): a disc rolling at a steady speed has a ratio near 0 but is not. */
 export const EQUILIBRIUM_RATIO = 1e-3;
 
 /** At rest: the fastest free disc under 1 % of sqrt(g R) (R the mean radius; 2 mm/s for 5 mm sand), any speed
  *  without gravity (the ratio alone then). */
 export function atRest(sim: Simulation): boolean {
   const d = sim.discs;
-  const g = Math.hypot(...sim.parameters().gravity);
+  const g = Math.hypot(sim.gravityX, sim.gravityY);
   if (!(g > 0) || d.count === 0) return true;
   let radius = 0, fastest = 0;
   for (let i = 0; i < d.count; i++) {
     radius += d.radius[i];
-    if (d.motion[i] === 0) fastest = Math.max(fastest, d.velX[i] * d.velX[i] + d.velY[i] * d.velY[i]);
+    if (d.motion[i] === MOTION_FREE) fastest = Math.max(fastest, d.velX[i] * d.velX[i] + d.velY[i] * d.velY[i]);
   }
   return Math.sqrt(fastest) < 0.01 * Math.sqrt((g * radius) / d.count);
 }
@@ -364,13 +365,9 @@ export class EngineHost {
     if (next.drivenIds.some((i) => d.velX[i] !== 0 || d.velY[i] !== 0 || d.angVel[i] !== 0)) this.driven = true;
     const platenSum = new Float64Array(3 * groups.size);
     for (const i of next.drivenIds) { const p = this.platenOf[i]; platenSum[3 * p] += d.posX[i]; platenSum[3 * p + 1] += d.posY[i]; platenSum[3 * p + 2]++; }
-    let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
-    for (let i = 0; i < d.count; i++) {
-      x0 = Math.min(x0, d.posX[i] - d.radius[i]); x1 = Math.max(x1, d.posX[i] + d.radius[i]);
-      y0 = Math.min(y0, d.posY[i] - d.radius[i]); y1 = Math.max(y1, d.posY[i] + d.radius[i]);
-    }
-    // the discs' middle places the walls (floor below it, lid above) and the platens (the side they press on)
-    const cx = d.count > 0 ? (x0 + x1) / 2 : 0, cy = d.count > 0 ? (y0 + y1) / 2 : 0;
+    const discBox = discBounds(d);
+    let [x0, y0, x1, y1] = discBox;
+    const [cx, cy] = discsMiddle(discBox);
     const w = next.walls;
     for (let k = 0; k < w.count; k++) {
       x0 = Math.min(x0, w.startX[k], w.endX[k]); x1 = Math.max(x1, w.startX[k], w.endX[k]);
@@ -492,7 +489,7 @@ export class EngineHost {
     const sim = this.simulation;
     const g = this.grab;
     if (!sim || !g) return;
-    if (sim.discs.motion[g.index] !== 0) sim.drive(g.index, null); // held while playing: the hand's own again
+    if (sim.discs.motion[g.index] !== MOTION_FREE) sim.drive(g.index, null); // held while playing: the hand's own again
     placeToward(sim, g.index, g.target[0], g.target[1]);
     this.dirty = true;
     this.maybeSendFrame();

@@ -54,13 +54,18 @@ export function platenRole(px: number, py: number, cx: number, cy: number): Plat
   return dx >= 0 ? 'right' : 'left';
 }
 
-/** The middle of the discs' bounds (m), which places the walls' roles (floor below it, lid above); 0, 0 without discs. */
-export function discsMiddle(d: { count: number; posX: ArrayLike<number>; posY: ArrayLike<number>; radius: ArrayLike<number> }): [number, number] {
-  if (d.count === 0) return [0, 0];
+/** The discs' bounds x0, y0, x1, y1 (m; infinite without discs). */
+export function discBounds(d: { count: number; posX: ArrayLike<number>; posY: ArrayLike<number>; radius: ArrayLike<number> }): [number, number, number, number] {
   let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
   for (let i = 0; i < d.count; i++) {
     x0 = Math.min(x0, d.posX[i] - d.radius[i]); x1 = Math.max(x1, d.posX[i] + d.radius[i]);
     y0 = Math.min(y0, d.posY[i] - d.radius[i]); y1 = Math.max(y1, d.posY[i] + d.radius[i]);
   }
-  return [(x0 + x1) / 2, (y0 + y1) / 2];
+  return [x0, y0, x1, y1];
+}
+
+/** The middle of the discs' bounds (discBounds), which places the walls' roles (floor below it, lid above) and the
+ *  platens' (the side they press on); 0, 0 without discs. */
+export function discsMiddle(b: readonly [number, number, number, number]): [number, number] {
+  return Number.isFinite(b[0]) ? [(b[0] + b[2]) / 2, (b[1] + b[3]) / 2] : [0, 0];
 }
