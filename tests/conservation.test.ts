@@ -4,7 +4,6 @@ import { describe, expect, it } from 'vitest';
 import { discGas, pileInBox } from '../src/scenes/library.ts';
 import type { Simulation } from '../src/engine/simulation.ts';
 import { runSimulation } from '../src/engine/run.ts';
-import { convergenceOrder } from './support/analytic.ts';
 import { energyBand, simulate } from './support/run.ts';
 
 function momentum(sim: Simulation): [number, number, number, number] {
@@ -72,29 +71,7 @@ describe('a settled column (150 discs in a box, local damping 0.7)', () => {
   });
 });
 
-describe('energy ledger of a damped, frictional pile (200 discs falling into a box for 1 s)', () => {
-  it('closes: the residual is under 2 % of the energy dissipated at dt = 0.2 dt_crit and falls as O(dt)', () => {
-    const residuals: number[] = [];
-    const dts: number[] = [];
-    for (const fraction of [0.4, 0.2, 0.1]) {
-      const sim = simulate(pileInBox({ count: 200, fraction, restitution: 0.5 }));
-      const steps = Math.round(1 / sim.dt);
-      for (let n = 0; n < steps; n++) sim.step();
-      const e = sim.energy!;
-      const dissipated = e.dashpot + e.slip + e.localDamping;
-      expect(dissipated).toBeGreaterThan(10); // most of the 20 J of potential energy released is dissipated
-      expect(e.slip).toBeGreaterThan(0);
-      expect(e.dashpot).toBeGreaterThan(0);
-      residuals.push(Math.abs(e.residual) / dissipated);
-      dts.push(sim.dt);
-    }
-    expect(residuals[1]).toBeLessThan(0.02);
-    // The dashpot and slip work use the velocity at t - dt/2: a first-order ledger (measured 3.2, 1.6, 0.8 %).
-    const order = convergenceOrder(dts, residuals);
-    expect(order).toBeGreaterThan(0.7);
-    expect(order).toBeLessThan(1.4);
-  });
-
+describe('energy ledger of a damped, frictional pile (tests/validation/ledger-order.test.ts: its O(dt) closure over 1 s)', () => {
   it('books the work of a moving wall and of local damping', () => {
     const scene = pileInBox({ count: 100, fraction: 0.3, localDamping: 0.3, restitution: 0.7 });
     scene.walls![2].velocity = [-0.02, 0]; // the right wall pushes in

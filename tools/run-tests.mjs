@@ -95,7 +95,7 @@ if (fast) {
   ]);
   failed += both.filter((status) => status !== 0).length;
 } else if (pythonOnly) {
-  if (run(venvPython, ['-m', 'pytest', '-q', 'tests']) !== 0) failed++;
+  if (run(venvPython, ['-m', 'pytest', '-q', 'tests', '-m', 'not quick']) !== 0) failed++;
 } else {
   // Everything: the type check, then vitest and pytest side by side. The page tests wait on the wall clock for
   // much of their time (a run played for seconds, the clock averaged over 6 s), which pytest's CPU work fills;
@@ -103,7 +103,7 @@ if (fast) {
   if (run('npx', ['tsc', '--noEmit']) !== 0) { console.error('typecheck failed'); failed++; }
   const [vitest, pytest] = await Promise.all([
     runAsync('npx', ['vitest', 'run']),
-    runHeld(venvPython, ['-m', 'pytest', '-q', 'tests']),
+    runHeld(venvPython, ['-m', 'pytest', '-q', 'tests', '-m', 'not quick']),
   ]);
   process.stdout.write(`\n---- pytest (run beside vitest) ----\n${pytest.output}`);
   failed += (vitest !== 0 ? 1 : 0) + (pytest.status !== 0 ? 1 : 0);

@@ -13,8 +13,9 @@
  * Exit codes: 0 done (steps or equilibrium), 1 an internal error (a bug: one line on stderr), 2 a bad scene, option
  * or output path, 3 a guard stopped the run, 130 interrupted by SIGINT, 143 by SIGTERM.
  */
-import { accessSync, closeSync, constants, mkdirSync, openSync, readFileSync, statSync, unlinkSync, writeSync } from 'node:fs';
+import { accessSync, closeSync, constants, mkdirSync, openSync, readFileSync, realpathSync, statSync, unlinkSync, writeSync } from 'node:fs';
 import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { collectContacts } from '../engine/frame.ts';
 import { historyHeader, historyRow } from '../io/csv.ts';
 import { snapshotFromSample } from '../io/from-engine.ts';
@@ -289,16 +290,26 @@ function writeWhole(path: string, text: string): void {
   }
 }
 
-// The one top-level handler: a refusal prints its message, anything else one line; never a stack trace.
-main(process.argv.slice(2)).then(
-  (code) => { process.exitCode = code; },
-  (error: unknown) => {
-    if (error instanceof CliError) {
-      process.stderr.write(`${error.message}\n`);
-      process.exitCode = error.code;
-    } else {
+/**
+ * `main` under the one top-level handler: a refusal prints its message, anything else one line; never a stack
+ * trace. Resolves to the exit code.
+ */
+export function runCli(argv: string[]): Promise<number> {
+  return main(argv).then(
+    (code) => code,
+    (error: unknown) => {
+      if (error instanceof CliError) {
+        process.stderr.write(`${error.message}\n`);
+        return error.code;
+      }
       process.stderr.write(`internal error: ${error instanceof Error ? `${error.name}: ${error.message}` : String(error)}\n`);
-      process.exitCode = 1;
-    }
-  },
-);
+      return 1;
+    },
+  );
+}
+
+// Run when started as a program (`tsx src/cli/sim.ts`), not when imported (tests/support/run-traces.ts runs many
+// scenes in one process through runCli).
+if (process.argv[1] !== undefined && import.meta.url === pathToFileURL(realpathSync(process.argv[1])).href) {
+  runCli(process.argv.slice(2)).then((code) => { process.exitCode = code; });
+}

@@ -8,6 +8,8 @@ over its first steps and afterwards only in its statistics.
 """
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import subprocess
 import sys
@@ -38,6 +40,32 @@ def run_numpy(scene: Path, out: Path, steps: int | None = None) -> dict:
         cmd += ["--steps", str(steps)]
     subprocess.run(cmd, check=True, cwd=ROOT, capture_output=True, text=True)
     return json.loads(out.read_text())
+
+
+def run_numpy_here(scene: Path, out: Path, steps: int | None = None) -> dict:
+    """run_numpy in this process: the reference CLI's own main (the same trace file), without a start of Python
+    and NumPy per scene."""
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))
+    from reference.sim import main as reference_main
+
+    args = [str(scene), "--out", str(out)] + (["--steps", str(steps)] if steps is not None else [])
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        code = reference_main(args)
+    assert code == 0, f"reference.sim {' '.join(args)} exited {code}"
+    return json.loads(out.read_text())
+
+
+def run_typescript_batch(jobs: list[tuple[Path, Path, int | None]], folder: Path) -> None:
+    """run_typescript for many scenes in one Node process (tests/support/run-traces.ts: the CLI's own code path)."""
+    listing = folder / "jobs.json"
+    listing.write_text(json.dumps([[str(scene), "--out", str(out)] + (["--steps", str(steps)] if steps is not None else [])
+                                   for scene, out, steps in jobs]))
+    done = subprocess.run(["node", "--import", "tsx", str(ROOT / "tests" / "support" / "run-traces.ts"), str(listing)],
+                          cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    codes = json.loads(done.stdout.rsplit("@@exit-codes ", 1)[1])
+    assert codes == [0] * len(jobs), (codes, done.stderr)
 
 
 def relative_difference(a, b) -> float:
@@ -109,11 +137,42 @@ FEW_BODY = ["oblique-pair", "wall-slide", "mixed-cluster", "remove-outside", "he
             "staged-box", "clumps-drop", "scaled-mix"]
 
 
-@pytest.mark.parametrize("name", FEW_BODY)
-def test_few_body_scenes_agree_to_round_off(name: str, tmp_path: Path) -> None:
+# The fast tier (npm run test:fast) compares the first QUICK_STEPS steps of each scene, every feature's first
+# contacts included; the full suite runs each scene to its end (its own `run`, 60 to 2,500 steps) and leaves the
+# shortened runs out (marker `quick`, tests/conftest.py). A scene no longer than QUICK_STEPS runs whole in both.
+QUICK_STEPS = 300
+
+
+def scene_steps(name: str) -> int | None:
+    return json.loads((SCENES / f"{name}.json").read_text()).get("run", {}).get("steps")
+
+
+def few_body_cases():
+    for name in FEW_BODY:
+        steps = scene_steps(name)
+        if steps is not None and steps <= QUICK_STEPS:
+            yield pytest.param(name, None, id=name)
+            continue
+        yield pytest.param(name, QUICK_STEPS, id=f"{name}-first-{QUICK_STEPS}", marks=pytest.mark.quick)
+        yield pytest.param(name, None, id=name, marks=pytest.mark.slow)
+
+
+@pytest.fixture(scope="module")
+def typescript_traces(request, tmp_path_factory) -> dict[tuple[str, int | None], dict]:
+    """The TypeScript traces of every few-body case this session runs, made in one Node process."""
+    wanted = sorted({(item.callspec.params["name"], item.callspec.params["steps"]) for item in request.session.items
+                     if item.originalname == "test_few_body_scenes_agree_to_round_off"}, key=str)
+    folder = tmp_path_factory.mktemp("typescript-traces")
+    jobs = [(SCENES / f"{name}.json", folder / f"{name}-{steps}.json", steps) for name, steps in wanted]
+    run_typescript_batch(jobs, folder)
+    return {case: json.loads(out.read_text()) for case, (_, out, _) in zip(wanted, jobs)}
+
+
+@pytest.mark.parametrize("name,steps", list(few_body_cases()))
+def test_few_body_scenes_agree_to_round_off(name: str, steps: int | None, typescript_traces, tmp_path: Path) -> None:
     scene = SCENES / f"{name}.json"
-    ts = run_typescript(scene, tmp_path / "ts.json")
-    py = run_numpy(scene, tmp_path / "py.json")
+    ts = typescript_traces[(name, steps)]
+    py = run_numpy_here(scene, tmp_path / "py.json", steps)
     assert ts["summary"]["steps"] == py["summary"]["steps"]
     assert [r["id"] for r in ts["summary"]["removed"]] == [r["id"] for r in py["summary"]["removed"]]
     assert [r["step"] for r in ts["summary"]["removed"]] == [r["step"] for r in py["summary"]["removed"]]

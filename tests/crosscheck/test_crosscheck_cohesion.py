@@ -9,6 +9,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from reference.run import run_scene
 from reference.trace import trace_document
@@ -26,9 +27,15 @@ def test_the_reference_reads_cohesion_from_the_file() -> None:
     assert any(v > 0 for v in want)
 
 
-def test_cohesion_cluster_agrees_to_round_off(tmp_path: Path) -> None:
+@pytest.fixture(scope="module")
+def cluster_trace(tmp_path_factory) -> dict:
+    """The TypeScript trace of the cluster, run once for both tests."""
+    return run_typescript(SCENES / "cohesion-cluster.json", tmp_path_factory.mktemp("cohesion") / "ts.json")
+
+
+def test_cohesion_cluster_agrees_to_round_off(cluster_trace: dict) -> None:
     path = SCENES / "cohesion-cluster.json"
-    ts = run_typescript(path, tmp_path / "ts.json")
+    ts = cluster_trace
     scene = load_scene(path)
     py = trace_document(scene, run_scene(scene))
     worst = compare(ts, py)
@@ -40,10 +47,10 @@ def test_cohesion_cluster_agrees_to_round_off(tmp_path: Path) -> None:
     assert ts["samples"][-1]["contacts"] >= 3
 
 
-def test_without_cohesion_the_cluster_differs(tmp_path: Path) -> None:
+def test_without_cohesion_the_cluster_differs(cluster_trace: dict) -> None:
     """The comparison above could not pass with the law off in one engine: the runs part by far more than 1e-10."""
     path = SCENES / "cohesion-cluster.json"
-    ts = run_typescript(path, tmp_path / "ts.json")
+    ts = cluster_trace
     scene = load_scene(path)
     py = trace_document(scene, run_scene(replace(scene, cohesion="none")))
     last_ts, last_py = np.array(ts["samples"][-1]["y"]), np.array(py["samples"][-1]["y"])
