@@ -97,7 +97,11 @@ describe('the classroom page', () => {
     await page.check('#show-velocity');
     await page.check('#show-force');
     await page.click('#play');
-    await page.waitForTimeout(1500);
+    // until the pile has landed (its contacts carry chains and forces): seconds of wall time, more on a loaded machine
+    await page.waitForFunction(() => {
+      const drawn = (window as unknown as { dem2d: Hook }).dem2d.drawnClasses();
+      return drawn.includes('chain:compression') && drawn.includes('force');
+    }, undefined, { timeout: 60_000 });
     const pile = await check('pile');
     expect(pile).toEqual(expect.arrayContaining(['material:0', 'wall', 'chain:compression', 'velocity', 'force']));
     // a material the pile does not draw (its walls' steel) is not in the legend
