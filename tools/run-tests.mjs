@@ -97,15 +97,18 @@ if (fast) {
 } else if (pythonOnly) {
   if (run(venvPython, ['-m', 'pytest', '-q', 'tests', '-m', 'not quick']) !== 0) failed++;
 } else {
-  // Everything: the type check, then vitest and pytest side by side. The page tests wait on the wall clock for
-  // much of their time (a run played for seconds, the clock averaged over 6 s), which pytest's CPU work fills;
-  // pytest's output is held and printed when it ends, so that the two logs do not interleave.
+  // Everything: the type check, then three runs side by side: vitest without the page tests, the page tests
+  // (tests/page: Chromium), pytest. The page tests wait on the wall clock for about half their time (a run played
+  // for seconds, the clock averaged over 6 s: 120 s of CPU in 255 s, measured), which the other two fill. The page
+  // tests' and pytest's outputs are held and printed when they end, so that the logs do not interleave.
   if (run('npx', ['tsc', '--noEmit']) !== 0) { console.error('typecheck failed'); failed++; }
-  const [vitest, pytest] = await Promise.all([
-    runAsync('npx', ['vitest', 'run']),
+  const [vitest, pageTests, pytest] = await Promise.all([
+    runAsync('npx', ['vitest', 'run', '--exclude', 'tests/page/**']),
+    runHeld('npx', ['vitest', 'run', 'tests/page']),
     runHeld(venvPython, ['-m', 'pytest', '-q', 'tests', '-m', 'not quick']),
   ]);
+  process.stdout.write(`\n---- vitest tests/page (run beside the others) ----\n${pageTests.output}`);
   process.stdout.write(`\n---- pytest (run beside vitest) ----\n${pytest.output}`);
-  failed += (vitest !== 0 ? 1 : 0) + (pytest.status !== 0 ? 1 : 0);
+  failed += [vitest, pageTests.status, pytest.status].filter((status) => status !== 0).length;
 }
 process.exit(failed === 0 ? 0 : 1);
