@@ -9,6 +9,9 @@
  * per call), and for each combination in COMBINATIONS a disc-disc loop with the switches fixed and the pair-level
  * quantities (those kernels whose inputs are all constant while the candidate list stands: K_n, c_n, mu K_n, ...)
  * hoisted into per-slot constants filled at each rebuild, in two variants (no ledger; ledger and |F| sums).
+ * For a team of threads (src/engine/team.ts), a third variant of each disc-disc loop and of the general disc-wall
+ * loop (`Rows`): a range of rows, each contact's forces stored in its slot (SlotForces) for the per-disc sums of
+ * src/engine/gather.ts; the same kernels pasted, only the template's writes differ.
  * `--check` exits 1 when the committed file differs from what it would write.
  */
 import { readFileSync, readdirSync, writeFileSync } from 'node:fs';
@@ -262,6 +265,9 @@ interface LoopSpec {
   slots: boolean;
   /** The |F| sum: always, never, or at the caller's request. */
   magnitude: 'always' | 'never' | 'argument';
+  /** A team's variant (src/engine/team.ts): the rows first..last-1 only, and each contact's forces stored in its
+   *  slot (SlotForces) instead of added to the discs, for a second pass that sums them per disc in a fixed order. */
+  store?: boolean;
   doc: string;
 }
 
@@ -284,15 +290,22 @@ function loop(spec: LoopSpec, combination?: string): string {
     ? (law: string) => { const o = combinationOffsets(combination!)[law]; return o === 0 ? 'q' : `q + ${o}`; }
     : (law: string) => `q + ${offsetName(law)}`;
   const stride = spec.slots ? combinationStride(combination!) : -1;
+  const store = spec.store === true;
   const out: string[] = [];
+  const range = store ? 'first: number, last: number, out: SlotForces, ' : '';
   const args = spec.slots
-    ? `discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, ${spec.magnitude === 'argument' ? 'ledger: boolean, magnitude: boolean, ' : ''}totals: ContactTotals`
+    ? `discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, ${spec.magnitude === 'argument' ? 'ledger: boolean, magnitude: boolean, ' : ''}${range}totals: ContactTotals`
     : wall
-      ? 'discs: DiscState, walls: WallState, pairs: PairList, table: MaterialTable, flags: ModelFlags, dt: number, ledger: boolean, totals: ContactTotals'
-      : 'discs: DiscState, pairs: PairList, table: MaterialTable, flags: ModelFlags, dt: number, ledger: boolean, totals: ContactTotals';
+      ? `discs: DiscState, walls: WallState, pairs: PairList, table: MaterialTable, flags: ModelFlags, dt: number, ledger: boolean, ${range}totals: ContactTotals`
+      : `discs: DiscState, pairs: PairList, table: MaterialTable, flags: ModelFlags, dt: number, ledger: boolean, ${range}totals: ContactTotals`;
   out.push(`/** ${spec.doc} */`);
   out.push(`export function ${spec.name}(${args}): void {`);
-  out.push(`  const { posX, posY, velX, velY, angVel, radius, ${wall ? 'mass, ' : spec.slots ? '' : 'invMass, '}${spec.slots ? '' : 'material, '}forceX, forceY, torque, count } = discs;`);
+  out.push(`  const { posX, posY, velX, velY, angVel, radius, ${wall ? 'mass, ' : spec.slots ? '' : 'invMass, '}${spec.slots ? '' : 'material, '}${store ? '' : 'forceX, forceY, torque, count '}} = discs;`);
+  if (store) {
+    out.push(wall
+      ? '  const slotFx = out.wallFx, slotFy = out.wallFy, slotTorque = out.wallTorque, slotMoment = out.wallMoment, slotLever = out.wallLever;'
+      : '  const slotFx = out.fx, slotFy = out.fy, slotTorque = out.torque, slotMoment = out.moment, rowFx = out.rowFx, rowFy = out.rowFy, rowTorque = out.rowTorque;');
+  }
   out.push(`  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;`);
   if (spec.slots) out.push(`  const c = constants.values;`);
   else {
@@ -311,7 +324,7 @@ function loop(spec: LoopSpec, combination?: string): string {
   for (const s of fixedSwitches) out.push(`  const ${s} = ${spec.fixed[s]};`);
   if (wall) {
     out.push(`  const { startX, startY, endX, endY, pivotX, pivotY, velX: wallVX, velY: wallVY, spin, material: wallMaterial } = walls;`);
-    out.push(`  const wallFX = walls.forceX, wallFY = walls.forceY, wallMoment = walls.moment;`);
+    if (!store) out.push(`  const wallFX = walls.forceX, wallFY = walls.forceY, wallMoment = walls.moment;`);
   } else if (!spec.slots) {
     out.push(`  const px = discs.periodX, py = discs.periodY, halfX = 0.5 * px, halfY = 0.5 * py;`);
     out.push(`  // Slots of intact contact bonds are skipped (the bond loop computes the bonded contact).`);
@@ -325,6 +338,10 @@ function loop(spec: LoopSpec, combination?: string): string {
   const zeroHistory = spec.slots
     ? Array.from({ length: stride }, (_, s) => `history[${stride === 1 ? 'k' : `${stride} * k`}${s ? ` + ${s}` : ''}] = 0;`).join(' ')
     : 'for (let s = k * stride, e = s + stride; s < e; s++) history[s] = 0;';
+  const moments = stages(['moment']);
+  // A slot that adds nothing to its discs stores what adds nothing: -0 to a sum, +0 from a difference (x + -0 and
+  // x - 0 are x for every x, -0 included), so the per-disc pass needs no test (src/engine/gather.ts).
+  const nothing = store && !wall ? `slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0;${moments.length > 0 ? ' slotMoment[k] = -0;' : ''} ` : '';
   const reset = `if (active[k] !== 0) {
           active[k] = 0;
           normalForce[k] = 0;
@@ -332,12 +349,14 @@ function loop(spec: LoopSpec, combination?: string): string {
           sliding[k] = 0;
           ${zeroHistory}
         }
-        continue;`;
+        ${nothing}continue;`;
   if (wall) {
-    out.push(`  const rows = pairs.rows;
+    out.push(`${store ? `  for (let i = first; i < last; i++) {
+    const begin = rowStart[i], end = rowStart[i + 1];
+    if (begin === end) continue;` : `  const rows = pairs.rows;
   for (let n = 0, rowCount = pairs.rowCount; n < rowCount; n++) {
     const i = rows[n];
-    const begin = rowStart[i], end = rowStart[i + 1];
+    const begin = rowStart[i], end = rowStart[i + 1];`}
     const xi = posX[i], yi = posY[i], ri = radius[i];
     const rowMaterial = material[i] * m;
     for (let k = begin; k < end; k++) {
@@ -375,7 +394,7 @@ function loop(spec: LoopSpec, combination?: string): string {
       const p = rowMaterial + wallMaterial[w];
       const q = k * stride;`);
   } else if (spec.slots) {
-    out.push(`  for (let i = 0; i < count; i++) {
+    out.push(`  for (let i = ${store ? 'first' : '0'}; i < ${store ? 'last' : 'count'}; i++) {
     const xi = posX[i], yi = posY[i], ri = radius[i];
     const vxi = velX[i], vyi = velY[i], wi = angVel[i];
     let fxi = 0, fyi = 0, mi = 0;
@@ -392,13 +411,13 @@ function loop(spec: LoopSpec, combination?: string): string {
       const ${p.stored.map((n, s) => `${n} = c[qc${s ? ` + ${s}` : ''}]`).join(', ')}, limit = c[qc + ${p.stored.length}], rj = c[qc + ${p.stored.length + 1}];
 ${discKinematics('limit')}${stride === 0 ? '' : `\n      const q = ${stride === 1 ? 'k' : `${stride} * k`};`}`);
   } else {
-    out.push(`  for (let i = 0; i < count; i++) {
+    out.push(`  for (let i = ${store ? 'first' : '0'}; i < ${store ? 'last' : 'count'}; i++) {
     const xi = posX[i], yi = posY[i], ri = radius[i];
     const vxi = velX[i], vyi = velY[i], wi = angVel[i];
     const rowMaterial = material[i] * m;
     let fxi = 0, fyi = 0, mi = 0;
     for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
-      if (skipBonded && bonded[k] !== 0) continue;
+      if (skipBonded && bonded[k] !== 0) ${nothing === '' ? 'continue;' : `{ ${nothing}continue; }`}
       const j = partner[k];
       let dx = posX[j] - xi;
       let dy = posY[j] - yi;
@@ -417,14 +436,23 @@ ${discKinematics('overlapLimit * (ri < rj ? ri : rj)')}
   }
   const pad = '      ';
   // The force on j (on the wall) is F_n n + F_s t, on i its opposite; moments -a_k F_s and the rolling moment.
-  const applyForce = wall
-    ? `forceX[i] -= fx;\n${pad}forceY[i] -= fy;\n${pad}torque[i] -= ai * fs;\n${pad}wallFX[w] += fx;\n${pad}wallFY[w] += fy;\n${pad}wallMoment[w] += rx * fy - ry * fx;`
-    : `fxi -= fx;\n${pad}fyi -= fy;\n${pad}mi -= ai * fs;\n${pad}forceX[j] += fx;\n${pad}forceY[j] += fy;\n${pad}torque[j] -= aj * fs;`;
+  const applyForce = store
+    ? wall
+      ? `slotFx[k] = fx;\n${pad}slotFy[k] = fy;\n${pad}slotTorque[k] = ai * fs;\n${pad}slotLever[k] = rx * fy - ry * fx;`
+      : `fxi -= fx;\n${pad}fyi -= fy;\n${pad}mi -= ai * fs;\n${pad}slotFx[k] = fx;\n${pad}slotFy[k] = fy;\n${pad}slotTorque[k] = aj * fs;`
+    : wall
+      ? `forceX[i] -= fx;\n${pad}forceY[i] -= fy;\n${pad}torque[i] -= ai * fs;\n${pad}wallFX[w] += fx;\n${pad}wallFY[w] += fy;\n${pad}wallMoment[w] += rx * fy - ry * fx;`
+      : `fxi -= fx;\n${pad}fyi -= fy;\n${pad}mi -= ai * fs;\n${pad}forceX[j] += fx;\n${pad}forceY[j] += fy;\n${pad}torque[j] -= aj * fs;`;
   if (!spec.slots) {
     // A Burgers pair (both materials Burgers): its own law in place of the normal, damping and rolling laws.
-    const applyB = wall
-      ? `forceX[i] -= bx;\n${pad}  forceY[i] -= by;\n${pad}  torque[i] -= ai * bs;\n${pad}  wallFX[w] += bx;\n${pad}  wallFY[w] += by;\n${pad}  wallMoment[w] += rx * by - ry * bx;`
-      : `fxi -= bx;\n${pad}  fyi -= by;\n${pad}  mi -= ai * bs;\n${pad}  forceX[j] += bx;\n${pad}  forceY[j] += by;\n${pad}  torque[j] -= aj * bs;`;
+    // no rolling moment on a Burgers contact: the stored moment adds nothing (+0 to a wall's sum, never -0)
+    const applyB = store
+      ? wall
+        ? `slotFx[k] = bx;\n${pad}  slotFy[k] = by;\n${pad}  slotTorque[k] = ai * bs;\n${pad}  slotLever[k] = rx * by - ry * bx;\n${pad}  slotMoment[k] = 0;`
+        : `fxi -= bx;\n${pad}  fyi -= by;\n${pad}  mi -= ai * bs;\n${pad}  slotFx[k] = bx;\n${pad}  slotFy[k] = by;\n${pad}  slotTorque[k] = aj * bs;\n${pad}  slotMoment[k] = -0;`
+      : wall
+        ? `forceX[i] -= bx;\n${pad}  forceY[i] -= by;\n${pad}  torque[i] -= ai * bs;\n${pad}  wallFX[w] += bx;\n${pad}  wallFY[w] += by;\n${pad}  wallMoment[w] += rx * by - ry * bx;`
+        : `fxi -= bx;\n${pad}  fyi -= by;\n${pad}  mi -= ai * bs;\n${pad}  forceX[j] += bx;\n${pad}  forceY[j] += by;\n${pad}  torque[j] -= aj * bs;`;
     out.push(`${pad}if (burgers && burgersPair[p] !== 0) {
 ${pad}  // A Burgers contact (docs/model-decisions.md "Burgers contacts"): its own dashpots, no rolling resistance.
 ${pad}  burgersStep(history, q + offsetBurgers, offsetShear >= 0 ? q + offsetShear : -1, burgersParameters, 8 * p, delta, vs, dt, frictionOf[p], ledger, burgersOut);
@@ -458,17 +486,18 @@ ${pad}}`);
   pasteAll(stages(['normal', 'damping', 'force', 'tangential', 'shearDamping', 'tangentialLedger']));
   out.push(`${pad}normalForce[k] = fn;\n${pad}shearForce[k] = fs;\n${pad}sliding[k] = slides;`);
   out.push(`${pad}const fx = fn * nx - fs * ny;\n${pad}const fy = fn * ny + fs * nx;\n${pad}${applyForce}`);
-  const moments = stages(['moment']);
   if (moments.length > 0) {
     pasteAll(moments);
-    const applyMoment = wall ? `torque[i] -= moment;\n${pad}  wallMoment[w] += moment;` : `torque[j] += moment;\n${pad}  mi -= moment;`;
+    const applyMoment = store
+      ? wall ? 'slotMoment[k] = moment;' : `slotMoment[k] = moment;\n${pad}  mi -= moment;`
+      : wall ? `torque[i] -= moment;\n${pad}  wallMoment[w] += moment;` : `torque[j] += moment;\n${pad}  mi -= moment;`;
     out.push(`${pad}${guardOf(moments.map(({ cond }) => cond))}{\n${pad}  ${applyMoment}\n${pad}}`);
   }
   pasteAll(stages(['ledger']));
   if (spec.magnitude === 'always') out.push(`${pad}forceMagnitude += Math.sqrt(fx * fx + fy * fy);`);
   if (spec.magnitude === 'argument') out.push(`${pad}if (magnitude) forceMagnitude += Math.sqrt(fx * fx + fy * fy);`);
   out.push('    }');
-  if (!wall) out.push('    forceX[i] += fxi;\n    forceY[i] += fyi;\n    torque[i] += mi;');
+  if (!wall) out.push(store ? '    rowFx[i] = fxi;\n    rowFy[i] = fyi;\n    rowTorque[i] = mi;' : '    forceX[i] += fxi;\n    forceY[i] += fyi;\n    torque[i] += mi;');
   out.push('  }');
   out.push('  totals.contacts += contacts;');
   if (spec.magnitude !== 'never') out.push('  totals.forceMagnitude += forceMagnitude;\n  totals.dashpotWork += dashpotWork;\n  totals.slipWork += slipWork;\n  totals.strainEnergy += strainEnergy;');
@@ -557,21 +586,25 @@ export function generate(): string {
 import type { MaterialTable } from './materials.ts';
 import type { PairList } from './contacts.ts';
 import type { WallState } from './walls.ts';
-import type { ContactTotals, ModelFlags, PairConstants } from './contact-model.ts';
+import type { ContactTotals, ModelFlags, PairConstants, SlotForces } from './contact-model.ts';
 
 /** Scratch of a Burgers step's results (F_n, F_s, strain, dissipated, slid): see burgersStep. */
 const burgersOut = new Float64Array(5);
 
 `);
   // frictionOf: the Burgers hook's friction (the table) — bound per loop.
-  const general = (partner: 'disc' | 'wall') => loop({
-    name: partner === 'disc' ? 'discDiscGeneral' : 'discWallGeneral', partner, fixed: {}, slots: false, magnitude: 'always',
-    doc: partner === 'disc'
-      ? 'Every disc-disc contact of any scene: each law behind the scene\'s switches (read once per call).'
-      : 'Every disc-wall contact: the same laws, the wall a body of infinite mass and radius, moving rigidly.',
+  const general = (partner: 'disc' | 'wall', store: boolean) => loop({
+    name: `${partner === 'disc' ? 'discDiscGeneral' : 'discWallGeneral'}${store ? 'Rows' : ''}`, partner, fixed: {}, slots: false, magnitude: 'always', store,
+    doc: store
+      ? `${partner === 'disc' ? 'discDiscGeneral' : 'discWallGeneral'} for a team's thread: rows first..last-1, each contact's forces stored in its slot.`
+      : partner === 'disc'
+        ? 'Every disc-disc contact of any scene: each law behind the scene\'s switches (read once per call).'
+        : 'Every disc-wall contact: the same laws, the wall a body of infinite mass and radius, moving rigidly.',
   }).replace('  const m = table.count;', '  const m = table.count;\n  const frictionOf = table.friction;');
-  parts.push(general('disc'));
-  parts.push(general('wall'));
+  parts.push(general('disc', false));
+  parts.push(general('wall', false));
+  parts.push(general('disc', true));
+  parts.push(general('wall', true));
   for (const combo of COMBINATIONS) {
     const fixed = { ...combo.switches };
     const p = plan(fixed, true);
@@ -579,6 +612,7 @@ const burgersOut = new Float64Array(5);
     parts.push(fill(combo.name));
     parts.push(loop({ name: `discDisc${combo.name}`, partner: 'disc', fixed: { ...fixed, ledger: false }, slots: true, magnitude: 'never', doc: `${combo.name} (${describe(combo.switches)}) disc-disc contacts without the ledger or the |F| sum, from per-slot constants.` }, combo.name));
     parts.push(loop({ name: `discDisc${combo.name}Ledger`, partner: 'disc', fixed, slots: true, magnitude: 'argument', doc: `discDisc${combo.name} with the energy ledger and, when \`magnitude\`, the sum of |F_c|.` }, combo.name));
+    parts.push(loop({ name: `discDisc${combo.name}Rows`, partner: 'disc', fixed: { ...fixed, ledger: false }, slots: true, magnitude: 'never', store: true, doc: `discDisc${combo.name} for a team's thread: rows first..last-1, each contact's forces stored in its slot.` }, combo.name));
     const s = combo.switches;
     parts.push(`/** ${combo.name}: whether its loops compute a scene's disc-disc contacts (no bonds, Burgers pairs or periodic boundaries). */
 export const ${combo.name.toLowerCase()}Kernel = {
@@ -590,6 +624,8 @@ export const ${combo.name.toLowerCase()}Kernel = {
   fill: fill${combo.name},
   step: discDisc${combo.name},
   stepLedger: discDisc${combo.name}Ledger,
+  rows: discDisc${combo.name}Rows,
+  moments: ${s.rolling === true},
 };`);
   }
   parts.push(`/** The combinations with their own loops, tried in order. */

@@ -19,6 +19,7 @@ import type { DiscState } from './discs.ts';
 import type { WallState } from './walls.ts';
 import { MOTION_FIXED, MOTION_FREE, MOTION_MEMBER, MOTION_PRESCRIBED, MOTION_REMOVED } from '../scenes/motion.ts';
 import { historyOffset, type HistoryLayout, type Law } from '../laws/law.ts';
+import { HEAP, type Allocator } from './memory.ts';
 
 /** Candidate pairs of one kind (disc-disc or disc-wall), CSR by disc, with per-slot contact data. */
 export class PairList {
@@ -51,18 +52,22 @@ export class PairList {
   capacity: number;
   readonly hasBondFlags: boolean;
 
-  constructor(discCount: number, capacity: number, layout: HistoryLayout, hasBondFlags = false) {
+  /** Where the arrays live (SHARED for a team of threads: src/engine/team.ts). */
+  readonly alloc: Allocator;
+
+  constructor(discCount: number, capacity: number, layout: HistoryLayout, hasBondFlags = false, alloc: Allocator = HEAP) {
     this.hasBondFlags = hasBondFlags;
     this.layout = layout;
-    this.bonded = new Uint8Array(hasBondFlags ? capacity : 0);
+    this.alloc = alloc;
+    this.bonded = alloc.u8(hasBondFlags ? capacity : 0);
     this.capacity = capacity;
-    this.rowStart = new Int32Array(discCount + 1);
-    this.partner = new Int32Array(capacity);
-    this.history = new Float64Array(layout.stride * capacity);
-    this.normalForce = new Float64Array(capacity);
-    this.shearForce = new Float64Array(capacity);
-    this.active = new Uint8Array(capacity);
-    this.sliding = new Uint8Array(capacity);
+    this.rowStart = alloc.i32(discCount + 1);
+    this.partner = alloc.i32(capacity);
+    this.history = alloc.f64(layout.stride * capacity);
+    this.normalForce = alloc.f64(capacity);
+    this.shearForce = alloc.f64(capacity);
+    this.active = alloc.u8(capacity);
+    this.sliding = alloc.u8(capacity);
   }
 
   /** The offset of a law's history in a slot, -1 when the law is not active. */
@@ -84,7 +89,7 @@ export class PairList {
 
   /** An empty list with the same shape and a capacity of at least `capacity`, for double buffering. */
   sibling(capacity: number): PairList {
-    return new PairList(this.rowStart.length - 1, Math.max(capacity, 16), this.layout, this.hasBondFlags);
+    return new PairList(this.rowStart.length - 1, Math.max(capacity, 16), this.layout, this.hasBondFlags, this.alloc);
   }
 }
 
@@ -270,8 +275,9 @@ export class NeighborSearch {
   private readonly discLevel: Int32Array;
 
   // Positions at the last build, for the half-skin rule.
-  private readonly refX: Float64Array;
-  private readonly refY: Float64Array;
+  /** Positions at the last build (a team of threads tests the half-skin rule on them in its position pass). */
+  readonly refX: Float64Array;
+  readonly refY: Float64Array;
   private readonly wallRef: Float64Array;
   private built = false;
 
@@ -296,17 +302,18 @@ export class NeighborSearch {
     const n = discs.count;
     this.skin = skin;
     this.markBonded = markBonded;
-    this.discPairs = new PairList(n, Math.max(16, 4 * n), layout, markBonded !== null);
+    const alloc = discs.alloc;
+    this.discPairs = new PairList(n, Math.max(16, 4 * n), layout, markBonded !== null, alloc);
     this.spareDiscPairs = this.discPairs.sibling(this.discPairs.capacity);
-    this.wallPairs = new PairList(n, Math.max(16, walls.count > 0 ? n : 0), layout, false);
+    this.wallPairs = new PairList(n, Math.max(16, walls.count > 0 ? n : 0), layout, false, alloc);
     this.spareWallPairs = this.wallPairs.sibling(this.wallPairs.capacity);
     this.wallTmpDisc = new Int32Array(this.wallPairs.capacity);
     this.wallTmpWall = new Int32Array(this.wallPairs.capacity);
     const split = sizeClasses(classRadius);
     this.discLevel = split.level;
     this.levels = split.counts.map((count, k) => new CellGrid(count, split.largest[k]));
-    this.refX = new Float64Array(n);
-    this.refY = new Float64Array(n);
+    this.refX = alloc.f64(n);
+    this.refY = alloc.f64(n);
     this.wallRef = new Float64Array(4 * walls.count);
   }
 
@@ -321,8 +328,22 @@ export class NeighborSearch {
   }
 
   /** Rebuilds the candidate lists if the half-skin rule asks for it (always with skin 0). */
-  update(): boolean {
-    if (this.built && this.skin > 0 && !this.movedTooFar()) {
+  /** The lists that the next rebuild fills (a team of threads shares them: src/engine/team.ts). */
+  get spareLists(): { disc: PairList; wall: PairList } {
+    return { disc: this.spareDiscPairs, wall: this.spareWallPairs };
+  }
+
+  /** Whether a disc is still within half a skin of where it was at the last build (the half-skin rule). */
+  get tracksGrowth(): boolean {
+    return this.refRadius !== null;
+  }
+
+  /**
+   * `discsMoved`: the discs' half of the half-skin rule when the caller has tested it already (a team's position
+   * pass, src/engine/team.ts); null: tested here.
+   */
+  update(discsMoved: boolean | null = null): boolean {
+    if (this.built && this.skin > 0 && !this.movedTooFar(discsMoved)) {
       this.stats.reuses++;
       return false;
     }
@@ -330,13 +351,14 @@ export class NeighborSearch {
     return true;
   }
 
-  private movedTooFar(): boolean {
+  private movedTooFar(discsMoved: boolean | null): boolean {
     const limit = (this.skin / 2) * (this.skin / 2);
+    if (discsMoved === true) return true;
     const { posX, posY, count } = this.discs;
     const refX = this.refX;
     const refY = this.refY;
     const refR = this.refRadius;
-    if (refR !== null) {
+    if (discsMoved === false) { /* tested by the caller */ } else if (refR !== null) {
       // growing discs: |x - x_ref| + (R - R_ref) > s/2
       const radius = this.discs.radius;
       const half = this.skin / 2;

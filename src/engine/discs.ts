@@ -5,6 +5,7 @@
  */
 import type { DiscSpec } from '../scenes/build.ts';
 import { MOTION_FREE } from '../scenes/motion.ts';
+import { f64From, HEAP, i32From, u8From, type Allocator } from './memory.ts';
 
 export type MassModel = 'disc' | 'sphere';
 
@@ -47,25 +48,29 @@ export class DiscState {
   imageX = new Int32Array(0);
   imageY = new Int32Array(0);
 
-  constructor(spec: DiscSpec, densities: ArrayLike<number>, massModel: MassModel, thickness: number) {
+  /** Where the arrays live (SHARED for a team of threads: src/engine/team.ts). */
+  readonly alloc: Allocator;
+
+  constructor(spec: DiscSpec, densities: ArrayLike<number>, massModel: MassModel, thickness: number, alloc: Allocator = HEAP) {
     const n = spec.count;
     this.count = n;
-    this.posX = Float64Array.from(spec.x);
-    this.posY = Float64Array.from(spec.y);
-    this.velX = Float64Array.from(spec.vx);
-    this.velY = Float64Array.from(spec.vy);
-    this.angle = Float64Array.from(spec.angle);
-    this.angVel = Float64Array.from(spec.spin);
-    this.radius = Float64Array.from(spec.radius);
-    this.material = Int32Array.from(spec.material);
-    this.motion = Uint8Array.from(spec.motion);
-    this.mass = new Float64Array(n);
-    this.inertia = new Float64Array(n);
-    this.invMass = new Float64Array(n);
-    this.invInertia = new Float64Array(n);
-    this.forceX = new Float64Array(n);
-    this.forceY = new Float64Array(n);
-    this.torque = new Float64Array(n);
+    this.alloc = alloc;
+    this.posX = f64From(alloc, spec.x);
+    this.posY = f64From(alloc, spec.y);
+    this.velX = f64From(alloc, spec.vx);
+    this.velY = f64From(alloc, spec.vy);
+    this.angle = f64From(alloc, spec.angle);
+    this.angVel = f64From(alloc, spec.spin);
+    this.radius = f64From(alloc, spec.radius);
+    this.material = i32From(alloc, spec.material);
+    this.motion = u8From(alloc, spec.motion);
+    this.mass = alloc.f64(n);
+    this.inertia = alloc.f64(n);
+    this.invMass = alloc.f64(n);
+    this.invInertia = alloc.f64(n);
+    this.forceX = alloc.f64(n);
+    this.forceY = alloc.f64(n);
+    this.torque = alloc.f64(n);
     this.densities = densities;
     this.massModel = massModel;
     this.thickness = thickness;
@@ -79,10 +84,10 @@ export class DiscState {
     this.largestRadius = rmax;
     this.freeCount = free;
     this.hasLoads = spec.load !== null;
-    this.sceneLoadX = spec.load === null ? new Float64Array(0) : Float64Array.from(spec.load.x);
-    this.sceneLoadY = spec.load === null ? new Float64Array(0) : Float64Array.from(spec.load.y);
-    this.loadX = new Float64Array(this.sceneLoadX.length);
-    this.loadY = new Float64Array(this.sceneLoadY.length);
+    this.sceneLoadX = spec.load === null ? new Float64Array(0) : f64From(alloc, spec.load.x);
+    this.sceneLoadY = spec.load === null ? new Float64Array(0) : f64From(alloc, spec.load.y);
+    this.loadX = alloc.f64(this.sceneLoadX.length);
+    this.loadY = alloc.f64(this.sceneLoadY.length);
     for (let i = 0; i < this.loadX.length; i++) this.actLoad(i);
   }
 
@@ -97,8 +102,8 @@ export class DiscState {
       const n = this.count;
       this.sceneLoadX = new Float64Array(n);
       this.sceneLoadY = new Float64Array(n);
-      this.loadX = new Float64Array(n);
-      this.loadY = new Float64Array(n);
+      this.loadX = this.alloc.f64(n);
+      this.loadY = this.alloc.f64(n);
       this.hasLoads = true;
     }
     this.sceneLoadX[i] = fx;

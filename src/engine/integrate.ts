@@ -54,8 +54,10 @@ export function integrateVelocities(
   unbalanced: boolean,
   totals: MotionTotals,
   guards: GuardLimits | null = null,
+  first = 0,
+  last = discs.count,
 ): boolean {
-  const { posX, posY, velX, velY, angVel, angle, radius, mass, inertia, invMass, invInertia, forceX, forceY, torque, motion, count } = discs;
+  const { posX, posY, velX, velY, angVel, angle, radius, mass, inertia, invMass, invInertia, forceX, forceY, torque, motion } = discs;
   let kinetic = 0, gravitational = 0, localWork = 0, drivenWork = 0, loadWork = 0, unbalancedSum = 0;
   const loads = ledger && discs.hasLoads;
   const loadX = discs.loadX, loadY = discs.loadY;
@@ -71,7 +73,7 @@ export function integrateVelocities(
   const hasDomain = domain !== null;
   const x0 = hasDomain ? domain[0] : 0, y0 = hasDomain ? domain[1] : 0;
   const x1 = hasDomain ? domain[2] : 0, y1 = hasDomain ? domain[3] : 0;
-  for (let i = 0; i < count; i++) {
+  for (let i = first; i < last; i++) {
     const fx = forceX[i], fy = forceY[i], mz = torque[i];
     const vx = velX[i], vy = velY[i], w = angVel[i];
     const mo = motion[i];
@@ -131,9 +133,10 @@ export function integrateVelocities(
   return true;
 }
 
-export function integratePositions(discs: Pick<DiscState, 'posX' | 'posY' | 'velX' | 'velY' | 'angle' | 'angVel' | 'count'>, dt: number): void {
-  const { posX, posY, velX, velY, angle, angVel, count } = discs;
-  for (let i = 0; i < count; i++) {
+/** Positions to t + dt; a team's thread moves discs first..last-1 (src/engine/team.ts). */
+export function integratePositions(discs: Pick<DiscState, 'posX' | 'posY' | 'velX' | 'velY' | 'angle' | 'angVel' | 'count'>, dt: number, first = 0, last = discs.count): void {
+  const { posX, posY, velX, velY, angle, angVel } = discs;
+  for (let i = first; i < last; i++) {
     posX[i] += velX[i] * dt;
     posY[i] += velY[i] * dt;
     angle[i] += angVel[i] * dt;

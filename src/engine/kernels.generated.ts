@@ -14,7 +14,7 @@ import type { DiscState } from './discs.ts';
 import type { MaterialTable } from './materials.ts';
 import type { PairList } from './contacts.ts';
 import type { WallState } from './walls.ts';
-import type { ContactTotals, ModelFlags, PairConstants } from './contact-model.ts';
+import type { ContactTotals, ModelFlags, PairConstants, SlotForces } from './contact-model.ts';
 
 /** Scratch of a Burgers step's results (F_n, F_s, strain, dissipated, slid): see burgersStep. */
 const burgersOut = new Float64Array(5);
@@ -476,6 +476,458 @@ export function discWallGeneral(discs: DiscState, walls: WallState, pairs: PairL
   }
 }
 
+/** discDiscGeneral for a team's thread: rows first..last-1, each contact's forces stored in its slot. */
+export function discDiscGeneralRows(discs: DiscState, pairs: PairList, table: MaterialTable, flags: ModelFlags, dt: number, ledger: boolean, first: number, last: number, out: SlotForces, totals: ContactTotals): void {
+  const { posX, posY, velX, velY, angVel, radius, invMass, material, } = discs;
+  const slotFx = out.fx, slotFy = out.fy, slotTorque = out.torque, slotMoment = out.moment, rowFx = out.rowFx, rowFy = out.rowFy, rowTorque = out.rowTorque;
+  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
+  const stride = pairs.layout.stride;
+  const offset_normalHertz = pairs.offsetOf(normalHertz);
+  const offset_tangentialCoulomb = pairs.offsetOf(tangentialCoulomb);
+  const offset_rollingLinear = pairs.offsetOf(rollingLinear);
+  const m = table.count;
+  const frictionOf = table.friction;
+  const hertzCoefficientTable = table.hertzCoefficient;
+  const mindlinCoefficientTable = table.mindlinCoefficient;
+  const frictionTable = table.friction;
+  const normalStiffnessTable = table.normalStiffness;
+  const shearStiffnessTable = table.shearStiffness;
+  const dampingRatioTable = table.dampingRatio;
+  const cohesionTable = table.lawTables.cohesion;
+  const rollingFrictionTable = table.rollingFriction;
+  const constantCohesion = flags.constantCohesion;
+  const viscous = flags.viscous;
+  const hertz = flags.hertz;
+  const rolling = flags.rolling;
+  const coulomb = flags.coulomb;
+  const pull = flags.pull;
+  const overlapLimit = flags.overlapLimit;
+  const burgers = pairs.offsetOf(normalBurgers) >= 0;
+  const burgersPair = table.burgers;
+  const burgersParameters = table.burgersParameters;
+  const offsetBurgers = pairs.offsetOf(normalBurgers), offsetShear = pairs.offsetOf(tangentialCoulomb);
+  const px = discs.periodX, py = discs.periodY, halfX = 0.5 * px, halfY = 0.5 * py;
+  // Slots of intact contact bonds are skipped (the bond loop computes the bonded contact).
+  const bonded = pairs.bonded;
+  const skipBonded = bonded.length > 0;
+  let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = first; i < last; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    const rowMaterial = material[i] * m;
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      if (skipBonded && bonded[k] !== 0) { slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; slotMoment[k] = -0; continue; }
+      const j = partner[k];
+      let dx = posX[j] - xi;
+      let dy = posY[j] - yi;
+      // minimum image across a periodic boundary (docs/model-decisions.md "Periodic boundaries")
+      if (px > 0) { if (dx > halfX) dx -= px; else if (dx < -halfX) dx += px; }
+      if (py > 0) { if (dy > halfY) dy -= py; else if (dy < -halfY) dy += py; }
+      const rj = radius[j];
+      const sum = ri + rj;
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          for (let s = k * stride, e = s + stride; s < e; s++) history[s] = 0;
+        }
+        slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; slotMoment[k] = -0; continue;
+      }
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > overlapLimit * (ri < rj ? ri : rj)) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      const p = rowMaterial + material[j];
+      const q = k * stride;
+      if (burgers && burgersPair[p] !== 0) {
+        // A Burgers contact (docs/model-decisions.md "Burgers contacts"): its own dashpots, no rolling resistance.
+        burgersStep(history, q + offsetBurgers, offsetShear >= 0 ? q + offsetShear : -1, burgersParameters, 8 * p, delta, vs, dt, frictionOf[p], ledger, burgersOut);
+        const bn = burgersOut[0], bs = burgersOut[1];
+        normalForce[k] = bn;
+        shearForce[k] = bs;
+        sliding[k] = burgersOut[4];
+        const bx = bn * nx - bs * ny;
+        const by = bn * ny + bs * nx;
+        fxi -= bx;
+        fyi -= by;
+        mi -= ai * bs;
+        slotFx[k] = bx;
+        slotFy[k] = by;
+        slotTorque[k] = aj * bs;
+        slotMoment[k] = -0;
+        if (ledger) { strainEnergy += burgersOut[2]; dashpotWork += burgersOut[3]; }
+        forceMagnitude += Math.sqrt(bx * bx + by * by);
+        continue;
+      }
+      const rbar = (hertz) || (rolling) ? (ri * rj) / (ri + rj) : 0;
+      const effectiveMass = (viscous) || (viscous && coulomb) ? 1 / (invMass[i] + invMass[j]) : 0;
+      const dw = rolling ? angVel[j] - wi : 0;
+      let elasticNormal = 0, dampStiffness = 0, ks = 0, cap = 0, kn = 0, capPerOverlap = 0, cn = 0, cs = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0, moment = 0;
+      if (hertz) { // hertzNormal (src/laws/hertz-mindlin.ts)
+        const h = q + offset_normalHertz;
+        const hertzCoefficient = hertzCoefficientTable[p];
+        const mindlinCoefficient = mindlinCoefficientTable[p];
+        const rStar = 2 * rbar;
+        const a = hertzCoefficient * Math.sqrt(2 * rStar);
+        const root = Math.sqrt(delta);
+        const elastic = a * delta * root;
+        elasticNormal = elastic;
+        dampStiffness = 1.5 * a * root;
+        if (coulomb) ks = mindlinCoefficient * Math.cbrt(rStar * elastic);
+        history[h] = delta;
+      }
+      if (hertz && coulomb) { // hertzCap (src/laws/hertz-mindlin.ts)
+        const friction = frictionTable[p];
+        cap = friction * elasticNormal;
+      }
+      if (!hertz) { // linearStiffness (src/laws/normal-linear.ts)
+        const normalStiffness = normalStiffnessTable[p];
+        const shearStiffness = shearStiffnessTable[p];
+        const friction = frictionTable[p];
+        kn = normalStiffness;
+        dampStiffness = normalStiffness;
+        ks = shearStiffness;
+        capPerOverlap = friction * normalStiffness;
+      }
+      if (!hertz) { // linearNormal (src/laws/normal-linear.ts)
+        elasticNormal = kn * delta;
+      }
+      if (!hertz && coulomb) { // linearCap (src/laws/normal-linear.ts)
+        cap = capPerOverlap * delta;
+      }
+      if (viscous) { // normalDashpot (src/laws/damping-viscous.ts)
+        const dampingRatio = dampingRatioTable[p];
+        cn = dashpotCoefficient(dampingRatio, dampStiffness, effectiveMass);
+      }
+      if (viscous && coulomb) { // shearDashpot (src/laws/damping-viscous.ts)
+        const dampingRatio = dampingRatioTable[p];
+        cs = dashpotCoefficient(dampingRatio, ks, effectiveMass);
+      }
+      { // normalForce (src/laws/normal-force.ts)
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
+      }
+      if (constantCohesion) { // cohesionPull (src/laws/cohesion-constant.ts)
+        const cohesion = cohesionTable[p];
+        fn -= cohesion;
+        if (ledger) strainEnergy -= cohesion * delta;
+      }
+      if (coulomb) { // coulombShear (src/laws/tangential-coulomb.ts)
+        const h = q + offset_tangentialCoulomb;
+        const trial = history[h] - ks * (vs * dt);
+        const elastic = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = elastic;
+        trialShear = trial;
+        elasticShear = elastic;
+        slides = elastic !== trial ? 1 : 0;
+        fs = elastic;
+      }
+      if (viscous && coulomb) { // shearDashpotForce (src/laws/damping-viscous.ts)
+        fs = slides !== 0 ? elasticShear : elasticShear - cs * vs;
+      }
+      if (coulomb && ledger) { // coulombLedger (src/laws/tangential-coulomb.ts)
+        if (ks > 0) {
+          strainEnergy += (elasticShear * elasticShear) / (2 * ks);
+          dashpotWork += (elasticShear - fs) * vs * dt;
+          if (slides !== 0) slipWork += (Math.abs(elasticShear) * Math.abs(trialShear - elasticShear)) / ks;
+        }
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      sliding[k] = slides;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      slotFx[k] = fx;
+      slotFy[k] = fy;
+      slotTorque[k] = aj * fs;
+      if (rolling) { // rollingMoment (src/laws/rolling-linear.ts)
+        const h = q + offset_rollingLinear;
+        const rollingFriction = rollingFrictionTable[p];
+        const kr = ks * rbar * rbar;
+        const trial = history[h] - kr * dw * dt;
+        const cap = rollingFriction * rbar * elasticNormal;
+        const capped = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = capped;
+        moment = capped;
+        if (ledger && kr > 0) {
+          strainEnergy += (capped * capped) / (2 * kr);
+          if (capped !== trial) slipWork += (Math.abs(capped) * Math.abs(trial - capped)) / kr;
+        }
+      }
+      if (rolling) {
+        slotMoment[k] = moment;
+        mi -= moment;
+      }
+      if (hertz && ledger) { // hertzStrain (src/laws/hertz-mindlin.ts)
+        strainEnergy += 0.4 * elasticNormal * delta;
+      }
+      if (ledger) { // normalDashpotWork (src/laws/normal-force.ts)
+        dashpotWork += (elasticNormal - springDashpot) * vn * dt;
+      }
+      if (!hertz && ledger) { // linearStrain (src/laws/normal-linear.ts)
+        strainEnergy += 0.5 * elasticNormal * delta;
+      }
+      forceMagnitude += Math.sqrt(fx * fx + fy * fy);
+    }
+    rowFx[i] = fxi;
+    rowFy[i] = fyi;
+    rowTorque[i] = mi;
+  }
+  totals.contacts += contacts;
+  totals.forceMagnitude += forceMagnitude;
+  totals.dashpotWork += dashpotWork;
+  totals.slipWork += slipWork;
+  totals.strainEnergy += strainEnergy;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
+/** discWallGeneral for a team's thread: rows first..last-1, each contact's forces stored in its slot. */
+export function discWallGeneralRows(discs: DiscState, walls: WallState, pairs: PairList, table: MaterialTable, flags: ModelFlags, dt: number, ledger: boolean, first: number, last: number, out: SlotForces, totals: ContactTotals): void {
+  const { posX, posY, velX, velY, angVel, radius, mass, material, } = discs;
+  const slotFx = out.wallFx, slotFy = out.wallFy, slotTorque = out.wallTorque, slotMoment = out.wallMoment, slotLever = out.wallLever;
+  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
+  const stride = pairs.layout.stride;
+  const offset_normalHertz = pairs.offsetOf(normalHertz);
+  const offset_tangentialCoulomb = pairs.offsetOf(tangentialCoulomb);
+  const offset_rollingLinear = pairs.offsetOf(rollingLinear);
+  const m = table.count;
+  const frictionOf = table.friction;
+  const hertzCoefficientTable = table.hertzCoefficient;
+  const mindlinCoefficientTable = table.mindlinCoefficient;
+  const frictionTable = table.friction;
+  const normalStiffnessTable = table.normalStiffness;
+  const shearStiffnessTable = table.shearStiffness;
+  const dampingRatioTable = table.dampingRatio;
+  const cohesionTable = table.lawTables.cohesion;
+  const rollingFrictionTable = table.rollingFriction;
+  const constantCohesion = flags.constantCohesion;
+  const viscous = flags.viscous;
+  const hertz = flags.hertz;
+  const rolling = flags.rolling;
+  const coulomb = flags.coulomb;
+  const pull = flags.pull;
+  const overlapLimit = flags.overlapLimit;
+  const burgers = pairs.offsetOf(normalBurgers) >= 0;
+  const burgersPair = table.burgers;
+  const burgersParameters = table.burgersParameters;
+  const offsetBurgers = pairs.offsetOf(normalBurgers), offsetShear = pairs.offsetOf(tangentialCoulomb);
+  const { startX, startY, endX, endY, pivotX, pivotY, velX: wallVX, velY: wallVY, spin, material: wallMaterial } = walls;
+  let contacts = 0, forceMagnitude = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = first; i < last; i++) {
+    const begin = rowStart[i], end = rowStart[i + 1];
+    if (begin === end) continue;
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const rowMaterial = material[i] * m;
+    for (let k = begin; k < end; k++) {
+      const w = partner[k];
+      const ax = startX[w], ay = startY[w];
+      const ex = endX[w] - ax, ey = endY[w] - ay;
+      const px = xi - ax, py = yi - ay;
+      const length2 = ex * ex + ey * ey;
+      let u = (px * ex + py * ey) / length2;
+      if (u < 0) u = 0; else if (u > 1) u = 1;
+      const dx = ax + u * ex - xi;
+      const dy = ay + u * ey - yi;
+      const d2 = dx * dx + dy * dy;
+      if (d2 > ri * ri) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          for (let s = k * stride, e = s + stride; s < e; s++) history[s] = 0;
+        }
+        continue;
+      }
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx: number, ny: number;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      else { const l = Math.sqrt(length2); nx = ey / l; ny = -ex / l; }
+      const delta = ri - d;
+      if (delta > overlapLimit * ri) {
+        if (badDisc < 0) { badDisc = i; badPartner = -1 - w; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const cx = xi + ai * nx, cy = yi + ai * ny;
+      const ws = spin[w];
+      const rx = cx - pivotX[w], ry = cy - pivotY[w];
+      const dvx = wallVX[w] - ws * ry - velX[i];
+      const dvy = wallVY[w] + ws * rx - velY[i];
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - angVel[i] * ai;
+      const p = rowMaterial + wallMaterial[w];
+      const q = k * stride;
+      if (burgers && burgersPair[p] !== 0) {
+        // A Burgers contact (docs/model-decisions.md "Burgers contacts"): its own dashpots, no rolling resistance.
+        burgersStep(history, q + offsetBurgers, offsetShear >= 0 ? q + offsetShear : -1, burgersParameters, 8 * p, delta, vs, dt, frictionOf[p], ledger, burgersOut);
+        const bn = burgersOut[0], bs = burgersOut[1];
+        normalForce[k] = bn;
+        shearForce[k] = bs;
+        sliding[k] = burgersOut[4];
+        const bx = bn * nx - bs * ny;
+        const by = bn * ny + bs * nx;
+        slotFx[k] = bx;
+        slotFy[k] = by;
+        slotTorque[k] = ai * bs;
+        slotLever[k] = rx * by - ry * bx;
+        slotMoment[k] = 0;
+        if (ledger) { strainEnergy += burgersOut[2]; dashpotWork += burgersOut[3]; }
+        forceMagnitude += Math.sqrt(bx * bx + by * by);
+        continue;
+      }
+      const rbar = (hertz) || (rolling) ? ri : 0;
+      const effectiveMass = (viscous) || (viscous && coulomb) ? mass[i] : 0;
+      const dw = rolling ? ws - angVel[i] : 0;
+      let elasticNormal = 0, dampStiffness = 0, ks = 0, cap = 0, kn = 0, capPerOverlap = 0, cn = 0, cs = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0, moment = 0;
+      if (hertz) { // hertzNormal (src/laws/hertz-mindlin.ts)
+        const h = q + offset_normalHertz;
+        const hertzCoefficient = hertzCoefficientTable[p];
+        const mindlinCoefficient = mindlinCoefficientTable[p];
+        const rStar = 2 * rbar;
+        const a = hertzCoefficient * Math.sqrt(2 * rStar);
+        const root = Math.sqrt(delta);
+        const elastic = a * delta * root;
+        elasticNormal = elastic;
+        dampStiffness = 1.5 * a * root;
+        if (coulomb) ks = mindlinCoefficient * Math.cbrt(rStar * elastic);
+        history[h] = delta;
+      }
+      if (hertz && coulomb) { // hertzCap (src/laws/hertz-mindlin.ts)
+        const friction = frictionTable[p];
+        cap = friction * elasticNormal;
+      }
+      if (!hertz) { // linearStiffness (src/laws/normal-linear.ts)
+        const normalStiffness = normalStiffnessTable[p];
+        const shearStiffness = shearStiffnessTable[p];
+        const friction = frictionTable[p];
+        kn = normalStiffness;
+        dampStiffness = normalStiffness;
+        ks = shearStiffness;
+        capPerOverlap = friction * normalStiffness;
+      }
+      if (!hertz) { // linearNormal (src/laws/normal-linear.ts)
+        elasticNormal = kn * delta;
+      }
+      if (!hertz && coulomb) { // linearCap (src/laws/normal-linear.ts)
+        cap = capPerOverlap * delta;
+      }
+      if (viscous) { // normalDashpot (src/laws/damping-viscous.ts)
+        const dampingRatio = dampingRatioTable[p];
+        cn = dashpotCoefficient(dampingRatio, dampStiffness, effectiveMass);
+      }
+      if (viscous && coulomb) { // shearDashpot (src/laws/damping-viscous.ts)
+        const dampingRatio = dampingRatioTable[p];
+        cs = dashpotCoefficient(dampingRatio, ks, effectiveMass);
+      }
+      { // normalForce (src/laws/normal-force.ts)
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
+      }
+      if (constantCohesion) { // cohesionPull (src/laws/cohesion-constant.ts)
+        const cohesion = cohesionTable[p];
+        fn -= cohesion;
+        if (ledger) strainEnergy -= cohesion * delta;
+      }
+      if (coulomb) { // coulombShear (src/laws/tangential-coulomb.ts)
+        const h = q + offset_tangentialCoulomb;
+        const trial = history[h] - ks * (vs * dt);
+        const elastic = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = elastic;
+        trialShear = trial;
+        elasticShear = elastic;
+        slides = elastic !== trial ? 1 : 0;
+        fs = elastic;
+      }
+      if (viscous && coulomb) { // shearDashpotForce (src/laws/damping-viscous.ts)
+        fs = slides !== 0 ? elasticShear : elasticShear - cs * vs;
+      }
+      if (coulomb && ledger) { // coulombLedger (src/laws/tangential-coulomb.ts)
+        if (ks > 0) {
+          strainEnergy += (elasticShear * elasticShear) / (2 * ks);
+          dashpotWork += (elasticShear - fs) * vs * dt;
+          if (slides !== 0) slipWork += (Math.abs(elasticShear) * Math.abs(trialShear - elasticShear)) / ks;
+        }
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      sliding[k] = slides;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      slotFx[k] = fx;
+      slotFy[k] = fy;
+      slotTorque[k] = ai * fs;
+      slotLever[k] = rx * fy - ry * fx;
+      if (rolling) { // rollingMoment (src/laws/rolling-linear.ts)
+        const h = q + offset_rollingLinear;
+        const rollingFriction = rollingFrictionTable[p];
+        const kr = ks * rbar * rbar;
+        const trial = history[h] - kr * dw * dt;
+        const cap = rollingFriction * rbar * elasticNormal;
+        const capped = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = capped;
+        moment = capped;
+        if (ledger && kr > 0) {
+          strainEnergy += (capped * capped) / (2 * kr);
+          if (capped !== trial) slipWork += (Math.abs(capped) * Math.abs(trial - capped)) / kr;
+        }
+      }
+      if (rolling) {
+        slotMoment[k] = moment;
+      }
+      if (hertz && ledger) { // hertzStrain (src/laws/hertz-mindlin.ts)
+        strainEnergy += 0.4 * elasticNormal * delta;
+      }
+      if (ledger) { // normalDashpotWork (src/laws/normal-force.ts)
+        dashpotWork += (elasticNormal - springDashpot) * vn * dt;
+      }
+      if (!hertz && ledger) { // linearStrain (src/laws/normal-linear.ts)
+        strainEnergy += 0.5 * elasticNormal * delta;
+      }
+      forceMagnitude += Math.sqrt(fx * fx + fy * fy);
+    }
+  }
+  totals.contacts += contacts;
+  totals.forceMagnitude += forceMagnitude;
+  totals.dashpotWork += dashpotWork;
+  totals.slipWork += slipWork;
+  totals.strainEnergy += strainEnergy;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
 /** The per-slot constants of Linear: kn, capPerOverlap, cn, ks, cs, the overlap guard's limit, R_j, R_i + R_j (8 per slot). */
 function fillLinear(discs: DiscState, pairs: PairList, table: MaterialTable, overlapLimit: number, c: Float64Array): void {
   const { radius, invMass, material, count } = discs;
@@ -735,6 +1187,104 @@ export function discDiscLinearLedger(discs: DiscState, pairs: PairList, constant
   }
 }
 
+/** discDiscLinear for a team's thread: rows first..last-1, each contact's forces stored in its slot. */
+export function discDiscLinearRows(discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, first: number, last: number, out: SlotForces, totals: ContactTotals): void {
+  const { posX, posY, velX, velY, angVel, radius, } = discs;
+  const slotFx = out.fx, slotFy = out.fy, slotTorque = out.torque, slotMoment = out.moment, rowFx = out.rowFx, rowFy = out.rowFy, rowTorque = out.rowTorque;
+  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
+  const c = constants.values;
+  const ledger = false;
+  const pull = false;
+  let contacts = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = first; i < last; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const qc = 8 * k;
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const sum = c[qc + 7];
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          history[k] = 0;
+        }
+        slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; continue;
+      }
+      const kn = c[qc], capPerOverlap = c[qc + 1], cn = c[qc + 2], ks = c[qc + 3], cs = c[qc + 4], limit = c[qc + 5], rj = c[qc + 6];
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > limit) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      const q = k;
+      let elasticNormal = 0, cap = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0;
+      { // linearNormal (src/laws/normal-linear.ts)
+        elasticNormal = kn * delta;
+      }
+      { // linearCap (src/laws/normal-linear.ts)
+        cap = capPerOverlap * delta;
+      }
+      { // normalForce (src/laws/normal-force.ts)
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
+      }
+      { // coulombShear (src/laws/tangential-coulomb.ts)
+        const h = q;
+        const trial = history[h] - ks * (vs * dt);
+        const elastic = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = elastic;
+        trialShear = trial;
+        elasticShear = elastic;
+        slides = elastic !== trial ? 1 : 0;
+        fs = elastic;
+      }
+      { // shearDashpotForce (src/laws/damping-viscous.ts)
+        fs = slides !== 0 ? elasticShear : elasticShear - cs * vs;
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      sliding[k] = slides;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      slotFx[k] = fx;
+      slotFy[k] = fy;
+      slotTorque[k] = aj * fs;
+    }
+    rowFx[i] = fxi;
+    rowFy[i] = fyi;
+    rowTorque[i] = mi;
+  }
+  totals.contacts += contacts;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
 /** Linear: whether its loops compute a scene's disc-disc contacts (no bonds, Burgers pairs or periodic boundaries). */
 export const linearKernel = {
   name: 'Linear',
@@ -745,6 +1295,8 @@ export const linearKernel = {
   fill: fillLinear,
   step: discDiscLinear,
   stepLedger: discDiscLinearLedger,
+  rows: discDiscLinearRows,
+  moments: false,
 };
 
 /** The per-slot constants of LinearRolling: kn, capPerOverlap, cn, ks, cs, rbar, rollingFriction, the overlap guard's limit, R_j, R_i + R_j (10 per slot). */
@@ -1046,6 +1598,122 @@ export function discDiscLinearRollingLedger(discs: DiscState, pairs: PairList, c
   }
 }
 
+/** discDiscLinearRolling for a team's thread: rows first..last-1, each contact's forces stored in its slot. */
+export function discDiscLinearRollingRows(discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, first: number, last: number, out: SlotForces, totals: ContactTotals): void {
+  const { posX, posY, velX, velY, angVel, radius, } = discs;
+  const slotFx = out.fx, slotFy = out.fy, slotTorque = out.torque, slotMoment = out.moment, rowFx = out.rowFx, rowFy = out.rowFy, rowTorque = out.rowTorque;
+  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
+  const c = constants.values;
+  const ledger = false;
+  const pull = false;
+  let contacts = 0, dashpotWork = 0, slipWork = 0, strainEnergy = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = first; i < last; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const qc = 10 * k;
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const sum = c[qc + 9];
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          history[2 * k] = 0; history[2 * k + 1] = 0;
+        }
+        slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; slotMoment[k] = -0; continue;
+      }
+      const kn = c[qc], capPerOverlap = c[qc + 1], cn = c[qc + 2], ks = c[qc + 3], cs = c[qc + 4], rbar = c[qc + 5], rollingFriction = c[qc + 6], limit = c[qc + 7], rj = c[qc + 8];
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > limit) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      const q = 2 * k;
+      const dw = angVel[j] - wi;
+      let elasticNormal = 0, cap = 0, fn = 0, springDashpot = 0, trialShear = 0, elasticShear = 0, slides = 0, fs = 0, moment = 0;
+      { // linearNormal (src/laws/normal-linear.ts)
+        elasticNormal = kn * delta;
+      }
+      { // linearCap (src/laws/normal-linear.ts)
+        cap = capPerOverlap * delta;
+      }
+      { // normalForce (src/laws/normal-force.ts)
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
+      }
+      { // coulombShear (src/laws/tangential-coulomb.ts)
+        const h = q + 1;
+        const trial = history[h] - ks * (vs * dt);
+        const elastic = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = elastic;
+        trialShear = trial;
+        elasticShear = elastic;
+        slides = elastic !== trial ? 1 : 0;
+        fs = elastic;
+      }
+      { // shearDashpotForce (src/laws/damping-viscous.ts)
+        fs = slides !== 0 ? elasticShear : elasticShear - cs * vs;
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      sliding[k] = slides;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      slotFx[k] = fx;
+      slotFy[k] = fy;
+      slotTorque[k] = aj * fs;
+      { // rollingMoment (src/laws/rolling-linear.ts)
+        const h = q;
+        const kr = ks * rbar * rbar;
+        const trial = history[h] - kr * dw * dt;
+        const cap = rollingFriction * rbar * elasticNormal;
+        const capped = trial > cap ? cap : trial < -cap ? -cap : trial;
+        history[h] = capped;
+        moment = capped;
+        if (ledger && kr > 0) {
+          strainEnergy += (capped * capped) / (2 * kr);
+          if (capped !== trial) slipWork += (Math.abs(capped) * Math.abs(trial - capped)) / kr;
+        }
+      }
+      {
+        slotMoment[k] = moment;
+        mi -= moment;
+      }
+    }
+    rowFx[i] = fxi;
+    rowFy[i] = fyi;
+    rowTorque[i] = mi;
+  }
+  totals.contacts += contacts;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
 /** LinearRolling: whether its loops compute a scene's disc-disc contacts (no bonds, Burgers pairs or periodic boundaries). */
 export const linearrollingKernel = {
   name: 'LinearRolling',
@@ -1056,6 +1724,8 @@ export const linearrollingKernel = {
   fill: fillLinearRolling,
   step: discDiscLinearRolling,
   stepLedger: discDiscLinearRollingLedger,
+  rows: discDiscLinearRollingRows,
+  moments: true,
 };
 
 /** The per-slot constants of LinearElastic: kn, the overlap guard's limit, R_j, R_i + R_j (4 per slot). */
@@ -1264,6 +1934,88 @@ export function discDiscLinearElasticLedger(discs: DiscState, pairs: PairList, c
   }
 }
 
+/** discDiscLinearElastic for a team's thread: rows first..last-1, each contact's forces stored in its slot. */
+export function discDiscLinearElasticRows(discs: DiscState, pairs: PairList, constants: PairConstants, dt: number, first: number, last: number, out: SlotForces, totals: ContactTotals): void {
+  const { posX, posY, velX, velY, angVel, radius, } = discs;
+  const slotFx = out.fx, slotFy = out.fy, slotTorque = out.torque, slotMoment = out.moment, rowFx = out.rowFx, rowFy = out.rowFy, rowTorque = out.rowTorque;
+  const { rowStart, partner, history, normalForce, shearForce, active, sliding } = pairs;
+  const c = constants.values;
+  const ledger = false;
+  const pull = false;
+  let contacts = 0;
+  let badDisc = -1, badPartner = -1, badDepth = 0;
+
+  for (let i = first; i < last; i++) {
+    const xi = posX[i], yi = posY[i], ri = radius[i];
+    const vxi = velX[i], vyi = velY[i], wi = angVel[i];
+    let fxi = 0, fyi = 0, mi = 0;
+    for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
+      const j = partner[k];
+      const qc = 4 * k;
+      const dx = posX[j] - xi;
+      const dy = posY[j] - yi;
+      const sum = c[qc + 3];
+      const d2 = dx * dx + dy * dy;
+      if (d2 > sum * sum) {
+        if (active[k] !== 0) {
+          active[k] = 0;
+          normalForce[k] = 0;
+          shearForce[k] = 0;
+          sliding[k] = 0;
+          
+        }
+        slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; continue;
+      }
+      const kn = c[qc], limit = c[qc + 1], rj = c[qc + 2];
+      active[k] = 1;
+      contacts++;
+      const d = Math.sqrt(d2);
+      let nx = 1, ny = 0;
+      if (d > 0) { nx = dx / d; ny = dy / d; }
+      const delta = sum - d;
+      if (delta > limit) {
+        if (badDisc < 0) { badDisc = i; badPartner = j; badDepth = delta; }
+      }
+      const ai = ri - 0.5 * delta;
+      const aj = rj - 0.5 * delta;
+      const dvx = velX[j] - vxi;
+      const dvy = velY[j] - vyi;
+      const vn = dvx * nx + dvy * ny;
+      const vs = -dvx * ny + dvy * nx - wi * ai - angVel[j] * aj;
+      let elasticNormal = 0, fn = 0, springDashpot = 0;
+      const cn = 0, fs = 0, slides = 0;
+      { // linearNormal (src/laws/normal-linear.ts)
+        elasticNormal = kn * delta;
+      }
+      { // normalForce (src/laws/normal-force.ts)
+        const force = pull ? elasticNormal - cn * vn : clippedNormalForce(elasticNormal, cn, vn);
+        fn = force;
+        springDashpot = force;
+      }
+      normalForce[k] = fn;
+      shearForce[k] = fs;
+      sliding[k] = slides;
+      const fx = fn * nx - fs * ny;
+      const fy = fn * ny + fs * nx;
+      fxi -= fx;
+      fyi -= fy;
+      mi -= ai * fs;
+      slotFx[k] = fx;
+      slotFy[k] = fy;
+      slotTorque[k] = aj * fs;
+    }
+    rowFx[i] = fxi;
+    rowFy[i] = fyi;
+    rowTorque[i] = mi;
+  }
+  totals.contacts += contacts;
+  if (badDisc >= 0 && totals.overlapDisc < 0) {
+    totals.overlapDisc = badDisc;
+    totals.overlapPartner = badPartner;
+    totals.overlapDepth = badDepth;
+  }
+}
+
 /** LinearElastic: whether its loops compute a scene's disc-disc contacts (no bonds, Burgers pairs or periodic boundaries). */
 export const linearelasticKernel = {
   name: 'LinearElastic',
@@ -1274,6 +2026,8 @@ export const linearelasticKernel = {
   fill: fillLinearElastic,
   step: discDiscLinearElastic,
   stepLedger: discDiscLinearElasticLedger,
+  rows: discDiscLinearElasticRows,
+  moments: false,
 };
 
 /** The combinations with their own loops, tried in order. */

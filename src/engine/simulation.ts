@@ -31,6 +31,9 @@ import { planParameterChange, type ParameterChange } from './parameters.ts';
 import { inertialNumber } from './inertial-number.ts';
 import { takeSample, type Sample, type SampleRequest } from './sample.ts';
 import { ClumpState } from './clumps.ts';
+import { HEAP, SHARED } from './memory.ts';
+import { TeamStepper, type ThreadTeam } from './team.ts';
+import { BASE_HELD, BASE_LOADS, BASE_ZERO } from './gather.ts';
 
 export type { EnergyLedger } from './ledger.ts';
 export type { Sample, SampleRequest } from './sample.ts';
@@ -44,6 +47,11 @@ export interface SimulationOptions {
   allowPull?: boolean;
   /** Tests only: the general contact loop even where a specialised one applies (they must agree bit for bit). */
   generalKernel?: boolean;
+  /**
+   * A team of threads (src/engine/team.ts) for the steps that can run in parallel: the arrays are then allocated
+   * in shared memory. The results are the same bits with any team or none (docs/implementation-notes.md "Threads").
+   */
+  team?: ThreadTeam;
 }
 
 export class Simulation {
@@ -93,7 +101,11 @@ export class Simulation {
   /** The generated loops of the scene's combination of laws (fixed for the run); null: the general loop. */
   private readonly specialised: SpecialisedKernel | null;
   /** Their per-slot constants (stale after a rebuild, a change of materials and while radii grow). */
-  private readonly pairConstants = new PairConstants();
+  private readonly pairConstants: PairConstants;
+  /** The thread team's binding to this run's arrays, or null (one thread). */
+  private readonly stepper: TeamStepper | null;
+  /** The half-skin test of the team's position pass for the next step's candidate update, or null (not tested). */
+  private teamMoved: boolean | null = null;
   private readonly growth: Growth[];
   private critical: CriticalStep;
   private materialList: Material[];
@@ -119,14 +131,16 @@ export class Simulation {
     // `scaling` applied once, here, to the numbers read from the scene (src/scenes/scaling.ts): the step never sees it
     const model = modelScene(scene);
     const built = buildScene(model);
+    const alloc = options.team ? SHARED : HEAP;
+    this.pairConstants = new PairConstants(alloc);
     this.assemblies = built.assemblies;
     this.materialList = built.materials.map((m) => ({ ...m }));
     this.materialNames = built.materialNames;
     this.materials = new MaterialTable(this.materialList, model.contactTypes.discDisc);
     this.wallMaterials = new MaterialTable(this.materialList, model.contactTypes.discWall);
-    this.discs = new DiscState(built.discs, this.materials.density, scene.massModel, scene.thickness);
+    this.discs = new DiscState(built.discs, this.materials.density, scene.massModel, scene.thickness, alloc);
     this.clumps = built.clumps === null ? null : new ClumpState(built.clumps, this.discs, this.materials.density, scene.thickness);
-    this.walls = new WallState(scene.walls, built.wallMaterial);
+    this.walls = new WallState(scene.walls, built.wallMaterial, alloc);
     this.flags = modelFlags(scene, options.allowPull ?? false, this.materials.hasBurgers || this.wallMaterials.hasBurgers);
     this.localDamping = scene.contactModel.localDamping;
     this.gravityX = model.gravity[0];
@@ -157,7 +171,8 @@ export class Simulation {
     this.inertialNumber = inertialNumber(this.discs, this.finalRadius, this.materials.density, this.walls);
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags, this.wallMaterials);
     const n = this.discs.count;
-    this.old = { x: new Float64Array(n), y: new Float64Array(n), spin: new Float64Array(n) };
+    this.old = { x: alloc.f64(n), y: alloc.f64(n), spin: alloc.f64(n) };
+    this.stepper = options.team ? new TeamStepper(options.team, this.discs, this.walls, this.neighbors, this.old, this.flags) : null;
     this.drivenIds = drivenOf(this.discs.motion);
     this.initialMotion = Uint8Array.from(this.discs.motion);
 
@@ -186,6 +201,10 @@ export class Simulation {
     // The ledger starts when the radius expansion is over (docs/model-decisions.md "Graded assemblies").
     const ledger = this.ledgerOn && this.stepIndex >= this.growthEnd;
     const wantRatio = sampleNow || stopRatio > 0 || endsHere !== null;
+    if (this.stepper !== null && !ledger && !wantRatio && this.clumps === null && (this.growthEnd === 0 || this.stepIndex > this.growthEnd)) {
+      this.teamStep();
+      return null;
+    }
     this.updateCandidates();
     this.contactForces(ledger, wantRatio);
     this.integrate(ledger, wantRatio, request !== null && wantRatio);
@@ -213,7 +232,61 @@ export class Simulation {
       if (this.stepIndex === this.growthEnd) { this.neighbors.invalidate(); this.neighbors.trackGrowth(false); }
     }
     if (d.periodX > 0 || d.periodY > 0) d.wrap();
-    this.neighbors.update();
+    this.neighbors.update(this.teamMoved);
+    this.teamMoved = null;
+  }
+
+  /**
+   * A step on the thread team (src/engine/team.ts), the same stages with the same results as `step` without a
+   * ledger or a sample: the candidate list and the bonds here, then contacts, forces, velocities and positions
+   * by all threads; a guard that could speak takes the serial path from the velocities on, as in `integrate`.
+   */
+  private teamStep(): void {
+    const { discs, walls, dt } = this;
+    this.updateCandidates();
+    const totals = this.contactTotals;
+    resetTotals(totals);
+    resetBondTotals(this.bondTotals);
+    let base = discs.hasLoads ? BASE_LOADS : BASE_ZERO;
+    if (this.bonds !== null) {
+      if (discs.hasLoads) { discs.forceX.set(discs.loadX); discs.forceY.set(discs.loadY); }
+      else { discs.forceX.fill(0); discs.forceY.fill(0); }
+      discs.torque.fill(0);
+      bondForces(discs, this.bonds, this.neighbors.discPairs, this.materials, this.flags, dt, false, this.stepIndex, this.time, this.bondTotals);
+      base = BASE_HELD;
+    }
+    const kernel = this.specialised;
+    if (kernel !== null) {
+      const constants = this.pairConstants, build = this.neighbors.stats.builds;
+      if (constants.build !== build) constants.fill(kernel, discs, this.neighbors.discPairs, this.materials, this.flags.overlapLimit, build);
+    } else this.pairConstants.build = -1;
+    const g = this.guardLimits;
+    g.warnOpen = !this.warnedTravel;
+    const r = this.stepper!.run({ dt, gx: this.gravityX, gy: this.gravityY, alpha: this.localDamping, maxTravel: g.maxTravel, warnTravel: g.warnTravel, warnOpen: g.warnOpen, domain: g.domain, base, kernel }, this.pairConstants, this.materials, this.wallMaterials);
+    totals.contacts = r.contacts;
+    totals.overlapDisc = r.overlapDisc;
+    totals.overlapPartner = r.overlapPartner;
+    totals.overlapDepth = r.overlapDepth;
+    this.lastContacts = r.contacts;
+    const motion = this.motionTotals;
+    resetMotionTotals(motion);
+    if (!r.done) {
+      // as `integrate`: velocities restored when the fused pass ran, the guards' own pass, then the velocities
+      if (r.overlapDisc < 0) { discs.velX.set(this.old.x); discs.velY.set(this.old.y); discs.angVel.set(this.old.spin); }
+      this.guards();
+    }
+    if (walls.hasServo) walls.updateServo(this.scene.thickness);
+    if (!r.done) {
+      resetMotionTotals(motion);
+      integrateVelocities(discs, this.gravityX, this.gravityY, this.localDamping, dt, false, false, motion);
+      integratePositions(discs, dt);
+    }
+    this.bookLedger(false, false);
+    this.time += dt;
+    this.stepIndex++;
+    if (walls.moving) walls.moveTo(this.time, dt);
+    this.teamMoved = r.done && discs.periodX === 0 && discs.periodY === 0 && !this.neighbors.tracksGrowth ? r.moved : null;
+    this.nextTimeStep();
   }
 
   /** Bond forces, then contact forces at t (a bond that breaks at this step hands its pair to the contact loop). */

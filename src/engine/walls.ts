@@ -4,6 +4,7 @@
  * p(t) + Rot(w t)(end0 - p0). The discs' force on each wall and its moment about the pivot are summed per step.
  */
 import type { Wall } from '../scenes/schema.ts';
+import { HEAP, i32From, type Allocator } from './memory.ts';
 
 export class WallState {
   readonly count: number;
@@ -38,16 +39,17 @@ export class WallState {
   /** Some wall is a servo wall (a stage may make one, or end one: setServo). */
   hasServo: boolean;
 
-  constructor(walls: readonly Wall[], material: Int32Array) {
+  /** `alloc`: where the arrays live (SHARED for a team of threads: src/engine/team.ts). */
+  constructor(walls: readonly Wall[], material: Int32Array, alloc: Allocator = HEAP) {
     const n = walls.length;
     this.count = n;
-    const f = () => new Float64Array(n);
+    const f = () => alloc.f64(n);
     this.startX = f(); this.startY = f(); this.endX = f(); this.endY = f();
     this.pivotX = f(); this.pivotY = f(); this.velX = f(); this.velY = f(); this.spin = f();
     this.forceX = f(); this.forceY = f(); this.moment = f();
     this.start0X = f(); this.start0Y = f(); this.end0X = f(); this.end0Y = f(); this.pivot0X = f(); this.pivot0Y = f();
-    this.material = Int32Array.from(material);
-    this.servo = new Uint8Array(n);
+    this.material = i32From(alloc, material);
+    this.servo = alloc.u8(n);
     this.servoStress = f();
     this.servoGain = f();
     this.servoMaxSpeed = f();

@@ -1,0 +1,239 @@
+/**
+ * What every thread of a team runs (issue 17; the main side is src/engine/team.ts): the same function on the
+ * thread that owns the Simulation (thread 0) and on each worker (worker/team-thread.*.ts), over the same
+ * SharedArrayBuffer arrays, one barrier between stages, no message per step.
+ *
+ * A step's parallel part, after the serial one (the candidate list, its rebuild, the bonds):
+ * 1. contacts: thread t computes the contacts of rows rowSplit[t] .. rowSplit[t+1]-1 (disc-disc and disc-wall),
+ *    each slot's forces stored in the slot (the `Rows` loops of kernels.generated.ts); a slot's history is
+ *    written by its row's thread only;
+ * 2. motion: thread t sums the forces of discs discSplit[t] .. discSplit[t+1]-1 in the serial loops' order
+ *    (src/engine/gather.ts) and, when no contact broke the overlap guard, takes their velocities to t + dt/2 with
+ *    the guards in the same pass (integrateVelocities), the old velocities kept for a guard that speaks;
+ * 3. positions (when every thread's velocity pass went through): positions to t + dt and the half-skin test.
+ * Which thread computes what never changes a result: every sum has one fixed order.
+ */
+import type { DiscState } from './discs.ts';
+import { PairList } from './contacts.ts';
+import type { WallState } from './walls.ts';
+import type { MaterialTable } from './materials.ts';
+import { resetTotals, type ContactTotals, type ModelFlags, type PairConstants, type SlotForces } from './contact-model.ts';
+import { discDiscGeneralRows, discWallGeneralRows, SPECIALISED } from './kernels.generated.ts';
+import { gatherForces, type PartnerIndex } from './gather.ts';
+import { integrateVelocities, resetMotionTotals, type MotionTotals } from './integrate.ts';
+import type { GuardLimits } from './guards.ts';
+
+/** control (Int32Array): the barrier's generation and count, the command, workers ready after an attach. */
+export const C_GEN = 0, C_COUNT = 1, C_CMD = 2, C_READY = 3, CONTROL_SIZE = 4;
+export const CMD_STEP = 0, CMD_DETACH = 1, CMD_QUIT = 2;
+/** params (Float64Array), written by thread 0 before a step. */
+export const P_DT = 0, P_GX = 1, P_GY = 2, P_ALPHA = 3, P_MAX_TRAVEL = 4, P_WARN_TRAVEL = 5, P_WARN_OPEN = 6;
+export const P_HAS_DOMAIN = 7, P_X0 = 8, P_Y0 = 9, P_X1 = 10, P_Y1 = 11, P_MOVED_LIMIT = 12, P_BASE = 13;
+export const P_PARITY = 14, P_WALL_PARITY = 15, P_KERNEL = 16, P_WALLS = 17, PARAMS_SIZE = 18;
+/** results (Float64Array), RESULTS values per thread. */
+export const R_CONTACTS = 0, R_BAD = 1, R_BAD_PARTNER = 2, R_BAD_DEPTH = 3, R_WALL_BAD = 4, R_WALL_BAD_PARTNER = 5;
+export const R_WALL_BAD_DEPTH = 6, R_DONE = 7, R_MOVED = 8, RESULTS = 9;
+/** Barrier: polls before it sleeps (a stage of 10,000 discs takes ~100 us; a sleep and wake-up costs ~10-50 us). */
+const SPIN = 4000;
+
+/** The arrays and tables of a team, as thread 0 sends them at an attach (structured clone: shared arrays shared). */
+export interface TeamDescriptor {
+  threads: number;
+  control: Int32Array;
+  params: Float64Array;
+  results: Float64Array;
+  rowSplit: Int32Array;
+  discSplit: Int32Array;
+  discs: Record<string, unknown>;
+  walls: Record<string, unknown>;
+  discPairs: Record<string, unknown>[];
+  wallPairs: Record<string, unknown>[];
+  constants: Float64Array;
+  slots: Record<string, Float64Array>;
+  index: { start: Int32Array; slot: Int32Array };
+  old: { x: Float64Array; y: Float64Array; spin: Float64Array };
+  refX: Float64Array;
+  refY: Float64Array;
+  table: MaterialTable;
+  wallTable: MaterialTable;
+  flags: ModelFlags;
+}
+
+/** A thread's view of the team: the descriptor's arrays as the loops take them, and its scratch totals. */
+export interface TeamView {
+  threads: number;
+  control: Int32Array;
+  params: Float64Array;
+  results: Float64Array;
+  rowSplit: Int32Array;
+  discSplit: Int32Array;
+  discs: DiscState;
+  walls: WallState;
+  discPairs: PairList[];
+  wallPairs: PairList[];
+  constants: PairConstants;
+  slots: SlotForces;
+  index: PartnerIndex;
+  old: { x: Float64Array; y: Float64Array; spin: Float64Array };
+  refX: Float64Array;
+  refY: Float64Array;
+  table: MaterialTable;
+  wallTable: MaterialTable;
+  flags: ModelFlags;
+  totals: ContactTotals;
+  wallTotals: ContactTotals;
+  motion: MotionTotals;
+  /** The guards' limits with the scene's domain, and without one. */
+  limits: GuardLimits & { domain: number[] };
+  openLimits: GuardLimits;
+}
+
+const newTotals = (): ContactTotals => ({ contacts: 0, forceMagnitude: 0, dashpotWork: 0, slipWork: 0, strainEnergy: 0, overlapDisc: -1, overlapPartner: -1, overlapDepth: 0 });
+
+/** A worker's view from a descriptor (thread 0 builds its own from the live objects: team.ts). */
+export function viewOf(d: TeamDescriptor): TeamView {
+  const pairs = (p: Record<string, unknown>) => Object.assign(Object.create(PairList.prototype) as PairList, p);
+  return {
+    threads: d.threads, control: d.control, params: d.params, results: d.results, rowSplit: d.rowSplit, discSplit: d.discSplit,
+    discs: d.discs as unknown as DiscState,
+    walls: d.walls as unknown as WallState,
+    discPairs: d.discPairs.map(pairs),
+    wallPairs: d.wallPairs.map(pairs),
+    constants: { values: d.constants, build: 0 } as PairConstants,
+    slots: d.slots as unknown as SlotForces,
+    index: d.index as PartnerIndex,
+    old: d.old, refX: d.refX, refY: d.refY, table: d.table, wallTable: d.wallTable, flags: d.flags,
+    ...scratch(),
+  };
+}
+
+/** A thread's own scratch (reused every step: the step allocates nothing). */
+export function scratch(): Pick<TeamView, 'totals' | 'wallTotals' | 'motion' | 'limits' | 'openLimits'> {
+  return {
+    totals: newTotals(), wallTotals: newTotals(),
+    motion: { kinetic: 0, gravitational: 0, localDampingWork: 0, drivenWork: 0, loadWork: 0, unbalanced: 0 },
+    limits: { maxTravel: 0, warnTravel: 0, domain: [0, 0, 0, 0], warnOpen: true },
+    openLimits: { maxTravel: 0, warnTravel: 0, domain: null, warnOpen: true },
+  };
+}
+
+/** A barrier of all the team's threads: the last to arrive opens it. */
+export function barrier(control: Int32Array, threads: number): void {
+  const generation = Atomics.load(control, C_GEN);
+  if (Atomics.add(control, C_COUNT, 1) === threads - 1) {
+    Atomics.store(control, C_COUNT, 0);
+    Atomics.add(control, C_GEN, 1);
+    Atomics.notify(control, C_GEN);
+    return;
+  }
+  for (let s = 0; s < SPIN; s++) if (Atomics.load(control, C_GEN) !== generation) return;
+  while (Atomics.load(control, C_GEN) === generation) Atomics.wait(control, C_GEN, generation);
+}
+
+/** A worker's loop: a step's share at each command, until thread 0 detaches the team (or closes it). */
+export function runThread(v: TeamView, t: number): void {
+  for (;;) {
+    barrier(v.control, v.threads);
+    if (Atomics.load(v.control, C_CMD) !== CMD_STEP) return;
+    stepShare(v, t);
+  }
+}
+
+/** Thread t's share of one step (thread 0 calls it after opening the step's barrier). */
+export function stepShare(v: TeamView, t: number): void {
+  contactStage(v, t);
+  barrier(v.control, v.threads);
+  motionStage(v, t);
+  barrier(v.control, v.threads);
+  if (allDone(v)) {
+    positionStage(v, t);
+    barrier(v.control, v.threads);
+  }
+}
+
+function contactStage(v: TeamView, t: number): void {
+  const p = v.params, r = v.results, o = t * RESULTS;
+  const first = v.rowSplit[t], last = v.rowSplit[t + 1];
+  const pairs = v.discPairs[p[P_PARITY]];
+  const dt = p[P_DT], kernel = p[P_KERNEL];
+  const totals = v.totals;
+  resetTotals(totals);
+  if (kernel >= 0) SPECIALISED[kernel].rows(v.discs, pairs, v.constants, dt, first, last, v.slots, totals);
+  else discDiscGeneralRows(v.discs, pairs, v.table, v.flags, dt, false, first, last, v.slots, totals);
+  r[o + R_CONTACTS] = totals.contacts;
+  r[o + R_BAD] = totals.overlapDisc;
+  r[o + R_BAD_PARTNER] = totals.overlapPartner;
+  r[o + R_BAD_DEPTH] = totals.overlapDepth;
+  const wall = v.wallTotals;
+  resetTotals(wall);
+  if (p[P_WALLS] !== 0) discWallGeneralRows(v.discs, v.walls, v.wallPairs[p[P_WALL_PARITY]], v.wallTable, v.flags, dt, false, first, last, v.slots, wall);
+  r[o + R_CONTACTS] += wall.contacts;
+  r[o + R_WALL_BAD] = wall.overlapDisc;
+  r[o + R_WALL_BAD_PARTNER] = wall.overlapPartner;
+  r[o + R_WALL_BAD_DEPTH] = wall.overlapDepth;
+}
+
+/** No contact of any thread broke the overlap guard: the velocity pass may test the guards itself. */
+export function noOverlapBroken(v: TeamView): boolean {
+  for (let t = 0; t < v.threads; t++) if (v.results[t * RESULTS + R_BAD] >= 0 || v.results[t * RESULTS + R_WALL_BAD] >= 0) return false;
+  return true;
+}
+
+export function allDone(v: TeamView): boolean {
+  for (let t = 0; t < v.threads; t++) if (v.results[t * RESULTS + R_DONE] === 0) return false;
+  return true;
+}
+
+function motionStage(v: TeamView, t: number): void {
+  const p = v.params, d = v.discs;
+  const first = v.discSplit[t], last = v.discSplit[t + 1];
+  const kernel = p[P_KERNEL];
+  const moments = kernel >= 0 ? SPECIALISED[kernel].moments : v.flags.rolling;
+  gatherForces(d, v.wallPairs[p[P_WALL_PARITY]], v.index, v.slots, moments, v.flags.rolling, p[P_BASE], first, last);
+  let done = false;
+  if (noOverlapBroken(v)) {
+    const old = v.old;
+    old.x.set(d.velX.subarray(first, last), first);
+    old.y.set(d.velY.subarray(first, last), first);
+    old.spin.set(d.angVel.subarray(first, last), first);
+    const guards = p[P_HAS_DOMAIN] !== 0 ? v.limits : v.openLimits;
+    guards.maxTravel = p[P_MAX_TRAVEL];
+    guards.warnTravel = p[P_WARN_TRAVEL];
+    guards.warnOpen = p[P_WARN_OPEN] !== 0;
+    const domain = v.limits.domain;
+    domain[0] = p[P_X0]; domain[1] = p[P_Y0]; domain[2] = p[P_X1]; domain[3] = p[P_Y1];
+    resetMotionTotals(v.motion);
+    done = integrateVelocities(d, p[P_GX], p[P_GY], p[P_ALPHA], p[P_DT], false, false, v.motion, guards, first, last);
+  }
+  v.results[t * RESULTS + R_DONE] = done ? 1 : 0;
+}
+
+function positionStage(v: TeamView, t: number): void {
+  const p = v.params, d = v.discs;
+  const { posX, posY, velX, velY, angle, angVel } = d;
+  const refX = v.refX, refY = v.refY;
+  const first = v.discSplit[t], last = v.discSplit[t + 1];
+  const dt = p[P_DT], limit = p[P_MOVED_LIMIT];
+  let moved = 0;
+  // as integratePositions, and the half-skin rule's test of the new positions (contacts.ts movedTooFar)
+  for (let i = first; i < last; i++) {
+    const x = posX[i] + velX[i] * dt, y = posY[i] + velY[i] * dt;
+    posX[i] = x;
+    posY[i] = y;
+    angle[i] += angVel[i] * dt;
+    const dx = x - refX[i], dy = y - refY[i];
+    if (dx * dx + dy * dy > limit) moved = 1;
+  }
+  v.results[t * RESULTS + R_MOVED] = moved;
+}
+
+/** A worker's side of the team: `listen` hands it each message (worker/team-node-thread.ts, worker/team.worker.ts). */
+export function serveTeam(listen: (handler: (message: { type: string; thread: number; team: TeamDescriptor }) => void) => void): void {
+  listen((message) => {
+    if (message.type !== 'attach') return;
+    const view = viewOf(message.team);
+    Atomics.add(view.control, C_READY, 1);
+    Atomics.notify(view.control, C_READY);
+    runThread(view, message.thread);
+  });
+}
