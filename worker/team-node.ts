@@ -4,6 +4,7 @@
  * script that forgets `team.close()` still exits.
  */
 import { Worker } from 'node:worker_threads';
+import { availableParallelism } from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { ThreadTeam } from '../src/engine/team.ts';
 
@@ -13,7 +14,7 @@ export async function nodeTeam(threads: number): Promise<ThreadTeam> {
   const workers = Array.from({ length: threads - 1 }, () => new Worker(code, { eval: true }));
   await Promise.all(workers.map((w) => new Promise<void>((resolve, reject) => { w.once('online', () => resolve()); w.once('error', reject); })));
   for (const w of workers) w.unref();
-  return new ThreadTeam(workers.map((w) => ({ postMessage: (m) => w.postMessage(m), terminate: () => { void w.terminate(); } })));
+  return new ThreadTeam(workers.map((w) => ({ postMessage: (m) => w.postMessage(m), terminate: () => { void w.terminate(); } })), availableParallelism());
 }
 
 let bundled: string | null = null;

@@ -24,7 +24,7 @@ import { integrateVelocities, resetMotionTotals, type MotionTotals } from './int
 import type { GuardLimits } from './guards.ts';
 
 /** control (Int32Array): the barrier's generation and count, the command, workers ready after an attach. */
-export const C_GEN = 0, C_COUNT = 1, C_CMD = 2, C_READY = 3, CONTROL_SIZE = 4;
+export const C_GEN = 0, C_COUNT = 1, C_CMD = 2, C_READY = 3, C_SPIN = 4, CONTROL_SIZE = 5;
 export const CMD_STEP = 0, CMD_DETACH = 1, CMD_QUIT = 2;
 /** params (Float64Array), written by thread 0 before a step. */
 export const P_DT = 0, P_GX = 1, P_GY = 2, P_ALPHA = 3, P_MAX_TRAVEL = 4, P_WARN_TRAVEL = 5, P_WARN_OPEN = 6;
@@ -33,8 +33,9 @@ export const P_PARITY = 14, P_WALL_PARITY = 15, P_KERNEL = 16, P_WALLS = 17, PAR
 /** results (Float64Array), RESULTS values per thread. */
 export const R_CONTACTS = 0, R_BAD = 1, R_BAD_PARTNER = 2, R_BAD_DEPTH = 3, R_WALL_BAD = 4, R_WALL_BAD_PARTNER = 5;
 export const R_WALL_BAD_DEPTH = 6, R_DONE = 7, R_MOVED = 8, RESULTS = 9;
-/** Barrier: polls before it sleeps (a stage of 10,000 discs takes ~100 us; a sleep and wake-up costs ~10-50 us). */
-const SPIN = 4000;
+/** Barrier: polls before it sleeps (a stage of 10,000 discs takes ~100 us, a sleep and wake-up ~10-50 us); none
+ *  when the team has more threads than the machine has cores (a poll then holds a core another thread needs). */
+export const SPIN = 4000;
 
 /** The arrays and tables of a team, as thread 0 sends them at an attach (structured clone: shared arrays shared). */
 export interface TeamDescriptor {
@@ -126,7 +127,7 @@ export function barrier(control: Int32Array, threads: number): void {
     Atomics.notify(control, C_GEN);
     return;
   }
-  for (let s = 0; s < SPIN; s++) if (Atomics.load(control, C_GEN) !== generation) return;
+  for (let s = 0, spin = control[C_SPIN]; s < spin; s++) if (Atomics.load(control, C_GEN) !== generation) return;
   while (Atomics.load(control, C_GEN) === generation) Atomics.wait(control, C_GEN, generation);
 }
 

@@ -19,7 +19,7 @@ import { PartnerIndex, splitRows, wallReactions } from './gather.ts';
 import { SHARED } from './memory.ts';
 import { SPECIALISED } from './kernels.generated.ts';
 import {
-  allDone, barrier, C_CMD, C_READY, CMD_DETACH, CMD_QUIT, CMD_STEP, CONTROL_SIZE, noOverlapBroken, P_ALPHA, P_BASE, P_DT, P_GX, P_GY,
+  allDone, barrier, C_CMD, C_READY, C_SPIN, SPIN, CMD_DETACH, CMD_QUIT, CMD_STEP, CONTROL_SIZE, noOverlapBroken, P_ALPHA, P_BASE, P_DT, P_GX, P_GY,
   P_HAS_DOMAIN, P_KERNEL, P_MAX_TRAVEL, P_MOVED_LIMIT, P_PARITY, P_WALL_PARITY, P_WALLS, P_WARN_OPEN, P_WARN_TRAVEL, P_X0, P_X1, P_Y0,
   P_Y1, PARAMS_SIZE, R_BAD, R_BAD_DEPTH, R_BAD_PARTNER, R_CONTACTS, R_MOVED, R_WALL_BAD, R_WALL_BAD_DEPTH, R_WALL_BAD_PARTNER, RESULTS,
   scratch, stepShare, type TeamDescriptor, type TeamView,
@@ -45,8 +45,10 @@ export class ThreadTeam {
   attached: TeamStepper | null = null;
   private closed = false;
 
-  constructor(private readonly ports: TeamPort[]) {
+  /** `cores`: how many the machine has (the barrier polls only when the team fits on them). */
+  constructor(private readonly ports: TeamPort[], cores = ports.length + 1) {
     this.threads = ports.length + 1;
+    this.control[C_SPIN] = this.threads <= cores ? SPIN : 0;
     if (this.threads > MAX_THREADS) throw new RangeError(`a team has at most ${MAX_THREADS} threads, not ${this.threads}`);
     this.results = SHARED.f64(RESULTS * this.threads);
     this.rowSplit = SHARED.i32(this.threads + 1);
