@@ -15,6 +15,7 @@ import { fileURLToPath } from 'node:url';
 import { defineConfig, type Plugin } from 'vite';
 import { VitePWA } from 'vite-plugin-pwa';
 import { viteSingleFile } from 'vite-plugin-singlefile';
+import { ISOLATION_HEADERS } from './tools/isolation.ts';
 
 const CSP_META = /(<meta http-equiv="Content-Security-Policy" content=")([^"]*)(")/;
 
@@ -69,7 +70,9 @@ export default defineConfig(({ mode }) => {
     // the single file carries its presets and pictures inlined (platform-single.ts): nothing to copy beside it
     ...(single ? { publicDir: false as const } : {}),
     resolve: single ? { alias: [{ find: /^\.\/platform\.ts$/, replacement: fileURLToPath(new URL('./src/app/platform-single.ts', import.meta.url)) }] } : {},
-    server: { host: '127.0.0.1', port: 5173 },
+    // Cross-origin isolation (tools/isolation.ts): without it the page runs on one thread and says so.
+    server: { host: '127.0.0.1', port: 5173, headers: ISOLATION_HEADERS },
+    preview: { headers: ISOLATION_HEADERS },
     plugins: single
       ? [builtCsp(), viteSingleFile({ removeViteModuleLoader: true }), singleFileCsp()]
       : [builtCsp(), VitePWA({

@@ -9,6 +9,7 @@ import { tmpdir } from 'node:os';
 import { extname, join, normalize } from 'node:path';
 import { build } from 'vite';
 import { chromium, type Browser } from 'playwright-core';
+import { ISOLATION_HEADERS } from './isolation.ts';
 
 const root = new URL('..', import.meta.url).pathname;
 export const CHROMIUM = '/usr/bin/chromium';
@@ -24,7 +25,8 @@ export interface Site {
   close(): Promise<void>;
 }
 
-export async function buildAndServe(): Promise<Site> {
+/** `isolated`: with the cross-origin isolation headers (default), as `npm start` serves the page. */
+export async function buildAndServe(isolated = true): Promise<Site> {
   const dir = mkdtempSync(join(tmpdir(), 'dem2d-page-'));
   await build({ root, logLevel: 'error', build: { outDir: dir, emptyOutDir: true } });
   const server: Server = createServer((req, res) => {
@@ -34,7 +36,8 @@ export async function buildAndServe(): Promise<Site> {
     try {
       if (statSync(file).isDirectory()) file = join(file, 'index.html');
       const body = readFileSync(file);
-      res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' }).end(body);
+      // the headers `npm start` and `vite preview` send (vite.config.ts): the page cross-origin isolated, so threads
+      res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream', ...(isolated ? ISOLATION_HEADERS : {}) }).end(body);
     } catch {
       res.writeHead(404).end();
     }

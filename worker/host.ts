@@ -18,6 +18,7 @@ import { decodeSceneBytes, parseSceneText } from '../src/scenes/load.ts';
 import { SceneError } from '../src/scenes/errors.ts';
 import { sceneSize } from '../src/scenes/bounds.ts';
 import { Simulation } from '../src/engine/simulation.ts';
+import { MAX_THREADS, type ThreadTeam } from '../src/engine/team.ts';
 import { StageRunner } from '../src/engine/stages.ts';
 import { fillFrame, frameCapacity } from '../src/engine/frame.ts';
 import { measureCircles } from '../src/engine/measure.ts';
@@ -67,6 +68,8 @@ const PARTICLE_STEPS_PER_SECOND = 1e7;
 interface Snapshot { text: string; time: number; step: number }
 
 export type Post = (message: FromWorker, transfer?: Transferable[]) => void;
+/** How the host gets a thread team (engine.worker.ts: module workers; null where there is no shared memory). */
+export type TeamFactory = (threads: number) => Promise<ThreadTeam>;
 export type Clock = () => number;
 
 export class EngineHost {
@@ -137,7 +140,30 @@ export class EngineHost {
     private readonly schedule: () => void,
     private readonly now: Clock = () => performance.now(),
     private readonly later: (ms: number) => void = () => schedule(),
+    /** Thread teams (issue 17), or null: one thread (no cross-origin isolation, or vitest). */
+    private readonly teams: TeamFactory | null = null,
   ) {}
+
+  /** The team the simulation steps on (null: the host's own thread alone), and the last `threads` asked for. */
+  private team: ThreadTeam | null = null;
+  private threadsAsked = 0;
+
+  /** `threads`: a new team of `count` threads (the old one closed), the running simulation moved onto it. */
+  private async setThreads(count: number): Promise<void> {
+    const asked = ++this.threadsAsked;
+    const n = Math.max(1, Math.min(MAX_THREADS, Math.floor(count) || 1));
+    if (this.teams === null) { this.post({ type: 'threads', count: 1, isolated: false, failure: null }); return; }
+    let team: ThreadTeam | null = null, failure: string | null = null;
+    if (n > 1) {
+      try { team = await this.teams(n); } catch (error) { failure = error instanceof Error ? error.message : String(error); }
+    }
+    if (asked !== this.threadsAsked) { team?.close(); return; } // a later request won
+    this.simulation?.useTeam(null);
+    this.team?.close();
+    this.team = team;
+    this.simulation?.useTeam(team);
+    this.post({ type: 'threads', count: team?.threads ?? 1, isolated: true, failure });
+  }
 
   private resetPace(): void {
     this.paceWall = this.now();
@@ -189,6 +215,7 @@ export class EngineHost {
 
   handle(message: ToWorker): void {
     switch (message.type) {
+      case 'threads': void this.setThreads(message.count); break;
       case 'init': {
         // a share link of a preset: the preset's file and its changes; the changes a later share carries are
         // counted from the preset's file again
@@ -323,7 +350,7 @@ export class EngineHost {
         this.post({ type: 'confirm', discs: size.discs, bytes: size.bytes, stepsPerSecond: PARTICLE_STEPS_PER_SECOND / size.discs });
         return false;
       }
-      next = new Simulation(scene);
+      next = new Simulation(scene, { shared: this.teams !== null, team: this.team ?? undefined });
       if (keep) next.setParameters({ materials: keep.materials, gravity: keep.gravity, localDamping: keep.localDamping, ...(keep.fraction !== null ? { fraction: keep.fraction } : {}) });
     } catch (error) {
       // The running simulation (if any) is kept: a bad file never costs the state.

@@ -67,6 +67,9 @@ export interface RunEvent { kind: 'firstBreak' | 'peak' | 'equilibrium' | 'remov
 
 /** Page -> worker. */
 export type ToWorker =
+  /** Step on `count` threads (1 to 8; issue 17): the engine worker and count - 1 helper workers over shared memory,
+   *  the same results on any count. Answered by `threads` with the count it runs on. */
+  | { type: 'threads'; count: number }
   /** Load a scene (a file's text, a preset, a shared link's payload). On failure the running scene is kept. */
   | { type: 'init'; sceneText: string; source: string; patch?: Json }
   /** Load a scene file's bytes (the page's file picker): decoded as strict UTF-8 by the loader's rule (an invalid
@@ -158,6 +161,9 @@ export interface FrameStats {
 
 /** Worker -> page. */
 export type FromWorker =
+  /** The threads the engine steps on (1 where the page is not cross-origin isolated: no SharedArrayBuffer), and
+   *  why not more: `isolated` false, or the helper workers failed to start (`failure`). */
+  | { type: 'threads'; count: number; isolated: boolean; failure: string | null }
   | {
     type: 'ready'; source: string; name: string; description: string; discCount: number; wallCount: number;
     /** Model rectangle x0, y0, x1, y1 (m) of the discs and walls at load. */

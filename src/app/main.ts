@@ -589,6 +589,11 @@ worker.onmessage = (event: MessageEvent<FromWorker>) => {
       break;
     case 'sceneText': void onSceneText(m.purpose, m.name, m.text, m.patch); break;
     case 'edits': renderEdits(m.undo, m.redo); break;
+    case 'threads':
+      threadsSelect.value = String(m.count);
+      threadsNote.hidden = m.isolated;
+      if (m.failure !== null) showError(strings.threadsFailed, m.failure);
+      break;
     case 'check': onCheck(m.result, m.index, m.of); break;
     case 'confirm': askToBuild(m.discs, m.bytes, m.stepsPerSecond); break;
     case 'warning':
@@ -1116,6 +1121,23 @@ const sendSpeed = () => {
   send({ type: 'speed', speed: v === 'fast' || v === 'slow' || v === 'slower' || v === 'watchable' ? v : 'realtime' });
 };
 speedSelect.addEventListener('change', sendSpeed);
+
+/**
+ * Threads (issue 17): the engine steps on up to 8 cores where the page is cross-origin isolated (SharedArrayBuffer),
+ * by default all but one of them; elsewhere on one, and the note says why. The results are the same on any number.
+ */
+const threadsSelect = $<HTMLSelectElement>('threads');
+const threadsNote = $('threads-note');
+{
+  const isolated = (globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated === true;
+  const cores = Math.max(1, Math.min(8, navigator.hardwareConcurrency || 1));
+  threadsSelect.replaceChildren(...Array.from({ length: isolated ? cores : 1 }, (_, k) => new Option(String(k + 1), String(k + 1))));
+  threadsSelect.value = String(isolated ? Math.max(1, cores - 1) : 1);
+  threadsSelect.disabled = !isolated;
+  threadsNote.hidden = isolated;
+  threadsSelect.addEventListener('change', () => send({ type: 'threads', count: Number(threadsSelect.value) }));
+  if (isolated && Number(threadsSelect.value) > 1) send({ type: 'threads', count: Number(threadsSelect.value) });
+}
 picker.addEventListener('change', () => {
   const v = picker.value;
   if (v.startsWith('preset:')) void loadPreset(v.slice('preset:'.length));

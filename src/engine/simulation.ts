@@ -52,6 +52,8 @@ export interface SimulationOptions {
    * in shared memory. The results are the same bits with any team or none (docs/implementation-notes.md "Threads").
    */
   team?: ThreadTeam;
+  /** The arrays in shared memory without a team yet (a team can then be given later: `useTeam`). */
+  shared?: boolean;
 }
 
 export class Simulation {
@@ -103,7 +105,7 @@ export class Simulation {
   /** Their per-slot constants (stale after a rebuild, a change of materials and while radii grow). */
   private readonly pairConstants: PairConstants;
   /** The thread team's binding to this run's arrays, or null (one thread). */
-  private readonly stepper: TeamStepper | null;
+  private stepper: TeamStepper | null;
   /** The half-skin test of the team's position pass for the next step's candidate update, or null (not tested). */
   private teamMoved: boolean | null = null;
   private readonly growth: Growth[];
@@ -131,7 +133,7 @@ export class Simulation {
     // `scaling` applied once, here, to the numbers read from the scene (src/scenes/scaling.ts): the step never sees it
     const model = modelScene(scene);
     const built = buildScene(model);
-    const alloc = options.team ? SHARED : HEAP;
+    const alloc = options.team || options.shared ? SHARED : HEAP;
     this.pairConstants = new PairConstants(alloc);
     this.assemblies = built.assemblies;
     this.materialList = built.materials.map((m) => ({ ...m }));
@@ -172,7 +174,8 @@ export class Simulation {
     this.critical = new CriticalStep(this.discs, this.walls, this.materials, this.flags, this.wallMaterials);
     const n = this.discs.count;
     this.old = { x: alloc.f64(n), y: alloc.f64(n), spin: alloc.f64(n) };
-    this.stepper = options.team ? new TeamStepper(options.team, this.discs, this.walls, this.neighbors, this.old, this.flags) : null;
+    this.stepper = null;
+    if (options.team) this.useTeam(options.team);
     this.drivenIds = drivenOf(this.discs.motion);
     this.initialMotion = Uint8Array.from(this.discs.motion);
 
@@ -498,6 +501,21 @@ export class Simulation {
     if (b === null) return null;
     for (let k = 0; k < b.count; k++) if (b.intact[k] === 1 && (b.first[k] === i || b.second[k] === i)) return 'bonded';
     return null;
+  }
+
+  /**
+   * Steps from now on with a thread team, or with none (null); the state goes on unchanged, and so do the results
+   * (the same bits on any team). The simulation's arrays must be shared (options `team` or `shared`).
+   */
+  useTeam(team: ThreadTeam | null): void {
+    if (team !== null && !this.discs.alloc.shared) throw new Error('useTeam: the simulation was made without shared memory (options.shared)');
+    this.stepper = team === null ? null : new TeamStepper(team, this.discs, this.walls, this.neighbors, this.old, this.flags);
+    this.teamMoved = null;
+  }
+
+  /** How many threads step this run (1 without a team). */
+  get threads(): number {
+    return this.stepper?.team.threads ?? 1;
   }
 
   /** Which disc-disc loop runs: a combination's name (kernels.generated.ts SPECIALISED) or 'general'. */

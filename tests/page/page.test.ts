@@ -451,6 +451,43 @@ describe('the page in Chromium', () => {
     await page.close();
   });
 
+  it('threads: the page is cross-origin isolated, and the worker on 1, 2 and 4 threads gives Node\'s serial state hash', async () => {
+    const { page, problems } = await open();
+    expect(await page.evaluate(() => crossOriginIsolated)).toBe(true);
+    expect(await page.evaluate(() => document.getElementById('threads-note')!.hidden)).toBe(true);
+    const text = readFileSync(new URL('../../public/scenes/silo.json', import.meta.url), 'utf8');
+    const bundle = readdirSync(join(fixture.site.dir, 'assets')).find((f) => /^engine\.worker-.*\.js$/.test(f));
+    const steps = 150;
+    const runs = await page.evaluate(async ({ url, sceneText, steps }) => {
+      const out: { threads?: number; hash?: string; step?: number; failure?: string | null }[] = [];
+      for (const count of [1, 2, 4]) {
+        const worker = new Worker(url, { type: 'module' });
+        const reply = (type: string) => new Promise<Record<string, unknown>>((resolve) => {
+          worker.addEventListener('message', (e) => { if (e.data.type === type || e.data.type === 'error') resolve(e.data); });
+        });
+        const threads = reply('threads');
+        worker.postMessage({ type: 'threads', count });
+        const t = await threads;
+        const ready = reply('ready');
+        worker.postMessage({ type: 'init', sceneText, source: 'test' });
+        await ready;
+        const answer = reply('hash');
+        worker.postMessage({ type: 'step', count: steps });
+        worker.postMessage({ type: 'hash' });
+        const h = await answer;
+        worker.terminate();
+        out.push({ threads: t.count as number, failure: t.failure as string | null, hash: h.hash as string, step: h.step as number });
+      }
+      return out;
+    }, { url: `${fixture.site.url}assets/${bundle}`, sceneText: text, steps });
+    const sim = new Simulation(parseSceneText(text));
+    for (let k = 0; k < steps; k++) sim.step();
+    const hash = stateHash(sim);
+    expect(runs).toEqual([1, 2, 4].map((threads) => ({ threads, failure: null, hash, step: steps })));
+    expect(problems).toEqual([]);
+    await page.close();
+  });
+
   it('determinism: the pile after 2,000 steps in Chromium\'s worker has the state hash of the same run in Node', async () => {
     const { page, problems } = await open();
     const text = readFileSync(new URL('../../public/scenes/pile.json', import.meta.url), 'utf8');
