@@ -19,14 +19,21 @@ import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { measurementScene, settle } from './beds.ts';
 import { flag, option } from './options.ts';
+import { nodeTeam } from '../worker/team-node.ts';
+import type { ThreadTeam } from '../src/engine/team.ts';
 
 const sizes = option('--sizes', '1000,10000,100000').split(',').map(Number);
 const skinFraction = Number(option('--skin', '0.2'));
 const stepsOverride = option('--steps', '');
 const order = option('--order', 'spatial');
+// --threads 1,2: each size on 1 thread (no team) and on teams of 2, ... threads, alternating --rounds times (best kept)
+const threadCounts = option('--threads', '1,2').split(',').map(Number);
+const rounds = Number(option('--rounds', '2'));
+const teams = new Map<number, ThreadTeam>();
+for (const n of threadCounts) if (n > 1) teams.set(n, await nodeTeam(n));
 if (order !== 'spatial' && order !== 'poured') throw new Error(`--order: spatial or poured, not ${order}`);
 
-console.log(`engine speed on a dense settled frictional bed (Node, one core), dt = 0.2 dt_crit, discs in ${order === 'spatial' ? 'spatial order' : 'the order poured'}`);
+console.log(`engine speed on a dense settled frictional bed (Node), dt = 0.2 dt_crit, discs in ${order === 'spatial' ? 'spatial order' : 'the order poured'}, on ${threadCounts.join(', ')} threads (best of ${rounds} alternating runs); parallel efficiency = rate / (threads x the 1-thread rate)`);
 /**
  * Issue 5's bar "contacts identical to brute force", on the benchmark's bed after the timed run: one more step, and
  * its contacts (the active disc-disc and disc-wall slots) against every pair that overlaps at the positions that
@@ -70,29 +77,43 @@ function bruteForceCheck(sim: Simulation): { compared: number; differ: number } 
   return { compared: brute.size, differ };
 }
 
-console.log('discs      steps   contacts/disc   builds   dangerous   wall s   particle-steps/s   bytes/disc   contacts against brute force');
+console.log('discs      threads   steps   contacts/disc   builds   dangerous   wall s   particle-steps/s   efficiency   bytes/disc   contacts against brute force');
 const perStep: [number, number][] = [];
 for (const count of sizes) {
   const bed = settle(count);
   const scene = parseScene(measurementScene(bed, skinFraction, { spatialOrder: order === 'spatial' }));
-  const before = process.memoryUsage().arrayBuffers;
-  const sim = new Simulation(scene, { ledger: false });
-  const bytesPerDisc = (process.memoryUsage().arrayBuffers - before) / count;
   const steps = stepsOverride ? Number(stepsOverride) : Math.max(200, Math.round(2e7 / count));
-  for (let n = 0; n < Math.min(200, steps); n++) sim.step(); // warm-up (JIT)
-  const builds0 = sim.neighbors.stats.builds;
-  const t0 = performance.now();
-  for (let n = 0; n < steps; n++) sim.step();
-  const seconds = (performance.now() - t0) / 1000;
-  const rate = (count * steps) / seconds;
-  perStep.push([count, seconds / steps]);
-  const check = bruteForceCheck(sim);
-  const checked = `${check.differ === 0 ? 'identical' : `${check.differ} DIFFER`} (${check.compared} contacts of ${count <= 10_000 ? 'all discs' : '1,000 discs'})`;
-  console.log(
-    `${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${(sim.lastContacts / count).toFixed(2).padEnd(15)} ${String(sim.neighbors.stats.builds - builds0).padEnd(8)} ${String(sim.neighbors.stats.dangerous).padEnd(11)} ${seconds.toFixed(2).padEnd(8)} ${((rate / 1e6).toFixed(2) + ' M').padEnd(18)} ${bytesPerDisc.toFixed(0).padEnd(12)} ${checked}`,
-  );
-  if (check.differ > 0) process.exitCode = 1;
+  const runs = threadCounts.map((threads) => {
+    const before = process.memoryUsage().arrayBuffers;
+    const sim = new Simulation(scene, { ledger: false, team: teams.get(threads) });
+    const bytesPerDisc = (process.memoryUsage().arrayBuffers - before) / count;
+    for (let n = 0; n < Math.min(200, steps); n++) sim.step(); // warm-up (JIT)
+    return { threads, sim, bytesPerDisc, seconds: Infinity, builds: 0 };
+  });
+  for (let round = 0; round < rounds; round++) {
+    for (const run of runs) {
+      const builds0 = run.sim.neighbors.stats.builds;
+      const t0 = performance.now();
+      for (let n = 0; n < steps; n++) run.sim.step();
+      const seconds = (performance.now() - t0) / 1000;
+      if (seconds < run.seconds) { run.seconds = seconds; run.builds = run.sim.neighbors.stats.builds - builds0; }
+    }
+  }
+  const single = runs.find((r) => r.threads === 1);
+  for (const run of runs) {
+    const { sim, seconds, threads } = run;
+    const rate = (count * steps) / seconds;
+    if (threads === 1) perStep.push([count, seconds / steps]);
+    const check = bruteForceCheck(sim);
+    const checked = `${check.differ === 0 ? 'identical' : `${check.differ} DIFFER`} (${check.compared} contacts of ${count <= 10_000 ? 'all discs' : '1,000 discs'})`;
+    const efficiency = single ? (steps / seconds) / (threads * (steps / single.seconds)) : NaN;
+    console.log(
+      `${String(count).padEnd(10)} ${String(threads).padEnd(9)} ${String(steps).padEnd(7)} ${(sim.lastContacts / count).toFixed(2).padEnd(15)} ${String(run.builds).padEnd(8)} ${String(sim.neighbors.stats.dangerous).padEnd(11)} ${seconds.toFixed(2).padEnd(8)} ${((rate / 1e6).toFixed(2) + ' M').padEnd(18)} ${efficiency.toFixed(2).padEnd(12)} ${run.bytesPerDisc.toFixed(0).padEnd(12)} ${checked}`,
+    );
+    if (check.differ > 0) process.exitCode = 1;
+  }
 }
+for (const team of teams.values()) team.close();
 if (perStep.length >= 2) {
   // Least-squares slope of log(time per step) against log(N): issue 5's bar is at most 1.1.
   const xs = perStep.map(([n]) => Math.log(n)), ys = perStep.map(([, t]) => Math.log(t));

@@ -14,6 +14,7 @@ import { Simulation } from '../src/engine/simulation.ts';
 import { lammpsDeck } from '../src/io/lammps.ts';
 import { measurementScene, settle } from './beds.ts';
 import { option } from './options.ts';
+import { nodeTeam } from '../worker/team-node.ts';
 
 const lmp = new URL('../.venv/bin/lmp', import.meta.url).pathname;
 // LAMMPS on 2 MPI ranks (the pip package's MPICH), the way a LAMMPS user uses a second core: its spatial
@@ -32,8 +33,9 @@ if (!(particleSteps > 0) || !(ROUNDS >= 1)) throw new Error('--particle-steps: a
 console.log(`\nLAMMPS (22 Jul 2025, PyPI) against dem2d on the same bed, one fixed dt = 0.2 dt_crit at load in both, skin 0.2 R, one core, best of ${ROUNDS} alternating runs of ${particleSteps.toExponential(0)} particle-steps`);
 console.log('The bed\'s discs are listed in spatial order (serpentine strips, as --save-scene FILE --spatial-order writes them), the file both engines read; LAMMPS also sorts its atoms itself (atom_modify sort, on by default). Last column: ours on the same bed listed in the order it was poured (a group of 4,096 discs or more is numbered in spatial order at load, so the 10,000-disc bed was poured from that order).');
 console.log('The LAMMPS deck is the export (npm run export:lammps), walls as a LAMMPS user writes them: the floor one fix wall/gran yplane, the two side walls one fix wall/gran xplane lo hi (one loop over the discs for both); the hooke/history deck swaps pair_style granular for gran/hooke/history with the same K_n, K_s, damping and friction.');
-console.log('Last two columns: LAMMPS gran/hooke/history on 2 MPI ranks (mpirun -np 2, its own spatial decomposition), and our one core against it (our engine has no second thread yet: issue 17).');
-console.log('discs      steps   dem2d particle-steps/s   LAMMPS granular   dem2d / granular   LAMMPS gran/hooke/history   dem2d / hooke   dem2d, as poured / hooke   hooke, 2 ranks   dem2d / hooke 2 ranks');
+console.log('Last columns: LAMMPS gran/hooke/history on 2 MPI ranks (mpirun -np 2, its own spatial decomposition), our engine on 2 threads (a thread team over shared memory, src/engine/team.ts: the same bits as one thread), and the ratio of the two.');
+console.log('discs      steps   dem2d particle-steps/s   LAMMPS granular   dem2d / granular   LAMMPS gran/hooke/history   dem2d / hooke   dem2d, as poured / hooke   hooke, 2 ranks   dem2d, 2 threads   2 threads / 2 ranks');
+const team = await nodeTeam(2);
 for (const count of sizes) {
   const steps = Math.max(200, Math.round(particleSteps / count));
   // Both engines at one fixed dt, 0.2 of dt_crit at load (LAMMPS has no re-estimate; ours in auto mode would
@@ -49,6 +51,8 @@ for (const count of sizes) {
   const sim = new Simulation(scene, { ledger: false });
   const deck = lammpsDeck(new Simulation(scene, { ledger: false }), steps, steps);
   for (let n = 0; n < 200; n++) sim.step();
+  const threaded = new Simulation(scene, { ledger: false, team });
+  for (let n = 0; n < 200; n++) threaded.step();
   // Best of five, alternating with LAMMPS's runs below: the machine's speed drifts by 20-40 % (compare only
   // within one run).
   const oursOnce = (s: Simulation = sim) => {
@@ -82,14 +86,16 @@ for (const count of sizes) {
     const loop = new RegExp(`Loop time of ([0-9.eE+-]+) on ${ranks} procs for (\\d+) steps`).exec(readFileSync(join(dir, ranks === 1 ? `log.${input}` : `log.${input}.${ranks}`), 'utf8'));
     return loop ? (count * Number(loop[2])) / Number(loop[1]) : NaN;
   };
-  let ours = 0, granular = 0, history = 0, asPoured = 0, history2 = 0;
+  let ours = 0, granular = 0, history = 0, asPoured = 0, history2 = 0, ours2 = 0;
   for (let round = 0; round < ROUNDS; round++) {
     ours = Math.max(ours, oursOnce());
     asPoured = Math.max(asPoured, oursOnce(poured));
+    ours2 = Math.max(ours2, oursOnce(threaded));
     granular = Math.max(granular, loopRate('in.dem2d'));
     history = Math.max(history, loopRate('in.hooke'));
     if (existsSync(mpirun)) history2 = Math.max(history2, loopRate('in.hooke', 2));
   }
   const M = (v: number) => (v / 1e6).toFixed(2) + ' M';
-  console.log(`${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${M(ours).padEnd(24)} ${M(granular).padEnd(17)} ${(ours / granular).toFixed(2).padEnd(18)} ${M(history).padEnd(27)} ${(ours / history).toFixed(2).padEnd(15)} ${(asPoured / history).toFixed(2).padEnd(26)} ${history2 > 0 ? M(history2).padEnd(16) : '-'.padEnd(16)} ${history2 > 0 ? (ours / history2).toFixed(2) : '-'}`);
+  console.log(`${String(count).padEnd(10)} ${String(steps).padEnd(7)} ${M(ours).padEnd(24)} ${M(granular).padEnd(17)} ${(ours / granular).toFixed(2).padEnd(18)} ${M(history).padEnd(27)} ${(ours / history).toFixed(2).padEnd(15)} ${(asPoured / history).toFixed(2).padEnd(26)} ${history2 > 0 ? M(history2).padEnd(16) : '-'.padEnd(16)} ${M(ours2).padEnd(18)} ${history2 > 0 ? (ours2 / history2).toFixed(2) : '-'}`);
 }
+team.close();

@@ -37,21 +37,14 @@ export const R_WALL_BAD_DEPTH = 6, R_DONE = 7, R_MOVED = 8, RESULTS = 9;
  *  when the team has more threads than the machine has cores (a poll then holds a core another thread needs). */
 export const SPIN = 4000;
 
-/** The arrays and tables of a team, as thread 0 sends them at an attach (structured clone: shared arrays shared). */
-export interface TeamDescriptor {
+/** What a team's threads share, whether sent (a descriptor) or held (a view). */
+interface TeamShared {
   threads: number;
   control: Int32Array;
   params: Float64Array;
   results: Float64Array;
   rowSplit: Int32Array;
   discSplit: Int32Array;
-  discs: Record<string, unknown>;
-  walls: Record<string, unknown>;
-  discPairs: Record<string, unknown>[];
-  wallPairs: Record<string, unknown>[];
-  constants: Float64Array;
-  slots: Record<string, Float64Array>;
-  index: { start: Int32Array; slot: Int32Array };
   old: { x: Float64Array; y: Float64Array; spin: Float64Array };
   refX: Float64Array;
   refY: Float64Array;
@@ -60,14 +53,19 @@ export interface TeamDescriptor {
   flags: ModelFlags;
 }
 
+/** The arrays and tables of a team, as thread 0 sends them at an attach (structured clone: shared arrays shared). */
+export interface TeamDescriptor extends TeamShared {
+  discs: Record<string, unknown>;
+  walls: Record<string, unknown>;
+  discPairs: Record<string, unknown>[];
+  wallPairs: Record<string, unknown>[];
+  constants: Float64Array;
+  slots: Record<string, Float64Array>;
+  index: { start: Int32Array; slot: Int32Array };
+}
+
 /** A thread's view of the team: the descriptor's arrays as the loops take them, and its scratch totals. */
-export interface TeamView {
-  threads: number;
-  control: Int32Array;
-  params: Float64Array;
-  results: Float64Array;
-  rowSplit: Int32Array;
-  discSplit: Int32Array;
+export interface TeamView extends TeamShared {
   discs: DiscState;
   walls: WallState;
   discPairs: PairList[];
@@ -75,12 +73,6 @@ export interface TeamView {
   constants: PairConstants;
   slots: SlotForces;
   index: PartnerIndex;
-  old: { x: Float64Array; y: Float64Array; spin: Float64Array };
-  refX: Float64Array;
-  refY: Float64Array;
-  table: MaterialTable;
-  wallTable: MaterialTable;
-  flags: ModelFlags;
   totals: ContactTotals;
   wallTotals: ContactTotals;
   motion: MotionTotals;

@@ -1,0 +1,46 @@
+/**
+ * `npx tsx bench/profile.ts [--sizes 10000] [--steps 2000] [--threads 1]`: where a step's time goes on the benchmark's
+ * dense settled bed (issue 17 part 3), per stage of Simulation.step: the candidate update (the half-skin test and,
+ * shown apart, the rebuilds of the Verlet list with the history carried over), the contact pass (bonds and contact
+ * loops; with a team, the whole parallel part: contacts, sums, velocities and positions), the integration with the
+ * guards, the move (positions, walls), the time step's re-estimate. Each stage is timed by wrapping the method
+ * (two clock reads per call, ~0.1 us, against ~1 ms for a step of 10,000 discs); ns per disc and step.
+ */
+import { parseScene } from '../src/scenes/load.ts';
+import { Simulation } from '../src/engine/simulation.ts';
+import { measurementScene, settle } from './beds.ts';
+import { option } from './options.ts';
+import { nodeTeam } from '../worker/team-node.ts';
+
+const sizes = option('--sizes', '10000').split(',').map(Number);
+const stepsOption = option('--steps', '');
+const threads = Number(option('--threads', '1'));
+const team = threads > 1 ? await nodeTeam(threads) : undefined;
+const STAGES = ['updateCandidates', 'contactForces', 'integrate', 'move', 'nextTimeStep', 'teamStep'] as const;
+
+console.log(`time per stage, dense settled bed, skin 0.2 R, ${threads} thread${threads > 1 ? 's' : ''}: ns per disc and step (share of the step)`);
+for (const count of sizes) {
+  const sim = new Simulation(parseScene(measurementScene(settle(count), 0.2, { spatialOrder: true })), { ledger: false, team });
+  const steps = stepsOption ? Number(stepsOption) : Math.max(200, Math.round(2e7 / count));
+  for (let n = 0; n < 200; n++) sim.step();
+  const spent = new Map<string, number>();
+  const wrap = (target: Record<string, unknown>, name: string, label = name) => {
+    const f = target[name] as (...a: unknown[]) => unknown;
+    target[name] = function (this: unknown, ...a: unknown[]) {
+      const t0 = performance.now();
+      const r = f.apply(this, a);
+      spent.set(label, (spent.get(label) ?? 0) + performance.now() - t0);
+      return r;
+    };
+  };
+  for (const s of STAGES) wrap(sim as unknown as Record<string, unknown>, s);
+  wrap(sim.neighbors as unknown as Record<string, unknown>, 'rebuild', 'of which rebuild');
+  const builds0 = sim.neighbors.stats.builds;
+  const t0 = performance.now();
+  for (let n = 0; n < steps; n++) sim.step();
+  const total = performance.now() - t0;
+  const ns = (ms: number) => ((ms * 1e6) / (steps * count)).toFixed(1);
+  console.log(`${count} discs, ${steps} steps, ${sim.neighbors.stats.builds - builds0} rebuilds: ${ns(total)} ns per particle-step (${((count * steps) / total / 1e3).toFixed(2)} M particle-steps/s)`);
+  for (const [label, ms] of spent) console.log(`  ${label.padEnd(18)} ${ns(ms).padStart(7)}  ${((100 * ms) / total).toFixed(1).padStart(5)} %`);
+}
+team?.close();
