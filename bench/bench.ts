@@ -86,8 +86,9 @@ for (const count of sizes) {
   const runs = threadCounts.map((threads) => {
     const before = process.memoryUsage().arrayBuffers;
     const sim = new Simulation(scene, { ledger: false, team: teams.get(threads) });
-    const bytesPerDisc = (process.memoryUsage().arrayBuffers - before) / count;
     for (let n = 0; n < Math.min(200, steps); n++) sim.step(); // warm-up (JIT)
+    // after the warm-up: a team's per-slot forces and partner index are made at its first step (shared buffers count)
+    const bytesPerDisc = (process.memoryUsage().arrayBuffers - before) / count;
     return { threads, sim, bytesPerDisc, seconds: Infinity, builds: 0 };
   });
   for (let round = 0; round < rounds; round++) {
