@@ -82,9 +82,10 @@ function writeAlonePage(site: Site): string {
   writeFileSync(join(site.dir, 'worker-alone.html'), `<!doctype html><meta charset="utf-8"><title>worker alone</title>
 <script type="module">
 const worker = new Worker('/assets/${script}', { type: 'module' });
-const waiting = { ready: [], hash: [], error: [] };
+const waiting = { ready: [], hash: [], error: [], threads: [] };
 worker.onmessage = (e) => {
   const m = e.data;
+  if (m.type === 'threads') waiting.threads.splice(0).forEach((f) => f(m.count));
   if (m.type === 'ready') waiting.ready.splice(0).forEach((f) => f(m.discCount));
   if (m.type === 'hash') waiting.hash.splice(0).forEach((f) => f(m.step));
   if (m.type === 'error') waiting.error.push(m.message);
@@ -97,13 +98,45 @@ window.alone = {
     worker.postMessage({ type: 'step', count: n });
     worker.postMessage({ type: 'hash' });
   }),
+  threads: (n) => new Promise((resolve) => { waiting.threads.push(resolve); worker.postMessage({ type: 'threads', count: n }); }),
   errors: () => waiting.error.slice(),
 };
 </script>`);
   return `${site.url}worker-alone.html`;
 }
 
-type Alone = { alone: { init(text: string): Promise<number>; steps(n: number): Promise<{ step: number; ms: number }>; errors(): string[] } };
+type Alone = { alone: { init(text: string): Promise<number>; steps(n: number): Promise<{ step: number; ms: number }>; threads(n: number): Promise<number>; errors(): string[] } };
+
+/**
+ * Issue 17's bar in Chromium: the pile of 10,000 discs in the worker alone on 1 and on 2 threads (the engine worker
+ * and one helper over shared memory; the page is served cross-origin isolated), alternating windows of the same
+ * steps, --pairs of them. Returns the steps per second of each window.
+ */
+async function measureThreads(browser: Browser, url: string, count = 10_000): Promise<{ one: number[]; two: number[] }> {
+  const page = await browser.newPage({ viewport: { width: 400, height: 300 } });
+  const one: number[] = [], two: number[] = [];
+  try {
+    await page.goto(url);
+    await page.waitForFunction(() => 'alone' in window);
+    const text = JSON.stringify(pileScene(count));
+    await page.evaluate((t) => (window as unknown as Alone).alone.init(t), text);
+    const threads = (n: number) => page.evaluate((k) => (window as unknown as Alone).alone.threads(k), n);
+    const steps = (n: number) => page.evaluate((k) => (window as unknown as Alone).alone.steps(k), n);
+    const warm = await steps(200);
+    const chunk = Math.max(50, Math.round(200 / (warm.ms / 1000)));
+    for (let pair = 0; pair < ALONE_PAIRS; pair++) {
+      for (const [n, into] of [[1, one], [2, two]] as const) {
+        if (await threads(n) !== n) throw new Error(`the worker did not start ${n} threads (is the page cross-origin isolated?)`);
+        await steps(20); // the team attached and warm
+        const w = await steps(chunk);
+        into.push(chunk / (w.ms / 1000));
+      }
+    }
+  } finally {
+    await page.close();
+  }
+  return { one, two };
+}
 
 /** Alternating windows of about a second per size: the worker alone runs n steps, then Node the same n steps of
  *  the same scene from the same state (its own Simulation, kept in step with the worker's); one ratio per pair. */
@@ -145,11 +178,12 @@ async function measureAlone(browser: Browser, url: string): Promise<AloneRow[]> 
   return rows;
 }
 
-async function measurePage(): Promise<{ rows: Row[]; alone: AloneRow[] }> {
+async function measurePage(): Promise<{ rows: Row[]; alone: AloneRow[]; threads: { one: number[]; two: number[] } }> {
   const site = await buildAndServe();
   const { browser, close } = await launch();
   const rows: Row[] = [];
   let alone: AloneRow[] = [];
+  let threads = { one: [] as number[], two: [] as number[] };
   try {
     if (shots) {
       // The look at a size where outlines and rotation lines show: the default pile, settled, paused.
@@ -202,12 +236,14 @@ async function measurePage(): Promise<{ rows: Row[]; alone: AloneRow[] }> {
       });
       process.stderr.write(`N = ${count}: ${(frames / wall).toFixed(1)} fps, ${((b.step - a.step) / wall).toFixed(0)} steps/s in the worker\n`);
     }
-    alone = await measureAlone(browser, writeAlonePage(site));
+    const aloneUrl = writeAlonePage(site);
+    alone = await measureAlone(browser, aloneUrl);
+    threads = await measureThreads(browser, aloneUrl);
   } finally {
     await close();
     await site.close();
   }
-  return { rows, alone };
+  return { rows, alone, threads };
 }
 
 /** Node over the browser's steps [from, to): run to `from` untimed (a few hundred steps of it warm the JIT). */
@@ -226,8 +262,10 @@ async function main(): Promise<void> {
   // drifts between windows, so the ratio is taken per window, and its median and range printed.
   const rounds: Row[][] = [];
   const aloneRounds: AloneRow[][] = [];
+  let threadRates: { one: number[]; two: number[] } = { one: [], two: [] };
   for (let round = 0; round < rounds_; round++) {
-    const { rows, alone } = await measurePage();
+    const { rows, alone, threads } = await measurePage();
+    threadRates = { one: [...threadRates.one, ...threads.one], two: [...threadRates.two, ...threads.two] };
     for (const row of rows) row.nodeRate = measureNode(row.discs, row.steps[0], row.steps[1]);
     rounds.push(rows);
     aloneRounds.push(alone);
@@ -252,6 +290,10 @@ async function main(): Promise<void> {
       + `${ratios[0].toFixed(2)}, ${median(ratios).toFixed(2)}, ${ratios[ratios.length - 1].toFixed(2)} (${ratios.length})`,
     );
   });
+  const pairs = threadRates.one.map((r, k) => threadRates.two[k] / r).sort((x, y) => x - y);
+  console.log(`
+threads in Chromium's worker alone (issue 17's bar: the pile of 10,000 discs on 2 workers >= 1.6x on 1): windows of about 1 s, alternating`);
+  console.log(`1 worker ${median(threadRates.one).toFixed(0)} steps/s, 2 workers ${median(threadRates.two).toFixed(0)} steps/s; 2 / 1: least ${pairs[0].toFixed(2)}, median ${median(pairs).toFixed(2)}, most ${pairs[pairs.length - 1].toFixed(2)} (${pairs.length} pairs)`);
 }
 
 if (import.meta.url === pathToFileURL(process.argv[1] ?? '').href) await main();
