@@ -1,7 +1,8 @@
 /**
- * Page support for the page tests and the page benches: builds the page with vite into a temporary folder once, serves it on a free 127.0.0.1
- * port with a small static server (the built page is what users get: its CSP, its worker bundle), and launches
- * Debian's Chromium through playwright-core with a fresh profile. No browser download, no network.
+ * Page support for the page tests and the page benches: builds the page with vite into a temporary folder once per
+ * process, serves it on a free 127.0.0.1 port with a small static server (the built page is what users get: its
+ * CSP, its worker bundle), and launches Debian's Chromium through playwright-core with a fresh profile. No browser
+ * download, no network.
  */
 import { createServer, type Server } from 'node:http';
 import { mkdtempSync, readFileSync, rmSync, statSync } from 'node:fs';
@@ -25,10 +26,24 @@ export interface Site {
   close(): Promise<void>;
 }
 
+/**
+ * The page built once per process into a temporary folder (removed when the process exits): the page tests' files
+ * share one build (vitest keeps this module between files), 5-10 s of CPU each saved. Nothing writes into it.
+ */
+let built: Promise<string> | null = null;
+function buildOnce(): Promise<string> {
+  built ??= (async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'dem2d-page-'));
+    process.on('exit', () => rmSync(dir, { recursive: true, force: true }));
+    await build({ root, logLevel: 'error', build: { outDir: dir, emptyOutDir: true } });
+    return dir;
+  })();
+  return built;
+}
+
 /** `isolated`: with the cross-origin isolation headers (default), as `npm start` serves the page. */
 export async function buildAndServe(isolated = true): Promise<Site> {
-  const dir = mkdtempSync(join(tmpdir(), 'dem2d-page-'));
-  await build({ root, logLevel: 'error', build: { outDir: dir, emptyOutDir: true } });
+  const dir = await buildOnce();
   const server: Server = createServer((req, res) => {
     const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
     let file = normalize(join(dir, path));
@@ -48,7 +63,7 @@ export async function buildAndServe(isolated = true): Promise<Site> {
   return {
     url: `http://127.0.0.1:${port}/`,
     dir,
-    close: () => new Promise<void>((resolve) => server.close(() => { rmSync(dir, { recursive: true, force: true }); resolve(); })),
+    close: () => new Promise<void>((resolve) => server.close(() => resolve())),
   };
 }
 
