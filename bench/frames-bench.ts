@@ -4,9 +4,13 @@
  * worker's step rate under the page beside it). Builds the page, serves it on 127.0.0.1, opens each preset in
  * Debian's headless Chromium, plays it at its own speed for a few seconds after a warm-up, and prints the frames
  * drawn per second (the page's requestAnimationFrame draws, from its read-only hook), the main thread's milliseconds
- * per frame in the view's draw, and the worker's steps per second.
- * Options: --presets pile,pavement  --size 1920x1080  --seconds 5  --rounds 2
+ * per frame in the view's draw, the wait from asking the worker for a frame to receiving it and the frame handler's
+ * milliseconds (which of the worker and the page paces the frames), and the worker's steps per second.
+ * --trace adds, per preset, Chromium's trace of the measured seconds summed by thread and task (ms per frame): the
+ * main thread's script, style, layout, paint and compositing, the worker's slices, the raster and GPU threads.
+ * Options: --presets pile,pavement  --size 1920x1080  --seconds 5  --rounds 2  --trace
  */
+import { flag } from './options.ts';
 import { buildAndServe, launch } from '../tools/serve.ts';
 import { option } from './options.ts';
 
@@ -15,13 +19,33 @@ const [width, height] = option('--size', '1920x1080').split('x').map(Number);
 const seconds = Number(option('--seconds', '5'));
 const rounds = Number(option('--rounds', '2'));
 
-type Hook = { framesDrawn(): number; drawMilliseconds(): number; readyCount(): number };
+type Hook = { framesDrawn(): number; drawMilliseconds(): number; readyCount(): number; frameTimes?(): { received: number; waitMs: number; handlerMs: number } };
+const trace = flag('--trace');
+
+interface TraceEvent { name: string; ph: string; dur?: number; tdur?: number; tid: number; pid: number; args?: { name?: string } }
+
+/** A trace's complete events summed by thread and name, in ms of the thread's CPU time (the trace's thread clock,
+ *  `tdur`: what the task cost, whatever else the machine was running), per frame drawn. */
+function summarise(events: TraceEvent[], frames: number): string {
+  const threads = new Map<string, string>();
+  for (const e of events) if (e.ph === 'M' && e.name === 'thread_name' && e.args?.name) threads.set(`${e.pid}:${e.tid}`, e.args.name);
+  const sums = new Map<string, number>();
+  const NAMES = new Set(['ThreadControllerImpl::RunTask', 'FunctionCall', 'EvaluateScript', 'v8.callFunction', 'UpdateLayoutTree', 'Layout', 'Paint', 'PrePaint', 'Layerize', 'UpdateLayer', 'CompositeLayers', 'Commit', 'RasterTask', 'ImageDecodeTask', 'GPUTask', 'ProxyMain::BeginMainFrame', 'BeginMainThreadFrame', 'HitTest', 'ParseHTML', 'MinorGC', 'MajorGC', 'V8.GC_SCAVENGER', 'V8.GCScavenger', 'V8.GCFinalizeMC']);
+  for (const e of events) {
+    if (e.ph !== 'X' || e.tdur === undefined || !NAMES.has(e.name)) continue;
+    const thread = threads.get(`${e.pid}:${e.tid}`) ?? `tid ${e.tid}`;
+    const key = `${thread.padEnd(28)} ${e.name}`;
+    sums.set(key, (sums.get(key) ?? 0) + e.tdur / 1000);
+  }
+  return [...sums.entries()].filter(([, ms]) => ms / frames >= 0.05).sort((a, b) => a[0].localeCompare(b[0]))
+    .map(([k, ms]) => `    ${k.padEnd(64)} ${(ms / frames).toFixed(2).padStart(7)} ms CPU/frame`).join('\n');
+}
 
 const site = await buildAndServe();
 const { browser, close } = await launch();
 try {
   console.log(`frames per second in headless Chromium at ${width}x${height} (software canvas, this machine's cores)`);
-  console.log('preset         round  frames/s  draw ms/frame  worker steps/s');
+  console.log('preset         round  frames/s  draw ms/frame  wait ms/frame  handler ms/frame  worker steps/s');
   for (const name of presets) {
     for (let round = 1; round <= rounds; round++) {
       const page = await browser.newPage({ viewport: { width, height } });
@@ -33,13 +57,20 @@ try {
       await page.waitForFunction((n) => (window as unknown as { dem2d: Hook }).dem2d.readyCount() > n, before, { timeout: 60_000 });
       await page.click('#play');
       await page.waitForTimeout(1500);
-      const a = await page.evaluate(() => { const h = (window as unknown as { dem2d: Hook }).dem2d; return { frames: h.framesDrawn(), ms: h.drawMilliseconds(), t: performance.now() }; });
+      const sample = () => page.evaluate(() => { const h = (window as unknown as { dem2d: Hook }).dem2d; return { frames: h.framesDrawn(), ms: h.drawMilliseconds(), t: performance.now(), ...(h.frameTimes?.() ?? { received: 0, waitMs: 0, handlerMs: 0 }) }; });
+      const tracing = trace && round === rounds;
+      if (tracing) await browser.startTracing(page, { categories: ['devtools.timeline', 'disabled-by-default-devtools.timeline', 'toplevel', 'v8', 'cc', 'gpu', 'blink'] });
+      const a = await sample();
       await page.waitForTimeout(seconds * 1000);
-      const b = await page.evaluate(() => { const h = (window as unknown as { dem2d: Hook }).dem2d; return { frames: h.framesDrawn(), ms: h.drawMilliseconds(), t: performance.now() }; });
+      const b = await sample();
+      const traced = tracing ? await browser.stopTracing() : null;
       const rate = await page.$eval('[data-stat="statRate"]', (e) => (e as HTMLElement).dataset.value ?? '');
       const fps = ((b.frames - a.frames) * 1000) / (b.t - a.t);
       const msPer = (b.ms - a.ms) / Math.max(1, b.frames - a.frames);
-      console.log(`${name.padEnd(14)} ${String(round).padStart(5)}  ${fps.toFixed(1).padStart(8)}  ${msPer.toFixed(2).padStart(13)}  ${String(Math.round(Number(rate))).padStart(14)}`);
+      const received = Math.max(1, b.received - a.received);
+      const wait = (b.waitMs - a.waitMs) / received, handler = (b.handlerMs - a.handlerMs) / received;
+      console.log(`${name.padEnd(14)} ${String(round).padStart(5)}  ${fps.toFixed(1).padStart(8)}  ${msPer.toFixed(2).padStart(13)}  ${wait.toFixed(2).padStart(13)}  ${handler.toFixed(2).padStart(16)}  ${String(Math.round(Number(rate))).padStart(14)}`);
+      if (traced) console.log(summarise((JSON.parse(traced.toString('utf8')) as { traceEvents: TraceEvent[] }).traceEvents, Math.max(1, b.frames - a.frames)));
       await page.close();
     }
   }

@@ -1,7 +1,8 @@
 // The page's pure parts: the model-to-pixel transform, colour maps and themes, legend scales, the history
 // buffer, the languages' string tables, and the share-link fragment with its size cap.
 import { describe, expect, it } from 'vitest';
-import { fitTransform, toModel, toPixels, viewBounds } from '../src/app/transform.ts';
+import { fitTransform, toModel, toPixels, viewBounds, withOutflow } from '../src/app/transform.ts';
+import { biaxialWalls, deviatorOf, DeviatorCurve } from '../src/app/biaxial.ts';
 import { colourTable, contrastRatio, materialColour, OKABE_ITO, PROJECTOR, sampleMap, SCREEN, tableIndex } from '../src/app/colors.ts';
 import { niceCeil, nextScaleMax, ticks } from '../src/app/scale.ts';
 import { History } from '../src/app/history.ts';
@@ -49,6 +50,40 @@ describe('transform (model in metres, y up; pixels y down)', () => {
     const p = viewBounds([0, 0, 1, 1], false);
     expect(p[0]).toBeLessThan(0);
     expect(p[2]).toBeGreaterThan(1);
+  });
+});
+
+describe('the view of a scene discs leave (a silo), and a biaxial test\'s curve', () => {
+  it('stretches the view toward gravity to the removal domain\'s edge, and only there', () => {
+    expect(withOutflow([0, 0, 0.06, 0.8], [-0.1, -0.2, 0.16, 1], [0, -9.81])).toEqual([0, -0.2, 0.06, 0.8]);
+    expect(withOutflow([0, 0, 1, 1], [-1, -1, 3, 2], [9.81, 1])).toEqual([0, 0, 3, 1]);
+    expect(withOutflow([0, 0, 1, 1], null, [0, -9.81])).toEqual([0, 0, 1, 1]);
+    expect(withOutflow([0, 0, 1, 1], [-1, -1, 2, 2], [0, 0])).toEqual([0, 0, 1, 1]);
+  });
+
+  it('reads q = F_lid / width - F_right / height (per thickness) and the strain from the first height', () => {
+    // floor, right, lid, left as the biaxial builder orders them; a 0.1 m x 0.2 m sample, 2 m thick
+    const labels = [{ role: 'floor', name: null, ordinal: 0 }, { role: 'right', name: null, ordinal: 0 }, { role: 'lid', name: null, ordinal: 0 }, { role: 'left', name: null, ordinal: 0 }] as const;
+    const w = biaxialWalls(labels)!;
+    expect(w).toEqual({ floor: 0, right: 1, lid: 2, left: 3 });
+    expect(biaxialWalls(labels.slice(0, 3))).toBeNull();
+    const walls = (h: number) => [-0.01, 0, 0.11, 0, 0.1, 0, 0.1, h, 0.11, h, -0.01, h, 0, h, 0, 0];
+    // sigma_1 = 3000 N / (0.1 m x 2 m) = 15 kPa; sigma_3 = 2000 N / (0.2 m x 2 m) = 5 kPa
+    const forces = [0, -3000, 2000, 0, 0, 3000, -2000, 0];
+    const one = deviatorOf(walls(0.2), forces, w, 2);
+    expect(one.height).toBeCloseTo(0.2, 12);
+    expect(one.deviator).toBeCloseTo(10_000, 6);
+    const curve = new DeviatorCurve();
+    curve.reset(w, 2);
+    curve.push(0, walls(0.2), forces);
+    curve.push(0, walls(0.19), forces); // the same step again (a paused frame): not a new point
+    curve.push(5, walls(0.19), forces);
+    expect(curve.strain.length).toBe(2);
+    expect(curve.strain[1]).toBeCloseTo(0.05, 12);
+    curve.reset(null, 1);
+    curve.push(9, walls(0.2), forces);
+    expect(curve.active).toBe(false);
+    expect(curve.strain).toEqual([]);
   });
 });
 

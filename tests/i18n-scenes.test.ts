@@ -2,10 +2,11 @@
 // every material of the scene files its name in MATERIALS_HU, and docs/teachers.hu.md keeps the English notes'
 // structure (the scene markers the page looks up, in order, one `## ` section each) and every number of each section.
 import { describe, expect, it } from 'vitest';
-import { readFileSync } from 'node:fs';
+import { readdirSync, readFileSync } from 'node:fs';
 import { PRESETS } from '../src/app/scenes.ts';
-import { MATERIALS_HU, SCENES_HU } from '../src/app/i18n/scenes-hu.ts';
+import { labelHu, MATERIALS_HU, SCENES_HU } from '../src/app/i18n/scenes-hu.ts';
 import { teacherNotes } from '../src/app/teachers.ts';
+import { studySvgHu, studyTextHu } from '../src/app/i18n/plots-hu.ts';
 
 const read = (path: string) => readFileSync(new URL(path, import.meta.url), 'utf8');
 const english = read('../docs/teachers.md');
@@ -60,6 +61,18 @@ describe('the Hungarian scene texts', () => {
     expect(missing.join('; ')).toBe('');
   });
 
+  it('every label of the presets (measurement circles, depth profiles) has its Hungarian, numbers carried over', () => {
+    const labels = PRESETS.flatMap(({ file }) => {
+      const s = JSON.parse(read(`../public/scenes/${file}`)) as { measure?: { label?: string }[]; profiles?: { name: string; reference?: { label: string } }[] };
+      return [...(s.measure ?? []).flatMap((c) => (c.label ? [c.label] : [])), ...(s.profiles ?? []).flatMap((p) => [p.name, ...(p.reference ? [p.reference.label] : [])])];
+    });
+    expect(labels.length).toBeGreaterThan(15);
+    expect(labels.filter((l) => labelHu(l) === l)).toEqual([]);
+    expect(labelHu('under tyre A, 12 cm deep')).toBe('az A kerék alatt, 12 cm mélyen');
+    expect(labelHu('4.5 cm above the outlet')).toBe('a kifolyó felett 4,5 cm');
+    expect(labelHu('no such label 3')).toBe('no such label 3');
+  });
+
   it('docs/teachers.hu.md has the English scene markers in the same order and as many sections', () => {
     expect(markers(english).length).toBeGreaterThan(0);
     expect(markers(hungarian).join('\n')).toBe(markers(english).join('\n'));
@@ -77,5 +90,19 @@ describe('the Hungarian scene texts', () => {
     const differences = en.flatMap((section, k) => numberDifferences(section, hu[k] ?? '')
       .map((d) => `section ${k} (${section.split('\n')[0].trim()}): ${d}`));
     expect(differences.join('\n')).toBe('');
+  });
+
+  it('every text of the study\'s pictures (public/plots/*.svg) with a word in it has its Hungarian; numbers get a decimal comma', () => {
+    const texts = readdirSync(new URL('../public/plots/', import.meta.url)).filter((f) => f.endsWith('.svg'))
+      .flatMap((f) => [...read(`../public/plots/${f}`).matchAll(/<text\b[^>]*>([^<]*)<\/text>/g)].map((m) => m[1]));
+    expect(texts.length).toBeGreaterThan(50);
+    const untranslated = [...new Set(texts.filter((t) => /[a-z]{2}/i.test(t) && studyTextHu(t) === t))];
+    expect(untranslated).toEqual([]);
+    expect(studyTextHu('0.05')).toBe('0,05');
+    expect(studyTextHu('≤1e-14')).toBe('≤1e-14');
+    expect(studyTextHu('seed spread 9.5 %')).toMatch(/^9,5 % /);
+    // only the texts change, the markup stays
+    const svg = '<svg><text x="1.5" y="2">head-on impact</text><line x1="0.5"/><text>0.3</text></svg>';
+    expect(studySvgHu(svg)).toBe('<svg><text x="1.5" y="2">frontális ütközés</text><line x1="0.5"/><text>0,3</text></svg>');
   });
 });

@@ -104,7 +104,7 @@ describe('defaults and the JSON Schema', () => {
 
   it('view (presentation only) takes a known speed, event duration, colouring and plots, and names the field otherwise', () => {
     const base = JSON.parse(readFileSync(new URL('../public/scenes/two-discs.json', import.meta.url), 'utf8'));
-    expect(parseScene(base).view).toEqual({ speed: 'slower', eventDuration: 0.076, colourBy: 'speed', plots: ['energy', 'ratio'] });
+    expect(parseScene(base).view).toEqual({ speed: 'slower', eventDuration: 0.076, colourBy: 'speed', plots: ['energy'] });
     expect(() => parseScene({ ...base, view: { speed: 'warp' } })).toThrow(/view\.speed/);
     expect(() => parseScene({ ...base, view: { zoom: 2 } })).toThrow(/view/);
     expect(() => parseScene({ ...base, view: { eventDuration: 0 } })).toThrow(/view\.eventDuration/);

@@ -375,9 +375,11 @@ export class EngineHost {
     }
     this.post({
       type: 'ready', source, name: next.scene.name, description: next.scene.description, discCount: d.count, wallCount: w.count,
-      bounds: [x0, y0, x1, y1], materials: Object.keys(next.scene.materials), parameters: next.parameters(),
+      bounds: [x0, y0, x1, y1],
+      removal: next.scene.guards.outside === 'remove' && next.scene.guards.domain ? [...next.scene.guards.domain] : null,
+      thickness: next.scene.thickness, materials: Object.keys(next.scene.materials), parameters: next.parameters(),
       timeStepMode: next.scene.timeStep.mode, warnings: [...next.warnings],
-      circles: next.scene.measure.map((c) => ({ name: c.name, centre: [c.centre[0], c.centre[1]], radius: c.radius })),
+      circles: next.scene.measure.map((c) => ({ name: c.name, label: c.label ?? null, centre: [c.centre[0], c.centre[1]], radius: c.radius })),
       platens: this.platenCount,
       loads: loadList(d),
       clumps: next.clumps === null ? null : Int32Array.from(next.clumps.clump),

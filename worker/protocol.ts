@@ -162,13 +162,18 @@ export type FromWorker =
     type: 'ready'; source: string; name: string; description: string; discCount: number; wallCount: number;
     /** Model rectangle x0, y0, x1, y1 (m) of the discs and walls at load. */
     bounds: [number, number, number, number];
+    /** The domain x0, y0, x1, y1 (m) past which discs are taken out (guards.outside "remove"), else null: the page
+     *  shows where discs go (a silo's outflow) and the edge where they leave. */
+    removal: [number, number, number, number] | null;
+    /** The discs' thickness (m; scene `thickness`): a wall's force over its length and this is a stress. */
+    thickness: number;
     materials: string[]; parameters: LiveParameters; timeStepMode: 'auto' | 'fixed'; warnings: string[];
     /** True after a sandbox edit (a disc or wall added): the same run goes on; keep the history and the view. */
     edited: boolean;
     /** Platens: the groups of driven discs that share one prescribed velocity (their forces are plotted). */
     platens: number;
     /** The scene's measurement circles (drawn on the canvas; their values come with each frame). */
-    circles: { name: string; centre: [number, number]; radius: number }[];
+    circles: { name: string; label: string | null; centre: [number, number]; radius: number }[];
     /** A staged run's stages (scene `stages`): each one's name and end conditions; empty without stages. */
     stages: { name: string; until: Record<string, unknown> | null; maxSteps: number | null }[];
     /** Applied loads (scene `load`): disc id, F_x, F_y (N), ...; drawn as arrows on the discs. Empty without loads. */
@@ -184,7 +189,7 @@ export type FromWorker =
     speed: Speed | null;
     /** The scene's own view settings (scene `view`): the colouring it opens with, its event's duration (s, for the
      *  "watchable" speed and the clock's message), its plots in order of importance (null: the page's order). */
-    view: { colourBy: 'material' | 'speed' | 'spin' | 'stress'; eventDuration: number | null; plots: ('energy' | 'ratio' | 'walls' | 'profiles')[] | null };
+    view: { colourBy: 'material' | 'speed' | 'spin' | 'stress'; eventDuration: number | null; plots: ('energy' | 'ratio' | 'walls' | 'profiles' | 'deviator')[] | null };
     /** Per wall: its role by place (floor, lid, left, right, wall), the scene's own name if any, its number among
      *  walls of that role (0 if alone); the page names it in its language. */
     wallLabels: WallLabel[];

@@ -23,14 +23,16 @@ import type { Json } from '../io/merge-patch.ts';
 import type { CheckResult } from '../verify/checks.ts';
 import type { PlatenRole, WallRole } from '../scenes/wall-roles.ts';
 import { nextScaleMax } from './scale.ts';
+import { biaxialWalls, DeviatorCurve } from './biaxial.ts';
 import { PRESETS } from './scenes.ts';
 import { Dial } from './dial.ts';
-import { keepOffline, plotImage, presetText, startEngineWorker } from './platform.ts';
+import { keepOffline, plotImage, plotText, presetText, startEngineWorker } from './platform.ts';
+import { showStudyPlots } from './study-plots.ts';
 import { TEACHER_SOURCES, teacherNotes, type Span } from './teachers.ts';
-import { LABELS_HU, MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
+import { labelHu, MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
 import { messageHu } from './i18n/errors-hu.ts';
 import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, MAX_LINK_SCENE_CHARS, ShareError } from './share.ts';
-import { fitTransform, toModel, viewBounds, type Bounds, type Transform } from './transform.ts';
+import { fitTransform, toModel, viewBounds, withOutflow, type Bounds, type Transform } from './transform.ts';
 import { drawFrame, drawLegend, legendBand, legendFont, type ColourBy, type Drawn, type Scales, type ViewOptions } from './view.ts';
 
 // ---------------------------------------------------------------- elements
@@ -96,11 +98,20 @@ let framesDrawn = 0;
 let chainKeys: string[] = [];
 /** Milliseconds spent in those draws (the same hook). */
 let drawMilliseconds = 0;
+/** Milliseconds from asking the worker for a frame (`next`) to receiving it, summed, and the frames received; and
+ *  milliseconds in the frame handler (stats, history, recorders): the page benchmark tells from them whether the
+ *  worker or the page paces the frames. */
+let waitMilliseconds = 0, framesReceived = 0, frameHandlerMilliseconds = 0;
+/** When the stats panel was last written (performance.now, ms), and how often while playing. */
+let statsShownAt = 0;
+const STATS_EVERY_MS = 100;
+let askedAt = 0;
 let lastPlotUpdate = 0;
 /** What the last frame drew (the legend keys these) and the legend's rows (the view is fitted below them). */
 const drawn: Drawn = new Set();
 let legendRows = 1;
 let legendKeys: string[] = [];
+let legendLabels: string[] = [];
 /** Events of this run (marked on the plots), and the user's zoom and pan on top of the fit (1, 0, 0: the fit). */
 const events: RunEvent[] = [];
 let zoom = 1, panX = 0, panY = 0;
@@ -108,6 +119,8 @@ let zoom = 1, panX = 0, panY = 0;
 let pausedNote: string | null = null;
 const scales: Scales = { colour: 0, chain: 0, velocity: 0, force: 0 };
 const history = new History(4000);
+/** A biaxial test's deviator stress against axial strain (scene view.plots "deviator"), read off the frames. */
+const deviator = new DeviatorCurve();
 const VTK_MAX_FRAMES = 200;
 const VTK_EVERY_FRAMES = 15;
 const VTK_MAX_FLOATS = 8_000_000;
@@ -132,7 +145,7 @@ function wallNames(): string[] {
 
 function plotSettings(): PlotSettings {
   // a preset's profile names and reference labels in the page's language (a scene file's own otherwise)
-  const label = (text: string) => (language === 'hu' ? LABELS_HU[text] ?? text : text);
+  const label = (text: string) => (language === 'hu' ? labelHu(text) : text);
   const profiles = (scene?.profiles ?? []).map((p) => ({ ...p, name: label(p.name), reference: p.reference && { ...p.reference, label: label(p.reference.label) } }));
   return { strings, language, projector: projector.checked, wallLabels: wallNames(), wallCount: scene?.wallCount ?? 0, profiles };
 }
@@ -144,7 +157,7 @@ function plotWidth(): number {
 }
 
 const plots = new Plots(
-  { energy: $('plot-energy'), ratio: $('plot-ratio'), walls: $('plot-walls'), profiles: $('plot-profiles') },
+  { energy: $('plot-energy'), ratio: $('plot-ratio'), walls: $('plot-walls'), profiles: $('plot-profiles'), deviator: $('plot-deviator') },
   plotSettings(),
   plotWidth,
 );
@@ -152,8 +165,9 @@ const plots = new Plots(
 // ---------------------------------------------------------------- text helpers
 const num = (v: number, digits = 4) => formatNumber(v, language, digits);
 
+/** Text into an element only when it changes: a write of the same text still costs the page a layout. */
 function setText(el: HTMLElement, text: string): void {
-  el.textContent = text;
+  if (el.textContent !== text) el.textContent = text;
 }
 
 /** An engine or loader message in the page's language (src/app/i18n/errors-hu.ts; English as written). */
@@ -262,7 +276,7 @@ function extraStat(key: string, label: string, value: string, list: HTMLDListEle
 function renderExtraStats(s: FrameStats): void {
   if (s.bonds) extraStat('bonds', strings.statBonds, format(strings.statBondsValue, { intact: String(s.bonds.intact), broken: String(s.bonds.broken) }));
   for (const m of s.measurements) {
-    extraStat(`circle-${m.name}`, format(strings.statCircle, { name: m.name }), format(strings.statCircleValue, {
+    extraStat(`circle-${m.name}`, format(strings.statCircle, { name: circleName(m.name) }), format(strings.statCircleValue, {
       porosity: num(m.porosity, 3),
       coordination: m.coordination === null ? '–' : num(m.coordination, 3),
       sliding: m.slidingFraction === null ? '–' : num(m.slidingFraction, 2),
@@ -271,13 +285,22 @@ function renderExtraStats(s: FrameStats): void {
   }
 }
 
+/** A measurement circle's name for the reader: the scene's label (a preset's in the page's language), else its place. */
+function circleName(name: string): string {
+  const c = scene?.circles.find((q) => q.name === name);
+  if (!c) return name;
+  if (c.label !== null) return language === 'hu' ? labelHu(c.label) : c.label;
+  return format(strings.circleAt, { x: formatQuantity(c.centre[0], 'm', language, 3), y: formatQuantity(c.centre[1], 'm', language, 3) });
+}
+
 function renderStats(s: FrameStats, discCount: number): void {
   renderExtraStats(s);
   // the text is for the reader; data-value keeps the number itself (tests, the inspection hook)
   const put = (k: StringKey, v: string, value?: number | null) => {
     const dd = statValues.get(k)!;
     setText(dd, v);
-    if (value !== undefined) dd.dataset.value = value === null ? '' : String(value);
+    const data = value === undefined ? undefined : value === null ? '' : String(value);
+    if (data !== undefined && dd.dataset.value !== data) dd.dataset.value = data;
   };
   const count = (v: number) => formatPlain(v, language, 12);
   put('statTime', formatQuantity(s.time, 's', language, 4), s.time);
@@ -441,7 +464,7 @@ function draw(): void {
   const shown = replay ? replay.frames[replay.k] : null;
   const frame = shown ?? held;
   drawFrame(ctx, transform, frame.buffers, { discs: frame.discCount, contacts: frame.contactCount, walls: frame.wallCount }, options, scales, shown ? -1 : held.stats.dragged,
-    { cracks, crackCount: shown ? shown.crackCount : cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [], selected: shown ? -1 : selectedDisc, clumps: scene?.clumps ?? null }, drawn);
+    { cracks, crackCount: shown ? shown.crackCount : cracks.length / 3, circles: scene?.circles ?? [], loads: scene?.loads ?? [], removal: scene?.removal ?? null, selected: shown ? -1 : selectedDisc, clumps: scene?.clumps ?? null }, drawn);
   const legend = drawLegend(ctx, options, scales, {
     title: legendTitle(),
     materials: (scene?.materials ?? []).map(materialName),
@@ -449,6 +472,7 @@ function draw(): void {
     compression: strings.legendCompression,
     tension: strings.legendTension,
     fixed: strings.legendFixed,
+    held: strings.legendHeld,
     selected: strings.legendSelected,
     wall: strings.legendWall,
     circle: strings.legendCircle,
@@ -456,15 +480,17 @@ function draw(): void {
     breakTension: strings.legendBreakTension,
     breakShear: strings.legendBreakShear,
     load: strings.legendLoad,
+    removal: strings.legendRemoval,
     velocity: format(strings.legendVelocity, { v: formatQuantity(scales.velocity, 'm/s', language, 3) }),
     force: format(strings.legendForce, { f: formatQuantity(scales.force, 'N', language, 3) }),
     number: scaleNumber,
   }, drawn);
   legendKeys = legend.keys;
+  legendLabels = legend.labels;
   drawMeasures(options.theme);
   chainKeys = legend.keys.filter((k) => k.startsWith('chain:') && k !== 'chain:scale').map((k) => (k === 'chain:compression' ? strings.legendCompression : strings.legendTension));
-  // (not while a disc is held: the key it adds must not rescale the view under the pointer)
-  if (legend.rows !== legendRows && legend.rows > 0 && held.stats.dragged < 0) {
+  // (a held or selected disc's key does not count: legend.rows are the steady rows)
+  if (legend.rows !== legendRows && legend.rows > 0) {
     // the legend wrapped to another number of rows: fit the view below it (next frame)
     legendRows = legend.rows;
     requestAnimationFrame(resize);
@@ -566,6 +592,7 @@ function onAnimationFrame(now: number): void {
   send({ type: 'next', buffers: handBack });
   handBack = null;
   const start = performance.now();
+  askedAt = start;
   draw();
   drawMilliseconds += performance.now() - start;
   framesDrawn++;
@@ -573,6 +600,7 @@ function onAnimationFrame(now: number): void {
     lastPlotUpdate = now;
     plots.update(history.rows);
     if (held) plots.updateProfiles(held.stats.measurements);
+    if (deviator.active) plots.updateDeviator(deviator.strain, deviator.deviator);
     summarisePlots();
   }
 }
@@ -628,7 +656,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   if (edited) {
     // a sandbox edit: the same run goes on with one more disc or wall; history, view and cracks stay
     plots.configure(plotSettings());
-    $('walls-figure').hidden = m.wallCount + m.platens === 0;
+    showPlots(m);
     warnings.push(...m.warnings);
     renderWarnings();
     return;
@@ -648,7 +676,6 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
     scales.colour = 0;
     resetZoom();
   }
-  orderPlots(m.view.plots);
   if (m.speed !== null && pendingView !== null) { applySharedView(pendingView); pendingView = null; }
   renderLinkNotice(m.source);
   $<HTMLFieldSetElement>('pause-at').hidden = false;
@@ -658,7 +685,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   }
   buildStats();
   parameters = m.parameters;
-  bounds = viewBounds(m.bounds, m.wallCount > 0);
+  bounds = withOutflow(viewBounds(m.bounds, m.wallCount > 0), m.removal, m.parameters.gravity);
   clearError();
   if (errorAfterReady !== null) { showError(errorAfterReady, ''); errorAfterReady = null; }
   warnings.length = 0;
@@ -679,11 +706,10 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   renderMaterials();
   fitLogRanges(m.parameters);
   renderParameters();
+  deviator.reset(m.view.plots?.includes('deviator') ? biaxialWalls(m.wallLabels) : null, m.thickness);
+  showPlots(m);
   plots.configure(plotSettings());
-  $('profiles-figure').hidden = m.profiles.length === 0;
   $('circles-details').hidden = m.circles.length === 0;
-  // A scene without walls or platens has no wall forces to plot: no panel (model, and show, only what it needs).
-  $('walls-figure').hidden = m.wallCount + m.platens === 0;
   renderVtkCount();
   resize();
 }
@@ -725,12 +751,19 @@ function summarisePlots(): void {
   }
 }
 
-/** The scene's plots in its order of importance (scene view.plots): the first two share the first screen. */
-function orderPlots(order: PlotId[] | null): void {
-  const rank = order ?? ['energy', 'ratio', 'walls', 'profiles'];
+/**
+ * The scene's plots in its order of importance (scene view.plots; the first two share the first screen), and only
+ * those it lists and has data for (a scene shows nothing it does not need): walls or platens for the wall forces,
+ * depth profiles, a biaxial test's four walls for its deviator curve.
+ */
+function showPlots(m: Extract<FromWorker, { type: 'ready' }>): void {
+  const has: Record<PlotId, boolean> = { energy: true, ratio: true, walls: m.wallCount + m.platens > 0, profiles: m.profiles.length > 0, deviator: deviator.active };
+  const rank = m.view.plots ?? ['energy', 'ratio', 'walls', 'profiles', 'deviator'];
   for (const figure of document.querySelectorAll<HTMLElement>('.plot-grid figure')) {
-    const k = rank.indexOf(figure.dataset.plot as PlotId);
+    const id = figure.dataset.plot as PlotId;
+    const k = rank.indexOf(id);
     figure.style.order = String(k < 0 ? 10 : k);
+    figure.hidden = k < 0 || !has[id];
   }
 }
 
@@ -754,6 +787,13 @@ function onEvents(found: RunEvent[]): void {
 }
 
 function onFrame(m: Extract<FromWorker, { type: 'frame' }>): void {
+  const received = performance.now();
+  if (askedAt > 0) { waitMilliseconds += received - askedAt; framesReceived++; askedAt = 0; }
+  handleFrame(m);
+  frameHandlerMilliseconds += performance.now() - received;
+}
+
+function handleFrame(m: Extract<FromWorker, { type: 'frame' }>): void {
   if (held) handBack = held.buffers;
   held = { buffers: m.buffers, discCount: m.discCount, contactCount: m.contactCount, wallCount: m.wallCount, stats: m.stats };
   const s = m.stats;
@@ -764,9 +804,13 @@ function onFrame(m: Extract<FromWorker, { type: 'frame' }>): void {
   history.push({ step: s.step, time: s.time, dt: s.dt, dtCritical: s.dtCritical, contacts: s.contacts, ratio: s.ratio, energy: s.energy, wallForces: [...s.wallForces, ...s.platenForces] });
   if (s.stage !== stageNow) { stageNow = s.stage; showStages(); }
   recordVtk(m);
+  deviator.push(s.step, m.buffers.walls, s.wallForces);
   recorder.push({ discCount: m.discCount, contactCount: m.contactCount, wallCount: m.wallCount, step: s.step, time: s.time, wall: performance.now(), crackCount: cracks.length / 3 }, m.buffers, [DISC_STRIDE, CONTACT_STRIDE, WALL_STRIDE]);
   renderReplay();
-  renderStats(s, m.discCount);
+  // The numbers are read, not watched: ten times a second while playing (each write of the panel costs the page a
+  // layout and a paint, as much as drawing a small scene), every frame otherwise (a step, a pause, a drag).
+  const now = performance.now();
+  if (!s.playing || now - statsShownAt >= STATS_EVERY_MS) { statsShownAt = now; renderStats(s, m.discCount); }
   canvas.dataset.step = String(s.step);
   canvas.dataset.contacts = String(m.contactCount);
   canvas.dataset.walls = String(m.wallCount);
@@ -1022,10 +1066,11 @@ const recorder = new ReplayBuffer();
 let replay: { frames: ReplayFrame[]; k: number; start: number } | null = null;
 
 function renderReplay(): void {
-  replayButton.disabled = !replay && recorder.span < 0.5;
+  const disabled = !replay && recorder.span < 0.5;
+  if (replayButton.disabled !== disabled) replayButton.disabled = disabled;
   setText(replayButton, replay ? strings.replayStop : strings.replay);
-  replayButton.setAttribute('aria-pressed', String(replay !== null));
-  replayBanner.hidden = replay === null;
+  if (replayButton.getAttribute('aria-pressed') !== String(replay !== null)) replayButton.setAttribute('aria-pressed', String(replay !== null));
+  if (replayBanner.hidden !== (replay === null)) replayBanner.hidden = replay === null;
   // at the foot of the view, clear of the legend band along its top
   if (replay) replayBanner.style.top = `${canvas.offsetTop + canvas.clientHeight - replayBanner.offsetHeight - 10}px`;
   if (replay) {
@@ -1493,6 +1538,7 @@ function applyLanguage(next: Language): void {
   renderWarnings();
   renderVtkCount();
   renderChecks();
+  void showStudyPlots(document.querySelectorAll<HTMLImageElement>('img[data-plot-image]'), language, strings.studyPlotAlt, { url: plotImage, text: plotText });
   showStages();
   plots.configure(plotSettings());
   plots.update(history.rows, true);
@@ -1514,6 +1560,10 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
   },
   drawMilliseconds(): number {
     return drawMilliseconds;
+  },
+  /** The wait for the worker's frames and the frame handler's time (ms, summed) and the frames received. */
+  frameTimes(): { received: number; waitMs: number; handlerMs: number } {
+    return { received: framesReceived, waitMs: waitMilliseconds, handlerMs: frameHandlerMilliseconds };
   },
   chainKeys(): string[] {
     return chainKeys.slice();
@@ -1538,6 +1588,10 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
   legendKeys(): string[] {
     return legendKeys.slice();
   },
+  /** The legend's texts as drawn on the canvas (the Hungarian page's scan reads them). */
+  legendLabels(): string[] {
+    return legendLabels.slice();
+  },
   /** A plot's tick labels as drawn, with their extent along the axis in CSS px (the tests check none overlap). */
   plotTicks(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
     return plots.ticksOf(id);
@@ -1547,7 +1601,7 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
     return plots.hasData(id);
   },
   /** A plot's axis titles (with their units). */
-  plotAxes(id: Exclude<PlotId, 'profiles'>): string[] {
+  plotAxes(id: Exclude<PlotId, 'profiles' | 'deviator'>): string[] {
     return plots.axisTitles(id);
   },
   discOnScreen(i: number): [number, number] | null {
@@ -1558,7 +1612,6 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
 });
 
 // ---------------------------------------------------------------- start
-for (const img of document.querySelectorAll<HTMLImageElement>('img[data-plot-image]')) img.src = plotImage(img.dataset.plotImage!);
 keepOffline();
 window.addEventListener('resize', resize);
 new ResizeObserver(() => resize()).observe(canvas);

@@ -26,6 +26,12 @@ export function plotImage(name: string): string {
   return svg === undefined ? '' : `data:image/svg+xml;charset=utf-8,${encodeURIComponent(svg)}`;
 }
 
+export async function plotText(name: string): Promise<string> {
+  const svg = byName(plots, name);
+  if (svg === undefined) throw new Error(`no picture ${name} in this file`);
+  return svg;
+}
+
 export function keepOffline(): void {
   // nothing to do: the file is the page
 }

@@ -21,6 +21,13 @@ export function plotImage(name: string): string {
   return `./plots/${name}`;
 }
 
+/** A study picture's SVG text (the page translates it). */
+export async function plotText(name: string): Promise<string> {
+  const response = await fetch(plotImage(name));
+  if (!response.ok) throw new Error(`HTTP ${response.status}`);
+  return response.text();
+}
+
 /** Registers the service worker that keeps the page usable offline (not under the dev server). */
 export function keepOffline(): void {
   // import.meta.hot exists only under vite's dev server (import.meta.env.DEV follows NODE_ENV, which a build run

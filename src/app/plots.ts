@@ -20,7 +20,7 @@ import { formatPlain, formatQuantity, logTickLabels, scaledUnit, tickLabels, typ
 
 const MAX_WALL_SERIES = 8;
 
-export type PlotId = 'energy' | 'ratio' | 'walls' | 'profiles';
+export type PlotId = 'energy' | 'ratio' | 'walls' | 'profiles' | 'deviator';
 
 /** What the page tells the plots at each (re)configuration. */
 export interface PlotSettings {
@@ -43,12 +43,14 @@ interface PlotSpec {
   log: boolean;
   /** Series shown even while zero (the others appear once the run gives them a value). */
   always: number;
+  /** A plain explanation of a series (by index), shown as its legend entry's tooltip. */
+  explain?: Record<number, string>;
   columns: (rows: HistoryRow[]) => (number | null)[][];
 }
 
 function energySpec(s: Strings): PlotSpec {
   return {
-    title: (t) => t.axisEnergy, unit: 'J', log: false, always: 1,
+    title: (t) => t.axisEnergy, unit: 'J', log: false, always: 1, explain: { 7: s.residualExplained },
     series: [s.seriesKinetic, s.seriesGravitational, s.seriesStrain, s.seriesDashpot, s.seriesSlip, s.seriesLocal, s.seriesBoundary, s.seriesResidual],
     columns: (rows) => {
       const g0 = rows.find((r) => r.energy)?.energy?.gravitational ?? 0;
@@ -231,6 +233,11 @@ class Plot {
     };
     this.chart = new uPlot(opts, [[], ...this.shown.map(() => [])] as uPlot.AlignedData, this.host);
     this.host.dataset.series = String(this.shown.length);
+    const rows = this.host.querySelectorAll<HTMLElement>('.u-legend .u-series');
+    this.shown.forEach((k, i) => {
+      const text = this.spec.explain?.[k];
+      if (text !== undefined && rows[i + 1]) { rows[i + 1].title = text; rows[i + 1].classList.add('explained'); }
+    });
   }
 
   reconfigure(spec: PlotSpec, settings: PlotSettings, width: number): void {
@@ -384,6 +391,74 @@ class ProfilePlot {
 }
 
 /**
+ * A biaxial test's deviator stress against its axial strain (src/app/biaxial.ts reads them off the frames): one
+ * line, strain in per cent along x, the stress in a unit scaled to its largest value (kPa for sand).
+ */
+class DeviatorPlot {
+  private chart: uPlot | null = null;
+  private width = 300;
+  private settings: PlotSettings | null = null;
+  private stressUnit: ScaledUnit = { symbol: 'Pa', factor: 1 };
+  private last: { strain: number[]; deviator: number[] } = { strain: [], deviator: [] };
+  constructor(private readonly host: HTMLElement, private readonly height: number) {}
+
+  get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
+  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
+  get hasData(): boolean { return hasValues(this.chart); }
+
+  configure(settings: PlotSettings, width: number): void {
+    this.settings = settings;
+    this.width = width;
+    this.build();
+    this.update(this.last.strain, this.last.deviator);
+  }
+
+  private build(): void {
+    this.chart?.destroy();
+    this.chart = null;
+    this.host.replaceChildren();
+    const settings = this.settings;
+    if (!settings) return;
+    const { strings, language, projector } = settings;
+    const f = fonts(projector);
+    const grid = { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 };
+    const percent = { symbol: '', factor: 0.01 };
+    const strainTitle = strings.axisAxialStrain, stressTitle = `${strings.axisDeviator} (${this.stressUnit.symbol})`;
+    this.chart = new uPlot({
+      width: this.width, height: this.height,
+      scales: { x: { time: false } },
+      legend: { live: true },
+      cursor: { points: { size: projector ? 9 : 7 } },
+      series: [
+        { label: strainTitle, value: (_u, v) => (v === null ? '–' : `${formatPlain(100 * v, language, 3)} %`) },
+        { label: strings.seriesDeviator, stroke: OKABE_ITO[5], width: projector ? 3 : 1.75, value: (_u, v) => (v === null ? '–' : formatQuantity(v * this.stressUnit.factor, 'Pa', language, 3)) },
+      ],
+      axes: [
+        { label: strainTitle, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5, values: (_u, splits) => tickLabels(splits, percent, language) },
+        { label: stressTitle, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8, values: (_u, splits) => tickLabels(splits, { symbol: '', factor: 1 }, language) },
+      ],
+      hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
+    }, [[], []], this.host);
+  }
+
+  update(strain: number[], deviator: number[]): void {
+    this.last = { strain, deviator };
+    if (!this.chart) return;
+    const unit = scaledUnit(largest([deviator]), 'Pa');
+    if (unit.symbol !== this.stressUnit.symbol) { this.stressUnit = unit; this.build(); }
+    this.chart!.setData([strain, deviator.map((v) => v / this.stressUnit.factor)] as uPlot.AlignedData);
+    showLatest(this.chart!, strain.length);
+  }
+
+  clear(): void { this.last = { strain: [], deviator: [] }; }
+
+  resize(width: number): void {
+    this.width = width;
+    this.chart?.setSize({ width, height: this.height });
+  }
+}
+
+/**
  * A plot as a picture: its title, the chart's canvas (axes and lines) and its legend keys, on white, at the
  * canvas's device resolution. Resolves null when the plot has no chart.
  */
@@ -426,14 +501,16 @@ export function plotPicture(title: string, chart: HTMLCanvasElement | null, lege
 
 export class Plots {
   frozen = false;
-  private readonly plots: Record<Exclude<PlotId, 'profiles'>, Plot>;
+  private readonly plots: Record<Exclude<PlotId, 'profiles' | 'deviator'>, Plot>;
   private readonly profiles: ProfilePlot;
+  private readonly deviator: DeviatorPlot;
   private settings: PlotSettings;
 
   constructor(hosts: Record<PlotId, HTMLElement>, settings: PlotSettings, private readonly widthOf: () => number) {
     this.settings = settings;
     const height = 150;
     this.profiles = new ProfilePlot(hosts.profiles, 190);
+    this.deviator = new DeviatorPlot(hosts.deviator, height);
     this.plots = {
       energy: new Plot(hosts.energy, energySpec(settings.strings), settings, height),
       ratio: new Plot(hosts.ratio, ratioSpec(settings.strings), settings, height),
@@ -455,10 +532,17 @@ export class Plots {
     this.plots.ratio.reconfigure(ratioSpec(s.strings), s, w);
     this.plots.walls.reconfigure(wallSpec(s.wallLabels, s.wallCount), s, w);
     this.profiles.configure(s, w);
+    this.deviator.configure(s, w);
   }
 
-  /** A new scene: the profiles' last values go. */
-  clear(): void { this.profiles.clear(); }
+  /** A new scene: the profiles' and the deviator curve's last values go. */
+  clear(): void { this.profiles.clear(); this.deviator.clear(); }
+
+  /** A biaxial test's curve so far (strain, -; deviator stress, Pa). */
+  updateDeviator(strain: number[], deviator: number[]): void {
+    if (this.frozen) return;
+    this.deviator.update(strain, deviator);
+  }
 
   /** The depth profiles from the latest frame's measurement circles. */
   updateProfiles(measurements: Measured): void {
@@ -478,19 +562,23 @@ export class Plots {
   }
 
   /** The chart canvas of a plot (for its PNG) and its axis titles (for the tests). */
+  private of(id: PlotId): { canvas: HTMLCanvasElement | null; hasData: boolean; ticks: { axis: number; text: string; from: number; to: number }[] } {
+    return id === 'profiles' ? this.profiles : id === 'deviator' ? this.deviator : this.plots[id];
+  }
+
   canvasOf(id: PlotId): HTMLCanvasElement | null {
-    return id === 'profiles' ? this.profiles.canvas : this.plots[id].canvas;
+    return this.of(id).canvas;
   }
 
   hasData(id: PlotId): boolean {
-    return id === 'profiles' ? this.profiles.hasData : this.plots[id].hasData;
+    return this.of(id).hasData;
   }
 
   ticksOf(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
-    return id === 'profiles' ? this.profiles.ticks : this.plots[id].ticks;
+    return this.of(id).ticks;
   }
 
-  axisTitles(id: Exclude<PlotId, 'profiles'>): string[] {
+  axisTitles(id: Exclude<PlotId, 'profiles' | 'deviator'>): string[] {
     return this.plots[id].axisTitles;
   }
 
@@ -498,5 +586,6 @@ export class Plots {
     const w = this.widthOf();
     for (const p of Object.values(this.plots)) p.resize(w);
     this.profiles.resize(w);
+    this.deviator.resize(w);
   }
 }

@@ -49,3 +49,19 @@ export function viewBounds(bounds: Bounds, hasWalls: boolean): Bounds {
   if (w < minW) { const c = (x0 + x1) / 2; x0 = c - minW / 2; x1 = c + minW / 2; }
   return [x0, y0, x1, y1];
 }
+
+/**
+ * A scene whose discs leave it (guards.outside "remove": a silo's outflow) is viewed down to the edge where they go:
+ * the bounds stretched, in the direction gravity pulls along its main axis, to the removal domain's edge on that
+ * side, so a falling disc stays in sight until it is taken out (its edge drawn) instead of vanishing off the canvas.
+ */
+export function withOutflow(bounds: Bounds, removal: Bounds | null, gravity: readonly [number, number]): Bounds {
+  if (!removal) return bounds;
+  const [gx, gy] = gravity;
+  if (gx === 0 && gy === 0) return bounds;
+  let [x0, y0, x1, y1] = bounds;
+  if (Math.abs(gy) >= Math.abs(gx)) { if (gy < 0) y0 = Math.min(y0, removal[1]); else y1 = Math.max(y1, removal[3]); }
+  else if (gx < 0) x0 = Math.min(x0, removal[0]);
+  else x1 = Math.max(x1, removal[2]);
+  return [x0, y0, x1, y1];
+}

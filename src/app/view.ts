@@ -44,6 +44,8 @@ export interface LegendText {
   compression: string;
   tension: string;
   fixed: string;
+  /** A disc the user holds (drags), ringed as a fixed one is. */
+  held: string;
   selected: string;
   wall: string;
   circle: string;
@@ -52,6 +54,8 @@ export interface LegendText {
   breakTension: string;
   breakShear: string;
   load: string;
+  /** The removal domain's edge: discs past it leave the scene. */
+  removal: string;
   /** e.g. "velocity arrows: longest 0.2 m/s". */
   velocity: string;
   force: string;
@@ -62,7 +66,8 @@ export interface LegendText {
 /**
  * What a frame drew, by class (the legend keys exactly these; the page's inspection hook lists both, and a page
  * test asserts that every class drawn has its key): `material:K` (material index K), `scale` (a colour map),
- * `chain:compression`, `chain:tension`, `fixed`, `selected`, `wall`, `circle`, `clump`, `break:tension`, `break:shear`, `load`,
+ * `removal` (the edge past which discs leave), `chain:compression`, `chain:tension`, `fixed`, `held` (a dragged disc, ringed as a fixed one, in a scene without
+ * fixed discs), `selected`, `wall`, `circle`, `clump`, `break:tension`, `break:shear`, `load`,
  * `velocity`, `force`.
  */
 export type Drawn = Set<string>;
@@ -298,6 +303,8 @@ export interface Overlay {
   loads: ArrayLike<number>;
   /** The disc the arrow keys move (a dashed ring in the highlight colour), or -1. */
   selected?: number;
+  /** The domain x0, y0, x1, y1 (m) past which discs are taken out (a silo's outflow), or null: its edge is drawn. */
+  removal?: readonly [number, number, number, number] | null;
   /** Each disc's clump id (-1: none; a clump's members are consecutive), or null: a clump is drawn as one body,
    *  its members joined centre to centre by a line. */
   clumps?: Int32Array | null;
@@ -339,7 +346,8 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
     for (let i = 0; i < n; i++) materials |= 1 << discKeys[i];
     for (let k = 0; k < OKABE_ITO.length; k++) if (materials & (1 << k)) drawn.add(`material:${k}`);
   } else if (n > 0) drawn.add('scale');
-  if (fixed || dragged >= 0) drawn.add('fixed');
+  if (fixed) drawn.add('fixed');
+  else if (dragged >= 0) drawn.add('held');
   const fillAlpha = options.chains ? th.discAlphaUnderChains : 1;
   // Splatting pays once there are many small discs (it writes every pixel of the canvas once).
   const splat = small > SPLAT_FROM;
@@ -497,6 +505,18 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
     }
   }
 
+  // The removal domain's edge: long dashes, where discs leave the scene.
+  const removal = overlay.removal;
+  if (removal) {
+    const [x0, y0, x1, y1] = removal;
+    ctx.strokeStyle = th.wall;
+    ctx.lineWidth = 1.5 * dpr * th.weight;
+    ctx.setLineDash([12 * dpr, 6 * dpr]);
+    ctx.strokeRect(t.offsetX + x0 * t.scale, t.offsetY - y1 * t.scale, (x1 - x0) * t.scale, (y1 - y0) * t.scale);
+    ctx.setLineDash([]);
+    drawn.add('removal');
+  }
+
   // Measurement circles: dashed rings.
   if (overlay.circles.length > 0) {
     ctx.strokeStyle = th.wall;
@@ -553,6 +573,9 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   return drawn;
 }
 
+/** Legend entries that come and go with the pointer (a held disc, the disc the arrow keys move). */
+const TRANSIENT = new Set(['held', 'selected']);
+
 /** Font size of the legend in CSS pixels: readable on a screen, and from the back row in projector mode. */
 export function legendFont(options: ViewOptions): number {
   return (options.theme.weight > 1 ? 18 : 14) * options.dpr;
@@ -578,9 +601,10 @@ interface LegendEntry {
  * (`drawn`), and nothing else: a colour bar or the materials present (swatches in the colour the discs are drawn
  * in, force chains' paleness included), force chains by sign, fixed and driven discs, walls, measurement circles,
  * broken bonds by mode, applied loads, velocity and force arrows. Entries flow left to right in rows across the top
- * of the view. Returns the keys drawn and the rows used (the caller fits the view below them).
+ * of the view. Returns the keys and labels drawn and the steady rows (the caller fits the view below them; an entry
+ * that comes and goes with the pointer, drawn last, does not count, so it never rescales the view).
  */
-export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText, drawn: Drawn): { keys: string[]; rows: number } {
+export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText, drawn: Drawn): { keys: string[]; labels: string[]; rows: number } {
   const th = options.theme;
   const font = legendFont(options);
   const s = font / 14;
@@ -641,8 +665,8 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
   if (drawn.has('chain:tension')) lineMark('chain:tension', text.tension, rgb(th.tension), 4 * s * th.weight);
   if (drawn.has('chain:compression') || drawn.has('chain:tension')) entries.push({ key: 'chain:scale', label: text.chains, mark: 0, draw: () => undefined });
   if (drawn.has('wall')) lineMark('wall', text.wall, th.wall, 3 * options.dpr * th.weight);
-  if (drawn.has('fixed')) entries.push({
-    key: 'fixed', label: text.fixed, mark: 1.3,
+  const ring = (key: string, label: string) => entries.push({
+    key, label, mark: 1.3,
     draw: (x, y, f) => {
       stroke(th.wall, 2 * line);
       ctx.beginPath();
@@ -650,6 +674,8 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
       ctx.stroke();
     },
   });
+  if (drawn.has('fixed')) ring('fixed', text.fixed);
+  if (drawn.has('held')) ring('held', text.held);
   if (drawn.has('selected')) entries.push({
     key: 'selected', label: text.selected, mark: 1.3,
     draw: (x, y, f) => {
@@ -662,6 +688,7 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
     },
   });
   if (drawn.has('clump')) lineMark('clump', text.clump, th.discOutline, 2 * line);
+  if (drawn.has('removal')) lineMark('removal', text.removal, th.wall, line, [0.5 * font, 0.25 * font]);
   if (drawn.has('circle')) entries.push({
     key: 'circle', label: text.circle, mark: 1.3,
     draw: (x, y, f) => {
@@ -697,6 +724,10 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
   if (drawn.has('velocity')) arrowMark('velocity', text.velocity, th.velocity);
   if (drawn.has('force')) arrowMark('force', text.force, th.force);
 
+  // What lasts only while the user holds or has chosen a disc goes last: the rows before it are the legend's steady
+  // rows, the ones the view is fitted below, so taking a disc does not rescale the view under the pointer.
+  const passing = entries.filter((e) => TRANSIENT.has(e.key));
+  entries.splice(0, entries.length, ...entries.filter((e) => !TRANSIENT.has(e.key)), ...passing);
   ctx.save();
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   ctx.font = `${font}px system-ui, sans-serif`;
@@ -712,11 +743,16 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
     x += w + gap;
     return at;
   });
-  const rows = entries.length === 0 ? 0 : row + 1;
-  if (rows > 0) {
-    const [br, bg, bb] = th.background;
-    ctx.fillStyle = `rgba(${br}, ${bg}, ${bb}, 0.9)`;
-    ctx.fillRect(0, 0, width, legendBand(options, rows));
+  const steady = placed.filter((p) => !TRANSIENT.has(p.e.key));
+  const rows = steady.length === 0 ? 0 : steady[steady.length - 1].row + 1;
+  const [br, bg, bb] = th.background;
+  ctx.fillStyle = `rgba(${br}, ${bg}, ${bb}, 0.9)`;
+  if (rows > 0) ctx.fillRect(0, 0, width, legendBand(options, rows));
+  // a passing entry on a row of its own sits over the view, on a patch of the band's colour
+  for (const p of placed) {
+    if (p.row < rows) continue;
+    const w = (p.e.mark > 0 ? (p.e.mark + 0.4) * font : 0) + ctx.measureText(p.e.label).width;
+    ctx.fillRect(p.x - 0.3 * pad, pad + p.row * rowH - 0.2 * font, w + 0.6 * pad, rowH);
   }
   for (const { e, x: ex, row: r } of placed) {
     const y = pad + r * rowH;
@@ -725,5 +761,5 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
     ctx.fillText(e.label, ex + (e.mark > 0 ? (e.mark + 0.4) * font : 0), y + 0.1 * font);
   }
   ctx.restore();
-  return { keys: entries.map((e) => e.key), rows };
+  return { keys: entries.map((e) => e.key), labels: entries.map((e) => e.label), rows };
 }

@@ -92,7 +92,7 @@ export function biaxialScene(kind: 'dense' | 'loose', o: { width?: number; heigh
         ? 'A dense sample resists more and more until a peak, then softens as a shear band forms, and its volume grows (dilatancy): the grains must climb over each other to move.'
         : 'A loose sample has no peak: it hardens slowly and its volume shrinks as the grains fall into the gaps.') +
       ' Both end near the same friction angle, the critical state of the sand.',
-    view: { eventDuration: 0.2, speed: 'watchable', plots: ['walls', 'ratio'] },
+    view: { eventDuration: 0.2, speed: 'watchable', plots: ['deviator', 'walls', 'ratio'] },
     gravity: [0, 0],
     materials: { sand: SAND },
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.2 },
@@ -104,7 +104,7 @@ export function biaxialScene(kind: 'dense' | 'loose', o: { width?: number; heigh
       { from: [right + 0.02, top], to: [-0.02, top], material: 'sand', velocity: [0, -lidSpeed] },
       { from: [0, top + 0.01], to: [0, -0.01], material: 'sand' },
     ],
-    measure: [{ name: 'sample', centre: [right / 2, top / 2], radius: 0.3 * right }],
+    measure: [{ name: 'sample', label: 'middle of the sample', centre: [right / 2, top / 2], radius: 0.3 * right }],
     neighbor: { skin: 0.0005 },
     guards: { initialOverlap: 'settled' }, // a confined specimen's contacts (3-12 % of a radius deep), not a mistake
     timeStep: { mode: 'auto', fraction: 0.5, every: 20 },
@@ -137,7 +137,7 @@ export function biaxialStaged(seed = 35): SceneInput {
   return {
     version: 1, name: 'biaxial test (dense, staged)',
     description: 'The dense biaxial test made and run as stages: consolidate (frictionless, two servo walls), then shear (friction on, the lid pushed down at a constant speed, the right wall holding the confining stress).',
-    view: { eventDuration: 0.2, speed: 'watchable', plots: ['walls', 'ratio'] },
+    view: { eventDuration: 0.2, speed: 'watchable', plots: ['deviator', 'walls', 'ratio'] },
     gravity: [0, 0],
     materials: { sand: { ...SAND, friction: 0 } },
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },

@@ -81,7 +81,7 @@ export function brazilianScene(o: { diameter?: number; seed?: number } = {}): Sc
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'none', localDamping: 0.7 },
     particles: [{ kind: 'list', material: 'rock', discs }],
     bonds: [{ kind: 'parallel', gap: 5e-5, radiusMultiplier: 1, normalStiffness: 4e12, shearStiffness: 2e12, tensileStrength: 3e6, shearStrength: 6e6, materials: ['rock'] }],
-    measure: [{ name: 'centre', centre: [cx, cy], radius: 0.4 * R }],
+    measure: [{ name: 'centre', label: 'centre of the disc', centre: [cx, cy], radius: 0.4 * R }],
     neighbor: { skin: 0.0001 },
     guards: { initialOverlap: 'settled' }, // the relaxed specimen's contacts
     timeStep: { mode: 'auto', fraction: 0.8, every: 20 },

@@ -142,9 +142,9 @@ function loaded(saved: SceneInput, tyres: boolean, road: RoadMaterials): SceneIn
   if (tyres) for (const x of [centre - offset, centre + offset]) loadStrip(x - tyre.width / 2, x + tyre.width / 2);
   const strips = [centre - offset, centre + offset].map((x) => ({ from: x - tyre.width / 2, to: x + tyre.width / 2, pressure: tyre.pressure }));
   const circles = PROFILE_DEPTHS.flatMap((z, k) => [
-    { name: `tyreA${k}`, centre: [centre - offset, surface - z] as [number, number], radius: UNDER_RADIUS },
-    { name: `tyreB${k}`, centre: [centre + offset, surface - z] as [number, number], radius: UNDER_RADIUS },
-    { name: `between${k}`, centre: [centre, surface - z] as [number, number], radius: BETWEEN_RADIUS },
+    { name: `tyreA${k}`, label: `under tyre A, ${Math.round(100 * z)} cm deep`, centre: [centre - offset, surface - z] as [number, number], radius: UNDER_RADIUS },
+    { name: `tyreB${k}`, label: `under tyre B, ${Math.round(100 * z)} cm deep`, centre: [centre + offset, surface - z] as [number, number], radius: UNDER_RADIUS },
+    { name: `between${k}`, label: `between the tyres, ${Math.round(100 * z)} cm deep`, centre: [centre, surface - z] as [number, number], radius: BETWEEN_RADIUS },
   ]);
   const depths = [0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5];
   return {
@@ -157,7 +157,7 @@ function loaded(saved: SceneInput, tyres: boolean, road: RoadMaterials): SceneIn
       'tyres and between them measure the vertical stress, plotted against depth beside the elastic solution for ' +
       'strip loads on a homogeneous half-plane (one road strays from it: a footprint is nine grains wide; the mean ' +
       'of several roads follows it).',
-    view: { eventDuration: 0.086, plots: ['profiles', 'walls'] },
+    view: { eventDuration: 0.086, plots: ['profiles', 'walls', 'energy'] },
     gravity: [0, -9.81],
     materials: road.materials,
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },

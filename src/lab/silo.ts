@@ -57,7 +57,7 @@ export function siloScene(orifice = SILO.orifice): SceneInput {
       { from: [0, 0.8], to: [0, 0], material: 'steel' },
       { from: [W, 0], to: [W, 0.8], material: 'steel' },
     ],
-    measure: [0.04, 0.1, 0.16, 0.22, 0.28].map((y, k) => ({ name: `height${k}`, centre: [W / 2, y] as [number, number], radius: 0.02 })),
+    measure: [0.04, 0.1, 0.16, 0.22, 0.28].map((y, k) => ({ name: `height${k}`, label: `${Math.round(100 * y)} cm above the outlet`, centre: [W / 2, y] as [number, number], radius: 0.02 })),
     neighbor: { skin: 0.0005 },
     guards: { domain: [-0.1, -0.2, W + 0.1, 1], outside: 'remove', initialOverlap: 'settled' },
     timeStep: { mode: 'auto', fraction: 0.5, every: 20 },

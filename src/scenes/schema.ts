@@ -291,7 +291,7 @@ const sceneSchemaBase = z
       .optional()
       .describe('periodic in x and/or y: [lo, hi] in m (docs/model-decisions.md "Periodic boundaries")'),
     measure: z
-      .array(z.strictObject({ name, centre: vec2.describe('m'), radius: positive('m') }))
+      .array(z.strictObject({ name, centre: vec2.describe('m'), radius: positive('m'), label: z.string().min(1).max(60).optional().describe('presentation only: the circle\'s name in the page (default from its place)') }))
       .max(100)
       .default([])
       .describe('measurement circles: porosity, coordination, sliding fraction and stress in every sample'),
@@ -311,7 +311,7 @@ const sceneSchemaBase = z
         speed: z.enum(['realtime', 'slow', 'slower', 'fast', 'watchable']).optional().describe('the page opens the scene at this speed: real time, slow motion 1/10 or 1/100, as fast as it can, or watchable (the event lasts about 10 s on screen; needs eventDuration) (default real time)'),
         eventDuration: positive('s of simulated time: how long the scene\'s event lasts (a collision, a crack, a discharge); the page\'s "watchable" speed shows it in about 10 s').optional(),
         colourBy: z.enum(['material', 'speed', 'spin', 'stress']).optional().describe('the disc colouring the page opens the scene with (default material)'),
-        plots: z.array(z.enum(['energy', 'ratio', 'walls', 'profiles'])).min(1).max(4).optional().describe('the page\'s plots in order of importance: the first two share the first screen with the view'),
+        plots: z.array(z.enum(['energy', 'ratio', 'walls', 'profiles', 'deviator'])).min(1).max(5).optional().describe('the page\'s plots in order of importance (the first two share the first screen with the view); a plot not listed is not shown (default all the scene has)'),
       })
       .optional()
       .describe('presentation only: how the page opens the scene (a millisecond collision wants slow motion)'),

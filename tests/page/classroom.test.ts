@@ -2,6 +2,7 @@
 // at 1366x768 the view and the scene's two first plots are in the first screen and no two tick labels overlap;
 // every class of thing drawn has its legend key; the clock says how fast the run really goes; Reset all restores
 // the scene's own parameters, speed and view; the Hungarian page shows no English sentence; the keyboard help opens.
+import { readdirSync, readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import type { Page } from 'playwright-core';
 import { usePage } from './fixture.ts';
@@ -39,6 +40,34 @@ async function openPreset(page: Page, file: string): Promise<void> {
 }
 
 const hook = <T>(page: Page, f: (h: Hook) => T) => page.evaluate(`(${f.toString()})(window.dem2d)`) as Promise<T>;
+/**
+ * What the Hungarian page must not show: the English strings of the page (phrases of two or more words, and single
+ * words), and the English of the preset scenes and the study's plots: material keys, wall and circle names, depth
+ * profiles' names, the plots' texts. A string Hungarian writes the same (a name like "PNG", "Magyar" and "English"
+ * in the language menu) is not English for this purpose.
+ */
+function englishVocabulary(): { phrases: string[]; words: Set<string> } {
+  const huValues = new Set(Object.values(hu).map((s) => s.toLowerCase()));
+  const same = new Set(['english', 'png', 'csv', 'vtk', 'zip', 'paraview', 'dem2d']);
+  const texts = (Object.keys(en) as (keyof typeof en)[]).map((k) => en[k].replace(/\{\w+\}/g, ' ').trim());
+  for (const file of readdirSync('public/scenes').filter((f) => f.endsWith('.json'))) {
+    const s = JSON.parse(readFileSync(`public/scenes/${file}`, 'utf8')) as { materials: Record<string, unknown>; walls?: { name?: string }[]; measure?: { name: string; label?: string }[]; profiles?: { name: string; reference?: { label: string } }[] };
+    texts.push(...Object.keys(s.materials), ...(s.walls ?? []).flatMap((w) => (w.name ? [w.name] : [])));
+    texts.push(...(s.measure ?? []).flatMap((c) => [c.name, ...(c.label ? [c.label] : [])]));
+    texts.push(...(s.profiles ?? []).flatMap((q) => [q.name, ...(q.reference ? [q.reference.label] : [])]));
+  }
+  for (const file of readdirSync('public/plots').filter((f) => f.endsWith('.svg'))) {
+    texts.push(...[...readFileSync(`public/plots/${file}`, 'utf8').matchAll(/<text[^>]*>([^<]*)<\/text>/g)].map((m) => m[1]));
+  }
+  const english = texts.filter((t) => /[a-z]{2}/i.test(t) && !huValues.has(t.toLowerCase()));
+  const phrases = [...new Set(english.map((t) => t.split(/\{|\(/)[0].trim()).filter((t) => t.split(/\s+/).length >= 2))];
+  // words of at least three letters (an "e" or "dt" is a symbol), not Hungarian words of the same spelling
+  const huWords = new Set(Object.values(hu).flatMap((s) => s.toLowerCase().match(/[\p{L}\d_]+/gu) ?? []));
+  const words = new Set(english.filter((t) => !/\s/.test(t.trim())).map((t) => t.trim().toLowerCase())
+    .filter((w) => /^[\p{L}\d_]+$/u.test(w) && /\p{L}{3}/u.test(w) && !same.has(w) && !huWords.has(w)));
+  return { phrases, words };
+}
+
 const statValue = (page: Page, key: string) => page.$eval(`[data-stat="${key}"]`, (e) => Number((e as HTMLElement).dataset.value));
 
 describe('the classroom page', () => {
@@ -170,37 +199,75 @@ describe('the classroom page', () => {
     await page.close();
   }, 60_000);
 
-  it('the Hungarian page shows no English sentence of the page or its scenes; numbers are written the Hungarian way', async () => {
+  it('the Hungarian page shows no English word or sentence in any preset (text, tooltips, the legend on the canvas, the study plots); numbers are written the Hungarian way', async () => {
     const { page, problems } = await open(1366, 768, 'hu');
-    // every English string of two or more words that Hungarian words differently (a name like "PNG" is the same)
-    const english = (Object.keys(en) as (keyof typeof en)[])
-      .map((k) => en[k].replace(/\{\w+\}/g, '').trim())
-      .filter((s, i, all) => s.split(/\s+/).length >= 2 && all.indexOf(s) === i)
-      .filter((s) => !Object.values(hu).includes(s))
-      .map((s) => s.split(/\{|\(/)[0].trim())
-      .filter((s) => s.split(/\s+/).length >= 2);
-    for (const file of ['pile.json', 'brazilian.json', 'pavement.json']) {
-      await openPreset(page, file);
+    const { phrases, words } = englishVocabulary();
+    // every preset's findings, reported together
+    const found: string[] = [];
+    for (const p of PRESETS) {
+      await openPreset(page, p.file);
       await page.click('#play');
-      await page.waitForTimeout(800);
+      await page.waitForTimeout(500);
       await page.click('#play');
-      await page.evaluate(() => { for (const d of document.querySelectorAll('details')) d.open = true; });
-      const visible = await page.evaluate(() => document.body.innerText);
-      const found = english.filter((s) => visible.includes(s));
-      expect(found, file).toEqual([]);
+      await page.waitForTimeout(300); // a plot update (every 250 ms) after the pause
+      const texts = await page.evaluate(async () => {
+        for (const d of document.querySelectorAll('details')) d.open = true;
+        const out = [document.body.innerText];
+        // what a pointer or a screen reader shows: tooltips, names, alternative texts of what is on the page
+        for (const e of document.querySelectorAll<HTMLElement>('[title], [aria-label], [alt], [placeholder]')) {
+          if (e.closest('[hidden]')) continue;
+          for (const a of ['title', 'aria-label', 'alt', 'placeholder']) { const v = e.getAttribute(a); if (v) out.push(v); }
+        }
+        // the legend is drawn on the canvas, the study's plots are pictures: their words too
+        out.push(...(window as unknown as { dem2d: { legendLabels(): string[] } }).dem2d.legendLabels());
+        for (const img of document.querySelectorAll<HTMLImageElement>('img[data-plot-image]')) {
+          // a data: URL read as it is (the page's CSP lets it fetch only its own files)
+          const svg = img.src.startsWith('data:') ? decodeURIComponent(img.src.slice(img.src.indexOf(',') + 1)) : await (await fetch(img.src)).text();
+          out.push(...[...svg.matchAll(/<text[^>]*>([^<]*)<\/text>/g)].map((m) => m[1]));
+        }
+        return out;
+      });
+      const visible = texts.join('\n');
+      const tokens = new Set(visible.toLowerCase().match(/[\p{L}\d_]+/gu) ?? []);
+      found.push(...phrases.filter((s) => visible.includes(s)).map((s) => `${p.file}: "${s}"`), ...[...words].filter((w) => tokens.has(w)).map((w) => `${p.file}: ${w}`));
       // the scene's description and the teacher's notes are Hungarian (no English article-led sentence)
-      expect(await page.textContent('#scene-description')).not.toMatch(/\b(the|and|with)\b/);
-      expect(await page.textContent('#teacher-text')).not.toMatch(/\b(the|and|with)\b/);
-      // the plots' legends too (the road's profiles are named in its file, in English)
-      expect(await page.$$eval('.u-legend .u-label', (ls) => ls.map((l) => l.textContent ?? '').filter((t) => /\b(the|tyres|elastic)\b/.test(t)))).toEqual([]);
+      expect(await page.textContent('#scene-description'), p.file).not.toMatch(/\b(the|and|with)\b/);
+      expect(await page.textContent('#teacher-text'), p.file).not.toMatch(/\b(the|and|with)\b/);
       // decimal commas in the stats
-      expect(await page.textContent('[data-stat="statDtRatio"]')).toMatch(/^0,\d+$/);
+      expect(await page.textContent('[data-stat="statDtRatio"]'), p.file).toMatch(/^0,\d+$/);
       // the header stays one row at 1366 px in Hungarian's longer words too
-      expect(await page.evaluate(() => document.querySelector('header')!.getBoundingClientRect().bottom)).toBeLessThan(60);
+      expect(await page.evaluate(() => document.querySelector('header')!.getBoundingClientRect().bottom), p.file).toBeLessThan(60);
     }
+    expect(found).toEqual([]);
     expect(problems).toEqual([]);
     await page.close();
-  }, 120_000);
+  }, 240_000);
+
+  it('taking a disc adds its legend key without rescaling the view (a narrow phone screen, where the key wraps)', async () => {
+    const { page, problems } = await open(390, 844);
+    type Hooks = { toScreen(x: number, y: number): [number, number]; discOnScreen(i: number): [number, number]; legendKeys(): string[] };
+    const origin = () => page.evaluate(() => (window as unknown as { dem2d: Hooks }).dem2d.toScreen(0, 0));
+    const keys = () => page.evaluate(() => (window as unknown as { dem2d: Hooks }).dem2d.legendKeys());
+    const box = (await page.locator('#view').boundingBox())!;
+    await page.waitForTimeout(300);
+    const before = await origin();
+    expect(await keys()).not.toContain('held');
+    const [x, y] = await page.evaluate(() => (window as unknown as { dem2d: Hooks }).dem2d.discOnScreen(0));
+    await page.mouse.move(box.x + x, box.y + y);
+    await page.mouse.down();
+    await page.waitForFunction(() => document.getElementById('view')!.dataset.dragged === '0');
+    await page.mouse.move(box.x + x + 10, box.y + y + 10, { steps: 3 });
+    await page.waitForTimeout(300);
+    expect(await keys()).toContain('held');
+    expect(await origin()).toEqual(before);
+    await page.mouse.up();
+    await page.waitForFunction(() => document.getElementById('view')!.dataset.dragged === '-1');
+    await page.waitForTimeout(300);
+    expect(await keys()).toContain('selected');
+    expect(await origin()).toEqual(before);
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 60_000);
 
   it('"?" opens the keyboard help; Tab reaches the controls; S steps; F fits the view', async () => {
     const { page, problems } = await open();

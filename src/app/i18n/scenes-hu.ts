@@ -138,9 +138,30 @@ export const MATERIALS_HU: Record<string, string> = {
   e3: 'e = 0,3',
 };
 
-/** The presets' own labels that the page shows in its plots (a depth profile's name, its reference curve's label). */
+/**
+ * The presets' own labels that the page shows (a depth profile's name, its reference curve's label, a measurement
+ * circle's label). A `#` stands for a number: "12 cm above the outlet" is found as "# cm above the outlet" and
+ * its number written back with a decimal comma.
+ */
 export const LABELS_HU: Record<string, string> = {
   'under the tyres': 'a kerekek alatt',
   'between the tyres': 'a kerekek között',
   'elastic half-plane': 'rugalmas félsík',
+  'middle of the sample': 'a minta közepe',
+  'centre of the disc': 'a korong közepe',
+  '# cm above the outlet': 'a kifolyó felett # cm',
+  'under tyre A, # cm deep': 'az A kerék alatt, # cm mélyen',
+  'under tyre B, # cm deep': 'a B kerék alatt, # cm mélyen',
+  'between the tyres, # cm deep': 'a kerekek között, # cm mélyen',
 };
+
+/** A preset's label in Hungarian (LABELS_HU, numbers carried over), or the label as written. */
+export function labelHu(text: string): string {
+  const exact = LABELS_HU[text];
+  if (exact !== undefined) return exact;
+  const numbers = text.match(/\d+(?:\.\d+)?/g) ?? [];
+  const pattern = LABELS_HU[text.replace(/\d+(?:\.\d+)?/g, '#')];
+  if (pattern === undefined || numbers.length === 0) return text;
+  let k = 0;
+  return pattern.replace(/#/g, () => (numbers[k++] ?? '#').replace('.', ','));
+}
