@@ -14,18 +14,19 @@ import { DISC_STRIDE } from '../worker/protocol.ts';
 import { readFileSync } from 'node:fs';
 
 /** A stand-in 2D context that keeps the ImageData the view puts (the splat) and ignores every other call. */
-function splatCanvas(width: number, height: number): { ctx: CanvasRenderingContext2D; put: () => ImageData | null } {
+function splatCanvas(width: number, height: number): { ctx: CanvasRenderingContext2D; put: () => ImageData | null; rect: () => number[] } {
   let put: ImageData | null = null;
+  let rect: number[] = [];
   const ctx = new Proxy({ canvas: { width, height } } as Record<string | symbol, unknown>, {
     get(target, key) {
       if (key in target) return target[key];
       if (key === 'createImageData') return (w: number, h: number) => ({ width: w, height: h, data: new Uint8ClampedArray(4 * w * h) });
-      if (key === 'putImageData') return (image: ImageData) => { put = image; };
+      if (key === 'putImageData') return (image: ImageData, _x: number, _y: number, ...dirty: number[]) => { put = image; rect = dirty; };
       return () => undefined;
     },
     set(target, key, value) { target[key] = value; return true; },
   }) as unknown as CanvasRenderingContext2D;
-  return { ctx, put: () => put };
+  return { ctx, put: () => put, rect: () => rect };
 }
 
 describe('transform (model in metres, y up; pixels y down)', () => {
@@ -149,7 +150,7 @@ describe('colour maps and themes', () => {
     const frame = { discs: new Float32Array(n * DISC_STRIDE), contacts: new Float32Array(0), walls: new Float32Array(0) };
     for (let i = 0; i < n; i++) { frame.discs[DISC_STRIDE * i] = 10 * (i % 30) + 5; frame.discs[DISC_STRIDE * i + 1] = 10 * Math.floor(i / 30) + 5; frame.discs[DISC_STRIDE * i + 2] = 2; }
     const width = 300, height = 200;
-    const { ctx, put: image } = splatCanvas(width, height);
+    const { ctx, put: image, rect } = splatCanvas(width, height);
     expect(SPLAT_RADIUS).toBeGreaterThan(2); // discs of radius 2 px are splatted
     drawFrame(ctx, { scale: 1, offsetX: 0, offsetY: height }, frame, { discs: n, contacts: 0, walls: 0 }, { colourBy: 'material', chains: true, velocity: false, force: false, theme: SCREEN, dpr: 1 }, { colour: 0, chain: 0, velocity: 0, force: 0 });
     const put = image();
@@ -158,7 +159,10 @@ describe('colour maps and themes', () => {
     const a = SCREEN.discAlphaUnderChains, bg = SCREEN.background, sand = [0xe6, 0x9f, 0x00];
     // disc 0's centre: (5, 5) in the model, pixel row 195
     expect(pixel(5, 195)).toEqual([0, 1, 2].map((k) => Math.round(bg[k] + (sand[k] - bg[k]) * a)).concat(255));
-    expect(pixel(0, 190)).toEqual([...bg, 255]);
+    expect(pixel(10, 195)).toEqual([...bg, 255]); // between two discs
+    // only the rectangle the discs cover is put (the canvas around it is filled with the field): centres 5 to 295 px
+    // across and 5 to 195 px down, a radius and half a pixel more each way, whole pixels: x 2 to 298, y 2 to 198
+    expect(rect()).toEqual([2, 2, 297, 197]);
   });
   it('splatted discs wider than 2 px get their outline as a ring (the road: 1,875 discs of 5 to 8 px)', () => {
     const n = 200;

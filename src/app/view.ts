@@ -181,8 +181,10 @@ function hexRgb(hex: string): Rgb {
 let splatImage: ImageData | null = null;
 let splatPixels = new Uint32Array(0);
 
-/** Background and the discs below SPLAT_RADIUS (keys in discKeys), into the canvas's pixels; discs wider than
- *  `ringFrom` px get an outline ring `ringWidth` px wide in `ring` (r, g, b, alpha). */
+/** The discs below SPLAT_RADIUS (keys in discKeys) on the background, into the canvas's pixels over the rectangle
+ *  they cover (the canvas is already filled with the background: putting every pixel of a 1920 px canvas cost
+ *  Chromium more than writing them, its conversion of the ImageData being per pixel); discs wider than `ringFrom`
+ *  px get an outline ring `ringWidth` px wide in `ring` (r, g, b, alpha). */
 function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array, n: number, colours: Uint32Array, background: Rgb, alpha: number,
   ring: readonly number[], ringWidth: number, ringFrom: number): void {
   const rr = ring[0], rg = ring[1], rb = ring[2], ra = ring[3], half = ringWidth / 2;
@@ -192,7 +194,24 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
     splatPixels = new Uint32Array(splatImage.data.buffer);
   }
   const px32 = splatPixels;
-  px32.fill((255 << 24 | background[2] << 16 | background[1] << 8 | background[0]) >>> 0);
+  const br = background[0], bg = background[1], bb = background[2];
+  const backgroundPixel = (255 << 24 | bb << 16 | bg << 8 | br) >>> 0;
+  // the rectangle the discs cover: background there, then the discs, then only it is put
+  let left = width, top = height, right = -1, bottom = -1;
+  for (let i = 0; i < n; i++) {
+    const o = DISC_STRIDE * i;
+    const r = Math.max(d[o + 2] * t.scale, 0.5);
+    if (r >= SPLAT_RADIUS) continue;
+    const cx = t.offsetX + d[o] * t.scale, cy = t.offsetY - d[o + 1] * t.scale;
+    if (cx - r - 0.5 < left) left = cx - r - 0.5;
+    if (cx + r + 0.5 > right) right = cx + r + 0.5;
+    if (cy - r - 0.5 < top) top = cy - r - 0.5;
+    if (cy + r + 0.5 > bottom) bottom = cy + r + 0.5;
+  }
+  left = Math.max(0, Math.floor(left)); top = Math.max(0, Math.floor(top));
+  right = Math.min(width - 1, Math.ceil(right)); bottom = Math.min(height - 1, Math.ceil(bottom));
+  if (right < left || bottom < top) return;
+  for (let y = top; y <= bottom; y++) px32.fill(backgroundPixel, y * width + left, y * width + right + 1);
   for (let i = 0; i < n; i++) {
     const o = DISC_STRIDE * i;
     const r = Math.max(d[o + 2] * t.scale, 0.5);
@@ -208,12 +227,34 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
     // inside this radius a pixel is all fill (no rim, no ring): blended without a square root
     const inner = Math.max(0, ringed ? Math.min(r - 0.5, mid - half - 0.5) : r - 0.5);
     const inner2 = inner * inner, outer2 = (r + 0.5) * (r + 0.5);
+    // the fill blended over the bare background, the usual case inside a disc (discs seldom overlap)
+    const over = (255 << 24 | ((bb + (sb - bb) * alpha + 0.5) | 0) << 16 | ((bg + (sg - bg) * alpha + 0.5) | 0) << 8 | ((br + (sr - br) * alpha + 0.5) | 0)) >>> 0;
     for (let y = y0; y <= y1; y++) {
       const dy = y + 0.5 - cy;
+      const dy2 = dy * dy;
+      if (dy2 >= outer2) continue;
       const row = y * width;
-      for (let x = x0; x <= x1; x++) {
+      // Per row, the pixels surely inside `inner` (centre within sqrt(inner2 - dy2) of cx) are filled in a plain
+      // loop; the rest of the row's span, the rim and the ring, pixel by pixel (the same tests as before a span).
+      const reach = Math.sqrt(outer2 - dy2);
+      const xa = Math.max(x0, Math.floor(cx - reach - 0.5)), xb = Math.min(x1, Math.ceil(cx + reach - 0.5));
+      let ia = xb + 1, ib = xb;
+      if (dy2 < inner2) {
+        const within = Math.sqrt(inner2 - dy2);
+        ia = Math.max(xa, Math.floor(cx - within - 0.5) + 1);
+        ib = Math.min(xb, Math.ceil(cx + within - 0.5) - 1);
+        if (ib < ia) { ia = xb + 1; ib = xb; }
+      }
+      for (let x = ia; x <= ib; x++) {
+        const q = px32[row + x];
+        if (q === backgroundPixel) { px32[row + x] = over; continue; }
+        const qr = q & 255, qg = (q >>> 8) & 255, qb = (q >>> 16) & 255;
+        px32[row + x] = (255 << 24 | ((qb + (sb - qb) * alpha + 0.5) | 0) << 16 | ((qg + (sg - qg) * alpha + 0.5) | 0) << 8 | ((qr + (sr - qr) * alpha + 0.5) | 0)) >>> 0;
+      }
+      for (let x = xa; x <= xb; x++) {
+        if (x === ia) { x = ib; continue; }
         const dx = x + 0.5 - cx;
-        const d2 = dx * dx + dy * dy;
+        const d2 = dx * dx + dy2;
         if (d2 >= outer2) continue;
         if (d2 < inner2) {
           const q = px32[row + x];
@@ -241,7 +282,7 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
       }
     }
   }
-  ctx.putImageData(splatImage, 0, 0);
+  ctx.putImageData(splatImage, 0, 0, left, top, right - left + 1, bottom - top + 1);
 }
 
 // Scratch arrays, grown when a frame outgrows them and reused: drawing a frame allocates nothing once warm.

@@ -126,7 +126,9 @@ describe('the classroom page', () => {
     await page.check('#show-velocity');
     await page.check('#show-force');
     await page.click('#play');
-    await page.waitForTimeout(1500);
+    // grains on the floor: contacts, so chains and contact forces (however slowly a loaded machine runs it)
+    await page.waitForFunction(() => Number(document.getElementById('view')!.dataset.contacts) > 50, undefined, { timeout: 60_000 });
+    await page.waitForTimeout(300);
     const pile = await check('pile');
     expect(pile).toEqual(expect.arrayContaining(['material:0', 'wall', 'chain:compression', 'velocity', 'force']));
     // a material the pile does not draw (its walls' steel) is not in the legend
