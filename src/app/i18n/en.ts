@@ -182,7 +182,7 @@ export const en = {
   axisStress: 'stress',
   plotDeviator: 'Deviator stress against axial strain',
   axisAxialStrain: 'axial strain ε_a (%)',
-  axisDeviator: 'deviator stress q',
+  axisDeviator: 'q',
   seriesDeviator: 'q = σ₁ − σ₃',
   residualExplained: 'What is left when every term is added up: the energy put in minus the energy there now and the energy lost should be zero. The steps are finite, so the sum drifts a little; this line shows how much. It shrinks with a shorter time step; if it grows as large as the other lines, the run is not to be trusted.',
   legendRemoval: 'discs past this line leave the scene',
