@@ -299,19 +299,28 @@ type Measured = readonly { name: string; stress: readonly number[] }[];
  * frame, and its reference curve (dashed), against depth. Only in a scene with profiles. It keeps the last
  * measurements, so a rebuild (a language, projector mode) while paused redraws them instead of going blank.
  */
-class ProfilePlot {
-  private chart: uPlot | null = null;
-  private depths: number[] = [];
-  private profiles: ProfileSpec[] = [];
-  private last: Measured = [];
-  private width = 300;
-  private settings: PlotSettings | null = null;
-  private stressUnit: ScaledUnit = { symbol: 'Pa', factor: 1 };
-  constructor(private readonly host: HTMLElement, private readonly height: number) {}
+/** A chart of its own axes (not against time): its canvas, drawn ticks and data for the page, and its width. */
+abstract class OwnChart {
+  protected chart: uPlot | null = null;
+  protected width = 300;
+  protected settings: PlotSettings | null = null;
+  protected stressUnit: ScaledUnit = { symbol: 'Pa', factor: 1 };
+  constructor(protected readonly host: HTMLElement, protected readonly height: number) {}
 
   get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
   get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
   get hasData(): boolean { return hasValues(this.chart); }
+
+  resize(width: number): void {
+    this.width = width;
+    this.chart?.setSize({ width, height: this.height });
+  }
+}
+
+class ProfilePlot extends OwnChart {
+  private depths: number[] = [];
+  private profiles: ProfileSpec[] = [];
+  private last: Measured = [];
 
   configure(settings: PlotSettings, width: number): void {
     this.settings = settings;
@@ -383,28 +392,14 @@ class ProfilePlot {
   }
 
   clear(): void { this.last = []; }
-
-  resize(width: number): void {
-    this.width = width;
-    this.chart?.setSize({ width, height: this.height });
-  }
 }
 
 /**
  * A biaxial test's deviator stress against its axial strain (src/app/biaxial.ts reads them off the frames): one
  * line, strain in per cent along x, the stress in a unit scaled to its largest value (kPa for sand).
  */
-class DeviatorPlot {
-  private chart: uPlot | null = null;
-  private width = 300;
-  private settings: PlotSettings | null = null;
-  private stressUnit: ScaledUnit = { symbol: 'Pa', factor: 1 };
+class DeviatorPlot extends OwnChart {
   private last: { strain: number[]; deviator: number[] } = { strain: [], deviator: [] };
-  constructor(private readonly host: HTMLElement, private readonly height: number) {}
-
-  get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
-  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
-  get hasData(): boolean { return hasValues(this.chart); }
 
   configure(settings: PlotSettings, width: number): void {
     this.settings = settings;
@@ -451,11 +446,6 @@ class DeviatorPlot {
   }
 
   clear(): void { this.last = { strain: [], deviator: [] }; }
-
-  resize(width: number): void {
-    this.width = width;
-    this.chart?.setSize({ width, height: this.height });
-  }
 }
 
 /**
