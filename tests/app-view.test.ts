@@ -1,7 +1,8 @@
 // The page's pure parts: the model-to-pixel transform, colour maps and themes, legend scales, the history
 // buffer, the languages' string tables, and the share-link fragment with its size cap.
 import { describe, expect, it } from 'vitest';
-import { fitTransform, toModel, toPixels, viewBounds } from '../src/app/transform.ts';
+import { fitTransform, toModel, toPixels, viewBounds, withOutflow } from '../src/app/transform.ts';
+import { biaxialWalls, deviatorOf, DeviatorCurve } from '../src/app/biaxial.ts';
 import { colourTable, contrastRatio, materialColour, OKABE_ITO, PROJECTOR, sampleMap, SCREEN, tableIndex } from '../src/app/colors.ts';
 import { niceCeil, nextScaleMax, ticks } from '../src/app/scale.ts';
 import { History } from '../src/app/history.ts';
@@ -13,18 +14,19 @@ import { DISC_STRIDE } from '../worker/protocol.ts';
 import { readFileSync } from 'node:fs';
 
 /** A stand-in 2D context that keeps the ImageData the view puts (the splat) and ignores every other call. */
-function splatCanvas(width: number, height: number): { ctx: CanvasRenderingContext2D; put: () => ImageData | null } {
+function splatCanvas(width: number, height: number): { ctx: CanvasRenderingContext2D; put: () => ImageData | null; rect: () => number[] } {
   let put: ImageData | null = null;
+  let rect: number[] = [];
   const ctx = new Proxy({ canvas: { width, height } } as Record<string | symbol, unknown>, {
     get(target, key) {
       if (key in target) return target[key];
       if (key === 'createImageData') return (w: number, h: number) => ({ width: w, height: h, data: new Uint8ClampedArray(4 * w * h) });
-      if (key === 'putImageData') return (image: ImageData) => { put = image; };
+      if (key === 'putImageData') return (image: ImageData, _x: number, _y: number, ...dirty: number[]) => { put = image; rect = dirty; };
       return () => undefined;
     },
     set(target, key, value) { target[key] = value; return true; },
   }) as unknown as CanvasRenderingContext2D;
-  return { ctx, put: () => put };
+  return { ctx, put: () => put, rect: () => rect };
 }
 
 describe('transform (model in metres, y up; pixels y down)', () => {
@@ -49,6 +51,40 @@ describe('transform (model in metres, y up; pixels y down)', () => {
     const p = viewBounds([0, 0, 1, 1], false);
     expect(p[0]).toBeLessThan(0);
     expect(p[2]).toBeGreaterThan(1);
+  });
+});
+
+describe('the view of a scene discs leave (a silo), and a biaxial test\'s curve', () => {
+  it('stretches the view toward gravity to the removal domain\'s edge, and only there', () => {
+    expect(withOutflow([0, 0, 0.06, 0.8], [-0.1, -0.2, 0.16, 1], [0, -9.81])).toEqual([0, -0.2, 0.06, 0.8]);
+    expect(withOutflow([0, 0, 1, 1], [-1, -1, 3, 2], [9.81, 1])).toEqual([0, 0, 3, 1]);
+    expect(withOutflow([0, 0, 1, 1], null, [0, -9.81])).toEqual([0, 0, 1, 1]);
+    expect(withOutflow([0, 0, 1, 1], [-1, -1, 2, 2], [0, 0])).toEqual([0, 0, 1, 1]);
+  });
+
+  it('reads q = F_lid / width - F_right / height (per thickness) and the strain from the first height', () => {
+    // floor, right, lid, left as the biaxial builder orders them; a 0.1 m x 0.2 m sample, 2 m thick
+    const labels = [{ role: 'floor', name: null, ordinal: 0 }, { role: 'right', name: null, ordinal: 0 }, { role: 'lid', name: null, ordinal: 0 }, { role: 'left', name: null, ordinal: 0 }] as const;
+    const w = biaxialWalls(labels)!;
+    expect(w).toEqual({ floor: 0, right: 1, lid: 2, left: 3 });
+    expect(biaxialWalls(labels.slice(0, 3))).toBeNull();
+    const walls = (h: number) => [-0.01, 0, 0.11, 0, 0.1, 0, 0.1, h, 0.11, h, -0.01, h, 0, h, 0, 0];
+    // sigma_1 = 3000 N / (0.1 m x 2 m) = 15 kPa; sigma_3 = 2000 N / (0.2 m x 2 m) = 5 kPa
+    const forces = [0, -3000, 2000, 0, 0, 3000, -2000, 0];
+    const one = deviatorOf(walls(0.2), forces, w, 2);
+    expect(one.height).toBeCloseTo(0.2, 12);
+    expect(one.deviator).toBeCloseTo(10_000, 6);
+    const curve = new DeviatorCurve();
+    curve.reset(w, 2);
+    curve.push(0, walls(0.2), forces);
+    curve.push(0, walls(0.19), forces); // the same step again (a paused frame): not a new point
+    curve.push(5, walls(0.19), forces);
+    expect(curve.strain.length).toBe(2);
+    expect(curve.strain[1]).toBeCloseTo(0.05, 12);
+    curve.reset(null, 1);
+    curve.push(9, walls(0.2), forces);
+    expect(curve.active).toBe(false);
+    expect(curve.strain).toEqual([]);
   });
 });
 
@@ -114,7 +150,7 @@ describe('colour maps and themes', () => {
     const frame = { discs: new Float32Array(n * DISC_STRIDE), contacts: new Float32Array(0), walls: new Float32Array(0) };
     for (let i = 0; i < n; i++) { frame.discs[DISC_STRIDE * i] = 10 * (i % 30) + 5; frame.discs[DISC_STRIDE * i + 1] = 10 * Math.floor(i / 30) + 5; frame.discs[DISC_STRIDE * i + 2] = 2; }
     const width = 300, height = 200;
-    const { ctx, put: image } = splatCanvas(width, height);
+    const { ctx, put: image, rect } = splatCanvas(width, height);
     expect(SPLAT_RADIUS).toBeGreaterThan(2); // discs of radius 2 px are splatted
     drawFrame(ctx, { scale: 1, offsetX: 0, offsetY: height }, frame, { discs: n, contacts: 0, walls: 0 }, { colourBy: 'material', chains: true, velocity: false, force: false, theme: SCREEN, dpr: 1 }, { colour: 0, chain: 0, velocity: 0, force: 0 });
     const put = image();
@@ -123,7 +159,10 @@ describe('colour maps and themes', () => {
     const a = SCREEN.discAlphaUnderChains, bg = SCREEN.background, sand = [0xe6, 0x9f, 0x00];
     // disc 0's centre: (5, 5) in the model, pixel row 195
     expect(pixel(5, 195)).toEqual([0, 1, 2].map((k) => Math.round(bg[k] + (sand[k] - bg[k]) * a)).concat(255));
-    expect(pixel(0, 190)).toEqual([...bg, 255]);
+    expect(pixel(10, 195)).toEqual([...bg, 255]); // between two discs
+    // only the rectangle the discs cover is put (the canvas around it is filled with the field): centres 5 to 295 px
+    // across and 5 to 195 px down, a radius and half a pixel more each way, whole pixels: x 2 to 298, y 2 to 198
+    expect(rect()).toEqual([2, 2, 297, 197]);
   });
   it('splatted discs wider than 2 px get their outline as a ring (the road: 1,875 discs of 5 to 8 px)', () => {
     const n = 200;

@@ -44,6 +44,8 @@ export interface LegendText {
   compression: string;
   tension: string;
   fixed: string;
+  /** A disc the user holds (drags), ringed as a fixed one is. */
+  held: string;
   selected: string;
   wall: string;
   circle: string;
@@ -52,6 +54,8 @@ export interface LegendText {
   breakTension: string;
   breakShear: string;
   load: string;
+  /** The removal domain's edge: discs past it leave the scene. */
+  removal: string;
   /** e.g. "velocity arrows: longest 0.2 m/s". */
   velocity: string;
   force: string;
@@ -62,7 +66,8 @@ export interface LegendText {
 /**
  * What a frame drew, by class (the legend keys exactly these; the page's inspection hook lists both, and a page
  * test asserts that every class drawn has its key): `material:K` (material index K), `scale` (a colour map),
- * `chain:compression`, `chain:tension`, `fixed`, `selected`, `wall`, `circle`, `clump`, `break:tension`, `break:shear`, `load`,
+ * `removal` (the edge past which discs leave), `chain:compression`, `chain:tension`, `fixed`, `held` (a dragged disc, ringed as a fixed one, in a scene without
+ * fixed discs), `selected`, `wall`, `circle`, `clump`, `break:tension`, `break:shear`, `load`,
  * `velocity`, `force`.
  */
 export type Drawn = Set<string>;
@@ -176,8 +181,10 @@ function hexRgb(hex: string): Rgb {
 let splatImage: ImageData | null = null;
 let splatPixels = new Uint32Array(0);
 
-/** Background and the discs below SPLAT_RADIUS (keys in discKeys), into the canvas's pixels; discs wider than
- *  `ringFrom` px get an outline ring `ringWidth` px wide in `ring` (r, g, b, alpha). */
+/** The discs below SPLAT_RADIUS (keys in discKeys) on the background, into the canvas's pixels over the rectangle
+ *  they cover (the canvas is already filled with the background: putting every pixel of a 1920 px canvas cost
+ *  Chromium more than writing them, its conversion of the ImageData being per pixel); discs wider than `ringFrom`
+ *  px get an outline ring `ringWidth` px wide in `ring` (r, g, b, alpha). */
 function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array, n: number, colours: Uint32Array, background: Rgb, alpha: number,
   ring: readonly number[], ringWidth: number, ringFrom: number): void {
   const rr = ring[0], rg = ring[1], rb = ring[2], ra = ring[3], half = ringWidth / 2;
@@ -187,7 +194,24 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
     splatPixels = new Uint32Array(splatImage.data.buffer);
   }
   const px32 = splatPixels;
-  px32.fill((255 << 24 | background[2] << 16 | background[1] << 8 | background[0]) >>> 0);
+  const br = background[0], bg = background[1], bb = background[2];
+  const backgroundPixel = (255 << 24 | bb << 16 | bg << 8 | br) >>> 0;
+  // the rectangle the discs cover: background there, then the discs, then only it is put
+  let left = width, top = height, right = -1, bottom = -1;
+  for (let i = 0; i < n; i++) {
+    const o = DISC_STRIDE * i;
+    const r = Math.max(d[o + 2] * t.scale, 0.5);
+    if (r >= SPLAT_RADIUS) continue;
+    const cx = t.offsetX + d[o] * t.scale, cy = t.offsetY - d[o + 1] * t.scale;
+    if (cx - r - 0.5 < left) left = cx - r - 0.5;
+    if (cx + r + 0.5 > right) right = cx + r + 0.5;
+    if (cy - r - 0.5 < top) top = cy - r - 0.5;
+    if (cy + r + 0.5 > bottom) bottom = cy + r + 0.5;
+  }
+  left = Math.max(0, Math.floor(left)); top = Math.max(0, Math.floor(top));
+  right = Math.min(width - 1, Math.ceil(right)); bottom = Math.min(height - 1, Math.ceil(bottom));
+  if (right < left || bottom < top) return;
+  for (let y = top; y <= bottom; y++) px32.fill(backgroundPixel, y * width + left, y * width + right + 1);
   for (let i = 0; i < n; i++) {
     const o = DISC_STRIDE * i;
     const r = Math.max(d[o + 2] * t.scale, 0.5);
@@ -203,12 +227,34 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
     // inside this radius a pixel is all fill (no rim, no ring): blended without a square root
     const inner = Math.max(0, ringed ? Math.min(r - 0.5, mid - half - 0.5) : r - 0.5);
     const inner2 = inner * inner, outer2 = (r + 0.5) * (r + 0.5);
+    // the fill blended over the bare background, the usual case inside a disc (discs seldom overlap)
+    const over = (255 << 24 | ((bb + (sb - bb) * alpha + 0.5) | 0) << 16 | ((bg + (sg - bg) * alpha + 0.5) | 0) << 8 | ((br + (sr - br) * alpha + 0.5) | 0)) >>> 0;
     for (let y = y0; y <= y1; y++) {
       const dy = y + 0.5 - cy;
+      const dy2 = dy * dy;
+      if (dy2 >= outer2) continue;
       const row = y * width;
-      for (let x = x0; x <= x1; x++) {
+      // Per row, the pixels surely inside `inner` (centre within sqrt(inner2 - dy2) of cx) are filled in a plain
+      // loop; the rest of the row's span, the rim and the ring, pixel by pixel (the same tests as before a span).
+      const reach = Math.sqrt(outer2 - dy2);
+      const xa = Math.max(x0, Math.floor(cx - reach - 0.5)), xb = Math.min(x1, Math.ceil(cx + reach - 0.5));
+      let ia = xb + 1, ib = xb;
+      if (dy2 < inner2) {
+        const within = Math.sqrt(inner2 - dy2);
+        ia = Math.max(xa, Math.floor(cx - within - 0.5) + 1);
+        ib = Math.min(xb, Math.ceil(cx + within - 0.5) - 1);
+        if (ib < ia) { ia = xb + 1; ib = xb; }
+      }
+      for (let x = ia; x <= ib; x++) {
+        const q = px32[row + x];
+        if (q === backgroundPixel) { px32[row + x] = over; continue; }
+        const qr = q & 255, qg = (q >>> 8) & 255, qb = (q >>> 16) & 255;
+        px32[row + x] = (255 << 24 | ((qb + (sb - qb) * alpha + 0.5) | 0) << 16 | ((qg + (sg - qg) * alpha + 0.5) | 0) << 8 | ((qr + (sr - qr) * alpha + 0.5) | 0)) >>> 0;
+      }
+      for (let x = xa; x <= xb; x++) {
+        if (x === ia) { x = ib; continue; }
         const dx = x + 0.5 - cx;
-        const d2 = dx * dx + dy * dy;
+        const d2 = dx * dx + dy2;
         if (d2 >= outer2) continue;
         if (d2 < inner2) {
           const q = px32[row + x];
@@ -236,7 +282,7 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
       }
     }
   }
-  ctx.putImageData(splatImage, 0, 0);
+  ctx.putImageData(splatImage, 0, 0, left, top, right - left + 1, bottom - top + 1);
 }
 
 // Scratch arrays, grown when a frame outgrows them and reused: drawing a frame allocates nothing once warm.
@@ -298,6 +344,8 @@ export interface Overlay {
   loads: ArrayLike<number>;
   /** The disc the arrow keys move (a dashed ring in the highlight colour), or -1. */
   selected?: number;
+  /** The domain x0, y0, x1, y1 (m) past which discs are taken out (a silo's outflow), or null: its edge is drawn. */
+  removal?: readonly [number, number, number, number] | null;
   /** Each disc's clump id (-1: none; a clump's members are consecutive), or null: a clump is drawn as one body,
    *  its members joined centre to centre by a line. */
   clumps?: Int32Array | null;
@@ -339,7 +387,8 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
     for (let i = 0; i < n; i++) materials |= 1 << discKeys[i];
     for (let k = 0; k < OKABE_ITO.length; k++) if (materials & (1 << k)) drawn.add(`material:${k}`);
   } else if (n > 0) drawn.add('scale');
-  if (fixed || dragged >= 0) drawn.add('fixed');
+  if (fixed) drawn.add('fixed');
+  else if (dragged >= 0) drawn.add('held');
   const fillAlpha = options.chains ? th.discAlphaUnderChains : 1;
   // Splatting pays once there are many small discs (it writes every pixel of the canvas once).
   const splat = small > SPLAT_FROM;
@@ -497,6 +546,18 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
     }
   }
 
+  // The removal domain's edge: long dashes, where discs leave the scene.
+  const removal = overlay.removal;
+  if (removal) {
+    const [x0, y0, x1, y1] = removal;
+    ctx.strokeStyle = th.wall;
+    ctx.lineWidth = 1.5 * dpr * th.weight;
+    ctx.setLineDash([12 * dpr, 6 * dpr]);
+    ctx.strokeRect(t.offsetX + x0 * t.scale, t.offsetY - y1 * t.scale, (x1 - x0) * t.scale, (y1 - y0) * t.scale);
+    ctx.setLineDash([]);
+    drawn.add('removal');
+  }
+
   // Measurement circles: dashed rings.
   if (overlay.circles.length > 0) {
     ctx.strokeStyle = th.wall;
@@ -553,6 +614,9 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   return drawn;
 }
 
+/** Legend entries that come and go with the pointer (a held disc, the disc the arrow keys move). */
+const TRANSIENT = new Set(['held', 'selected']);
+
 /** Font size of the legend in CSS pixels: readable on a screen, and from the back row in projector mode. */
 export function legendFont(options: ViewOptions): number {
   return (options.theme.weight > 1 ? 18 : 14) * options.dpr;
@@ -578,9 +642,10 @@ interface LegendEntry {
  * (`drawn`), and nothing else: a colour bar or the materials present (swatches in the colour the discs are drawn
  * in, force chains' paleness included), force chains by sign, fixed and driven discs, walls, measurement circles,
  * broken bonds by mode, applied loads, velocity and force arrows. Entries flow left to right in rows across the top
- * of the view. Returns the keys drawn and the rows used (the caller fits the view below them).
+ * of the view. Returns the keys and labels drawn and the steady rows (the caller fits the view below them; an entry
+ * that comes and goes with the pointer, drawn last, does not count, so it never rescales the view).
  */
-export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText, drawn: Drawn): { keys: string[]; rows: number } {
+export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText, drawn: Drawn): { keys: string[]; labels: string[]; rows: number } {
   const th = options.theme;
   const font = legendFont(options);
   const s = font / 14;
@@ -641,8 +706,8 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
   if (drawn.has('chain:tension')) lineMark('chain:tension', text.tension, rgb(th.tension), 4 * s * th.weight);
   if (drawn.has('chain:compression') || drawn.has('chain:tension')) entries.push({ key: 'chain:scale', label: text.chains, mark: 0, draw: () => undefined });
   if (drawn.has('wall')) lineMark('wall', text.wall, th.wall, 3 * options.dpr * th.weight);
-  if (drawn.has('fixed')) entries.push({
-    key: 'fixed', label: text.fixed, mark: 1.3,
+  const ring = (key: string, label: string) => entries.push({
+    key, label, mark: 1.3,
     draw: (x, y, f) => {
       stroke(th.wall, 2 * line);
       ctx.beginPath();
@@ -650,6 +715,8 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
       ctx.stroke();
     },
   });
+  if (drawn.has('fixed')) ring('fixed', text.fixed);
+  if (drawn.has('held')) ring('held', text.held);
   if (drawn.has('selected')) entries.push({
     key: 'selected', label: text.selected, mark: 1.3,
     draw: (x, y, f) => {
@@ -662,6 +729,7 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
     },
   });
   if (drawn.has('clump')) lineMark('clump', text.clump, th.discOutline, 2 * line);
+  if (drawn.has('removal')) lineMark('removal', text.removal, th.wall, line, [0.5 * font, 0.25 * font]);
   if (drawn.has('circle')) entries.push({
     key: 'circle', label: text.circle, mark: 1.3,
     draw: (x, y, f) => {
@@ -697,6 +765,10 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
   if (drawn.has('velocity')) arrowMark('velocity', text.velocity, th.velocity);
   if (drawn.has('force')) arrowMark('force', text.force, th.force);
 
+  // What lasts only while the user holds or has chosen a disc goes last: the rows before it are the legend's steady
+  // rows, the ones the view is fitted below, so taking a disc does not rescale the view under the pointer.
+  const passing = entries.filter((e) => TRANSIENT.has(e.key));
+  entries.splice(0, entries.length, ...entries.filter((e) => !TRANSIENT.has(e.key)), ...passing);
   ctx.save();
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   ctx.font = `${font}px system-ui, sans-serif`;
@@ -712,11 +784,16 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
     x += w + gap;
     return at;
   });
-  const rows = entries.length === 0 ? 0 : row + 1;
-  if (rows > 0) {
-    const [br, bg, bb] = th.background;
-    ctx.fillStyle = `rgba(${br}, ${bg}, ${bb}, 0.9)`;
-    ctx.fillRect(0, 0, width, legendBand(options, rows));
+  const steady = placed.filter((p) => !TRANSIENT.has(p.e.key));
+  const rows = steady.length === 0 ? 0 : steady[steady.length - 1].row + 1;
+  const [br, bg, bb] = th.background;
+  ctx.fillStyle = `rgba(${br}, ${bg}, ${bb}, 0.9)`;
+  if (rows > 0) ctx.fillRect(0, 0, width, legendBand(options, rows));
+  // a passing entry on a row of its own sits over the view, on a patch of the band's colour
+  for (const p of placed) {
+    if (p.row < rows) continue;
+    const w = (p.e.mark > 0 ? (p.e.mark + 0.4) * font : 0) + ctx.measureText(p.e.label).width;
+    ctx.fillRect(p.x - 0.3 * pad, pad + p.row * rowH - 0.2 * font, w + 0.6 * pad, rowH);
   }
   for (const { e, x: ex, row: r } of placed) {
     const y = pad + r * rowH;
@@ -725,5 +802,5 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
     ctx.fillText(e.label, ex + (e.mark > 0 ? (e.mark + 0.4) * font : 0), y + 0.1 * font);
   }
   ctx.restore();
-  return { keys: entries.map((e) => e.key), rows };
+  return { keys: entries.map((e) => e.key), labels: entries.map((e) => e.label), rows };
 }
