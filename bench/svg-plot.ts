@@ -51,3 +51,29 @@ export function svgPlot(title: string, series: PlotSeries[], options: { xLabel: 
 function escape(text: string): string {
   return text.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
 }
+
+/** A linear plot of lines against x (the pavement's profiles and its cycles), with optional error bars (a spread)
+ * and dashed series, a legend at the right. */
+export function svgLines(title: string, xLabel: string, xs: number[], series: { label: string; colour: string; y: number[]; spread?: number[]; dashed?: boolean }[], yLabel = 'kPa'): string {
+  const w = 560, h = 320, left = 60, right = 150, top = 30, bottom = 45;
+  const all = series.flatMap((s) => s.y.map((v, k) => [v - (s.spread?.[k] ?? 0), v + (s.spread?.[k] ?? 0)]).flat());
+  const y0 = Math.min(0, ...all), y1 = Math.max(0, ...all), x0 = Math.min(...xs), x1 = Math.max(...xs);
+  const px = (v: number) => left + ((v - x0) / (x1 - x0 || 1)) * (w - left - right);
+  const py = (v: number) => top + (1 - (v - y0) / (y1 - y0 || 1)) * (h - top - bottom);
+  const parts = [
+    `<svg xmlns="http://www.w3.org/2000/svg" width="${w}" height="${h}" viewBox="0 0 ${w} ${h}" font-family="sans-serif" font-size="11">`,
+    `<rect width="${w}" height="${h}" fill="white"/>`, `<text x="${(w - right + left) / 2}" y="18" text-anchor="middle" font-size="13">${title}</text>`,
+    `<line x1="${left}" y1="${py(0)}" x2="${w - right}" y2="${py(0)}" stroke="#999"/>`,
+    `<text x="${(w - right + left) / 2}" y="${h - 10}" text-anchor="middle">${xLabel}</text>`,
+    `<text x="14" y="${h / 2}" text-anchor="middle" transform="rotate(-90 14 ${h / 2})">${yLabel}</text>`,
+    `<text x="${left - 4}" y="${py(y1) + 4}" text-anchor="end">${y1.toPrecision(3)}</text><text x="${left - 4}" y="${py(y0) + 4}" text-anchor="end">${y0.toPrecision(3)}</text>`,
+    `<text x="${left}" y="${h - bottom + 14}" text-anchor="middle">${x0.toFixed(2)}</text><text x="${w - right}" y="${h - bottom + 14}" text-anchor="middle">${x1.toFixed(2)}</text>`,
+  ];
+  series.forEach((s, q) => {
+    if (s.spread) s.y.forEach((v, k) => parts.push(`<line x1="${px(xs[k])}" y1="${py(v - s.spread![k])}" x2="${px(xs[k])}" y2="${py(v + s.spread![k])}" stroke="${s.colour}" opacity="0.5"/>`));
+    parts.push(`<polyline fill="none" stroke="${s.colour}" stroke-width="1.5"${s.dashed ? ' stroke-dasharray="5 3"' : ''} points="${s.y.map((v, k) => `${px(xs[k])},${py(v)}`).join(' ')}"/>`);
+    parts.push(`<line x1="${w - right + 10}" y1="${top + 10 + 16 * q}" x2="${w - right + 30}" y2="${top + 10 + 16 * q}" stroke="${s.colour}" stroke-width="2"${s.dashed ? ' stroke-dasharray="5 3"' : ''}/><text x="${w - right + 34}" y="${top + 14 + 16 * q}">${s.label}</text>`);
+  });
+  parts.push('</svg>');
+  return parts.join('\n');
+}

@@ -25,7 +25,7 @@ import { sceneOfState } from '../src/io/save-scene.ts';
 import { discBounds, discsMiddle, platenRole, wallLabels, type PlatenRole } from '../src/scenes/wall-roles.ts';
 import { applyMergePatch, mergePatch, type Json } from '../src/io/merge-patch.ts';
 import { CHECK_LIST, runCheck } from '../src/verify/checks.ts';
-import { SPEED_RATES, speedRate, type FrameBuffers, type FromWorker, type LiveParameters, type ParameterChange, type RunEvent, type Speed, type ToWorker } from './protocol.ts';
+import { SPEED_RATES, speedRate, type FrameBuffers, type FromWorker, type LiveParameters, type ParameterChange, type RunEvent, type Speed, type StageEnd, type ToWorker } from './protocol.ts';
 
 export const SLICE_MS = 10;
 export { SPEED_RATES, WATCH_SECONDS } from './protocol.ts';
@@ -113,6 +113,8 @@ export class EngineHost {
   /** Platen (group of driven discs with one velocity) of each disc, -1 for the others, and how many. */
   private platenOf = new Int32Array(0);
   private platenCount = 0;
+  /** A staged run's stage ends not yet sent (the "cycles" plot). */
+  private stageEnds: StageEnd[] = [];
   /** Bond breaks already sent to the page as cracks. */
   private cracksSent = 0;
   /** The achieved speed (simulated s per wall s) over the last window, null until measured; the window's start. */
@@ -332,6 +334,8 @@ export class EngineHost {
     }
     this.simulation = next;
     this.stageRunner = next.scene.stages ? new StageRunner(next) : null;
+    this.stageEnds = [];
+    if (this.stageRunner) this.watchStageEnds(this.stageRunner);
     if (fresh) {
       this.sceneText = text; this.timeOffset = 0; this.stepOffset = 0;
       if (this.undoStack.length + this.redoStack.length > 0) { this.undoStack = []; this.redoStack = []; this.postEdits(); }
@@ -574,10 +578,27 @@ export class EngineHost {
         cracks: this.newCracks(sim),
         platenForces: this.platenForces(sim),
         measurements: measureCircles(sim),
+        stageEnds: this.stageEnds.splice(0),
       },
     }, [buffers.discs.buffer, buffers.contacts.buffer, buffers.walls.buffer]);
     this.pageWantsFrame = false;
     this.dirty = false;
+  }
+
+  /**
+   * The "cycles" plot's numbers: at each stage's end, the mean vertical displacement since t = 0 of the discs the
+   * stages load (none: nothing is recorded), and whether they carry a load then.
+   */
+  private watchStageEnds(runner: StageRunner): void {
+    const d = runner.simulation.discs;
+    const ids = [...new Set(runner.stages.flatMap((st) => (st.loads ?? []).map((l) => l.disc)))];
+    if (ids.length === 0) return;
+    const y0 = ids.map((i) => d.posY[i]);
+    runner.onStageEnd = () => {
+      let sum = 0, loaded = false;
+      ids.forEach((i, k) => { sum += d.posY[i] - y0[k]; if (d.hasLoads && (d.loadX[i] !== 0 || d.loadY[i] !== 0)) loaded = true; });
+      this.stageEnds.push({ stage: runner.index, loaded, displacement: sum / ids.length });
+    };
   }
 
   /** The free discs' force on each platen (N): fx, fy per platen. */

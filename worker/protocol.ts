@@ -154,7 +154,14 @@ export interface FrameStats {
   cracks: number[];
   /** The scene's measurement circles, measured at this frame (empty without circles). */
   measurements: Measurement[];
+  /** A staged run's stages that ended since the last frame, each with the mean vertical displacement (m, up positive)
+   *  since t = 0 of the discs any stage loads, and whether they carried a load at that end (a pass's end, or a
+   *  rest's: the "cycles" plot, src/lab/repeated-load.ts). Empty without stages or without staged loads. */
+  stageEnds: StageEnd[];
 }
+
+/** A stage's end as the "cycles" plot reads it. */
+export interface StageEnd { stage: number; loaded: boolean; displacement: number }
 
 /** Worker -> page. */
 export type FromWorker =
@@ -184,7 +191,7 @@ export type FromWorker =
     speed: Speed | null;
     /** The scene's own view settings (scene `view`): the colouring it opens with, its event's duration (s, for the
      *  "watchable" speed and the clock's message), its plots in order of importance (null: the page's order). */
-    view: { colourBy: 'material' | 'speed' | 'spin' | 'stress'; eventDuration: number | null; plots: ('energy' | 'ratio' | 'walls' | 'profiles')[] | null };
+    view: { colourBy: 'material' | 'speed' | 'spin' | 'stress'; eventDuration: number | null; plots: ('energy' | 'ratio' | 'walls' | 'profiles' | 'cycles')[] | null };
     /** Per wall: its role by place (floor, lid, left, right, wall), the scene's own name if any, its number among
      *  walls of that role (0 if alone); the page names it in its language. */
     wallLabels: WallLabel[];

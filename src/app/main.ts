@@ -144,7 +144,7 @@ function plotWidth(): number {
 }
 
 const plots = new Plots(
-  { energy: $('plot-energy'), ratio: $('plot-ratio'), walls: $('plot-walls'), profiles: $('plot-profiles') },
+  { energy: $('plot-energy'), ratio: $('plot-ratio'), walls: $('plot-walls'), profiles: $('plot-profiles'), cycles: $('plot-cycles') },
   plotSettings(),
   plotWidth,
 );
@@ -681,6 +681,7 @@ function onReady(m: Extract<FromWorker, { type: 'ready' }>): void {
   renderParameters();
   plots.configure(plotSettings());
   $('profiles-figure').hidden = m.profiles.length === 0;
+  $('cycles-figure').hidden = !(m.view.plots ?? []).includes('cycles');
   $('circles-details').hidden = m.circles.length === 0;
   // A scene without walls or platens has no wall forces to plot: no panel (model, and show, only what it needs).
   $('walls-figure').hidden = m.wallCount + m.platens === 0;
@@ -727,7 +728,7 @@ function summarisePlots(): void {
 
 /** The scene's plots in its order of importance (scene view.plots): the first two share the first screen. */
 function orderPlots(order: PlotId[] | null): void {
-  const rank = order ?? ['energy', 'ratio', 'walls', 'profiles'];
+  const rank = order ?? ['energy', 'ratio', 'walls', 'profiles', 'cycles'];
   for (const figure of document.querySelectorAll<HTMLElement>('.plot-grid figure')) {
     const k = rank.indexOf(figure.dataset.plot as PlotId);
     figure.style.order = String(k < 0 ? 10 : k);
@@ -763,6 +764,7 @@ function onFrame(m: Extract<FromWorker, { type: 'frame' }>): void {
   updateScales(s);
   history.push({ step: s.step, time: s.time, dt: s.dt, dtCritical: s.dtCritical, contacts: s.contacts, ratio: s.ratio, energy: s.energy, wallForces: [...s.wallForces, ...s.platenForces] });
   if (s.stage !== stageNow) { stageNow = s.stage; showStages(); }
+  plots.addCycles(s.stageEnds);
   recordVtk(m);
   recorder.push({ discCount: m.discCount, contactCount: m.contactCount, wallCount: m.wallCount, step: s.step, time: s.time, wall: performance.now(), crackCount: cracks.length / 3 }, m.buffers, [DISC_STRIDE, CONTACT_STRIDE, WALL_STRIDE]);
   renderReplay();
@@ -1547,7 +1549,7 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
     return plots.hasData(id);
   },
   /** A plot's axis titles (with their units). */
-  plotAxes(id: Exclude<PlotId, 'profiles'>): string[] {
+  plotAxes(id: Exclude<PlotId, 'profiles' | 'cycles'>): string[] {
     return plots.axisTitles(id);
   },
   discOnScreen(i: number): [number, number] | null {

@@ -20,7 +20,7 @@ import { formatPlain, formatQuantity, logTickLabels, scaledUnit, tickLabels, typ
 
 const MAX_WALL_SERIES = 8;
 
-export type PlotId = 'energy' | 'ratio' | 'walls' | 'profiles';
+export type PlotId = 'energy' | 'ratio' | 'walls' | 'profiles' | 'cycles';
 
 /** What the page tells the plots at each (re)configuration. */
 export interface PlotSettings {
@@ -383,6 +383,96 @@ class ProfilePlot {
   }
 }
 
+/** A staged run's stage end (worker/protocol.ts StageEnd): the loaded discs' mean vertical displacement (m). */
+export interface CycleEnd { stage: number; loaded: boolean; displacement: number }
+
+/**
+ * Repeated loading (scene view.plots "cycles", src/lab/repeated-load.ts): the loaded discs' mean vertical
+ * displacement at the end of each pass (a stage that ends with the loads on) and of the rest after it (the loads
+ * off: what the road keeps, the permanent deformation), against the pass number. Points, not time: one per stage.
+ */
+class CyclesPlot {
+  private chart: uPlot | null = null;
+  private ends: CycleEnd[] = [];
+  private width = 300;
+  private settings: PlotSettings | null = null;
+  constructor(private readonly host: HTMLElement, private readonly height: number) {}
+
+  get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
+  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
+  get hasData(): boolean { return hasValues(this.chart); }
+
+  configure(settings: PlotSettings, width: number): void {
+    this.settings = settings;
+    this.width = width;
+    this.build();
+  }
+
+  /** Per pass: its number, the displacement under load, after the rest (null until they happen). */
+  private columns(): [number[], (number | null)[], (number | null)[]] {
+    const pass: number[] = [], loaded: (number | null)[] = [], rest: (number | null)[] = [];
+    for (const e of this.ends) {
+      if (e.loaded) { pass.push(pass.length + 1); loaded.push(e.displacement); rest.push(null); }
+      else if (pass.length > 0) rest[rest.length - 1] = e.displacement;
+    }
+    return [pass, loaded, rest];
+  }
+
+  private build(): void {
+    this.chart?.destroy();
+    this.chart = null;
+    this.host.replaceChildren();
+    const settings = this.settings;
+    if (!settings) return;
+    const { strings, language, projector } = settings;
+    const f = fonts(projector);
+    const line = projector ? 3 : 1.75;
+    const grid = { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 };
+    const [pass, loaded, rest] = this.columns();
+    const unit = scaledUnit(largest([loaded, rest]) || 1e-3, 'm');
+    const readout = (_u: uPlot, v: number | null) => (v === null ? '–' : formatQuantity(v, 'm', language, 3));
+    const points = { show: true, size: projector ? 10 : 7 };
+    this.chart = new uPlot({
+      width: this.width, height: this.height,
+      scales: { x: { time: false } },
+      legend: { live: true },
+      series: [
+        { label: strings.axisPass, value: (_u, v) => (v === null ? '–' : formatPlain(v, language)) },
+        { label: strings.seriesUnderLoad, stroke: OKABE_ITO[5], width: line, points, spanGaps: true, value: readout },
+        { label: strings.seriesAfterRest, stroke: OKABE_ITO[4], width: line, points, spanGaps: true, value: readout },
+      ],
+      axes: [
+        { label: strings.axisPass, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5,
+          incrs: [1, 2, 5, 10, 20, 50, 100], values: (_u, s) => s.map((v) => formatPlain(v, language)) },
+        { label: `${strings.axisDisplacement} (${unit.symbol})`, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8,
+          values: (_u, s) => tickLabels(s, unit, language) },
+      ],
+      hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
+    }, [pass, loaded, rest] as uPlot.AlignedData, this.host);
+    this.unit = unit.symbol;
+  }
+
+  private unit = '';
+
+  /** New stage ends from a frame; the chart is rebuilt when the unit's prefix changes. */
+  add(ends: readonly CycleEnd[]): void {
+    if (ends.length === 0) return;
+    for (const e of ends) this.ends.push(e);
+    if (!this.chart) return;
+    const [pass, loaded, rest] = this.columns();
+    if (scaledUnit(largest([loaded, rest]) || 1e-3, 'm').symbol !== this.unit) { this.build(); return; }
+    this.chart.setData([pass, loaded, rest] as uPlot.AlignedData);
+    showLatest(this.chart, pass.length);
+  }
+
+  clear(): void { this.ends = []; if (this.settings) this.build(); }
+
+  resize(width: number): void {
+    this.width = width;
+    this.chart?.setSize({ width, height: this.height });
+  }
+}
+
 /**
  * A plot as a picture: its title, the chart's canvas (axes and lines) and its legend keys, on white, at the
  * canvas's device resolution. Resolves null when the plot has no chart.
@@ -426,14 +516,16 @@ export function plotPicture(title: string, chart: HTMLCanvasElement | null, lege
 
 export class Plots {
   frozen = false;
-  private readonly plots: Record<Exclude<PlotId, 'profiles'>, Plot>;
+  private readonly plots: Record<Exclude<PlotId, 'profiles' | 'cycles'>, Plot>;
   private readonly profiles: ProfilePlot;
+  private readonly cycles: CyclesPlot;
   private settings: PlotSettings;
 
   constructor(hosts: Record<PlotId, HTMLElement>, settings: PlotSettings, private readonly widthOf: () => number) {
     this.settings = settings;
     const height = 150;
     this.profiles = new ProfilePlot(hosts.profiles, 190);
+    this.cycles = new CyclesPlot(hosts.cycles, 190);
     this.plots = {
       energy: new Plot(hosts.energy, energySpec(settings.strings), settings, height),
       ratio: new Plot(hosts.ratio, ratioSpec(settings.strings), settings, height),
@@ -455,10 +547,14 @@ export class Plots {
     this.plots.ratio.reconfigure(ratioSpec(s.strings), s, w);
     this.plots.walls.reconfigure(wallSpec(s.wallLabels, s.wallCount), s, w);
     this.profiles.configure(s, w);
+    this.cycles.configure(s, w);
   }
 
-  /** A new scene: the profiles' last values go. */
-  clear(): void { this.profiles.clear(); }
+  /** A new scene: the profiles' last values and the stage ends go. */
+  clear(): void { this.profiles.clear(); this.cycles.clear(); }
+
+  /** A staged run's stage ends (the "cycles" plot); recorded while frozen too, as the history is. */
+  addCycles(ends: readonly CycleEnd[]): void { this.cycles.add(ends); }
 
   /** The depth profiles from the latest frame's measurement circles. */
   updateProfiles(measurements: Measured): void {
@@ -479,18 +575,18 @@ export class Plots {
 
   /** The chart canvas of a plot (for its PNG) and its axis titles (for the tests). */
   canvasOf(id: PlotId): HTMLCanvasElement | null {
-    return id === 'profiles' ? this.profiles.canvas : this.plots[id].canvas;
+    return id === 'profiles' ? this.profiles.canvas : id === 'cycles' ? this.cycles.canvas : this.plots[id].canvas;
   }
 
   hasData(id: PlotId): boolean {
-    return id === 'profiles' ? this.profiles.hasData : this.plots[id].hasData;
+    return id === 'profiles' ? this.profiles.hasData : id === 'cycles' ? this.cycles.hasData : this.plots[id].hasData;
   }
 
   ticksOf(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
-    return id === 'profiles' ? this.profiles.ticks : this.plots[id].ticks;
+    return id === 'profiles' ? this.profiles.ticks : id === 'cycles' ? this.cycles.ticks : this.plots[id].ticks;
   }
 
-  axisTitles(id: Exclude<PlotId, 'profiles'>): string[] {
+  axisTitles(id: Exclude<PlotId, 'profiles' | 'cycles'>): string[] {
     return this.plots[id].axisTitles;
   }
 
@@ -498,5 +594,6 @@ export class Plots {
     const w = this.widthOf();
     for (const p of Object.values(this.plots)) p.resize(w);
     this.profiles.resize(w);
+    this.cycles.resize(w);
   }
 }

@@ -16,5 +16,6 @@ export const PRESETS: { file: string; label: StringKey }[] = [
   { file: 'biaxial-loose.json', label: 'sceneBiaxialLoose' },
   { file: 'silo.json', label: 'sceneSilo' },
   { file: 'pavement.json', label: 'scenePavement' },
+  { file: 'pavement-cycles.json', label: 'sceneCycles' },
   { file: 'sandbox.json', label: 'sceneSandbox' },
 ];

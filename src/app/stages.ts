@@ -4,6 +4,7 @@
  */
 import { format, type Language, type Strings } from './i18n/index.ts';
 import { formatPlain, formatQuantity } from './units.ts';
+import { LABELS_HU } from './i18n/scenes-hu.ts';
 
 export interface StageItem {
   name: string;
@@ -44,7 +45,7 @@ export function renderStages(panel: HTMLElement, list: HTMLOListElement, stages:
   list.replaceChildren(...stages.map((stage, k) => {
     const li = document.createElement('li');
     const name = document.createElement('strong');
-    name.textContent = stage.name;
+    name.textContent = language === 'hu' ? LABELS_HU[stage.name] ?? stage.name : stage.name;
     li.append(name, ' ', untilText(stage, strings, language));
     if (k === current) li.setAttribute('aria-current', 'step');
     if (k < current) li.classList.add('done');

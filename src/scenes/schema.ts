@@ -311,7 +311,7 @@ const sceneSchemaBase = z
         speed: z.enum(['realtime', 'slow', 'slower', 'fast', 'watchable']).optional().describe('the page opens the scene at this speed: real time, slow motion 1/10 or 1/100, as fast as it can, or watchable (the event lasts about 10 s on screen; needs eventDuration) (default real time)'),
         eventDuration: positive('s of simulated time: how long the scene\'s event lasts (a collision, a crack, a discharge); the page\'s "watchable" speed shows it in about 10 s').optional(),
         colourBy: z.enum(['material', 'speed', 'spin', 'stress']).optional().describe('the disc colouring the page opens the scene with (default material)'),
-        plots: z.array(z.enum(['energy', 'ratio', 'walls', 'profiles'])).min(1).max(4).optional().describe('the page\'s plots in order of importance: the first two share the first screen with the view'),
+        plots: z.array(z.enum(['energy', 'ratio', 'walls', 'profiles', 'cycles'])).min(1).max(5).optional().describe('the page\'s plots in order of importance: the first two share the first screen with the view; cycles: a staged run\'s loaded discs, their mean vertical displacement at each stage\'s end against the pass (src/lab/repeated-load.ts)'),
       })
       .optional()
       .describe('presentation only: how the page opens the scene (a millisecond collision wants slow motion)'),
@@ -579,6 +579,7 @@ export type Scene = z.output<typeof sceneSchema>;
 export type Material = z.output<typeof materialSchema>;
 export type MaterialInput = z.input<typeof materialSchema>;
 export type BondInput = z.input<typeof bondSchema>;
+export type StageInput = z.input<typeof stageSchema>;
 export type ParticleGroup = z.output<typeof particleGroupSchema>;
 export type Wall = z.output<typeof wallSchema>;
 export type Bond = z.output<typeof bondSchema>;

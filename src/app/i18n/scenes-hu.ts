@@ -108,6 +108,13 @@ export const SCENES_HU: Record<string, { name: string; description: string }> = 
       + 'rugalmas félsíkra ható sávterhelések rugalmas megoldása mellett (egy út eltér tőle: egy keréknyom csak '
       + 'kilenc szemcse széles; több út átlaga követi).',
   },
+  'pavement-cycles.json': {
+    name: 'útpálya ismételt áthaladások alatt',
+    description: 'Az előző jelenet útja (kötött aszfalt szemcsés alaprétegen) ikerabroncsának 4 áthaladása alatt: minden '
+      + 'áthaladás 7 ms-ig a felszíni szemcsékre teszi az abroncsok 0,8 MPa-os nyomását (kb. 110 km/h-val haladó kerék), '
+      + 'majd 10 ms-ra leveszi. A grafikon megmutatja, hol állnak a terhelt szemcsék minden áthaladás és minden pihenő '
+      + 'végén: amit az út a kerék elhaladása után megtart, az a maradó alakváltozás, a keréknyomvályú kezdete.',
+  },
   'sandbox.json': {
     name: 'homokozó',
     description: 'Üres doboz a játékhoz: válasszuk az „Egér: korongot helyez” beállítást, és kattintással ejtsünk '
@@ -143,4 +150,6 @@ export const LABELS_HU: Record<string, string> = {
   'under the tyres': 'a kerekek alatt',
   'between the tyres': 'a kerekek között',
   'elastic half-plane': 'rugalmas félsík',
+  // the stages of repeated loading (src/lab/repeated-load.ts passName, restName)
+  ...Object.fromEntries(Array.from({ length: 50 }, (_, k) => [[`pass ${k + 1}`, `${k + 1}. áthaladás`], [`rest ${k + 1}`, `${k + 1}. pihenő`]]).flat()),
 };
