@@ -287,6 +287,29 @@ describe('EngineHost', () => {
     expect(again.discs.count).toBe(600);
   });
 
+  it('a staged scene is saved, shared and patched as a file the loader takes again (no default run)', async () => {
+    const { patched } = await import('../worker/host.ts');
+    const staged = sceneText('pavement-cycles.json');
+    const sim = new Simulation(parseSceneText(staged));
+    const text = sceneWithParameters(sim);
+    expect(JSON.parse(text).run).toBeUndefined();
+    expect(new Simulation(parseSceneText(text)).scene.stages?.length).toBe(8);
+    expect(new Simulation(parseSceneText(patched(staged, { gravity: [0, -3] }))).parameters().gravity).toEqual([0, -3]);
+  });
+
+  // the stage ends the "cycles" plot reads: one per stage, loaded at a pass's end, not at its rest's
+  it('a staged run with loads sends its stage ends', () => {
+    const { host, of } = harness();
+    host.handle({ type: 'init', sceneText: sceneText('pavement-cycles.json'), source: 'p' });
+    host.handle({ type: 'nextStage' });
+    host.handle({ type: 'step', count: 1 });
+    host.handle({ type: 'nextStage' });
+    host.handle({ type: 'next', buffers: null });
+    const ends = of('frame').flatMap((f) => f.stats.stageEnds);
+    expect(ends.map((e) => [e.stage, e.loaded])).toEqual([[0, true], [1, false]]);
+    expect(ends.every((e) => Number.isFinite(e.displacement))).toBe(true);
+  });
+
   it('frame buffers hold contacts with the documented stride', () => {
     const sim = new Simulation(parseSceneText(sceneText('hex-load.json')));
     for (let k = 0; k < 20; k++) sim.step();

@@ -68,6 +68,17 @@ describe('scaled units and tick labels', () => {
     expect(decadeRange(5e-324, 2e7)).toEqual([1e-4, 1e8]);
   });
 
+  it('the cycles plot: a pass per stage that ends loaded, its rest the next unloaded end', async () => {
+    const { cycleColumns } = await import('../src/app/plots.ts');
+    expect(cycleColumns([])).toEqual([[], [], []]);
+    // an unloaded end before the first pass (a settling stage) is not a rest; a pass still running has no rest yet
+    expect(cycleColumns([
+      { stage: 0, loaded: false, displacement: 1 },
+      { stage: 1, loaded: true, displacement: -2e-3 }, { stage: 2, loaded: false, displacement: -1e-4 },
+      { stage: 3, loaded: true, displacement: -2.5e-3 },
+    ])).toEqual([[1, 2], [-2e-3, -2.5e-3], [-1e-4, null]]);
+  });
+
   it('formats quantities, plain numbers and speed factors for the reader', () => {
     expect(formatQuantity(7.704e-5, 's', 'en', 3)).toBe('77 µs');
     expect(formatQuantity(1.541e-4, 's', 'hu', 3)).toBe('154 µs');

@@ -698,7 +698,7 @@ export class EngineHost {
     const text = sceneWithParameters(sim);
     let patch: Json | undefined;
     try {
-      patch = mergePatch(JSON.parse(JSON.stringify(parseSceneText(this.baseText || this.sceneText))) as Json, JSON.parse(text) as Json);
+      patch = mergePatch(asFile(parseSceneText(this.baseText || this.sceneText)), JSON.parse(text) as Json);
     } catch {
       patch = undefined; // the scene as loaded no longer parses (cannot happen: it loaded); share it whole
     }
@@ -713,10 +713,18 @@ export class EngineHost {
  */
 export function patched(text: string, patch: Json): string {
   try {
-    return JSON.stringify(applyMergePatch(JSON.parse(JSON.stringify(parseSceneText(text))) as Json, patch));
+    return JSON.stringify(applyMergePatch(asFile(parseSceneText(text)), patch));
   } catch {
     return text;
   }
+}
+
+/** A loaded scene as a file the loader takes again: the defaults written in, but not a staged run's `run` (the
+ * loader fills it in, and refuses a staged file that gives it). */
+function asFile(scene: Simulation['scene']): Json {
+  const file = JSON.parse(JSON.stringify(scene)) as Record<string, Json>;
+  if (file.stages !== undefined) delete file.run;
+  return file;
 }
 
 /** The running scene as a scene file, with the page's parameter changes written in (the state is not saved). */
@@ -727,7 +735,8 @@ export function sceneWithParameters(sim: Simulation): string {
   scene.gravity = p.gravity;
   scene.contactModel = { ...scene.contactModel, localDamping: p.localDamping };
   if (scene.timeStep.mode === 'auto' && p.fraction !== null) scene.timeStep = { ...scene.timeStep, fraction: p.fraction };
-  return JSON.stringify(scene, null, 2);
+  const file = asFile(scene);
+  return JSON.stringify(file, null, 2);
 }
 
 /**

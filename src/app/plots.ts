@@ -386,6 +386,17 @@ class ProfilePlot {
 /** A staged run's stage end (worker/protocol.ts StageEnd): the loaded discs' mean vertical displacement (m). */
 export interface CycleEnd { stage: number; loaded: boolean; displacement: number }
 
+/** Per pass (a stage that ends with the loads on): its number, the displacement under load, and after the rest that
+ * follows it (null until it ends); stage ends before the first pass are not plotted. */
+export function cycleColumns(ends: readonly CycleEnd[]): [number[], (number | null)[], (number | null)[]] {
+  const pass: number[] = [], loaded: (number | null)[] = [], rest: (number | null)[] = [];
+  for (const e of ends) {
+    if (e.loaded) { pass.push(pass.length + 1); loaded.push(e.displacement); rest.push(null); }
+    else if (pass.length > 0 && rest[rest.length - 1] === null) rest[rest.length - 1] = e.displacement;
+  }
+  return [pass, loaded, rest];
+}
+
 /**
  * Repeated loading (scene view.plots "cycles", src/lab/repeated-load.ts): the loaded discs' mean vertical
  * displacement at the end of each pass (a stage that ends with the loads on) and of the rest after it (the loads
@@ -408,15 +419,7 @@ class CyclesPlot {
     this.build();
   }
 
-  /** Per pass: its number, the displacement under load, after the rest (null until they happen). */
-  private columns(): [number[], (number | null)[], (number | null)[]] {
-    const pass: number[] = [], loaded: (number | null)[] = [], rest: (number | null)[] = [];
-    for (const e of this.ends) {
-      if (e.loaded) { pass.push(pass.length + 1); loaded.push(e.displacement); rest.push(null); }
-      else if (pass.length > 0) rest[rest.length - 1] = e.displacement;
-    }
-    return [pass, loaded, rest];
-  }
+  private columns() { return cycleColumns(this.ends); }
 
   private build(): void {
     this.chart?.destroy();
@@ -434,7 +437,8 @@ class CyclesPlot {
     const points = { show: true, size: projector ? 10 : 7 };
     this.chart = new uPlot({
       width: this.width, height: this.height,
-      scales: { x: { time: false } },
+      // the passes from 0 to the last (at least 4), so the axis has its ticks before the first pass ends
+      scales: { x: { time: false, range: (_u, _min, max) => [0, Math.max(4, max ?? 0) + 0.5] } },
       legend: { live: true },
       series: [
         { label: strings.axisPass, value: (_u, v) => (v === null ? '–' : formatPlain(v, language)) },

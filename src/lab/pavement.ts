@@ -56,19 +56,26 @@ const PRESET: RoadMaterials = { materials: MATERIALS, bond: ASPHALT_BOND };
 export interface RoadSeeds { base: number; asphalt: number }
 const PAGE_ROAD: RoadSeeds = { base: 2007, asphalt: 2014 };
 
-function settledLayers(seeds: RoadSeeds, road: RoadMaterials): Simulation {
+/**
+ * `grain` scales every grain size (the grading curves, the subgrade's discs, the Verlet skin; issue 15 part 4, the
+ * upscaling study): 1 is the page's road, 0.3 about 20,000 discs. The layers' thicknesses stay; the subgrade keeps
+ * its 5 cm in rows of discs of 2.5 cm times `grain`; the settling's step cap grows as the time step shrinks (dt is
+ * proportional to the grain size at one stiffness and density).
+ */
+function settledLayers(seeds: RoadSeeds, road: RoadMaterials, grain = 1): Simulation {
   const { width: W, subgrade, base, asphalt } = PAVEMENT;
   const top = subgrade + base + asphalt;
-  const R = 0.0125;
+  const R = 0.0125 * grain;
+  const size = (curve: [number, number][]) => curve.map(([d, p]) => [d * grain, p] as [number, number]);
   const scene: SceneInput = {
     version: 1, name: 'pavement-layers', gravity: [0, -9.81],
     // built with little friction (0.2), so the grown layers pack densely without locking in high stresses
     materials: Object.fromEntries(Object.entries(road.materials).map(([k, m]) => [k, { ...m, friction: 0.2 }])),
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
     particles: [
-      { kind: 'square', material: 'subgrade', origin: [R, R], rows: 2, columns: Math.floor(W / (2 * R)), radius: R },
-      { kind: 'grading', material: 'base', seed: seeds.base, box: [0, subgrade, W, subgrade + base], curve: [[0.02, 0], [0.03, 50], [0.04, 100]], porosity: 0.21, expansionSteps: 4000 },
-      { kind: 'grading', material: 'asphalt', seed: seeds.asphalt, box: [0, subgrade + base, W, top], curve: [[0.015, 0], [0.022, 50], [0.03, 100]], porosity: 0.21, expansionSteps: 4000 },
+      { kind: 'square', material: 'subgrade', origin: [R, R], rows: Math.round(subgrade / (2 * R)), columns: Math.floor(W / (2 * R)), radius: R },
+      { kind: 'grading', material: 'base', seed: seeds.base, box: [0, subgrade, W, subgrade + base], curve: size([[0.02, 0], [0.03, 50], [0.04, 100]]), porosity: 0.21, expansionSteps: 4000 },
+      { kind: 'grading', material: 'asphalt', seed: seeds.asphalt, box: [0, subgrade + base, W, top], curve: size([[0.015, 0], [0.022, 50], [0.03, 100]]), porosity: 0.21, expansionSteps: 4000 },
     ],
     walls: [
       { from: [0, 0], to: [W, 0], material: 'steel' },
@@ -78,26 +85,27 @@ function settledLayers(seeds: RoadSeeds, road: RoadMaterials): Simulation {
       // at a low stress (20 kPa) lets the layers relax so that little strain is locked in; left off after
       { from: [W, top], to: [0, top], material: 'steel', servo: { stress: 2e4, gain: 2e-7, maxSpeed: 0.05 } },
     ],
-    neighbor: { skin: 0.002 },
-    run: { untilEquilibrium: true, ratio: 1e-3, maxSteps: 40_000 },
+    neighbor: { skin: 0.002 * grain },
+    run: { untilEquilibrium: true, ratio: 1e-3, maxSteps: Math.round(40_000 / grain) },
   };
   return settle(scene, 'the layers');
 }
 
 /** The scene without tyres: the settled layers, the asphalt bonded, the lid off, brought to rest again. */
-function bondedAtRest(seeds: RoadSeeds, road: RoadMaterials): SceneInput {
-  const scene = loaded(sceneOfState(settledLayers(seeds, road)), false, road);
-  scene.run = { untilEquilibrium: true, ratio: 1e-3, maxSteps: 40_000 };
+function bondedAtRest(seeds: RoadSeeds, road: RoadMaterials, grain: number): SceneInput {
+  const scene = loaded(sceneOfState(settledLayers(seeds, road, grain)), false, road, grain);
+  scene.run = { untilEquilibrium: true, ratio: 1e-3, maxSteps: Math.round(40_000 / grain) };
   // the bonds stand (saved with the scene, remade between the same grains at their new places)
   return sceneOfState(settle(scene, 'the bonded layers'));
 }
 
-export function pavementScene(seeds: RoadSeeds = PAGE_ROAD, road: RoadMaterials = PRESET): SceneInput {
-  return loaded(bondedAtRest(seeds, road), true, road);
+/** A road: the page's by default; other placement seeds, materials (calibrated), or grain sizes (`grain`, see settledLayers). */
+export function pavementScene(seeds: RoadSeeds = PAGE_ROAD, road: RoadMaterials = PRESET, grain = 1): SceneInput {
+  return loaded(bondedAtRest(seeds, road, grain), true, road, grain);
 }
 
 /** A saved state of the layers as the scene: surface found, loose grains swept off, the tyres' loads if `tyres`. */
-function loaded(saved: SceneInput, tyres: boolean, road: RoadMaterials): SceneInput {
+function loaded(saved: SceneInput, tyres: boolean, road: RoadMaterials, grain: number): SceneInput {
   const group = saved.particles[0];
   if (group.kind !== 'list') throw new Error('the saved state is a list');
   for (const disc of group.discs) {
@@ -107,7 +115,7 @@ function loaded(saved: SceneInput, tyres: boolean, road: RoadMaterials): SceneIn
   }
   const { width: W, tyre } = PAVEMENT;
   // The surface: the median over 5 cm columns of the highest asphalt grain; grains resting loose above the
-  // layer (more than a diameter over it) are swept off.
+  // layer are swept off.
   const columns = new Map<number, number>();
   for (const disc of group.discs) {
     if (disc.material !== 'asphalt') continue;
@@ -179,7 +187,7 @@ function loaded(saved: SceneInput, tyres: boolean, road: RoadMaterials): SceneIn
         reference: { label: 'elastic half-plane', values: PROFILE_DEPTHS.map((z) => stripVerticalStressInCircle(strips, centre, z, BETWEEN_RADIUS)) },
       },
     ],
-    neighbor: { skin: 0.002 },
+    neighbor: { skin: 0.002 * grain },
     guards: { initialOverlap: 'settled' }, // the settled road's contacts
     timeStep: { mode: 'auto', fraction: 0.5, every: 20 },
     run: { steps: 50_000 },
