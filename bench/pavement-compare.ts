@@ -16,7 +16,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { parseScene } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import { pavementScene, PAVEMENT, type RoadMaterials } from '../src/lab/pavement.ts';
+import { pavementScene, PAVEMENT, surfaceGrains, type RoadMaterials } from '../src/lab/pavement.ts';
 import { measureCircles } from '../src/engine/measure.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { option } from './options.ts';
@@ -100,17 +100,6 @@ function runRoad(name: string, built: SceneInput, moduli: Record<string, [number
     return { x, dem: sim.discs.posY[i] - y0[k], reference: aa.u_y[j] };
   });
   return { name, checkpoint, dem, reference: refMap, bowl, steps: sim.stepIndex, time: sim.time, seconds: (performance.now() - t0) / 1000 };
-}
-
-/** The highest asphalt grain of each 5 cm column (the surface's grains; their settlement is the bowl). */
-function surfaceGrains(sim: Simulation, surface: number): number[] {
-  const d = sim.discs, best = new Map<number, number>();
-  for (let i = 0; i < d.count; i++) {
-    if (d.posY[i] + d.radius[i] < surface - 0.03) continue;
-    const c = Math.floor(d.posX[i] / 0.05), j = best.get(c);
-    if (j === undefined || d.posY[i] + d.radius[i] > d.posY[j] + d.radius[j]) best.set(c, i);
-  }
-  return [...best.entries()].sort((a, b) => a[0] - b[0]).map(([, i]) => i);
 }
 
 const mean = (v: number[]) => v.reduce((a, b) => a + b, 0) / v.length;

@@ -13,6 +13,7 @@ import { parseScene } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { BENCH_CYCLES, runCycles, sceneLoads, withoutLoads, type CycleRecord } from '../src/lab/repeated-load.ts';
+import { surfaceGrains } from '../src/lab/pavement.ts';
 import { option } from './options.ts';
 import { svgLines } from './svg-plot.ts';
 
@@ -26,17 +27,6 @@ const spec = {
 const outDir = option('--out', join(root, 'docs'));
 /** The passes whose numbers the report's table lists (and the smoke test reproduces the first). */
 const LISTED = [1, 2, 3, 5, 10, 20, 50, 100, 200, 300, 500, 1000];
-
-/** The highest grain of each 5 cm column of the surface (the deflection bowl's grains, bench/pavement-compare.ts). */
-function surfaceGrains(sim: Simulation, surface: number): number[] {
-  const d = sim.discs, best = new Map<number, number>();
-  for (let i = 0; i < d.count; i++) {
-    if (d.posY[i] + d.radius[i] < surface - 0.03) continue;
-    const c = Math.floor(d.posX[i] / 0.05), j = best.get(c);
-    if (j === undefined || d.posY[i] + d.radius[i] > d.posY[j] + d.radius[j]) best.set(c, i);
-  }
-  return [...best.entries()].sort((a, b) => a[0] - b[0]).map(([, i]) => i);
-}
 
 const mm = (v: number) => (v * 1e3).toFixed(4);
 

@@ -275,6 +275,24 @@ class Plot {
   }
 }
 
+/** What the plots drawn apart from the time histories share: one uPlot chart in a host element, its canvas, its drawn
+ * ticks (the page tests'), whether it has data, and its resizing. */
+abstract class ChartHost {
+  protected chart: uPlot | null = null;
+  protected width = 300;
+  protected settings: PlotSettings | null = null;
+  constructor(protected readonly host: HTMLElement, protected readonly height: number) {}
+
+  get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
+  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
+  get hasData(): boolean { return hasValues(this.chart); }
+
+  resize(width: number): void {
+    this.width = width;
+    this.chart?.setSize({ width, height: this.height });
+  }
+}
+
 /** A scene's depth profiles as the page receives them (worker/protocol.ts, `ready`). */
 export interface ProfileSpec {
   name: string;
@@ -292,19 +310,11 @@ type Measured = readonly { name: string; stress: readonly number[] }[];
  * frame, and its reference curve (dashed), against depth. Only in a scene with profiles. It keeps the last
  * measurements, so a rebuild (a language, projector mode) while paused redraws them instead of going blank.
  */
-class ProfilePlot {
-  private chart: uPlot | null = null;
+class ProfilePlot extends ChartHost {
   private depths: number[] = [];
   private profiles: ProfileSpec[] = [];
   private last: Measured = [];
-  private width = 300;
-  private settings: PlotSettings | null = null;
   private stressUnit: ScaledUnit = { symbol: 'Pa', factor: 1 };
-  constructor(private readonly host: HTMLElement, private readonly height: number) {}
-
-  get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
-  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
-  get hasData(): boolean { return hasValues(this.chart); }
 
   configure(settings: PlotSettings, width: number): void {
     this.settings = settings;
@@ -376,11 +386,6 @@ class ProfilePlot {
   }
 
   clear(): void { this.last = []; }
-
-  resize(width: number): void {
-    this.width = width;
-    this.chart?.setSize({ width, height: this.height });
-  }
 }
 
 /** A staged run's stage end (worker/protocol.ts StageEnd): the loaded discs' mean vertical displacement (m). */
@@ -402,16 +407,8 @@ export function cycleColumns(ends: readonly CycleEnd[]): [number[], (number | nu
  * displacement at the end of each pass (a stage that ends with the loads on) and of the rest after it (the loads
  * off: what the road keeps, the permanent deformation), against the pass number. Points, not time: one per stage.
  */
-class CyclesPlot {
-  private chart: uPlot | null = null;
+class CyclesPlot extends ChartHost {
   private ends: CycleEnd[] = [];
-  private width = 300;
-  private settings: PlotSettings | null = null;
-  constructor(private readonly host: HTMLElement, private readonly height: number) {}
-
-  get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
-  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
-  get hasData(): boolean { return hasValues(this.chart); }
 
   configure(settings: PlotSettings, width: number): void {
     this.settings = settings;
@@ -470,11 +467,6 @@ class CyclesPlot {
   }
 
   clear(): void { this.ends = []; if (this.settings) this.build(); }
-
-  resize(width: number): void {
-    this.width = width;
-    this.chart?.setSize({ width, height: this.height });
-  }
 }
 
 /**

@@ -104,6 +104,40 @@ export function pavementScene(seeds: RoadSeeds = PAGE_ROAD, road: RoadMaterials 
   return loaded(bondedAtRest(seeds, road, grain), true, road, grain);
 }
 
+/**
+ * A strip's pressure (Pa, on a thickness of 1 m) from x = `from` to `to` (m) as loads on the discs first hit by
+ * vertical rays 0.5 mm apart coming down from above, each carrying the pressure times the rays' spacing (added to any
+ * load it has).
+ */
+export function loadStrip(discs: { x: number; y: number; radius: number; load?: [number, number] }[], from: number, to: number, pressure: number): void {
+  const rays = Math.ceil((to - from) / 5e-4), h = (to - from) / rays;
+  for (let k = 0; k < rays; k++) {
+    const x = from + (k + 0.5) * h;
+    let top = -Infinity, hit: (typeof discs)[number] | null = null;
+    for (const disc of discs) {
+      const dx = x - disc.x;
+      if (Math.abs(dx) >= disc.radius) continue;
+      const y = disc.y + Math.sqrt(disc.radius * disc.radius - dx * dx);
+      if (y > top) { top = y; hit = disc; }
+    }
+    if (hit === null) throw new Error(`no grain under the strip at x = ${x}`);
+    const load = hit.load ?? [0, 0];
+    hit.load = [0, load[1] - pressure * h];
+  }
+}
+
+/** The highest grain of each 5 cm column reaching within 3 cm of the surface (m): the surface's grains, whose
+ * settlement is the deflection bowl (bench/pavement-compare.ts) and the rut (bench/pavement-cycles.ts). */
+export function surfaceGrains(sim: Simulation, surface: number): number[] {
+  const d = sim.discs, best = new Map<number, number>();
+  for (let i = 0; i < d.count; i++) {
+    if (d.posY[i] + d.radius[i] < surface - 0.03) continue;
+    const c = Math.floor(d.posX[i] / 0.05), j = best.get(c);
+    if (j === undefined || d.posY[i] + d.radius[i] > d.posY[j] + d.radius[j]) best.set(c, i);
+  }
+  return [...best.entries()].sort((a, b) => a[0] - b[0]).map(([, i]) => i);
+}
+
 /** A saved state of the layers as the scene: surface found, loose grains swept off, the tyres' loads if `tyres`. */
 function loaded(saved: SceneInput, tyres: boolean, road: RoadMaterials, grain: number): SceneInput {
   const group = saved.particles[0];
@@ -131,23 +165,7 @@ function loaded(saved: SceneInput, tyres: boolean, road: RoadMaterials, grain: n
   // apart), so that the strip's pressure is uniform whatever the surface's roughness: a flexible tyre (the seed's
   // loading plates were built of grains, 17. abra). A rigid wall per tyre touches only the highest grain under it:
   // measured, one grain carried all 174 kN at the tyre's edge.
-  const loadStrip = (from: number, to: number) => {
-    const rays = Math.ceil((to - from) / 5e-4), h = (to - from) / rays;
-    for (let k = 0; k < rays; k++) {
-      const x = from + (k + 0.5) * h;
-      let top = -Infinity, hit: (typeof group.discs)[number] | null = null;
-      for (const disc of group.discs) {
-        const dx = x - disc.x;
-        if (Math.abs(dx) >= disc.radius) continue;
-        const y = disc.y + Math.sqrt(disc.radius * disc.radius - dx * dx);
-        if (y > top) { top = y; hit = disc; }
-      }
-      if (hit === null) throw new Error(`no grain under the tyre at x = ${x}`);
-      const load = hit.load ?? [0, 0];
-      hit.load = [0, load[1] - tyre.pressure * h]; // thickness 1 m
-    }
-  };
-  if (tyres) for (const x of [centre - offset, centre + offset]) loadStrip(x - tyre.width / 2, x + tyre.width / 2);
+  if (tyres) for (const x of [centre - offset, centre + offset]) loadStrip(group.discs, x - tyre.width / 2, x + tyre.width / 2, tyre.pressure);
   const strips = [centre - offset, centre + offset].map((x) => ({ from: x - tyre.width / 2, to: x + tyre.width / 2, pressure: tyre.pressure }));
   const circles = PROFILE_DEPTHS.flatMap((z, k) => [
     { name: `tyreA${k}`, centre: [centre - offset, surface - z] as [number, number], radius: UNDER_RADIUS },

@@ -17,6 +17,7 @@ import type { SceneInput, StageInput } from '../scenes/schema.ts';
 import type { Simulation } from '../engine/simulation.ts';
 import { sceneOfState } from '../io/save-scene.ts';
 import { settle } from './settle.ts';
+import { loadStrip } from './pavement.ts';
 
 /** A pass of the load: on for `loadTime` (s), off for `restTime` (s); `cycles` passes. */
 export interface CycleSpec { cycles: number; loadTime: number; restTime: number }
@@ -127,7 +128,7 @@ export function runCycles(sim: Simulation, loads: readonly AppliedLoad[], spec: 
  * The tests' bed (tests/fixtures/built/repeated-load-bed.json, built by npm run scenes; tests/validation/
  * repeated-load.test.ts): 300 discs of 4-6 mm poured into a 0.2 m box (a fall without local damping, then local
  * damping 0.7 to equilibrium at a ratio of 1e-5), with a strip load of `pressure` (Pa) over the middle 6 cm of its
- * surface on the grains first hit by vertical rays (each carrying its share of the strip): a pavement's tyre on a
+ * surface (src/lab/pavement.ts loadStrip, as the road's tyres): a pavement's tyre on a
  * granular layer in miniature, seconds a pass instead of the road's minutes.
  */
 export function repeatedLoadBed(pressure = 5e3): SceneInput {
@@ -149,19 +150,7 @@ export function repeatedLoadBed(pressure = 5e3): SceneInput {
   const group = saved.particles[0];
   if (group.kind !== 'list') throw new Error('the saved state is a list');
   for (const d of group.discs) { d.x = Math.round(d.x * 1e9) / 1e9; d.y = Math.round(d.y * 1e9) / 1e9; d.vx = 0; d.vy = 0; d.spin = 0; d.angle = 0; }
-  const from = width / 2 - strip / 2, rays = 120, h = strip / rays;
-  for (let k = 0; k < rays; k++) {
-    const x = from + (k + 0.5) * h;
-    let top = -Infinity, hit: (typeof group.discs)[number] | null = null;
-    for (const d of group.discs) {
-      const dx = x - d.x;
-      if (Math.abs(dx) >= d.radius) continue;
-      const y = d.y + Math.sqrt(d.radius * d.radius - dx * dx);
-      if (y > top) { top = y; hit = d; }
-    }
-    if (hit === null) throw new Error(`no grain under the strip at x = ${x}`);
-    hit.load = [0, (hit.load?.[1] ?? 0) - pressure * h];
-  }
+  loadStrip(group.discs, width / 2 - strip / 2, width / 2 + strip / 2, pressure);
   const { stages: _stages, ...rest } = saved;
   return { ...rest, run: { steps: 1 }, record: { every: 1_000_000, particles: false, energy: true, walls: false } };
 }
