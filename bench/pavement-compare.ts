@@ -10,15 +10,10 @@
  * ..., asphalt seed base + 1)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/).
  * About 2 min per road on this machine (its build and its loading).
  */
-import { spawnSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { parseScene } from '../src/scenes/load.ts';
-import type { SceneInput } from '../src/scenes/schema.ts';
-import { pavementScene, PAVEMENT, surfaceGrains, type RoadMaterials } from '../src/lab/pavement.ts';
-import { measureCircles } from '../src/engine/measure.ts';
-import { Simulation } from '../src/engine/simulation.ts';
+import { pavementScene, PAVEMENT } from '../src/lab/pavement.ts';
+import { agreement, AXES, AXIS_DEPTHS, calibratedRoad, CHECKPOINT, COMPONENTS, kPa, mean, percent, PLANE_X, PLANES, sd, stats, TYRE_A, type Calibration, type Road, runRoad } from './pavement-road.ts';
 import { option } from './options.ts';
 import { svgLines } from './svg-plot.ts';
 
@@ -31,112 +26,15 @@ const loadingTime = Number(option('--time', '0.034'));
 const fixedSteps = option('--steps', '') === '' ? null : Number(option('--steps', ''));
 const outDir = option('--out', join(root, 'docs'));
 
-/** The comparison's circles: planes across x = 0.4 ... 1.6 m, axes every 5 cm of depth. */
-const PLANE_X = Array.from({ length: 13 }, (_, k) => 0.4 + 0.1 * k);
-const PLANES = [
-  { name: 'aa', what: 'below the surface (depth 5 cm)', depth: 0.05, radius: 0.04 },
-  { name: 'bb', what: 'asphalt/base (depth 0.23 m)', depth: PAVEMENT.asphalt, radius: 0.04 },
-  { name: 'cc', what: 'base/subgrade (depth 0.53 m)', depth: PAVEMENT.asphalt + PAVEMENT.base, radius: 0.04 },
-];
-const AXIS_DEPTHS = Array.from({ length: 10 }, (_, k) => 0.05 + 0.05 * k);
-const TYRE_A = PAVEMENT.width / 2 - PAVEMENT.tyre.gap / 2 - PAVEMENT.tyre.width / 2, CENTRE = PAVEMENT.width / 2;
-const AXES = [{ name: 'tyre A', key: 'axA', x: TYRE_A }, { name: 'centre line', key: 'axC', x: CENTRE }];
-const AXIS_RADIUS = 0.04;
-/** Steps at which each road's values under tyre A are also printed: what the smoke test
- * (tests/validation/pavement-bench-smoke.test.ts) reproduces with `--roads 1 --steps 2000`. */
-const CHECKPOINT = 2000;
-const COMPONENTS = [['sigma_yy', 3, 'vertical'], ['sigma_xx', 0, 'horizontal'], ['sigma_xy', 1, 'shear']] as const;
-
-interface Calibration {
-  materials: RoadMaterials['materials'];
-  bonds: Record<string, RoadMaterials['bond']>;
-  calibration: Record<string, { achieved: { modulus: number; poisson: number; modulusSpread: number; poissonSpread: number }; targetPlaneStrain: { modulus: number; poisson: number } }>;
-}
-
-/** Per circle: the change of [s_xx, s_xy, s_yx, s_yy] the load made (Pa); the reference's mean over it. */
-interface Road { name: string; checkpoint: Map<string, number[]>; dem: Map<string, number[]>; reference: Map<string, number[]>; bowl: { x: number; dem: number; reference: number }[]; steps: number; time: number; seconds: number }
-
-function circlesOf(surface: number) {
-  const c: { name: string; centre: [number, number]; radius: number }[] = [];
-  for (const p of PLANES) PLANE_X.forEach((x, k) => c.push({ name: `${p.name}${k}`, centre: [x, surface - p.depth], radius: p.radius }));
-  for (const a of AXES) AXIS_DEPTHS.forEach((z, k) => c.push({ name: `${a.key}${k}`, centre: [a.x, surface - z], radius: AXIS_RADIUS }));
-  return c;
-}
-
-/** The layered reference of a road's scene (tools/pavement-reference.py with the calibrated moduli). */
-function reference(scene: SceneInput, moduli: Record<string, [number, number]>): { circles: { name: string; mean: Record<string, number> }[]; planes: { name: string; u_y: number[]; y: number }[]; box: { left: number } } {
-  const dir = mkdtempSync(join(tmpdir(), 'dem2d-pav-'));
-  try {
-    writeFileSync(join(dir, 'scene.json'), JSON.stringify(scene));
-    const r = spawnSync(join(root, '.venv/bin/python'), [join(root, 'tools/pavement-reference.py'), '--scene', join(dir, 'scene.json'), '--out', join(dir, 'ref.json'), '--moduli', JSON.stringify(moduli), '--moduli-source', 'calibrated'], { encoding: 'utf8' });
-    if (r.status !== 0) throw new Error(`tools/pavement-reference.py failed: ${r.stderr}`);
-    return JSON.parse(readFileSync(join(dir, 'ref.json'), 'utf8'));
-  } finally { rmSync(dir, { recursive: true, force: true }); }
-}
-
-/** E, nu (3D, what the layered module takes) from plane-strain E', nu': nu = nu'/(1 + nu'), E = E'(1 - nu^2). */
-const fromPlaneStrain = (E2: number, nu2: number): [number, number] => { const nu = nu2 / (1 + nu2); return [E2 * (1 - nu * nu), nu]; };
-
-function runRoad(name: string, built: SceneInput, moduli: Record<string, [number, number]>): Road {
-  const t0 = performance.now();
-  const surface = built.profiles![0].surface;
-  const scene: SceneInput = { ...built, measure: [...(built.measure ?? []), ...circlesOf(surface)] };
-  const sim = new Simulation(parseScene(scene));
-  const top = surfaceGrains(sim, surface);
-  const y0 = top.map((i) => sim.discs.posY[i]);
-  const before = measureCircles(sim);
-  const change = () => new Map(measureCircles(sim).map((c, k) => [c.name, c.stress.map((s, j) => s - before[k].stress[j])]));
-  let checkpoint = new Map<string, number[]>();
-  for (let n = 1; fixedSteps === null ? sim.time < loadingTime : n <= fixedSteps; n++) {
-    sim.step();
-    if (n === CHECKPOINT) checkpoint = change();
-  }
-  const dem = change();
-  const ref = reference(scene, moduli);
-  const refMap = new Map(ref.circles.map((c) => [c.name, [c.mean.sigma_xx, c.mean.sigma_xy, c.mean.sigma_xy, c.mean.sigma_yy]]));
-  const aa = ref.planes.find((p) => p.name === 'aa')!;
-  const bowl = top.map((i, k) => {
-    const x = sim.discs.posX[i], j = Math.min(aa.u_y.length - 1, Math.max(0, Math.round((x - ref.box.left - 0.01) / 0.01)));
-    return { x, dem: sim.discs.posY[i] - y0[k], reference: aa.u_y[j] };
-  });
-  return { name, checkpoint, dem, reference: refMap, bowl, steps: sim.stepIndex, time: sim.time, seconds: (performance.now() - t0) / 1000 };
-}
-
-const mean = (v: number[]) => v.reduce((a, b) => a + b, 0) / v.length;
-const sd = (v: number[]) => (v.length < 2 ? 0 : Math.sqrt(v.reduce((a, b) => a + (b - mean(v)) ** 2, 0) / (v.length - 1)));
-const kPa = (v: number) => (v / 1e3).toFixed(1);
-
-/** Per circle name and component: mean and spread over the roads of the DEM, mean of the references. */
-function stats(roads: Road[], name: string, j: number) {
-  const dem = roads.map((r) => r.dem.get(name)![j]), ref = roads.map((r) => r.reference.get(name)![j]);
-  return { dem: mean(dem), spread: sd(dem), ref: mean(ref) };
-}
-
-/** A line's agreement: the sum of the DEM's means over the sum of the reference's, minus 1, over the points where
- * the reference exceeds 10 % of its largest value on the line (the loaded part; null for the shear, which changes
- * sign along a line); the RMS of (DEM mean - reference) over all points and the mean road-to-road standard
- * deviation, both as fractions of the reference's largest value on the line, floored at 0.05 p (the shear on the
- * centre line is zero by symmetry). */
-function agreement(points: { dem: number; ref: number; spread: number }[], signed = false): { bias: number | null; rms: number; spread: number; scale: number } {
-  const peak = Math.max(...points.map((p) => Math.abs(p.ref)));
-  const scale = Math.max(peak, 0.05 * PAVEMENT.tyre.pressure);
-  const loaded = points.filter((p) => Math.abs(p.ref) > 0.1 * peak);
-  const bias = signed ? null : loaded.reduce((s, p) => s + p.dem, 0) / loaded.reduce((s, p) => s + p.ref, 0) - 1;
-  const rms = Math.sqrt(mean(points.map((p) => ((p.dem - p.ref) / scale) ** 2)));
-  return { bias, rms, spread: mean(points.map((p) => p.spread)) / scale, scale };
-}
-const percent = (v: number | null) => (v === null ? '-' : `${(100 * v).toFixed(0)} %`);
-
 function main(): void {
   const cal: Calibration = JSON.parse(readFileSync(calibrationFile, 'utf8'));
-  const road: RoadMaterials = { materials: { ...cal.materials, steel: { density: 7800, normalStiffness: 2e10, shearStiffness: 2e9, friction: 0.8, restitution: 0.5 } }, bond: cal.bonds.asphalt };
-  const moduli = Object.fromEntries(['asphalt', 'base', 'subgrade'].map((n) => [n, fromPlaneStrain(cal.calibration[n].achieved.modulus, cal.calibration[n].achieved.poisson)])) as Record<string, [number, number]>;
+  const { road, moduli } = calibratedRoad(cal);
   const roads: Road[] = [];
   for (let k = 0; k < roadCount; k++) {
     const base = 11 + 10 * k;
     const t0 = performance.now();
     const built = pavementScene({ base, asphalt: base + 1 }, road);
-    const r = runRoad(`base ${base}, asphalt ${base + 1}`, built, moduli);
+    const r = runRoad(`base ${base}, asphalt ${base + 1}`, built, moduli, { time: loadingTime, steps: fixedSteps, checkpoint: CHECKPOINT });
     console.log(`road ${r.name}: built and loaded in ${((performance.now() - t0) / 1000).toFixed(0)} s`);
     roads.push(r);
   }
