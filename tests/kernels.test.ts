@@ -38,6 +38,6 @@ describe('generated contact loops', () => {
     });
   }
   it('all but the bonded and Burgers presets run a specialised loop', () => {
-    expect(specialised).toBe(presets.length - 2); // the Brazilian disc (bonds), the pavement (bonds, Burgers)
+    expect(specialised).toBe(presets.length - 3); // the Brazilian disc (bonds), the pavement and its passes (bonds, Burgers)
   });
 });
