@@ -26,7 +26,7 @@ import { sceneOfState } from '../src/io/save-scene.ts';
 import { discBounds, discsMiddle, platenRole, wallLabels, type PlatenRole } from '../src/scenes/wall-roles.ts';
 import { applyMergePatch, mergePatch, type Json } from '../src/io/merge-patch.ts';
 import { CHECK_LIST, runCheck } from '../src/verify/checks.ts';
-import { SPEED_RATES, speedRate, type FrameBuffers, type FromWorker, type LiveParameters, type ParameterChange, type RunEvent, type Speed, type ToWorker } from './protocol.ts';
+import { SPEED_RATES, speedRate, type FrameBuffers, type FromWorker, type LiveParameters, type ParameterChange, type RunEvent, type Speed, type StageEnd, type ToWorker } from './protocol.ts';
 
 export const SLICE_MS = 10;
 export { SPEED_RATES, WATCH_SECONDS } from './protocol.ts';
@@ -116,6 +116,8 @@ export class EngineHost {
   /** Platen (group of driven discs with one velocity) of each disc, -1 for the others, and how many. */
   private platenOf = new Int32Array(0);
   private platenCount = 0;
+  /** A staged run's stage ends not yet sent (the "cycles" plot). */
+  private stageEnds: StageEnd[] = [];
   /** Bond breaks already sent to the page as cracks. */
   private cracksSent = 0;
   /** The achieved speed (simulated s per wall s) over the last window, null until measured; the window's start. */
@@ -359,6 +361,8 @@ export class EngineHost {
     }
     this.simulation = next;
     this.stageRunner = next.scene.stages ? new StageRunner(next) : null;
+    this.stageEnds = [];
+    if (this.stageRunner) this.watchStageEnds(this.stageRunner);
     if (fresh) {
       this.sceneText = text; this.timeOffset = 0; this.stepOffset = 0;
       if (this.undoStack.length + this.redoStack.length > 0) { this.undoStack = []; this.redoStack = []; this.postEdits(); }
@@ -603,10 +607,27 @@ export class EngineHost {
         cracks: this.newCracks(sim),
         platenForces: this.platenForces(sim),
         measurements: measureCircles(sim),
+        stageEnds: this.stageEnds.splice(0),
       },
     }, [buffers.discs.buffer, buffers.contacts.buffer, buffers.walls.buffer]);
     this.pageWantsFrame = false;
     this.dirty = false;
+  }
+
+  /**
+   * The "cycles" plot's numbers: at each stage's end, the mean vertical displacement since t = 0 of the discs the
+   * stages load (none: nothing is recorded), and whether they carry a load then.
+   */
+  private watchStageEnds(runner: StageRunner): void {
+    const d = runner.simulation.discs;
+    const ids = [...new Set(runner.stages.flatMap((st) => (st.loads ?? []).map((l) => l.disc)))];
+    if (ids.length === 0) return;
+    const y0 = ids.map((i) => d.posY[i]);
+    runner.onStageEnd = () => {
+      let sum = 0, loaded = false;
+      ids.forEach((i, k) => { sum += d.posY[i] - y0[k]; if (d.hasLoads && (d.loadX[i] !== 0 || d.loadY[i] !== 0)) loaded = true; });
+      this.stageEnds.push({ stage: runner.index, loaded, displacement: sum / ids.length });
+    };
   }
 
   /** The free discs' force on each platen (N): fx, fy per platen. */
@@ -706,7 +727,7 @@ export class EngineHost {
     const text = sceneWithParameters(sim);
     let patch: Json | undefined;
     try {
-      patch = mergePatch(JSON.parse(JSON.stringify(parseSceneText(this.baseText || this.sceneText))) as Json, JSON.parse(text) as Json);
+      patch = mergePatch(asFile(parseSceneText(this.baseText || this.sceneText)), JSON.parse(text) as Json);
     } catch {
       patch = undefined; // the scene as loaded no longer parses (cannot happen: it loaded); share it whole
     }
@@ -721,10 +742,18 @@ export class EngineHost {
  */
 export function patched(text: string, patch: Json): string {
   try {
-    return JSON.stringify(applyMergePatch(JSON.parse(JSON.stringify(parseSceneText(text))) as Json, patch));
+    return JSON.stringify(applyMergePatch(asFile(parseSceneText(text)), patch));
   } catch {
     return text;
   }
+}
+
+/** A loaded scene as a file the loader takes again: the defaults written in, but not a staged run's `run` (the
+ * loader fills it in, and refuses a staged file that gives it). */
+function asFile(scene: Simulation['scene']): Json {
+  const file = JSON.parse(JSON.stringify(scene)) as Record<string, Json>;
+  if (file.stages !== undefined) delete file.run;
+  return file;
 }
 
 /** The running scene as a scene file, with the page's parameter changes written in (the state is not saved). */
@@ -735,7 +764,8 @@ export function sceneWithParameters(sim: Simulation): string {
   scene.gravity = p.gravity;
   scene.contactModel = { ...scene.contactModel, localDamping: p.localDamping };
   if (scene.timeStep.mode === 'auto' && p.fraction !== null) scene.timeStep = { ...scene.timeStep, fraction: p.fraction };
-  return JSON.stringify(scene, null, 2);
+  const file = asFile(scene);
+  return JSON.stringify(file, null, 2);
 }
 
 /**

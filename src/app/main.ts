@@ -157,7 +157,7 @@ function plotWidth(): number {
 }
 
 const plots = new Plots(
-  { energy: $('plot-energy'), ratio: $('plot-ratio'), walls: $('plot-walls'), profiles: $('plot-profiles'), deviator: $('plot-deviator') },
+  { energy: $('plot-energy'), ratio: $('plot-ratio'), walls: $('plot-walls'), profiles: $('plot-profiles'), deviator: $('plot-deviator'), cycles: $('plot-cycles') },
   plotSettings(),
   plotWidth,
 );
@@ -759,11 +759,11 @@ function summarisePlots(): void {
 /**
  * The scene's plots in its order of importance (scene view.plots; the first two share the first screen), and only
  * those it lists and has data for (a scene shows nothing it does not need): walls or platens for the wall forces,
- * depth profiles, a biaxial test's four walls for its deviator curve.
+ * depth profiles, a biaxial test's four walls for its deviator curve; the repeated loading's passes only where listed.
  */
 function showPlots(m: Extract<FromWorker, { type: 'ready' }>): void {
-  const has: Record<PlotId, boolean> = { energy: true, ratio: true, walls: m.wallCount + m.platens > 0, profiles: m.profiles.length > 0, deviator: deviator.active };
-  const rank = m.view.plots ?? ['energy', 'ratio', 'walls', 'profiles', 'deviator'];
+  const has: Record<PlotId, boolean> = { energy: true, ratio: true, walls: m.wallCount + m.platens > 0, profiles: m.profiles.length > 0, deviator: deviator.active, cycles: (m.view.plots ?? []).includes('cycles') };
+  const rank = m.view.plots ?? ['energy', 'ratio', 'walls', 'profiles', 'deviator', 'cycles'];
   for (const figure of document.querySelectorAll<HTMLElement>('.plot-grid figure')) {
     const id = figure.dataset.plot as PlotId;
     const k = rank.indexOf(id);
@@ -808,6 +808,7 @@ function handleFrame(m: Extract<FromWorker, { type: 'frame' }>): void {
   updateScales(s);
   history.push({ step: s.step, time: s.time, dt: s.dt, dtCritical: s.dtCritical, contacts: s.contacts, ratio: s.ratio, energy: s.energy, wallForces: [...s.wallForces, ...s.platenForces] });
   if (s.stage !== stageNow) { stageNow = s.stage; showStages(); }
+  plots.addCycles(s.stageEnds);
   recordVtk(m);
   deviator.push(s.step, m.buffers.walls, s.wallForces);
   recorder.push({ discCount: m.discCount, contactCount: m.contactCount, wallCount: m.wallCount, step: s.step, time: s.time, wall: performance.now(), crackCount: cracks.length / 3 }, m.buffers, [DISC_STRIDE, CONTACT_STRIDE, WALL_STRIDE]);
@@ -1623,7 +1624,7 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
     return plots.hasData(id);
   },
   /** A plot's axis titles (with their units). */
-  plotAxes(id: Exclude<PlotId, 'profiles' | 'deviator'>): string[] {
+  plotAxes(id: Exclude<PlotId, 'profiles' | 'deviator' | 'cycles'>): string[] {
     return plots.axisTitles(id);
   },
   discOnScreen(i: number): [number, number] | null {

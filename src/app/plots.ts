@@ -20,7 +20,7 @@ import { formatPlain, formatQuantity, logTickLabels, scaledUnit, tickLabels, typ
 
 const MAX_WALL_SERIES = 8;
 
-export type PlotId = 'energy' | 'ratio' | 'walls' | 'profiles' | 'deviator';
+export type PlotId = 'energy' | 'ratio' | 'walls' | 'profiles' | 'deviator' | 'cycles';
 
 /** What the page tells the plots at each (re)configuration. */
 export interface PlotSettings {
@@ -448,6 +448,87 @@ class DeviatorPlot extends OwnChart {
   clear(): void { this.last = { strain: [], deviator: [] }; }
 }
 
+/** A staged run's stage end (worker/protocol.ts StageEnd): the loaded discs' mean vertical displacement (m). */
+export interface CycleEnd { stage: number; loaded: boolean; displacement: number }
+
+/** Per pass (a stage that ends with the loads on): its number, the displacement under load, and after the rest that
+ * follows it (null until it ends); stage ends before the first pass are not plotted. */
+export function cycleColumns(ends: readonly CycleEnd[]): [number[], (number | null)[], (number | null)[]] {
+  const pass: number[] = [], loaded: (number | null)[] = [], rest: (number | null)[] = [];
+  for (const e of ends) {
+    if (e.loaded) { pass.push(pass.length + 1); loaded.push(e.displacement); rest.push(null); }
+    else if (pass.length > 0 && rest[rest.length - 1] === null) rest[rest.length - 1] = e.displacement;
+  }
+  return [pass, loaded, rest];
+}
+
+/**
+ * Repeated loading (scene view.plots "cycles", src/lab/repeated-load.ts): the loaded discs' mean vertical
+ * displacement at the end of each pass (a stage that ends with the loads on) and of the rest after it (the loads
+ * off: what the road keeps, the permanent deformation), against the pass number. Points, not time: one per stage.
+ */
+class CyclesPlot extends OwnChart {
+  private ends: CycleEnd[] = [];
+
+  configure(settings: PlotSettings, width: number): void {
+    this.settings = settings;
+    this.width = width;
+    this.build();
+  }
+
+  private columns() { return cycleColumns(this.ends); }
+
+  private build(): void {
+    this.chart?.destroy();
+    this.chart = null;
+    this.host.replaceChildren();
+    const settings = this.settings;
+    if (!settings) return;
+    const { strings, language, projector } = settings;
+    const f = fonts(projector);
+    const line = projector ? 3 : 1.75;
+    const grid = { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 };
+    const [pass, loaded, rest] = this.columns();
+    const unit = scaledUnit(largest([loaded, rest]) || 1e-3, 'm');
+    const readout = (_u: uPlot, v: number | null) => (v === null ? '–' : formatQuantity(v, 'm', language, 3));
+    const points = { show: true, size: projector ? 10 : 7 };
+    this.chart = new uPlot({
+      width: this.width, height: this.height,
+      // the passes from 0 to the last (at least 4), so the axis has its ticks before the first pass ends
+      scales: { x: { time: false, range: (_u, _min, max) => [0, Math.max(4, max ?? 0) + 0.5] } },
+      legend: { live: true },
+      series: [
+        { label: strings.axisPass, value: (_u, v) => (v === null ? '–' : formatPlain(v, language)) },
+        { label: strings.seriesUnderLoad, stroke: OKABE_ITO[5], width: line, points, spanGaps: true, value: readout },
+        { label: strings.seriesAfterRest, stroke: OKABE_ITO[4], width: line, points, spanGaps: true, value: readout },
+      ],
+      axes: [
+        { label: strings.axisPass, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5,
+          incrs: [1, 2, 5, 10, 20, 50, 100], values: (_u, s) => s.map((v) => formatPlain(v, language)) },
+        { label: `${strings.axisDisplacement} (${unit.symbol})`, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8,
+          values: (_u, s) => tickLabels(s, unit, language) },
+      ],
+      hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
+    }, [pass, loaded, rest] as uPlot.AlignedData, this.host);
+    this.unit = unit.symbol;
+  }
+
+  private unit = '';
+
+  /** New stage ends from a frame; the chart is rebuilt when the unit's prefix changes. */
+  add(ends: readonly CycleEnd[]): void {
+    if (ends.length === 0) return;
+    for (const e of ends) this.ends.push(e);
+    if (!this.chart) return;
+    const [pass, loaded, rest] = this.columns();
+    if (scaledUnit(largest([loaded, rest]) || 1e-3, 'm').symbol !== this.unit) { this.build(); return; }
+    this.chart.setData([pass, loaded, rest] as uPlot.AlignedData);
+    showLatest(this.chart, pass.length);
+  }
+
+  clear(): void { this.ends = []; if (this.settings) this.build(); }
+}
+
 /**
  * A plot as a picture: its title, the chart's canvas (axes and lines) and its legend keys, on white, at the
  * canvas's device resolution. Resolves null when the plot has no chart.
@@ -491,9 +572,10 @@ export function plotPicture(title: string, chart: HTMLCanvasElement | null, lege
 
 export class Plots {
   frozen = false;
-  private readonly plots: Record<Exclude<PlotId, 'profiles' | 'deviator'>, Plot>;
+  private readonly plots: Record<Exclude<PlotId, 'profiles' | 'deviator' | 'cycles'>, Plot>;
   private readonly profiles: ProfilePlot;
   private readonly deviator: DeviatorPlot;
+  private readonly cycles: CyclesPlot;
   private settings: PlotSettings;
 
   constructor(hosts: Record<PlotId, HTMLElement>, settings: PlotSettings, private readonly widthOf: () => number) {
@@ -501,6 +583,7 @@ export class Plots {
     const height = 150;
     this.profiles = new ProfilePlot(hosts.profiles, 190);
     this.deviator = new DeviatorPlot(hosts.deviator, height);
+    this.cycles = new CyclesPlot(hosts.cycles, 190);
     this.plots = {
       energy: new Plot(hosts.energy, energySpec(settings.strings), settings, height),
       ratio: new Plot(hosts.ratio, ratioSpec(settings.strings), settings, height),
@@ -523,10 +606,14 @@ export class Plots {
     this.plots.walls.reconfigure(wallSpec(s.wallLabels, s.wallCount), s, w);
     this.profiles.configure(s, w);
     this.deviator.configure(s, w);
+    this.cycles.configure(s, w);
   }
 
-  /** A new scene: the profiles' and the deviator curve's last values go. */
-  clear(): void { this.profiles.clear(); this.deviator.clear(); }
+  /** A new scene: the profiles', the deviator curve's and the stage ends' last values go. */
+  clear(): void { this.profiles.clear(); this.deviator.clear(); this.cycles.clear(); }
+
+  /** A staged run's stage ends (the "cycles" plot); recorded while frozen too, as the history is. */
+  addCycles(ends: readonly CycleEnd[]): void { this.cycles.add(ends); }
 
   /** A biaxial test's curve so far (strain, -; deviator stress, Pa). */
   updateDeviator(strain: number[], deviator: number[]): void {
@@ -553,7 +640,7 @@ export class Plots {
 
   /** The chart canvas of a plot (for its PNG) and its axis titles (for the tests). */
   private of(id: PlotId): { canvas: HTMLCanvasElement | null; hasData: boolean; ticks: { axis: number; text: string; from: number; to: number }[] } {
-    return id === 'profiles' ? this.profiles : id === 'deviator' ? this.deviator : this.plots[id];
+    return id === 'profiles' ? this.profiles : id === 'deviator' ? this.deviator : id === 'cycles' ? this.cycles : this.plots[id];
   }
 
   canvasOf(id: PlotId): HTMLCanvasElement | null {
@@ -568,7 +655,7 @@ export class Plots {
     return this.of(id).ticks;
   }
 
-  axisTitles(id: Exclude<PlotId, 'profiles' | 'deviator'>): string[] {
+  axisTitles(id: Exclude<PlotId, 'profiles' | 'deviator' | 'cycles'>): string[] {
     return this.plots[id].axisTitles;
   }
 
@@ -577,5 +664,6 @@ export class Plots {
     for (const p of Object.values(this.plots)) p.resize(w);
     this.profiles.resize(w);
     this.deviator.resize(w);
+    this.cycles.resize(w);
   }
 }
