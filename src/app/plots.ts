@@ -315,6 +315,18 @@ abstract class OwnChart {
     this.width = width;
     this.chart?.setSize({ width, height: this.height });
   }
+
+  /** A rebuild's start: the old chart gone, then the settings, fonts, line width and grid to draw with (null
+   *  before the first configure). */
+  protected restart(): { settings: PlotSettings; f: ReturnType<typeof fonts>; line: number; grid: { stroke: string; width: number } } | null {
+    this.chart?.destroy();
+    this.chart = null;
+    this.host.replaceChildren();
+    const settings = this.settings;
+    if (!settings) return null;
+    const projector = settings.projector;
+    return { settings, f: fonts(projector), line: projector ? 3 : 1.75, grid: { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 } };
+  }
 }
 
 class ProfilePlot extends OwnChart {
@@ -334,15 +346,10 @@ class ProfilePlot extends OwnChart {
   }
 
   private build(): void {
-    this.chart?.destroy();
-    this.chart = null;
-    this.host.replaceChildren();
-    const settings = this.settings;
-    if (!settings || this.profiles.length === 0) return;
+    const start = this.restart();
+    if (!start || this.profiles.length === 0) return;
+    const { settings, f, line, grid } = start;
     const { strings, language, projector } = settings;
-    const f = fonts(projector);
-    const line = projector ? 3 : 1.75;
-    const grid = { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 };
     const depthUnit = scaledUnit(Math.max(...this.depths, 0), 'm');
     const series: uPlot.Series[] = [{ label: `${strings.plotDepth} (${depthUnit.symbol})`, value: (_u, v) => (v === null ? '–' : formatQuantity(v, 'm', language, 3)) }];
     const readout = (_u: uPlot, v: number | null) => (v === null ? '–' : formatQuantity(v * this.stressUnit.factor, 'Pa', language, 3));
@@ -409,14 +416,10 @@ class DeviatorPlot extends OwnChart {
   }
 
   private build(): void {
-    this.chart?.destroy();
-    this.chart = null;
-    this.host.replaceChildren();
-    const settings = this.settings;
-    if (!settings) return;
+    const start = this.restart();
+    if (!start) return;
+    const { settings, f, grid } = start;
     const { strings, language, projector } = settings;
-    const f = fonts(projector);
-    const grid = { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 };
     const percent = { symbol: '', factor: 0.01 };
     const strainTitle = strings.axisAxialStrain, stressTitle = `${strings.axisDeviator} (${this.stressUnit.symbol})`;
     this.chart = new uPlot({
@@ -479,15 +482,10 @@ class CyclesPlot extends OwnChart {
   private columns() { return cycleColumns(this.ends); }
 
   private build(): void {
-    this.chart?.destroy();
-    this.chart = null;
-    this.host.replaceChildren();
-    const settings = this.settings;
-    if (!settings) return;
+    const start = this.restart();
+    if (!start) return;
+    const { settings, f, line, grid } = start;
     const { strings, language, projector } = settings;
-    const f = fonts(projector);
-    const line = projector ? 3 : 1.75;
-    const grid = { stroke: projector ? '#bbb' : '#e3e6ea', width: 1 };
     const [pass, loaded, rest] = this.columns();
     const unit = scaledUnit(largest([loaded, rest]) || 1e-3, 'm');
     const readout = (_u: uPlot, v: number | null) => (v === null ? '–' : formatQuantity(v, 'm', language, 3));
