@@ -16,7 +16,7 @@ const SEEDS = [1, 2, 3, 4, 5];
 /** The reference and the sweeps of the questions that settle to equilibrium (the column, the heap). */
 const SETTLING = {
   reference: { ...DEFAULT, fraction: 0.1, damping: 0.1, ratio: 1e-6 },
-  knobs: { fraction: [0.2, 0.5, 0.8, 1], stiffness: [0.3, 0.1, 0.03], mass: [10, 100], damping: [0.3, 0.5, 0.7, 0.9], ratio: [1e-5, 1e-4, 1e-3, 1e-2], upscale: [1.5, 2] },
+  knobs: { fraction: [0.2, 0.5, 1], stiffness: [0.3, 0.1, 0.03], mass: [10, 100], damping: [0.3, 0.7], ratio: [1e-4, 1e-2], upscale: [1.5, 2] },
   seeds: SEEDS,
 };
 const GRAIN = { density: 2650, normalStiffness: 2e6, shearStiffness: 1e6, friction: 0.5, restitution: 0.3 };
@@ -116,19 +116,21 @@ const repose: Question = {
 };
 
 // ---------------------------------------------------------------- the silo's discharge (Beverloo)
+/** A bin: its width (m), its grains (count before upscaling), their radii (m). */
+interface Bin { width: number; count: number; radius: [number, number] }
 const SILO = { width: 0.04, count: 300, radius: [0.0015, 0.0025] as [number, number], orifice: 0.02 };
-const fills = new Map<string, SceneInput['particles']>();
-/** The settled fill of a seed and a grain size (made once, at the reference's settings, and kept). */
-function siloFill(seed: number, u: number): SceneInput['particles'] {
-  const key = `${seed} ${u}`;
+const fills = new Map<string, Simulation>();
+/** The settled fill of a bin, a seed and a grain size (made once, at the reference's settings, and kept). */
+function siloFill(bin: Bin, seed: number, u: number): Simulation {
+  const key = `${bin.width} ${bin.count} ${seed} ${u}`;
   const made = fills.get(key);
   if (made) return made;
-  const W = SILO.width;
+  const W = bin.width;
   const scene: SceneInput = {
     version: 1, name: 'silo fill', gravity: [0, -9.81],
     materials: { grain: GRAIN, steel: STEEL },
     contactModel: { ...CONTACTS, localDamping: 0.3 },
-    particles: [{ kind: 'random', material: 'grain', count: Math.round(SILO.count / (u * u)), seed, box: [0, 0, W, 0.5], radius: [SILO.radius[0] * u, SILO.radius[1] * u] }],
+    particles: [{ kind: 'random', material: 'grain', count: Math.round(bin.count / (u * u)), seed, box: [0, 0, W, 0.5], radius: [bin.radius[0] * u, bin.radius[1] * u] }],
     walls: [{ from: [0, 0], to: [W, 0], material: 'steel' }, { from: [0, 0.6], to: [0, 0], material: 'steel' }, { from: [W, 0], to: [W, 0.6], material: 'steel' }],
     neighbor: { skin: 0.0005 },
     timeStep: { mode: 'auto', fraction: 0.5 },
@@ -136,18 +138,17 @@ function siloFill(seed: number, u: number): SceneInput['particles'] {
   };
   const sim = new Simulation(parseScene(scene), { ledger: false });
   toEquilibrium(sim, 1e-3, 200_000);
-  const d = sim.discs;
-  const particles: SceneInput['particles'] = [{ kind: 'list', material: 'grain', discs: Array.from({ length: d.count }, (_, i) => ({ x: d.posX[i], y: d.posY[i], radius: d.radius[i] })) }];
-  fills.set(key, particles);
-  return particles;
+  fills.set(key, sim);
+  return sim;
 }
-function siloScene(seed: number, u: number): SceneInput {
-  const W = SILO.width, D = SILO.orifice;
+function siloScene(bin: Bin, orifice: number, seed: number, u: number): SceneInput {
+  const W = bin.width, D = orifice;
+  const d = siloFill(bin, seed, u).discs;
   return {
     version: 1, name: 'silo discharge', gravity: [0, -9.81],
     materials: { grain: GRAIN, steel: STEEL },
     contactModel: { ...CONTACTS, localDamping: 0 },
-    particles: siloFill(seed, u),
+    particles: [{ kind: 'list', material: 'grain', discs: Array.from({ length: d.count }, (_, i) => ({ x: d.posX[i], y: d.posY[i], radius: d.radius[i] })) }],
     walls: [
       { from: [0, 0], to: [(W - D) / 2, 0], material: 'steel' },
       { from: [(W + D) / 2, 0], to: [W, 0], material: 'steel' },
@@ -158,9 +159,9 @@ function siloScene(seed: number, u: number): SceneInput {
     guards: { domain: [-0.1, -0.05, W + 0.1, 1], outside: 'remove', initialOverlap: 'settled' },
   };
 }
-/** Mass flow (kg/s per m of thickness) between the 15 % and the 50 % of the grains out; NaN if it clogs. */
-function dischargeRate(sim: Simulation, maxTime: number): number {
-  const n = sim.discs.count, first = Math.round(0.15 * n), last = Math.round(0.5 * n);
+/** Mass flow (kg/s per m of thickness) between the fractions `window` of the grains out; NaN if it clogs. */
+function dischargeRate(sim: Simulation, maxTime: number, window: [number, number] = [0.15, 0.5]): number {
+  const n = sim.discs.count, first = Math.round(window[0] * n), last = Math.round(window[1] * n);
   while (sim.removed.length < last && sim.time < maxTime) sim.step();
   if (sim.removed.length < last) return NaN;
   const out = sim.removed;
@@ -177,15 +178,74 @@ const silo: Question = {
   presets: ['silo.json'],
   smaller: 'silo.json holds 800 grains in 6 cm; this one 300 in 4 cm; each seed\'s fill is settled once (local damping 0.3, ratio 1e-3) and every knob applies to the discharge',
   reference: { ...DEFAULT, fraction: 0.1 },
-  knobs: { fraction: [0.2, 0.5, 0.8, 1], stiffness: [0.3, 0.1, 0.03], mass: [4, 100], damping: [0.1, 0.3, 0.7], upscale: [1.1] },
+  knobs: { fraction: [0.2, 0.5, 1], stiffness: [0.3, 0.1, 0.03], mass: [4], damping: [0.1, 0.3], upscale: [1.1] },
   seeds: SEEDS,
-  run: (s: Setting, seed: number) => measureRun(siloScene(seed, s.upscale), s, (sim) => dischargeRate(sim, 5 * Math.sqrt(s.mass))),
+  run: (s: Setting, seed: number) => measureRun(siloScene(SILO, SILO.orifice, seed, s.upscale), s, (sim) => dischargeRate(sim, 5 * Math.sqrt(s.mass))),
 };
 
 export const GRANULAR_QUESTIONS: Question[] = [column, repose, silo];
 
-export const NOT_COVERED: string[] = [
-  'the biaxial test\'s dilatancy and critical-state angles (the study runs to 5 % strain, before the critical state; the peak angle is covered), and the loose sample',
-  'the pavement\'s vertical stress under the tyres: waits for the layered elastic reference (another issue is calibrating src/lab/pavement.ts)',
-  'Beverloo\'s fitted C and k (needs three orifice widths per seed): the study measures the rate at one width',
-];
+// ---------------------------------------------------------------- Beverloo's law: C and k fitted over orifice widths
+/**
+ * A wider bin for the fit (Mankoc et al. 2007 after Nedderman: the rate is free of the bin's width when it is more
+ * than 2.5 D and D + 30 d; this bin meets the first for every width, not the second, so its C and k include the
+ * walls' share), filled 1.2 widths high (Janssen's saturation), emptied through orifices of 5 to 8 mean diameters
+ * (narrower ones clog in 2D); the rate between 10 % and 35 % of the grains out.
+ */
+export const BEVERLOO = { width: 0.08, count: 600, radius: SILO.radius, diameters: [5, 6, 7, 8], window: [0.1, 0.35] as [number, number] };
+const MEAN_D = SILO.radius[0] + SILO.radius[1];
+
+/** A fit of W^(2/3) = a (D - k d) over the runs' (D, W): Beverloo's C = a^(3/2) / (rho_b sqrt g) and k, their
+ *  standard errors from the least squares (the residual's scatter, propagated to first order), and C at a given k. */
+export interface BeverlooFit { C: number; sC: number; k: number; sk: number; residual: number }
+export function fitBeverloo(points: { D: number; rate: number }[], rhoB: number, g: number): BeverlooFit {
+  const n = points.length;
+  const xs = points.map((p) => p.D), ys = points.map((p) => p.rate ** (2 / 3));
+  const mx = xs.reduce((a, b) => a + b) / n, my = ys.reduce((a, b) => a + b) / n;
+  const sxx = xs.reduce((t, x) => t + (x - mx) ** 2, 0);
+  const a = xs.reduce((t, x, i) => t + (x - mx) * (ys[i] - my), 0) / sxx, b = my - a * mx;
+  const s2 = ys.reduce((t, y, i) => t + (y - a * xs[i] - b) ** 2, 0) / (n - 2);
+  const va = s2 / sxx, vb = s2 * (1 / n + (mx * mx) / sxx), cab = (-mx * s2) / sxx;
+  const C = a ** 1.5 / (rhoB * Math.sqrt(g)), k = -b / (a * MEAN_D);
+  // k = -b / (a d): dk/da = b / (a^2 d), dk/db = -1 / (a d)
+  const ka = b / (a * a * MEAN_D), kb = -1 / (a * MEAN_D);
+  return { C, sC: 1.5 * C * Math.sqrt(va) / a, k, sk: Math.sqrt(ka * ka * va + kb * kb * vb + 2 * ka * kb * cab), residual: Math.sqrt(s2) / my };
+}
+/** C with k held (one parameter: a = sum y x' / sum x'^2, x' = D - k d), and its standard error. */
+export function fitBeverlooAtK(points: { D: number; rate: number }[], k: number, rhoB: number, g: number): { C: number; sC: number } {
+  const xs = points.map((p) => p.D - k * MEAN_D), ys = points.map((p) => p.rate ** (2 / 3));
+  const sxx = xs.reduce((t, x) => t + x * x, 0);
+  const a = xs.reduce((t, x, i) => t + x * ys[i], 0) / sxx;
+  const s2 = ys.reduce((t, y, i) => t + (y - a * xs[i]) ** 2, 0) / (points.length - 1);
+  const C = a ** 1.5 / (rhoB * Math.sqrt(g));
+  return { C, sC: 1.5 * C * Math.sqrt(s2 / sxx) / a };
+}
+
+/** The bulk density of a seed's settled fill (kg/m^3): the discs' mass in the band 1-7 cm above the floor over the band's volume. */
+function bulkDensity(seed: number): number {
+  const sim = siloFill(BEVERLOO, seed, 1), d = sim.discs;
+  let mass = 0;
+  for (let i = 0; i < d.count; i++) if (d.posY[i] >= 0.01 && d.posY[i] < 0.07) mass += d.mass[i];
+  return mass / (BEVERLOO.width * 0.06 * sim.scene.thickness);
+}
+
+export interface BeverlooRun { setting: Setting; points: { D: number; seed: number; rate: number }[]; failed: number; particleSteps: number; wall: number }
+/** The discharges of every orifice width and seed at one setting (the rate question's knobs apply to them). */
+export function beverlooRuns(s: Setting, seeds: number[], log: (line: string) => void): BeverlooRun {
+  const points: BeverlooRun['points'] = [];
+  let failed = 0, particleSteps = 0, wall = 0;
+  for (const n of BEVERLOO.diameters) for (const seed of seeds) {
+    const D = n * MEAN_D;
+    const a = measureRun(siloScene(BEVERLOO, D, seed, 1), s, (sim) => dischargeRate(sim, 5 * Math.sqrt(s.mass), BEVERLOO.window));
+    particleSteps += a.discs * a.steps; wall += a.wall;
+    if (a.failed || !Number.isFinite(a.value)) failed++; else points.push({ D, seed, rate: a.value });
+    log(`  Beverloo D = ${n} d, seed ${seed}: ${a.failed ?? a.value} (${a.steps} steps, ${a.wall.toFixed(1)} s)`);
+  }
+  const runs = BEVERLOO.diameters.length * seeds.length;
+  return { setting: s, points, failed, particleSteps: particleSteps / runs, wall: wall / runs };
+}
+export const beverlooBulkDensity = (seeds: number[]) => seeds.reduce((t, s) => t + bulkDensity(s), 0) / seeds.length;
+export const SILO_QUESTION = silo;
+
+/** Questions of the issue the study does not answer yet (none). */
+export const NOT_COVERED: string[] = [];

@@ -9,7 +9,7 @@ import type { SceneInput } from '../../src/scenes/schema.ts';
 import { biaxialScene, BIAXIAL } from '../../src/lab/biaxial.ts';
 import { brazilianScene, BRAZILIAN } from '../../src/lab/brazilian.ts';
 import { MOTION_PRESCRIBED } from '../../src/scenes/motion.ts';
-import { DEFAULT, measureRun, type Question, type Setting } from './study.ts';
+import { DEFAULT, measureRun, type Answer, type Question, type Setting } from './study.ts';
 
 const SEEDS = [1, 2, 3, 4, 5];
 
@@ -21,28 +21,60 @@ function kept(make: (seed: number) => SceneInput): (seed: number) => SceneInput 
   };
 }
 
-// ---------------------------------------------------------------- biaxial: the peak friction angle
-const SAMPLE = { width: 0.04, height: 0.08, strain: 0.05 };
-const biaxialSample = kept((seed) => biaxialScene('dense', { width: SAMPLE.width, height: SAMPLE.height, seed }));
+// ---------------------------------------------------------------- biaxial: peak, dilatancy and critical-state angles
+/** The study's sample (smaller than the presets), its axial strain and the window of the critical state. */
+const SAMPLE = { width: 0.04, height: 0.08, strain: 0.2, critical: [0.12, 0.2] as [number, number], dilatancyWindow: 0.01 };
+const samples = { dense: kept((seed) => biaxialScene('dense', { width: SAMPLE.width, height: SAMPLE.height, seed })), loose: kept((seed) => biaxialScene('loose', { width: SAMPLE.width, height: SAMPLE.height, seed })) };
 
-/** The largest mobilised friction angle asin((s1 - s3)/(s1 + s3)) (degrees) up to 5 % axial strain. */
-function peakFriction(s: Setting, seed: number) {
-  return measureRun(biaxialSample(seed), s, (sim) => {
+/** What one biaxial test answers (degrees): the peak friction angle, the dilatancy angle at the peak, the mean
+ *  friction angle over the critical-state window; and the run's cost. */
+interface Shear { answer: Answer; peak: number; dilatancy: number; critical: number }
+const shears = new Map<string, Shear>();
+
+/**
+ * A biaxial test to 20 % axial strain, read every 20 steps: the mobilised friction angle asin((s1 - s3)/(s1 + s3))
+ * (s1 the lid's force over the sample's width, s3 the right wall's over its height) and the volumetric strain
+ * e_v = 1 - A/A_0 (compression positive; A = width x height between the walls). The dilatancy angle: 2D, sin psi =
+ * -de_v/dgamma = -r/(2 - r), r = de_v/de_1 the least-squares slope of e_v against e_1 within 1 % of axial strain of
+ * the peak; the critical-state angle: the mean friction angle from 12 to 20 % axial strain, where the stress of a
+ * dense and of a loose sample of the same sand have come together (the volume still creeps in a sample this small).
+ * One run serves the three questions of a sample (kept).
+ */
+function shear(kind: 'dense' | 'loose', s: Setting, seed: number): Shear {
+  const key = `${kind} ${JSON.stringify(s)} ${seed}`;
+  const known = shears.get(key);
+  if (known) return known;
+  const read: { e1: number; ev: number; phi: number }[] = [];
+  const answer = measureRun(samples[kind](seed), s, (sim) => {
     const w = sim.walls;
-    const h0 = w.startY[2] - w.startY[0];
-    let peak = -Infinity;
+    const h0 = w.startY[2] - w.startY[0], w0 = w.startX[1] - w.startX[3];
     for (let n = 0; n < 10_000_000; n++) {
       sim.step();
       const h = w.startY[2] - w.startY[0], width = w.startX[1] - w.startX[3];
       if (n % 20 === 0) {
         const s1 = w.forceY[2] / width, s3 = w.forceX[1] / h;
-        peak = Math.max(peak, (Math.asin((s1 - s3) / (s1 + s3)) * 180) / Math.PI);
+        read.push({ e1: 1 - h / h0, ev: 1 - (h * width) / (h0 * w0), phi: (Math.asin((s1 - s3) / (s1 + s3)) * 180) / Math.PI });
       }
-      if (1 - h / h0 >= SAMPLE.strain) return peak;
+      if (1 - h / h0 >= SAMPLE.strain) return 0;
     }
     throw new Error('the biaxial test did not reach its strain');
   });
+  let result: Shear = { answer, peak: NaN, dilatancy: NaN, critical: NaN };
+  if (!answer.failed) {
+    const top = read.reduce((best, r) => (r.phi > best.phi ? r : best), read[0]);
+    const near = read.filter((r) => Math.abs(r.e1 - top.e1) <= SAMPLE.dilatancyWindow);
+    const mx = near.reduce((t, r) => t + r.e1, 0) / near.length, my = near.reduce((t, r) => t + r.ev, 0) / near.length;
+    const slope = near.reduce((t, r) => t + (r.e1 - mx) * (r.ev - my), 0) / near.reduce((t, r) => t + (r.e1 - mx) ** 2, 0);
+    const late = read.filter((r) => r.e1 >= SAMPLE.critical[0] && r.e1 <= SAMPLE.critical[1]);
+    result = { answer, peak: top.phi, dilatancy: (Math.asin(-slope / (2 - slope)) * 180) / Math.PI, critical: late.reduce((t, r) => t + r.phi, 0) / late.length };
+  }
+  shears.set(key, result);
+  return result;
 }
+const answerOf = (kind: 'dense' | 'loose', pick: (x: Shear) => number) => (s: Setting, seed: number): Answer => {
+  const x = shear(kind, s, seed);
+  return { ...x.answer, value: x.answer.failed ? NaN : pick(x) };
+};
 
 // ---------------------------------------------------------------- Brazilian: the tensile strength
 const DISC = { diameter: 0.03 };
@@ -69,19 +101,21 @@ function tensileStrength(s: Setting, seed: number) {
   });
 }
 
+function biaxialQuestions(): Question[] {
+  const test = (kind: string) => `a ${kind} sample ${SAMPLE.width * 100} x ${SAMPLE.height * 100} cm (d = 3-6 mm) at sigma_3 = ${BIAXIAL.confining / 1e3} kPa (servo wall), the lid pushed down at ${BIAXIAL.lidSpeed} m/s to ${SAMPLE.strain * 100} % axial strain`;
+  const smaller = (kind: string) => `the preset is 8 x 16 cm (693 grains) to 10 % strain; this one is 4 x 8 cm (175 grains) to 20 %; each seed's sample is consolidated once by src/lab/biaxial.ts (${kind}), unscaled: a softened test starts from it at s_k of its confining stress and is re-consolidated by the servo while the lid already moves, which is part of what softening costs here; the right wall is as long as the first height, so its servo holds sigma_3 over it and the confinement grows as the sample shortens (s3 is read over the current height)`;
+  const common = { unit: 'degrees', reference: { ...DEFAULT, fraction: 0.2, damping: 0.2 }, seeds: SEEDS };
+  const dense = { knobs: { fraction: [0.5, 1], stiffness: [0.3, 0.1, 0.03], mass: [10, 100, 1000], damping: [0.05, 0.5] }, presets: ['biaxial-dense.json'], smaller: smaller('consolidated frictionless') };
+  return [
+    { id: 'biaxial-peak-friction', title: 'peak friction angle of a dense sand (biaxial test)', what: `${test('dense')}: the peak of the mobilised friction angle asin((s1 - s3)/(s1 + s3))`, ...common, ...dense, run: answerOf('dense', (x) => x.peak) },
+    { id: 'biaxial-dilatancy', title: 'dilatancy angle of a dense sand (biaxial test)', what: `${test('dense')}: the dilatancy angle at the peak, sin psi = -de_v/dgamma from the slope of the volumetric strain within 1 % of axial strain of the peak`, ...common, ...dense, run: answerOf('dense', (x) => x.dilatancy) },
+    { id: 'biaxial-critical-state', title: 'critical-state friction angle of a dense sand (biaxial test)', what: `${test('dense')}: the mean mobilised friction angle from ${SAMPLE.critical[0] * 100} to ${SAMPLE.critical[1] * 100} % axial strain`, ...common, ...dense, run: answerOf('dense', (x) => x.critical) },
+    { id: 'biaxial-loose-critical-state', title: 'critical-state friction angle of a loose sand (biaxial test)', what: `${test('loose')}: the mean mobilised friction angle from ${SAMPLE.critical[0] * 100} to ${SAMPLE.critical[1] * 100} % axial strain (no peak: a loose sample hardens and contracts to it)`, ...common, knobs: { fraction: [0.5, 1], stiffness: [0.3, 0.1], mass: [10, 100], damping: [0.05] }, presets: ['biaxial-loose.json'], smaller: smaller('consolidated with friction 0.5'), run: answerOf('loose', (x) => x.critical) },
+  ];
+}
+
 export const LAB_QUESTIONS: Question[] = [
-  {
-    id: 'biaxial-peak-friction',
-    title: 'peak friction angle of a dense sand (biaxial test)',
-    what: `a dense sample ${SAMPLE.width * 100} x ${SAMPLE.height * 100} cm (d = 3-6 mm) at sigma_3 = ${BIAXIAL.confining / 1e3} kPa (servo wall), the lid pushed down at ${BIAXIAL.lidSpeed} m/s to ${SAMPLE.strain * 100} % axial strain: the peak of asin((s1 - s3)/(s1 + s3))`,
-    unit: 'degrees',
-    presets: ['biaxial-dense.json', 'biaxial-loose.json'],
-    smaller: 'the presets are 8 x 16 cm (693 grains) to 10 % strain; this one is 4 x 8 cm to 5 %; each seed\'s sample is consolidated once by src/lab/biaxial.ts, unscaled: a softened test starts from it at s_k of its confining stress and is re-consolidated by the servo while the lid already moves, which is part of what softening costs here',
-    reference: { ...DEFAULT, fraction: 0.1, damping: 0.2 },
-    knobs: { fraction: [0.2, 0.5, 0.8, 1], stiffness: [0.3, 0.1, 0.03], mass: [10, 100, 1000], damping: [0.05, 0.5, 0.7] },
-    seeds: SEEDS,
-    run: peakFriction,
-  },
+  ...biaxialQuestions(),
   {
     id: 'brazilian-strength',
     title: 'tensile strength of a bonded disc (Brazilian test)',

@@ -52,6 +52,8 @@ export interface Answer {
   failed: string | null;
   /** The run's inertial number at t = 0 where the scene defines one (src/engine/inertial-number.ts), else null. */
   inertial: number | null;
+  /** A granular answer over its seeds (ensemble): each seed's value; `value` is their mean, the costs a seed's mean. */
+  values?: number[];
 }
 
 export interface Question {
@@ -68,7 +70,8 @@ export interface Question {
   reference: Setting;
   /** Each knob's sweep, from the strictest to the loosest, without the reference's own value. */
   knobs: Partial<Record<KnobName, number[]>>;
-  /** Seeds: seeds[0] is the sweeps' one; at least 5 for a granular answer; [0] for a deterministic one. */
+  /** Seeds: [0] for a deterministic answer; at least 5 for a granular one, whose every setting is run over all of
+   *  them (a chaotic run's answer from one packing is one draw: the answer is the seeds' mean). */
   seeds: number[];
   /** In the CI smoke (a small, fast question). */
   smoke?: boolean;
@@ -120,14 +123,17 @@ export function expectedParticleSteps(a: Answer, reference: Answer): number {
 
 export const particleSteps = (a: Answer) => a.discs * a.steps;
 
-export interface Row { knob: KnobName; setting: number; answer: Answer; error: number }
-export interface Combo { name: 'exact' | 'classroom' | 'fast'; /** The bound each knob met alone. */ tolerance: number; setting: Setting; answer: Answer; error: number }
+/** `error`: relative to the reference (of the seeds' means); `uncertainty`: its standard error over the seeds (paired:
+ *  the same packings at both settings), 0 for a deterministic answer. */
+export interface Row { knob: KnobName; setting: number; answer: Answer; error: number; uncertainty: number }
+export interface Combo { name: 'exact' | 'classroom' | 'fast'; /** The bound each knob met alone. */ tolerance: number; setting: Setting; answer: Answer; error: number; uncertainty: number }
 export interface Spread { values: number[]; mean: number; sd: number; relative: number }
 export interface Result {
   question: Question;
   reference: Answer;
-  /** Every knob at its next-strictest value together, and its relative difference from the reference. */
-  second: { setting: Setting; answer: Answer; difference: number };
+  /** Every knob at its next-strictest value together, and its relative difference from the reference (with the
+   *  standard error of that difference over the seeds, 0 for a deterministic answer). */
+  second: { setting: Setting; answer: Answer; difference: number; uncertainty: number };
   spread: Spread | null;
   rows: Row[];
   combos: Combo[];
@@ -135,37 +141,75 @@ export interface Result {
 
 export const relativeError = (value: number, reference: number) => Math.abs(value - reference) / Math.abs(reference);
 
-/** Runs the whole study of one question; `smoke`: the reference and the first value of each knob only. */
+/** The mean and the sample standard deviation. */
+export function meanSd(values: number[]): { mean: number; sd: number } {
+  const mean = values.reduce((a, b) => a + b, 0) / values.length;
+  const sd = values.length > 1 ? Math.sqrt(values.reduce((a, b) => a + (b - mean) ** 2, 0) / (values.length - 1)) : 0;
+  return { mean, sd };
+}
+
+/** One setting over the seeds: one run for a deterministic question; for a granular one the seeds' mean (the costs
+ *  a seed's mean; failed if any seed failed). `cache` holds each (setting, seed) run once. */
+export function runSeeds(q: Question, setting: Setting, seeds: number[], cache: Map<string, Answer>): Answer {
+  const runs = seeds.map((seed) => {
+    const key = `${JSON.stringify(setting)} ${seed}`;
+    let a = cache.get(key);
+    if (!a) { a = q.run(setting, seed); cache.set(key, a); }
+    return a;
+  });
+  if (runs.length === 1) return runs[0];
+  const bad = runs.findIndex((a) => a.failed !== null || !Number.isFinite(a.value));
+  const mean = (f: (a: Answer) => number) => runs.reduce((t, a) => t + f(a), 0) / runs.length;
+  return {
+    value: bad >= 0 ? NaN : mean((a) => a.value),
+    steps: Math.round(mean((a) => a.steps)), discs: Math.round(mean((a) => a.discs)),
+    simulated: mean((a) => a.simulated), wall: mean((a) => a.wall),
+    failed: bad >= 0 ? `${runs[bad].failed ?? 'no answer'}, seed ${seeds[bad]}` : null,
+    inertial: runs[0].inertial, values: runs.map((a) => a.value),
+  };
+}
+
+/** The relative error of `a` against the reference and its standard error over the seeds (paired differences). */
+export function ensembleError(a: Answer, reference: Answer): { error: number; uncertainty: number } {
+  if (a.failed) return { error: NaN, uncertainty: NaN };
+  const error = relativeError(a.value, reference.value);
+  if (!a.values || !reference.values) return { error, uncertainty: 0 };
+  const { sd } = meanSd(a.values.map((v, k) => v - reference.values![k]));
+  return { error, uncertainty: sd / Math.sqrt(a.values.length) / Math.abs(reference.value) };
+}
+
+/** Runs the whole study of one question; `smoke`: the reference and the first value of each knob, the first seed. */
 export function study(q: Question, options: { smoke?: boolean; log?: (line: string) => void } = {}): Result {
   const log = options.log ?? (() => {});
-  const seed = q.seeds[0];
-  const reference = q.run(q.reference, seed);
+  const seeds = options.smoke ? q.seeds.slice(0, 1) : q.seeds;
+  const cache = new Map<string, Answer>();
+  const run = (setting: Setting) => runSeeds(q, setting, seeds, cache);
+  const shown = (a: Answer) => `${a.failed ?? a.value}${a.values ? ` (seeds ${a.values.map((v) => v.toPrecision(4)).join(', ')})` : ''} (${a.steps} steps, ${a.wall.toFixed(1)} s)`;
+  const reference = run(q.reference);
   if (reference.failed) throw new Error(`${q.id}: the reference run failed (${reference.failed})`);
-  log(`${q.id}: reference ${reference.value} (${reference.steps} steps, ${reference.wall.toFixed(1)} s)`);
+  log(`${q.id}: reference ${shown(reference)}`);
   const rows: Row[] = [];
   for (const { name } of KNOBS) {
     const sweep = q.knobs[name];
     if (!sweep) continue;
     for (const v of options.smoke ? sweep.slice(0, 1) : sweep) {
-      const answer = q.run({ ...q.reference, [name]: v }, seed);
-      rows.push({ knob: name, setting: v, answer, error: answer.failed ? NaN : relativeError(answer.value, reference.value) });
-      log(`  ${name} = ${v}: ${answer.failed ?? answer.value} (${answer.steps} steps, ${answer.wall.toFixed(1)} s)`);
+      const answer = run({ ...q.reference, [name]: v });
+      rows.push({ knob: name, setting: v, answer, ...ensembleError(answer, reference) });
+      log(`  ${name} = ${v}: ${shown(answer)}`);
     }
   }
   // Convergence: the reference against its next-strictest setting of the knobs that have a limit (the time step
   // and the equilibrium threshold); the others (softening, scaling, damping, grain size) change the model itself.
   const secondSetting = { ...q.reference };
   for (const name of CONVERGENCE_KNOBS) { const sweep = q.knobs[name]; if (sweep) secondSetting[name] = sweep[0]; }
-  const same = rows.find((r) => KNOBS.every((k) => ({ ...q.reference, [r.knob]: r.setting })[k.name] === secondSetting[k.name]));
-  const secondAnswer = same ? same.answer : q.run(secondSetting, seed);
-  const second = { setting: secondSetting, answer: secondAnswer, difference: relativeError(secondAnswer.value, reference.value) };
+  const secondAnswer = run(secondSetting);
+  const secondError = ensembleError(secondAnswer, reference);
+  const second = { setting: secondSetting, answer: secondAnswer, difference: secondError.error, uncertainty: secondError.uncertainty };
   let spread: Spread | null = null;
-  if (q.seeds.length > 1 && !options.smoke) {
-    const values = [reference.value, ...q.seeds.slice(1).map((s) => q.run(q.reference, s).value)];
-    const mean = values.reduce((a, b) => a + b, 0) / values.length;
-    const sd = Math.sqrt(values.reduce((a, b) => a + (b - mean) ** 2, 0) / (values.length - 1));
-    spread = { values, mean, sd, relative: sd / Math.abs(mean) };
-    log(`  seeds: ${values.map((v) => v.toPrecision(4)).join(', ')} (sd ${(100 * spread.relative).toFixed(2)} %)`);
+  if (reference.values) {
+    const { mean, sd } = meanSd(reference.values);
+    spread = { values: reference.values, mean, sd, relative: sd / Math.abs(mean) };
+    log(`  seeds at the reference: sd ${(100 * spread.relative).toFixed(2)} %; next-strictest ${shown(secondAnswer)}`);
   }
   const combos: Combo[] = [];
   if (!options.smoke) {
@@ -177,15 +221,14 @@ export function study(q: Question, options: { smoke?: boolean; log?: (line: stri
         const best = cheapest(rows.filter((r) => r.knob === knob), reference, tolerance);
         if (best) setting[knob] = best.setting;
       }
-      const same = combos.find((c) => DIAL_KNOBS.every((k) => c.setting[k] === setting[k]));
-      const answer = same ? same.answer : DIAL_KNOBS.every((k) => setting[k] === q.reference[k]) ? reference : q.run(setting, seed);
-      const error = answer.failed ? NaN : relativeError(answer.value, reference.value);
-      if (error <= tolerance) { combos.push({ name, tolerance, setting, answer, error }); continue; }
-      // the knobs together leave the bound (granular answers: each alone was one draw): the best single knob
+      const answer = run(setting);
+      const measured = ensembleError(answer, reference);
+      if (measured.error <= tolerance) { combos.push({ name, tolerance, setting, answer, ...measured }); continue; }
+      // the knobs together leave the bound: the best single knob
       const single = cheapest(rows.filter((r) => DIAL_KNOBS.includes(r.knob)), reference, tolerance);
       combos.push(single
-        ? { name, tolerance, setting: { ...q.reference, [single.knob]: single.setting }, answer: single.answer, error: single.error }
-        : { name, tolerance, setting: { ...q.reference }, answer: reference, error: 0 });
+        ? { name, tolerance, setting: { ...q.reference, [single.knob]: single.setting }, answer: single.answer, error: single.error, uncertainty: single.uncertainty }
+        : { name, tolerance, setting: { ...q.reference }, answer: reference, error: 0, uncertainty: 0 });
     }
   }
   return { question: q, reference, second, spread, rows, combos };
