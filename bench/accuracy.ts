@@ -3,7 +3,7 @@
  * of bench/accuracy/ against its knobs, written to docs/speed-vs-error.md with a plot per question in docs/plots
  * and public/plots, and the page's dial in public/plots/dial.json.
  * Options: --smoke (the smoke questions, the reference and one value per knob: tests/validation/bench-smoke.test.ts)
- * --only id,id (those questions; `beverloo` for the silo's fit over orifice widths, which needs silo-discharge)
+ * --only id,id (those questions; `beverloo`: the silo's fit over orifice widths)
  * --skip id,id (all but those)  --out DIR (write DIR/speed-vs-error.md, DIR/plots/ and DIR/dial.json only)
  * --save FILE (write the results as JSON to FILE, no report: a part of the study, e.g. one process per core)
  * --merge FILE,FILE (no runs: the report, plots and dial of saved parts, in the study's order of questions).
@@ -13,7 +13,7 @@ import { pathToFileURL } from 'node:url';
 import { flag, option } from './options.ts';
 import { IMPACT_QUESTIONS } from './accuracy/impacts.ts';
 import { ELASTIC_QUESTIONS } from './accuracy/elastic.ts';
-import { GRANULAR_QUESTIONS, NOT_COVERED } from './accuracy/granular.ts';
+import { GRANULAR_QUESTIONS, NOT_COVERED, SILO_QUESTION } from './accuracy/granular.ts';
 import { LAB_QUESTIONS } from './accuracy/lab.ts';
 import { ROAD_QUESTIONS } from './accuracy/road.ts';
 import { study, type Question, type Result } from './accuracy/study.ts';
@@ -30,7 +30,7 @@ const merge = option('--merge', '') ? option('--merge', '').split(',') : null;
 const ALL: Question[] = [...IMPACT_QUESTIONS, ...ELASTIC_QUESTIONS, ...GRANULAR_QUESTIONS, ...LAB_QUESTIONS, ...ROAD_QUESTIONS];
 const questions = ALL.filter((q) => (only ? only.includes(q.id) : smoke ? q.smoke : true) && !skip.includes(q.id));
 const fitBeverloo = !smoke && !skip.includes('beverloo') && (only ? only.includes('beverloo') : true);
-if (questions.length === 0 && !merge) throw new Error(`--only: no question named ${only}; there are ${ALL.map((q) => q.id).join(', ')}`);
+if (questions.length === 0 && !merge && !fitBeverloo) throw new Error(`--only: no question named ${only}; there are ${ALL.map((q) => q.id).join(', ')}`);
 
 const docs = outDir === null ? new URL('../docs/', import.meta.url) : pathToFileURL(`${outDir.replace(/\/$/, '')}/`);
 const page = outDir === null ? new URL('../public/plots/', import.meta.url) : null;
@@ -56,8 +56,8 @@ if (merge) {
   for (const q of questions) {
     const r = study(q, { smoke, log });
     results.push(r);
-    if (q.id === 'silo-discharge' && fitBeverloo) beverloo = beverlooStudy(r, log);
   }
+  if (fitBeverloo) beverloo = beverlooStudy(SILO_QUESTION, log);
   total = (performance.now() - t0) / 1000;
 }
 if (saveTo) {

@@ -1,22 +1,25 @@
 /**
  * Beverloo's law for the silo question (issue 14 part 1): the rate at several orifice widths in a wider bin, over
- * the seeds, fitted by W = C rho_b sqrt(g) (D - k d)^(3/2) (2D) at the rate question's reference and at the dial's
- * classroom and fast settings of that question: what those knobs cost in the fitted C (at the reference's k, and with
- * k free).
+ * the seeds, fitted by W = C rho_b sqrt(g) (D - k d)^(3/2) (2D) at the rate question's reference and at two looser
+ * time steps of its sweep: what the time step costs in the fitted C (at the reference's k, and with k free); the
+ * other knobs' cost in the rate at one width is the rate question's (at a fixed k, C is proportional to the rate).
  */
 import { BEVERLOO, beverlooBulkDensity, beverlooRuns, fitBeverloo, fitBeverlooAtK, type BeverlooFit, type BeverlooRun } from './granular.ts';
 import { describeSetting } from './report.ts';
-import { relativeError, type Result } from './study.ts';
+import { relativeError, type Question } from './study.ts';
 
 export interface BeverlooSetting { name: string; run: BeverlooRun; free: BeverlooFit; atK: { C: number; sC: number }; error: number; uncertainty: number }
 export interface BeverlooResult { rhoB: number; settings: BeverlooSetting[]; seeds: number[] }
 
 const G = 9.81;
 
-export function beverlooStudy(silo: Result, log: (line: string) => void): BeverlooResult {
-  const seeds = silo.question.seeds;
+/** The looser time steps of the fit (of the rate question's sweep). */
+const LOOSER = [0.5, 1];
+
+export function beverlooStudy(silo: Question, log: (line: string) => void): BeverlooResult {
+  const seeds = silo.seeds;
   const rhoB = beverlooBulkDensity(seeds);
-  const wanted = [{ name: 'reference', setting: silo.question.reference }, ...silo.combos.map((c) => ({ name: c.name, setting: c.setting }))];
+  const wanted = [{ name: 'reference', setting: silo.reference }, ...LOOSER.map((f) => ({ name: `f = ${f}`, setting: { ...silo.reference, fraction: f } }))];
   const settings: BeverlooSetting[] = [];
   for (const w of wanted) {
     if (settings.some((x) => JSON.stringify(x.run.setting) === JSON.stringify(w.setting))) continue;
@@ -69,9 +72,9 @@ export function beverlooSection(b: BeverlooResult): string[] {
     const fit = ref.free.C * b.rhoB * Math.sqrt(G) * Math.max(0, D - ref.free.k * d) ** 1.5;
     out.push(`| ${n} | ${D.toFixed(4)} | ${mean.toPrecision(4)} | ${sd.toPrecision(2)} | ${fit.toPrecision(4)} |`);
   }
-  out.push('', `What the dial's knobs of the rate question cost in C (each setting's discharges refitted; "C at k": with k held at the reference's ${ref.free.k.toPrecision(3)}, the one-parameter fit, and its error against the reference's C at that k, +- the two fits' standard errors combined):`, '',
+  out.push('', `What the time step costs in C (each setting's discharges refitted; "C at k": with k held at the reference's ${ref.free.k.toPrecision(3)}, the one-parameter fit, and its error against the reference's C at that k, +- the two fits' standard errors combined). At a fixed k, C is proportional to the rate at any one width: the other knobs' cost in C is their cost in the rate (the question above, in its narrower bin).`, '',
     '| setting | C (k free) | k | C at the reference\'s k | error in C | particle-steps per discharge | cheaper by | wall s per discharge |', '|---|---|---|---|---|---|---|---|');
-  for (const s of b.settings) out.push(`| ${s.name}: ${describeSetting(s.run.setting, ref.run.setting)} | ${s.free.C.toPrecision(3)} +- ${s.free.sC.toPrecision(2)} | ${s.free.k.toPrecision(3)} +- ${s.free.sk.toPrecision(2)} | ${s.atK.C.toPrecision(6)} +- ${s.atK.sC.toPrecision(2)} | ${s === ref ? '0' : `${p2(s.error)} +- ${p2(s.uncertainty)}`} | ${s.run.particleSteps.toPrecision(3)} | ${(ref.run.particleSteps / s.run.particleSteps).toPrecision(3)}x | ${s.run.wall.toFixed(2)} |`);
+  for (const s of b.settings) out.push(`| ${s === ref ? `the reference (f = ${ref.run.setting.fraction})` : describeSetting(s.run.setting, ref.run.setting)} | ${s.free.C.toPrecision(3)} +- ${s.free.sC.toPrecision(2)} | ${s.free.k.toPrecision(3)} +- ${s.free.sk.toPrecision(2)} | ${s.atK.C.toPrecision(6)} +- ${s.atK.sC.toPrecision(2)} | ${s === ref ? '0' : `${p2(s.error)} +- ${p2(s.uncertainty)}`} | ${s.run.particleSteps.toPrecision(3)} | ${(ref.run.particleSteps / s.run.particleSteps).toPrecision(3)}x | ${s.run.wall.toFixed(2)} |`);
   out.push('');
   return out;
 }

@@ -105,6 +105,8 @@ export const en = {
   dialQ_silo_discharge: 'the discharge rate',
   dialQ_biaxial_peak_friction: 'the peak friction angle',
   dialQ_brazilian_strength: 'the tensile strength',
+  dialQ_biaxial_loose_critical_state: 'the critical-state friction angle',
+  dialQ_pavement_tyre_stress: 'the vertical stress under the tyres',
   timestepHeading: 'Speed against error',
   timestepNote: 'What each knob costs in the answer: the error against a converged reference for a few questions, each knob turned alone (time step, stiffness softening, mass scaling, local damping, the equilibrium threshold, grain size), against the cost in particle-steps (npm run bench:accuracy; docs/speed-vs-error.md). Below the red dashed line (the spread over 5 random packings) a knob is free.',
   statContacts: 'contacts',

@@ -103,6 +103,8 @@ export const hu: Strings = {
   dialQ_silo_discharge: 'a kifolyási sebesség',
   dialQ_biaxial_peak_friction: 'a csúcs súrlódási szög',
   dialQ_brazilian_strength: 'a húzószilárdság',
+  dialQ_biaxial_loose_critical_state: 'a kritikus állapot súrlódási szöge',
+  dialQ_pavement_tyre_stress: 'a függőleges feszültség a kerekek alatt',
   timestepHeading: 'Sebesség és hiba',
   timestepNote: 'Mibe kerül az egyes beállítások gyorsítása az eredmény pontosságában: a hiba egy konvergált referenciához képest néhány kérdésre, egyszerre egy beállítást változtatva (időlépés, merevség csökkentése, tömegskálázás, lokális csillapítás, egyensúlyi küszöb, szemcseméret), a költség (korong-lépések) függvényében (npm run bench:accuracy; docs/speed-vs-error.md). A piros szaggatott vonal (5 véletlen halmaz szórása) alatt a beállítás ingyenes.',
   statContacts: 'kontaktusok',
