@@ -6,7 +6,8 @@
  * --only id,id (those questions; `beverloo`: the silo's fit over orifice widths)
  * --skip id,id (all but those)  --out DIR (write DIR/speed-vs-error.md, DIR/plots/ and DIR/dial.json only)
  * --save FILE (write the results as JSON to FILE, no report: a part of the study, e.g. one process per core)
- * --merge FILE,FILE (no runs: the report, plots and dial of saved parts, in the study's order of questions).
+ * --merge FILE,FILE (no runs: the report, plots and dial of saved parts, in the study's order of questions)
+ * --resume FILE,FILE (the runs of saved parts are not run again: after a sweep grew, only its new settings run).
  */
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
@@ -16,7 +17,7 @@ import { ELASTIC_QUESTIONS } from './accuracy/elastic.ts';
 import { GRANULAR_QUESTIONS, NOT_COVERED, SILO_QUESTION } from './accuracy/granular.ts';
 import { LAB_QUESTIONS } from './accuracy/lab.ts';
 import { ROAD_QUESTIONS } from './accuracy/road.ts';
-import { study, type Question, type Result } from './accuracy/study.ts';
+import { savedRuns, study, type Answer, type Question, type Result } from './accuracy/study.ts';
 import { dialJson, questionPlot, reportMarkdown } from './accuracy/report.ts';
 import { beverlooSection, beverlooStudy, beverlooSummaryRow, type BeverlooResult } from './accuracy/beverloo.ts';
 
@@ -43,6 +44,18 @@ let total = 0;
 /** JSON keeps no NaN or Infinity (a failed run's answer): they are written as strings and read back. */
 const replacer = (_: string, v: unknown) => (typeof v === 'number' && !Number.isFinite(v) ? String(v) : v);
 const reviver = (_: string, v: unknown) => (v === 'NaN' || v === 'Infinity' || v === '-Infinity' ? Number(v) : v);
+const resumed = new Map<string, Map<string, Answer>>();
+/** The wall time of the resumed parts' runs, counted in this one's. */
+let resumedWall = 0;
+for (const file of option('--resume', '') ? option('--resume', '').split(',') : []) {
+  const part = JSON.parse(readFileSync(file, 'utf8'), reviver) as { results: Result[]; wall: number };
+  resumedWall += part.wall;
+  for (const r of part.results) {
+    const cache = new Map<string, Answer>();
+    savedRuns(r, cache);
+    resumed.set(r.question.id, cache);
+  }
+}
 if (merge) {
   for (const file of merge) {
     const part = JSON.parse(readFileSync(file, 'utf8'), reviver) as { results: Result[]; beverloo: BeverlooResult | null; wall: number };
@@ -54,11 +67,11 @@ if (merge) {
   results.sort((a, b) => order(a) - order(b));
 } else {
   for (const q of questions) {
-    const r = study(q, { smoke, log });
+    const r = study(q, { smoke, log, cache: resumed.get(q.id) });
     results.push(r);
   }
   if (fitBeverloo) beverloo = beverlooStudy(SILO_QUESTION, log);
-  total = (performance.now() - t0) / 1000;
+  total = (performance.now() - t0) / 1000 + resumedWall;
 }
 if (saveTo) {
   writeFileSync(saveTo, JSON.stringify({ results: results.map((r) => ({ ...r, question: { ...r.question, run: undefined } })), beverloo, wall: total }, replacer));

@@ -48,7 +48,7 @@ export const ROAD_QUESTIONS: Question[] = [{
   smaller: 'the preset itself (seed 2007) and four roads built like it (base seeds 11, 21, 31, 41; about 25 s each)',
   closedForm: { value: under.reduce((t, c) => t + c.mean.sigma_yy, 0) / under.length, source: 'the layered elastic solution over the same circles, seed table 3\'s moduli (public/scenes/reference/pavement.layered.json; the preset\'s layers are softer than those targets: docs/pavement.md)' },
   reference: { ...DEFAULT, fraction: 0.5, damping: 0.7 },
-  knobs: { fraction: [1], stiffness: [0.3, 0.1], mass: [10, 100] },
+  knobs: { fraction: [1], stiffness: [0.3, 0.1, 0.03], mass: [10, 100, 1000] },
   seeds: ROADS,
   run: tyreStress,
 }];

@@ -169,6 +169,23 @@ export function runSeeds(q: Question, setting: Setting, seeds: number[], cache: 
   };
 }
 
+/** The runs of a saved result, per (setting, seed) as `runSeeds` keeps them (each seed's value; the costs the seeds'
+ *  mean, which is what the report prints): a study given them runs only the settings they lack (`--resume`). */
+export function savedRuns(r: Result, cache: Map<string, Answer>): void {
+  const put = (setting: Setting, a: Answer) => {
+    const values = a.values ?? [a.value];
+    const failed = a.failed?.replace(/, seed \d+$/, '') ?? null;
+    r.question.seeds.forEach((seed, k) => {
+      const ok = Number.isFinite(values[k]);
+      cache.set(`${JSON.stringify(setting)} ${seed}`, { ...a, values: undefined, value: values[k], failed: ok ? null : failed });
+    });
+  };
+  put(r.question.reference, r.reference);
+  for (const row of r.rows) put({ ...r.question.reference, [row.knob]: row.setting }, row.answer);
+  put(r.second.setting, r.second.answer);
+  for (const c of r.combos) put(c.setting, c.answer);
+}
+
 /** The relative error of `a` against the reference and its standard error over the seeds (paired differences). */
 export function ensembleError(a: Answer, reference: Answer): { error: number; uncertainty: number } {
   if (a.failed) return { error: NaN, uncertainty: NaN };
@@ -179,10 +196,10 @@ export function ensembleError(a: Answer, reference: Answer): { error: number; un
 }
 
 /** Runs the whole study of one question; `smoke`: the reference and the first value of each knob, the first seed. */
-export function study(q: Question, options: { smoke?: boolean; log?: (line: string) => void } = {}): Result {
+export function study(q: Question, options: { smoke?: boolean; log?: (line: string) => void; cache?: Map<string, Answer> } = {}): Result {
   const log = options.log ?? (() => {});
   const seeds = options.smoke ? q.seeds.slice(0, 1) : q.seeds;
-  const cache = new Map<string, Answer>();
+  const cache = options.cache ?? new Map<string, Answer>();
   const run = (setting: Setting) => runSeeds(q, setting, seeds, cache);
   const shown = (a: Answer) => `${a.failed ?? a.value}${a.values ? ` (seeds ${a.values.map((v) => v.toPrecision(4)).join(', ')})` : ''} (${a.steps} steps, ${a.wall.toFixed(1)} s)`;
   const reference = run(q.reference);
