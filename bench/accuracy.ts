@@ -83,7 +83,7 @@ if (saveTo) {
     if (page) writeFileSync(new URL(`${r.question.id}.svg`, page), svg);
   }
   const partial = smoke || (only !== null && !merge) || (skip.length > 0 && !merge);
-  writeFileSync(new URL('speed-vs-error.md', docs), reportMarkdown(results, partial ? [] : NOT_COVERED, total, beverloo ? { after: 'silo-discharge', summary: beverlooSummaryRow(beverloo), section: beverlooSection(beverloo) } : null));
+  writeFileSync(new URL('speed-vs-error.md', docs), reportMarkdown(results, partial ? [] : NOT_COVERED, total, beverloo ? { after: 'silo-discharge', summary: beverlooSummaryRow(beverloo), section: beverlooSection(beverloo) } : null, merge?.length ?? 1));
   writeFileSync(outDir === null ? new URL('dial.json', page!) : new URL('dial.json', docs), `${JSON.stringify(dialJson(results), null, 1)}\n`);
   process.stdout.write(`wrote ${new URL('speed-vs-error.md', docs).pathname} (${(total / 60).toFixed(1)} min${merge ? ' of the parts together' : ''})\n`);
 }

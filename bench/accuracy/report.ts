@@ -55,7 +55,7 @@ export function summaryCell(r: Result, tolerance: number): string {
 /** A section beside the questions (Beverloo's fit): its summary row and its section, after a question's. */
 export interface Extra { after: string; summary: string; section: string[] }
 
-export function reportMarkdown(results: Result[], notCovered: string[], totalWall: number, extra: Extra | null = null): string {
+export function reportMarkdown(results: Result[], notCovered: string[], totalWall: number, extra: Extra | null = null, parts = 1): string {
   const lines = [
     '# Speed against error: what each knob costs in the answer',
     '',
@@ -73,7 +73,7 @@ export function reportMarkdown(results: Result[], notCovered: string[], totalWal
     'seeds\' spread at the reference is shown beside each knob\'s error, and a knob whose error is below it is',
     '**free** for that question. Cost columns of a granular question are per seed (one run).',
     '',
-    `The whole study took ${(totalWall / 60).toFixed(1)} min of wall time.`,
+    `The whole study took ${(totalWall / 60).toFixed(1)} min of wall time${parts > 1 ? ` (the sum of its ${parts} parts' times, run side by side on the shared machine: \`--save\` and \`--merge\`)` : ''}.`,
     '',
     '## Summary: the cheapest single knob within 1 %, 5 %, 10 % of the reference',
     '',
@@ -132,9 +132,11 @@ function questionSection(r: Result): string[] {
     const moves = meanSd(secondValues.map((v, k) => v - r.spread!.values[k]));
     const perSeed = Math.sqrt(secondValues.reduce((t, v, k) => t + (v - r.spread!.values[k]) ** 2, 0) / n) / Math.abs(r.reference.value);
     const z = r.second.uncertainty > 0 ? r.second.difference / r.second.uncertainty : Infinity;
-    const semDigits = Math.max(0, Math.floor(-Math.log10(sem)));
-    out.push(`- Reference (${settingText(q.reference, r)}): the mean over seeds ${q.seeds.join(', ')}, ${value6(r.reference.value)} ${q.unit}; each seed: ${r.spread.values.map(value6).join(', ')}; standard deviation ${value6(r.spread.sd)} (${percent(r.spread.relative)}, the seed spread); the mean's standard error ${percent(sem)}: the reference is known to ${plural(semDigits)}.`,
-      `- Converged: the next-strictest setting (${describeSetting(r.second.setting, q.reference)}) over the same seeds gives the mean ${value6(r.second.answer.value)} (each seed: ${secondValues.map(value6).join(', ')}): the means differ by ${percentPm(r.second.difference, r.second.uncertainty)} (${Number.isFinite(z) ? z.toFixed(1) : '-'} standard errors), ${z <= 2 ? `within the seeds' resolution: the two strictest settings agree to ${plural(Math.min(digits, semDigits))}, the digits the seeds can state` : 'more than the seeds\' scatter explains: the time step still matters here'}.`,
+    // the mean's digits above its standard error: 39.6 +- 0.9 has 2, 0.50 +- 0.02 has 1
+    const semAbs = sem * Math.abs(r.reference.value);
+    const semDigits = Math.max(0, Math.floor(Math.log10(Math.abs(r.reference.value))) - Math.floor(Math.log10(semAbs)));
+    out.push(`- Reference (${settingText(q.reference, r)}): the mean over seeds ${q.seeds.join(', ')}, ${value6(r.reference.value)} ${q.unit}; each seed: ${r.spread.values.map(value6).join(', ')}; standard deviation ${value6(r.spread.sd)} (${percent(r.spread.relative)}, the seed spread); the mean's standard error ${percent(sem)} (+- ${semAbs.toPrecision(2)}): the reference is known to ${plural(semDigits)}.`,
+      `- Converged: the next-strictest setting (${describeSetting(r.second.setting, q.reference)}) over the same seeds gives the mean ${value6(r.second.answer.value)} (each seed: ${secondValues.map(value6).join(', ')}): the means differ by ${percentPm(r.second.difference, r.second.uncertainty)} (${Number.isFinite(z) ? z.toFixed(1) : '-'} standard errors), ${z <= 2 ? `within the seeds' resolution: the two strictest settings agree to the ${plural(semDigits)} the seeds can state` : 'more than the seeds\' scatter explains: the time step still matters here'}.`,
       `- Chaos: one packing's answer moves between the two settings by ${percent(perSeed)} RMS (mean shift ${error3(moves.mean / Math.abs(r.reference.value))}), against the seed spread of ${percent(r.spread.relative)}: ${perSeed >= 0.5 * r.spread.relative ? 'a seed\'s answer at one setting is one draw, not a converging value, and only the seeds\' mean can converge' : 'a seed\'s answer converges on its own'}.`);
   }
   if (q.closedForm) out.push(`- Closed form: ${value6(q.closedForm.value)} ${q.unit} (${q.closedForm.source}); the reference is ${error3(relativeError(r.reference.value, q.closedForm.value))} from it.`);

@@ -11,6 +11,8 @@ import { usePage } from './fixture.ts';
 import { parseSceneText } from '../../src/scenes/load.ts';
 import { Simulation } from '../../src/engine/simulation.ts';
 import { stateHash } from '../support/run.ts';
+import { DIAL } from '../../src/app/dial.ts';
+import { formatNumber } from '../../src/app/i18n/index.ts';
 
 const fixture = usePage();
 
@@ -55,16 +57,19 @@ function chainKeys(page: Page): Promise<string[]> {
 
 describe('the page in Chromium', () => {
   it("the speed-accuracy dial reopens the preset with the study's knobs and says the run is scaled", async () => {
-    // public/plots/dial.json: the Brazilian test's "classroom" position is f = 1 with mass scaling 100 (and local
-    // damping 0.3), 54x fewer particle-steps for a strength within 3.6 % (docs/speed-vs-error.md "The dial")
+    // public/plots/dial.json (docs/speed-vs-error.md "The dial"): the Brazilian test's "classroom" position, a mass
+    // scaling with its saving and its error as the study measured them
+    const classroom = DIAL.scenes['brazilian.json'].positions.find((p) => p.name === 'classroom')!;
+    expect(classroom.setting.mass).toBeGreaterThan(1);
+    const escape = (x: string) => x.replace(/\./g, '\\.');
     const { page, problems } = await open();
     await page.selectOption('#scene-picker', 'preset:brazilian.json');
     await page.waitForFunction(() => /tensile strength/.test(document.querySelector('#dial p.note')!.textContent ?? ''));
     expect(await page.textContent('#dial [role="status"]')).toBe('This run is not scaled.');
     await page.click('#dial [data-position="classroom"]');
-    await page.waitForFunction(() => /masses x100/.test(document.querySelector('#dial [role="status"]')!.textContent ?? ''));
+    await page.waitForFunction((m) => new RegExp(`masses x${m}\\b`).test(document.querySelector('#dial [role="status"]')!.textContent ?? ''), String(classroom.setting.mass));
     expect(await page.getAttribute('#dial [data-position="classroom"]', 'aria-pressed')).toBe('true');
-    expect(await page.textContent('#dial p.note')).toMatch(/^classroom: 54x fewer steps .* the tensile strength within 3\.6 % of it/);
+    expect(await page.textContent('#dial p.note')).toMatch(new RegExp(`^classroom: ${escape(formatNumber(classroom.speedup, 'en', 2))}x fewer steps .* the tensile strength within ${escape(formatNumber(classroom.errorPercent, 'en', 2))} % of it`));
     expect(await stat(page, 'statDtRatio')).toMatch(/^1(\.0+)?$/);
     // the biaxial test states its inertial number (quasi-static as it stands)
     await page.selectOption('#scene-picker', 'preset:biaxial-dense.json');
