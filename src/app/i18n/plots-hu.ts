@@ -1,7 +1,7 @@
 /**
  * The speed-against-error study's pictures (public/plots/*.svg, written in English by `npm run bench:accuracy`
  * through bench/svg-plot.ts) in Hungarian: every text of a picture through `STUDY_HU` (its titles, axes and knobs),
- * a seed spread's sentence by its pattern, and decimal points as commas. The pictures stay English files; the page
+ * a seed spread's and a standard error's sentence by their patterns, and decimal points as commas. The pictures stay English files; the page
  * shows a translated copy. A text not in the table stays as the study wrote it, and a page test fails on it.
  */
 
@@ -17,6 +17,10 @@ export const STUDY_HU: Record<string, string> = {
   'discharge rate of a silo (Beverloo)': 'siló kifolyási sebessége (Beverloo)',
   'peak friction angle of a dense sand (biaxial test)': 'tömör homok csúcs súrlódási szöge (kétirányú vizsgálat)',
   'tensile strength of a bonded disc (Brazilian test)': 'kötött korong húzószilárdsága (Brazil-vizsgálat)',
+  'critical-state friction angle of a dense sand (biaxial test)': 'tömör homok kritikus állapotbeli súrlódási szöge (kétirányú vizsgálat)',
+  'critical-state friction angle of a loose sand (biaxial test)': 'laza homok kritikus állapotbeli súrlódási szöge (kétirányú vizsgálat)',
+  'dilatancy angle of a dense sand (biaxial test)': 'tömör homok dilatanciaszöge (kétirányú vizsgálat)',
+  'vertical stress under the tyres of a pavement': 'függőleges feszültség az útpálya kerekei alatt',
   'particle-steps (cost)': 'korong-lépések (költség)',
   'relative error against the reference': 'relatív hiba a referenciához képest',
   'time step dt/dt_crit': 'időlépés dt/dt_krit',
@@ -34,6 +38,9 @@ export function studyTextHu(text: string): string {
   if (known !== undefined) return known;
   const spread = /^seed spread (\S+) %$/.exec(text);
   if (spread) return `${spread[1].replace('.', ',')} % szórás 5 halmaz között`;
+  // a seed mean's standard error (the granular questions' answers are means over 5 packings)
+  const error = /^standard error (\S+) %$/.exec(text);
+  if (error) return `az átlag standard hibája ${error[1].replace('.', ',')} %`;
   // a number (a knob's setting, a tick) with a decimal comma
   return /^[≤\d.e+-]+( %)?$/.test(text) ? text.replace(/(\d)\.(\d)/g, '$1,$2') : text;
 }
