@@ -90,9 +90,10 @@ describe('bench/lammps-bench.ts (smoke)', () => {
     expect(r.status).toBe(0);
     const row = r.stdout.split('\n').find((l) => l.startsWith('1000 '));
     expect(row).toBeDefined();
-    // discs, steps, ours "M", granular "M", ratio, hooke "M", ratio, as poured ratio, hooke on 2 ranks "M", ratio
+    // discs, steps, ours "M", granular "M", ratio, hooke "M", ratio, as poured ratio, hooke on 2 ranks "M", ours on
+    // 2 threads "M", ratio
     const cells = row!.replace(/ M/g, '').trim().split(/\s+/).map(Number);
-    expect(cells).toHaveLength(10);
+    expect(cells).toHaveLength(11);
     expect(cells[1]).toBe(200);
     for (const v of cells.slice(2)) expect(v).toBeGreaterThan(0);
   }, 120_000);
