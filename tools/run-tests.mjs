@@ -98,16 +98,19 @@ if (fast) {
   if (run(venvPython, ['-m', 'pytest', '-q', 'tests', '-m', 'not quick']) !== 0) failed++;
 } else {
   // Everything: the type check, then three runs side by side: vitest without the page tests, the page tests
-  // (tests/page: Chromium), pytest. The page tests wait on the wall clock for about half their time (a run played
+  // (tests/page: Chromium) with three long validation files, pytest. The page tests wait on the wall clock for about half their time (a run played
   // for seconds, the clock averaged over 6 s: 120 s of CPU in 255 s, measured), which the other two fill. The page
   // tests' and pytest's outputs are held and printed when they end, so that the logs do not interleave.
+  // Three long validation files join the page tests' run, so that the two vitest runs and pytest end at about the
+  // same time (CI, three runs side by side: 595 s of vitest beside 316 s of page tests and 470 s of pytest before).
+  const second = ['tests/page/', 'tests/validation/scene-pavement.test.ts', 'tests/validation/long-run.test.ts', 'tests/validation/biaxial-stages.test.ts'];
   if (run('npx', ['tsc', '--noEmit']) !== 0) { console.error('typecheck failed'); failed++; }
   const [vitest, pageTests, pytest] = await Promise.all([
-    runAsync('npx', ['vitest', 'run', '--exclude', 'tests/page/**']),
-    runHeld('npx', ['vitest', 'run', 'tests/page']),
+    runAsync('npx', ['vitest', 'run', ...second.flatMap((f) => ['--exclude', f.endsWith('/') ? `${f}**` : f])]),
+    runHeld('npx', ['vitest', 'run', ...second]),
     runHeld(venvPython, ['-m', 'pytest', '-q', 'tests', '-m', 'not quick']),
   ]);
-  process.stdout.write(`\n---- vitest tests/page (run beside the others) ----\n${pageTests.output}`);
+  process.stdout.write(`\n---- vitest tests/page and three validation files (run beside the others) ----\n${pageTests.output}`);
   process.stdout.write(`\n---- pytest (run beside vitest) ----\n${pytest.output}`);
   failed += [vitest, pageTests.status, pytest.status].filter((status) => status !== 0).length;
 }
