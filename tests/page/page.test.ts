@@ -51,6 +51,39 @@ function countChainRed(page: Page): Promise<number> {
 }
 
 /** The force chains' keys the page's legend drew last (its inspection hook). */
+/** The built engine worker's URL (its bundle in the served page's assets). */
+function workerUrl(): string {
+  const bundle = readdirSync(join(fixture.site.dir, 'assets')).find((f) => /^engine\.worker-.*\.js$/.test(f));
+  expect(bundle).toBeDefined();
+  return `${fixture.site.url}assets/${bundle}`;
+}
+
+/**
+ * Run in the page: the built worker driven with the protocol's own messages (a thread count when given, load,
+ * step exactly `steps` steps, ask for the hash); its `threads` reply (null without a count) and its `hash` reply.
+ */
+async function hashInWorker({ url, sceneText, steps, threads }: { url: string; sceneText: string; steps: number; threads: number | null }) {
+  const worker = new Worker(url, { type: 'module' });
+  const reply = (type: string) => new Promise<Record<string, unknown>>((resolve) => {
+    worker.addEventListener('message', (e) => { if (e.data.type === type || e.data.type === 'error') resolve(e.data); });
+  });
+  let team: Record<string, unknown> | null = null;
+  if (threads !== null) {
+    const answer = reply('threads');
+    worker.postMessage({ type: 'threads', count: threads });
+    team = await answer;
+  }
+  const ready = reply('ready');
+  worker.postMessage({ type: 'init', sceneText, source: 'test' });
+  await ready;
+  const answer = reply('hash');
+  worker.postMessage({ type: 'step', count: steps });
+  worker.postMessage({ type: 'hash' });
+  const hash = await answer;
+  worker.terminate();
+  return { team, hash };
+}
+
 function chainKeys(page: Page): Promise<string[]> {
   return page.evaluate(() => (window as unknown as { dem2d: { chainKeys(): string[] } }).dem2d.chainKeys());
 }
@@ -461,30 +494,12 @@ describe('the page in Chromium', () => {
     expect(await page.evaluate(() => crossOriginIsolated)).toBe(true);
     expect(await page.evaluate(() => document.getElementById('threads-note')!.hidden)).toBe(true);
     const text = readFileSync(new URL('../../public/scenes/silo.json', import.meta.url), 'utf8');
-    const bundle = readdirSync(join(fixture.site.dir, 'assets')).find((f) => /^engine\.worker-.*\.js$/.test(f));
     const steps = 150;
-    const runs = await page.evaluate(async ({ url, sceneText, steps }) => {
-      const out: { threads?: number; hash?: string; step?: number; failure?: string | null }[] = [];
-      for (const count of [1, 2, 4]) {
-        const worker = new Worker(url, { type: 'module' });
-        const reply = (type: string) => new Promise<Record<string, unknown>>((resolve) => {
-          worker.addEventListener('message', (e) => { if (e.data.type === type || e.data.type === 'error') resolve(e.data); });
-        });
-        const threads = reply('threads');
-        worker.postMessage({ type: 'threads', count });
-        const t = await threads;
-        const ready = reply('ready');
-        worker.postMessage({ type: 'init', sceneText, source: 'test' });
-        await ready;
-        const answer = reply('hash');
-        worker.postMessage({ type: 'step', count: steps });
-        worker.postMessage({ type: 'hash' });
-        const h = await answer;
-        worker.terminate();
-        out.push({ threads: t.count as number, failure: t.failure as string | null, hash: h.hash as string, step: h.step as number });
-      }
-      return out;
-    }, { url: `${fixture.site.url}assets/${bundle}`, sceneText: text, steps });
+    const runs = [];
+    for (const threads of [1, 2, 4]) {
+      const { team, hash: h } = await page.evaluate(hashInWorker, { url: workerUrl(), sceneText: text, steps, threads });
+      runs.push({ threads: team!.count, failure: team!.failure, hash: h.hash, step: h.step });
+    }
     const sim = new Simulation(parseSceneText(text));
     for (let k = 0; k < steps; k++) sim.step();
     const hash = stateHash(sim);
@@ -496,24 +511,8 @@ describe('the page in Chromium', () => {
   it('determinism: the pile after 2,000 steps in Chromium\'s worker has the state hash of the same run in Node', async () => {
     const { page, problems } = await open();
     const text = readFileSync(new URL('../../public/scenes/pile.json', import.meta.url), 'utf8');
-    const bundle = readdirSync(join(fixture.site.dir, 'assets')).find((f) => /^engine\.worker-.*\.js$/.test(f));
-    expect(bundle).toBeDefined();
     // The built worker, driven with the protocol's own messages: load, step exactly 2,000 steps, ask for the hash.
-    const browserRun = await page.evaluate(async ({ url, sceneText, steps }) => {
-      const worker = new Worker(url, { type: 'module' });
-      const reply = (type: string) => new Promise<{ type: string; step?: number; hash?: string; message?: string }>((resolve) => {
-        worker.addEventListener('message', (e) => { if (e.data.type === type || e.data.type === 'error') resolve(e.data); });
-      });
-      const ready = reply('ready');
-      worker.postMessage({ type: 'init', sceneText, source: 'test' });
-      await ready;
-      const answer = reply('hash');
-      worker.postMessage({ type: 'step', count: steps });
-      worker.postMessage({ type: 'hash' });
-      const result = await answer;
-      worker.terminate();
-      return result;
-    }, { url: `${fixture.site.url}assets/${bundle}`, sceneText: text, steps: 2000 });
+    const { hash: browserRun } = await page.evaluate(hashInWorker, { url: workerUrl(), sceneText: text, steps: 2000, threads: null });
     const sim = new Simulation(parseSceneText(text));
     for (let k = 0; k < 2000; k++) sim.step();
     expect(browserRun).toEqual({ type: 'hash', step: 2000, hash: stateHash(sim) });
