@@ -7,7 +7,10 @@
  * change of stress the load makes, mean and spread over the roads; the surface's deflection bowl. Writes
  * docs/pavement.md and docs/plots/pavement-*.svg.
  * Options: --calibration FILE (public/scenes/reference/pavement.preset-moduli.json: the preset's materials, measured)  --roads N (5; base seeds 11, 21,
- * ..., asphalt seed base + 1)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/).
+ * ..., asphalt seed base + 1)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/)
+ * --first-road FILE (the first road (seeds 11 and 12) read from a scene file instead of built: the smoke test's,
+ * tests/fixtures/built/pavement-road2.json, which `npm run scenes` builds and its lock holds to the builder's sources;
+ * refused unless its materials and bond are the calibration's).
  * About 2 min per road on this machine (its build and its loading).
  */
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -16,6 +19,7 @@ import { pavementScene, PAVEMENT } from '../src/lab/pavement.ts';
 import { agreement, AXES, AXIS_DEPTHS, calibratedRoad, CHECKPOINT, COMPONENTS, kPa, mean, percent, PLANE_X, PLANES, sd, stats, TYRE_A, type Calibration, type Road, runRoad } from './pavement-road.ts';
 import { option } from './options.ts';
 import { svgLines } from './svg-plot.ts';
+import type { SceneInput } from '../src/scenes/schema.ts';
 
 const root = new URL('..', import.meta.url).pathname;
 const calibrationFile = option('--calibration', join(root, 'public/scenes/reference/pavement.preset-moduli.json'));
@@ -25,6 +29,19 @@ const roadCount = Number(option('--roads', '5'));
 const loadingTime = Number(option('--time', '0.034'));
 const fixedSteps = option('--steps', '') === '' ? null : Number(option('--steps', ''));
 const outDir = option('--out', join(root, 'docs'));
+const firstRoadFile = option('--first-road', '');
+
+/** The first road from `--first-road`: a built road of these materials, else an error naming what differs. */
+function firstRoad(road: ReturnType<typeof calibratedRoad>['road']): SceneInput {
+  const scene = JSON.parse(readFileSync(firstRoadFile, 'utf8')) as SceneInput;
+  const bond = scene.bonds?.find((b) => b.kind === 'parallel');
+  const same = (a: unknown, b: unknown) => JSON.stringify(a) === JSON.stringify(b);
+  if (!same(scene.materials, road.materials)) throw new Error(`--first-road ${firstRoadFile}: its materials are not the calibration's`);
+  if (bond === undefined || !same({ ...bond, materials: undefined }, { ...road.bond, materials: undefined })) {
+    throw new Error(`--first-road ${firstRoadFile}: its parallel bond is not the calibration's`);
+  }
+  return scene;
+}
 
 function main(): void {
   const cal: Calibration = JSON.parse(readFileSync(calibrationFile, 'utf8'));
@@ -33,7 +50,7 @@ function main(): void {
   for (let k = 0; k < roadCount; k++) {
     const base = 11 + 10 * k;
     const t0 = performance.now();
-    const built = pavementScene({ base, asphalt: base + 1 }, road);
+    const built = k === 0 && firstRoadFile !== '' ? firstRoad(road) : pavementScene({ base, asphalt: base + 1 }, road);
     const r = runRoad(`base ${base}, asphalt ${base + 1}`, built, moduli, { time: loadingTime, steps: fixedSteps, checkpoint: CHECKPOINT });
     console.log(`road ${r.name}: built and loaded in ${((performance.now() - t0) / 1000).toFixed(0)} s`);
     roads.push(r);

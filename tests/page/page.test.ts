@@ -138,12 +138,14 @@ describe('the page in Chromium', () => {
     await page.selectOption('#step-size', 'step');
     await page.click('#step');
     expect(await waitForStep(page, paused)).toBe(paused + 1);
-    // Step by 1 ms of simulated time (the pile's dt is about 70 us: more than ten steps, the time 1 ms on)
+    // Step by 1 ms of simulated time: the time 1 ms on, in as many steps as the time step says (the pile's dt is
+    // re-estimated as it settles, 77-119 us in Node: 9-13 steps; a 1-step Step would fail this)
     const t0 = Number(await page.$eval('[data-stat="statTime"]', (e) => (e as HTMLElement).dataset.value));
+    const dt = Number(await page.$eval('[data-stat="statDt"]', (e) => (e as HTMLElement).dataset.value));
     await page.selectOption('#step-size', 'ms');
     await page.click('#step');
     const after = await waitForStep(page, paused + 1);
-    expect(after).toBeGreaterThan(paused + 10);
+    expect(after - (paused + 1)).toBeGreaterThanOrEqual(Math.floor(0.8e-3 / dt));
     const t1 = Number(await page.$eval('[data-stat="statTime"]', (e) => (e as HTMLElement).dataset.value));
     expect(t1 - t0).toBeGreaterThanOrEqual(1e-3 - 1e-12);
     expect(t1 - t0).toBeLessThan(1e-3 + 2e-4);
