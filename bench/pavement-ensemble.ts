@@ -1,6 +1,6 @@
 /**
  * The pavement against the elastic half-plane over an ensemble of roads (issue 7, scene 9; the test
- * tests/validation/scene-pavement-ensemble.test.ts runs a smaller ensemble): the page's road and roads built the
+ * tests/validation/scene-pavement.test.ts runs a smaller ensemble): the page's road and roads built the
  * same way from other placement seeds, each loaded LOADING_STEPS steps; printed per road and for the mean over
  * roads, the RMS over the profiles' ten points of (DEM / half-plane - 1), also at checkpoints of the loading run.
  * Options: --bases 11,21,31,41,51,61 (one road per base seed, asphalt seed base + 1)  --checkpoints 5000,10000,20000

@@ -8,7 +8,7 @@
  * The tyres: each strip's pressure as loads on the surface grains under it (scene `load`), a flexible tyre; one rigid
  * wall per tyre touched only the highest grain under it (174 kN on one grain at the tyre's edge). The circles under
  * the tyres and between them give the page's depth profiles beside the elastic half-plane (src/scenes/strip-load.ts);
- * tests/validation/scene-pavement.test.ts checks the statics, tests/validation/scene-pavement-ensemble.test.ts
+ * tests/validation/scene-pavement.test.ts checks the statics and
  * the mean of two roads (bench/pavement-ensemble.ts of more; other placement seeds) against the half-plane: one road is one draw of its force chains (19 to 54 % RMS from it).
  * Build: about 25 s, 1,875 discs, 1,568 parallel bonds.
  */

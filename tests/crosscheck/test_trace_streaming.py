@@ -66,19 +66,19 @@ def check_streamed(path: Path, samples: int) -> None:
     assert summary["stoppedBy"] == "steps" and summary["steps"] == last["step"] + 1
 
 
-# Memory: 10,000 discs, a sample every step (0.65 MB of JSON each in TypeScript: 500 steps write 330 MB). The
-# trace held in memory would grow by 0.5 MB a sample (six float64 arrays of 10,000) and more as text: 400 samples
-# more than 200 MB. Streamed, the peak RSS after 500 samples is that after 100 within 40 MB (measured with 2,000:
-# 131 and 132 MB after 200 and 2,000 samples; the reference 47 MB after 40 and after 200). The reference steps 10,000
-# discs about 15 times a second here, so it runs 40 and 200 steps: 160 samples held would be over 80 MB. (The issue's
-# 20,000-disc bar: bench/robustness-bench.ts.)
-MEMORY = {"typescript": (100, 500), "numpy": (40, 200)}
+# Memory: 5,000 discs, a sample every step (0.33 MB of JSON each in TypeScript: 500 steps write 165 MB). The
+# trace held in memory would grow by 0.24 MB a sample (six float64 arrays of 5,000) and more as text: 400 samples
+# about 100 MB, 2.4 times the 40 MB bound. Streamed, the peak RSS after 500 samples is that after 100 within 40 MB
+# (measured with 10,000 discs and 2,000 samples: 131 and 132 MB after 200 and 2,000; the reference 47 MB after 40 and
+# after 200). The reference steps 5,000 discs about 30 times a second here, so it runs 40 and 300 steps: 260 samples
+# held would be over 60 MB. (The 20,000-disc bar: bench/robustness-bench.ts.)
+MEMORY = {"typescript": (100, 500), "numpy": (40, 300)}
 
 
 @pytest.mark.parametrize("engine", list(ENGINES))
 def test_memory_stays_flat_however_many_samples(engine: str, tmp_path: Path) -> None:
     scene = tmp_path / "rain.json"
-    scene.write_text(json.dumps(falling_discs(10_000, 10, 1)))
+    scene.write_text(json.dumps(falling_discs(5_000, 10, 1)))
     out = tmp_path / "trace.json"
     peaks = []
     for steps in MEMORY[engine]:
@@ -86,7 +86,7 @@ def test_memory_stays_flat_however_many_samples(engine: str, tmp_path: Path) -> 
         assert done.returncode == 0, done.stderr
         check_streamed(out, steps)
         peaks.append(rss)
-        print(f"{engine}: {steps} samples of 10,000 discs, peak RSS {rss} MB, {seconds:.1f} s, "
+        print(f"{engine}: {steps} samples of 5,000 discs, peak RSS {rss} MB, {seconds:.1f} s, "
               f"trace {out.stat().st_size / 1e6:.0f} MB")
         out.unlink()
     assert peaks[1] < peaks[0] + 40, f"{engine}: peak RSS {peaks[0]} MB after {MEMORY[engine][0]} samples, {peaks[1]} MB after {MEMORY[engine][1]}"

@@ -13,16 +13,26 @@ export interface LoadedRoad {
 }
 
 export function loadRoad(scene: Scene, steps: number): LoadedRoad {
+  return loadRoadAt(scene, [steps])[0];
+}
+
+/** One loading run, read at each of `checkpoints` (steps, ascending): the road at each (its `sim` the last). */
+export function loadRoadAt(scene: Scene, checkpoints: number[]): LoadedRoad[] {
   const sim = new Simulation(scene);
   const before = measureCircles(sim);
-  for (let n = 0; n < steps; n++) sim.step();
-  const after = measureCircles(sim);
-  const change = (name: string) => after.find((c) => c.name === name)!.stress[3] - before.find((c) => c.name === name)!.stress[3];
-  return {
-    sim,
-    profiles: scene.profiles.map((p) => p.points.map((names) => names.reduce((s, n) => s + change(n), 0) / names.length)),
-    references: scene.profiles.map((p) => p.reference!.values),
-  };
+  const out: LoadedRoad[] = [];
+  let n = 0;
+  for (const checkpoint of checkpoints) {
+    for (; n < checkpoint; n++) sim.step();
+    const after = measureCircles(sim);
+    const change = (name: string) => after.find((c) => c.name === name)!.stress[3] - before.find((c) => c.name === name)!.stress[3];
+    out.push({
+      sim,
+      profiles: scene.profiles.map((p) => p.points.map((names) => names.reduce((s, m) => s + change(m), 0) / names.length)),
+      references: scene.profiles.map((p) => p.reference!.values),
+    });
+  }
+  return out;
 }
 
 /** Steps of loading: 0.034 s; the circles change by under 1 % from here to 60,000 steps. */
