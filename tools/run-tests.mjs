@@ -32,6 +32,7 @@ function timed(name, promise) {
 
 /** A run's name in the wall-time line: "vitest", "vitest (page tests)", "pytest tests/crosscheck tests/lammps", "tsc". */
 function label(cmd, args) {
+  if (args.includes('--setup-python')) return 'venv and LAMMPS check';
   if (args.includes('pytest')) return `pytest ${args.filter((a) => a.startsWith('tests')).join(' ')}`;
   return `${args[0]}${args.includes('tests/page/') ? ' (page tests)' : ''}`;
 }
@@ -103,9 +104,16 @@ function ensureChromium() {
   }
 }
 
-ensureVenv();
-if (!fast) ensureLammps();
-if (!pythonOnly && !fast) ensureChromium();
+if (process.argv.includes('--setup-python')) {
+  // the full run's Python set-up, in its own process so that the runs needing no Python start meanwhile
+  ensureVenv();
+  ensureLammps();
+  process.exit(0);
+}
+const full = !fast && !pythonOnly;
+if (!full) ensureVenv();
+if (pythonOnly) ensureLammps();
+if (full) ensureChromium();
 let failed = 0;
 if (fast) {
   // The fast tier: vitest and pytest side by side (one core each), the slow tier left out, and the type check beside
@@ -128,18 +136,23 @@ if (fast) {
   const second = ['tests/page/', 'tests/validation/scene-pavement.test.ts', 'tests/validation/long-run.test.ts', 'tests/validation/scene-biaxial.test.ts'];
   // pytest in two runs of about equal CPU (the reference's own tests; the cross-checks and LAMMPS): one serial
   // pytest got only part of a core beside the others and ended last.
-  const [types, vitest, pageTests, pyReference, pyCross] = await Promise.all([
-    typeCheck(),
+  // The type check and the page tests need no Python: they start at once, beside the venv's and LAMMPS's set-up
+  // (on a fresh clone pip installs for about 25 s, which kept both cores idle before); the rest waits for it.
+  const types = typeCheck();
+  const pageRun = runHeld('npx', ['vitest', 'run', ...second]);
+  const setup = await runAsync(process.execPath, [new URL(import.meta.url).pathname, '--setup-python']);
+  if (setup !== 0) failed++;
+  const [vitest, pyReference, pyCross] = await Promise.all([
     // two forks: its files (250 s of CPU, measured) would otherwise be the longest serial run
     runAsync('npx', ['vitest', 'run', '--maxWorkers', '2', ...second.flatMap((f) => ['--exclude', f.endsWith('/') ? `${f}**` : f])]),
-    runHeld('npx', ['vitest', 'run', ...second]),
     runHeld(venvPython, ['-m', 'pytest', '-q', 'tests/reference', '-m', 'not quick']),
     runHeld(venvPython, ['-m', 'pytest', '-q', 'tests/crosscheck', 'tests/lammps', '-m', 'not quick']),
   ]);
+  const pageTests = await pageRun;
   process.stdout.write(`\n---- vitest tests/page and three validation files (run beside the others) ----\n${pageTests.output}`);
   process.stdout.write(`\n---- pytest tests/reference (run beside vitest) ----\n${pyReference.output}`);
   process.stdout.write(`\n---- pytest tests/crosscheck tests/lammps (run beside vitest) ----\n${pyCross.output}`);
-  failed += [types, vitest, pageTests.status, pyReference.status, pyCross.status].filter((status) => status !== 0).length;
+  failed += [await types, vitest, pageTests.status, pyReference.status, pyCross.status].filter((status) => status !== 0).length;
 }
 process.stdout.write(`\nwall time: ${walls.join(', ')}; in all ${((performance.now() - started) / 1000).toFixed(0)} s\n`);
 process.exit(failed === 0 ? 0 : 1);
