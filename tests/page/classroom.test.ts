@@ -244,16 +244,23 @@ describe('the classroom page', () => {
     await page.selectOption('#speed', 'realtime');
     await page.click('#play');
     await page.waitForFunction(() => (document.querySelector('[data-stat="statSpeed"]') as HTMLElement).dataset.value !== '', undefined, { timeout: 10_000 });
-    const sample = () => page.evaluate(() => ({ wall: performance.now() / 1000, sim: Number((document.querySelector('[data-stat="statTime"]') as HTMLElement).dataset.value) }));
-    const a = await sample();
-    const shown: number[] = [];
-    // 6 s: the clock's half-second windows vary with the load; the mean of the readings over 6 s against the same 6 s
+    // A reading: the wall clock, the simulated time and the speed shown, at one moment.
+    const sample = () => page.evaluate(() => {
+      const value = (key: string) => Number((document.querySelector(`[data-stat="${key}"]`) as HTMLElement).dataset.value);
+      return { wall: performance.now() / 1000, sim: value('statTime'), shown: value('statSpeed') };
+    });
+    // 24 readings 250 ms apart. The page's speed is measured over back-to-back windows of half a second, so a reading
+    // shows a window that ended 0 to 0.5 s before it: on average the half second centred 0.5 s earlier, the span from
+    // three readings back to one back. The stopwatch is read over those same spans, so that the load's changes
+    // during the 6 s (the windows vary with it) weigh alike on both sides.
+    const readings: { wall: number; sim: number; shown: number }[] = [];
     for (let k = 0; k < 24; k++) {
       await page.waitForTimeout(250);
-      shown.push(await statValue(page, 'statSpeed'));
+      readings.push(await sample());
     }
-    const b = await sample();
-    const measured = (b.sim - a.sim) / (b.wall - a.wall);
+    const shown = readings.slice(3).map((r) => r.shown);
+    const stopwatch = readings.slice(3).map((_, k) => (readings[k + 2].sim - readings[k].sim) / (readings[k + 2].wall - readings[k].wall));
+    const measured = stopwatch.reduce((x, y) => x + y, 0) / stopwatch.length;
     const mean = shown.reduce((x, y) => x + y, 0) / shown.length;
     expect(measured).toBeLessThan(0.05); // far from real time
     expect(Math.abs(mean - measured) / measured).toBeLessThan(0.1);
