@@ -9,21 +9,35 @@
  * the parallel part and the wait after it, and a worker's wait for the step to start (thread 0's serial part);
  * the serial fraction f is thread 0's time outside its stages and waits over that plus every thread's stage work
  * (Amdahl: the speed-up on T threads is at most 1 / (f + (1 - f) / T)).
+ * `--team`: a team even of one thread (the team's loops and passes without a worker). `--clock cpu`: every time is
+ * the thread's own time on a core (worker/cpu-clock.ts, Linux), so that a stage's time leaves out the time its
+ * thread waited for a core held by another process (on a loaded machine most of the spread); a wait's time then
+ * is only its poll.
  */
 import { parseScene } from '../src/scenes/load.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { measurementScene, settle } from './beds.ts';
-import { option } from './options.ts';
+import { flag, option } from './options.ts';
 import { nodeTeam } from '../worker/team-node.ts';
-import { T_CONTACT, T_MOTION, TIME_NAMES, TIMES } from '../src/engine/team-program.ts';
+import { T_CONTACT, T_MOTION, TIME_NAMES, TIMES, teamClock } from '../src/engine/team-program.ts';
+import { cpuClock, CPU_CLOCK_ENV } from '../worker/cpu-clock.ts';
 
 const sizes = option('--sizes', '10000').split(',').map(Number);
 const stepsOption = option('--steps', '');
 const threads = Number(option('--threads', '1'));
-const team = threads > 1 ? await nodeTeam(threads) : undefined;
+const clockName = option('--clock', 'wall');
+if (clockName !== 'wall' && clockName !== 'cpu') throw new Error(`--clock: wall or cpu, not ${clockName}`);
+if (clockName === 'cpu') {
+  const cpu = cpuClock();
+  if (cpu === null) throw new Error('--clock cpu: no /proc/thread-self/schedstat here (Linux only)');
+  teamClock.now = cpu;
+  process.env[CPU_CLOCK_ENV] = 'cpu';
+}
+const clock = teamClock.now;
+const team = threads > 1 || flag('--team') ? await nodeTeam(threads) : undefined;
 const STAGES = ['updateCandidates', 'contactForces', 'integrate', 'move', 'nextTimeStep', 'teamStep'] as const;
 
-console.log(`time per stage, dense settled bed, skin 0.2 R, ${threads} thread${threads > 1 ? 's' : ''}: ns per disc and step (share of the step)`);
+console.log(`time per stage, dense settled bed, skin 0.2 R, ${threads} thread${threads > 1 ? 's' : ''}${team ? ' (a team)' : ''}, ${clockName === 'cpu' ? 'time on a core' : 'wall time'}: ns per disc and step (share of the step)`);
 for (const count of sizes) {
   const sim = new Simulation(parseScene(measurementScene(settle(count), 0.2, { spatialOrder: true })), { ledger: false, team });
   const steps = stepsOption ? Number(stepsOption) : Math.max(200, Math.round(2e7 / count));
@@ -32,9 +46,9 @@ for (const count of sizes) {
   const wrap = (target: Record<string, unknown>, name: string, label = name) => {
     const f = target[name] as (...a: unknown[]) => unknown;
     target[name] = function (this: unknown, ...a: unknown[]) {
-      const t0 = performance.now();
+      const t0 = clock();
       const r = f.apply(this, a);
-      spent.set(label, (spent.get(label) ?? 0) + performance.now() - t0);
+      spent.set(label, (spent.get(label) ?? 0) + clock() - t0);
       return r;
     };
   };
@@ -48,9 +62,9 @@ for (const count of sizes) {
   }
   const builds0 = sim.neighbors.stats.builds;
   team?.timing(true);
-  const t0 = performance.now();
+  const t0 = clock();
   for (let n = 0; n < steps; n++) sim.step();
-  const total = performance.now() - t0;
+  const total = clock() - t0;
   team?.timing(false);
   const ns = (ms: number) => ((ms * 1e6) / (steps * count)).toFixed(1);
   const share = (ms: number) => `${((100 * ms) / total).toFixed(1).padStart(5)} %`;

@@ -47,6 +47,12 @@ export const R_WALL_BAD_DEPTH = 6, R_DONE = 7, R_MOVED = 8, R_LEAST = 9, RESULTS
 export const T_OPEN = 0, T_CONTACT = 1, T_CONTACT_WAIT = 2, T_MOTION = 3, T_END = 4, TIMES = 5;
 export const TIME_NAMES = ['wait at the start', 'contacts', 'wait after contacts', 'sums, velocities, positions', 'wait for the workers'] as const;
 /**
+ * The timing mode's clock, in ms: the wall clock, or where a host can read it, the thread's own time on a core
+ * (worker/cpu-clock.ts: Linux's schedstat, so that a stage's time leaves out the time its thread waited for a
+ * core that another process held; bench/profile.ts --clock cpu). Set per thread, before its team starts.
+ */
+export const teamClock: { now: () => number } = { now: () => performance.now() };
+/**
  * Barrier: polls for SPIN_US microseconds before it sleeps (a stage of 10,000 discs takes ~100-500 us; a sleep and
  * its wake-up cost tens of microseconds, more in a virtual machine, whose wake-up is an interrupt between virtual
  * cores); no poll when the team has more threads than the machine has cores (a poll then holds a core another
@@ -181,7 +187,7 @@ function join(control: Int32Array, threads: number): void {
 /** A worker's loop: a step's share at each command, until thread 0 detaches the team (or closes it). */
 export function runThread(v: TeamView, t: number): void {
   for (;;) {
-    const since = v.params[P_TIMING] !== 0 ? performance.now() : -1;
+    const since = v.params[P_TIMING] !== 0 ? teamClock.now() : -1;
     barrier(v.control, v.threads);
     if (Atomics.load(v.control, C_CMD) !== CMD_STEP) return;
     if (since >= 0 && v.params[P_TIMING] !== 0) lap(v.times, t, T_OPEN, since);
@@ -191,7 +197,7 @@ export function runThread(v: TeamView, t: number): void {
 
 /** Adds the time since `since` to thread t's entry `slot`; returns now. */
 function lap(times: Float64Array, t: number, slot: number, since: number): number {
-  const now = performance.now();
+  const now = teamClock.now();
   times[t * TIMES + slot] += now - since;
   return now;
 }
@@ -209,7 +215,7 @@ export function stepShare(v: TeamView, t: number): void {
 /** stepShare with each stage and each wait timed (bench/profile.ts). */
 function timedShare(v: TeamView, t: number): void {
   const times = v.times;
-  let mark = performance.now();
+  let mark = teamClock.now();
   contactStage(v, t);
   mark = lap(times, t, T_CONTACT, mark);
   barrier(v.control, v.threads);

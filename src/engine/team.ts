@@ -23,7 +23,7 @@ import {
   allDone, barrier, C_CMD, C_READY, C_SPIN, SPIN_US, CMD_DETACH, CMD_QUIT, CMD_STEP, CONTROL_SIZE, noOverlapBroken, P_ALPHA, P_BASE, P_DT, P_GX, P_GY,
   P_HAS_DOMAIN, P_KERNEL, P_MAX_TRAVEL, P_MOVED_LIMIT, P_PARITY, P_WALL_PARITY, P_WALLS, P_WARN_OPEN, P_WARN_TRAVEL, P_X0, P_X1, P_Y0,
   P_Y1, P_TIMING, P_ESTIMATE, PARAMS_SIZE, R_BAD, R_BAD_DEPTH, R_BAD_PARTNER, R_CONTACTS, R_MOVED, R_WALL_BAD, R_WALL_BAD_DEPTH, R_WALL_BAD_PARTNER, R_LEAST, RESULTS, leastTables,
-  scratch, stepShare, T_OPEN, TIMES, type TeamDescriptor, type TeamView,
+  scratch, stepShare, T_OPEN, teamClock, TIMES, type TeamDescriptor, type TeamView,
 } from './team-program.ts';
 
 /** A worker of the team as thread 0 sees it: where attach messages go, and how it is stopped. */
@@ -201,9 +201,9 @@ export class TeamStepper {
     if (team.threads > 1) {
       Atomics.store(team.control, C_CMD, CMD_STEP);
       // timed: thread 0's wait for the workers to be back at the start (they were done; one may not be scheduled)
-      const since = p[P_TIMING] !== 0 ? performance.now() : -1;
+      const since = p[P_TIMING] !== 0 ? teamClock.now() : -1;
       barrier(team.control, team.threads);
-      if (since >= 0) team.times[T_OPEN] += performance.now() - since;
+      if (since >= 0) team.times[T_OPEN] += teamClock.now() - since;
     }
     stepShare(view, 0);
     return this.collect(view);
