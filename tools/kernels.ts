@@ -341,8 +341,13 @@ function loop(spec: LoopSpec, combination?: string): string {
     : 'for (let s = k * stride, e = s + stride; s < e; s++) history[s] = 0;';
   const moments = stages(['moment']);
   // A slot that adds nothing to its discs stores what adds nothing: -0 to a sum, +0 from a difference (x + -0 and
-  // x - 0 are x for every x, -0 included), so the per-disc pass needs no test (src/engine/gather.ts).
-  const nothing = store && !wall ? `slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0;${moments.length > 0 ? ' slotMoment[k] = -0;' : ''} ` : '';
+  // x - 0 are x for every x, -0 included), so the per-disc pass needs no test (src/engine/gather.ts); only where
+  // that pass reads it: a partner summed in place (`direct`) never has its slots read, and the stores of its
+  // candidates that do not touch (most of them) were a third of the contact stage's extra cost over the serial loop.
+  const nothingStores = `slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0;${moments.length > 0 ? ' slotMoment[k] = -0;' : ''}`;
+  const nothing = store && !wall ? `if (direct[j] === 0) { ${nothingStores} } ` : '';
+  // a bonded slot, skipped before its partner is read: stored whoever its partner is
+  const nothingBonded = store && !wall ? `${nothingStores} ` : '';
   const reset = `if (active[k] !== 0) {
           active[k] = 0;
           normalForce[k] = 0;
@@ -418,7 +423,7 @@ ${discKinematics('limit')}${stride === 0 ? '' : `\n      const q = ${stride === 
     const rowMaterial = material[i] * m;
     let fxi = 0, fyi = 0, mi = 0;
     for (let k = rowStart[i], end = rowStart[i + 1]; k < end; k++) {
-      if (skipBonded && bonded[k] !== 0) ${nothing === '' ? 'continue;' : `{ ${nothing}continue; }`}
+      if (skipBonded && bonded[k] !== 0) ${nothingBonded === '' ? 'continue;' : `{ ${nothingBonded}continue; }`}
       const j = partner[k];
       let dx = posX[j] - xi;
       let dy = posY[j] - yi;

@@ -537,7 +537,7 @@ export function discDiscGeneralRows(discs: DiscState, pairs: PairList, table: Ma
           sliding[k] = 0;
           for (let s = k * stride, e = s + stride; s < e; s++) history[s] = 0;
         }
-        slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; slotMoment[k] = -0; continue;
+        if (direct[j] === 0) { slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; slotMoment[k] = -0; } continue;
       }
       active[k] = 1;
       contacts++;
@@ -1236,7 +1236,7 @@ export function discDiscLinearRows(discs: DiscState, pairs: PairList, constants:
           sliding[k] = 0;
           history[k] = 0;
         }
-        slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; continue;
+        if (direct[j] === 0) { slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; } continue;
       }
       const kn = c[qc], capPerOverlap = c[qc + 1], cn = c[qc + 2], ks = c[qc + 3], cs = c[qc + 4], limit = c[qc + 5], rj = c[qc + 6];
       active[k] = 1;
@@ -1659,7 +1659,7 @@ export function discDiscLinearRollingRows(discs: DiscState, pairs: PairList, con
           sliding[k] = 0;
           history[2 * k] = 0; history[2 * k + 1] = 0;
         }
-        slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; slotMoment[k] = -0; continue;
+        if (direct[j] === 0) { slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; slotMoment[k] = -0; } continue;
       }
       const kn = c[qc], capPerOverlap = c[qc + 1], cn = c[qc + 2], ks = c[qc + 3], cs = c[qc + 4], rbar = c[qc + 5], rollingFriction = c[qc + 6], limit = c[qc + 7], rj = c[qc + 8];
       active[k] = 1;
@@ -2008,7 +2008,7 @@ export function discDiscLinearElasticRows(discs: DiscState, pairs: PairList, con
           sliding[k] = 0;
           
         }
-        slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; continue;
+        if (direct[j] === 0) { slotFx[k] = -0; slotFy[k] = -0; slotTorque[k] = 0; } continue;
       }
       const kn = c[qc], limit = c[qc + 1], rj = c[qc + 2];
       active[k] = 1;
