@@ -39,7 +39,15 @@ export function resetMotionTotals(t: MotionTotals): void {
  * that preflight could report, with discs before it already moved: the caller then restores the velocities and
  * runs preflight and this pass again without `guards`. One pass instead of two over the discs (on the 10,000-disc
  * bed, guards and velocities 16.4 -> 11.8 ns per disc, the caller's copy of the velocities included).
+ * With `keep` (a team's thread: src/engine/team-program.ts), the pass keeps each disc's velocities at t - dt/2 in
+ * it as it goes (the copy a guard that speaks on another thread needs, without a pass of its own), and a guard
+ * that stops it puts back the velocities of the discs it already took, so that it returns false with the
+ * velocities as it found them.
  */
+/** Velocities at t - dt/2, kept by the velocity pass (`keep`). */
+export interface KeptVelocities { x: Float64Array; y: Float64Array; spin: Float64Array }
+/** Positions and angles at t, kept by the position pass (`keep`). */
+export interface KeptPositions { x: Float64Array; y: Float64Array; angle: Float64Array }
 /** What the pass reads and writes of its bodies: the discs, or the clumps as rigid bodies (src/engine/clumps.ts). */
 export type IntegratedBodies = Pick<DiscState, 'count' | 'posX' | 'posY' | 'velX' | 'velY' | 'angle' | 'angVel' | 'radius' | 'mass' | 'inertia'
   | 'invMass' | 'invInertia' | 'forceX' | 'forceY' | 'torque' | 'motion' | 'hasLoads' | 'loadX' | 'loadY' | 'periodX' | 'periodY' | 'imageX' | 'imageY'>;
@@ -56,6 +64,7 @@ export function integrateVelocities(
   guards: GuardLimits | null = null,
   first = 0,
   last = discs.count,
+  keep: KeptVelocities | null = null,
 ): boolean {
   const { posX, posY, velX, velY, angVel, angle, radius, mass, inertia, invMass, invInertia, forceX, forceY, torque, motion } = discs;
   let kinetic = 0, gravitational = 0, localWork = 0, drivenWork = 0, loadWork = 0, unbalancedSum = 0;
@@ -73,10 +82,13 @@ export function integrateVelocities(
   const hasDomain = domain !== null;
   const x0 = hasDomain ? domain[0] : 0, y0 = hasDomain ? domain[1] : 0;
   const x1 = hasDomain ? domain[2] : 0, y1 = hasDomain ? domain[3] : 0;
+  const keeps = keep !== null;
+  const keptX = keeps ? keep.x : velX, keptY = keeps ? keep.y : velY, keptSpin = keeps ? keep.spin : angVel;
   for (let i = first; i < last; i++) {
     const fx = forceX[i], fy = forceY[i], mz = torque[i];
     const vx = velX[i], vy = velY[i], w = angVel[i];
     const mo = motion[i];
+    if (keeps) { keptX[i] = vx; keptY[i] = vy; keptSpin[i] = w; }
     if (guarded && mo !== MOTION_REMOVED) {
       let px = vx, py = vy;
       if (mo === MOTION_FREE) {
@@ -90,8 +102,10 @@ export function integrateVelocities(
       const r = radius[i];
       const travel2 = (px * px + py * py) * dt2;
       const r2 = r * r;
-      if (sum - sum !== 0 || (travel2 > warn2 * r2 && (warnOpen || travel2 > stop2 * r2))) return false;
-      if (hasDomain && (x < x0 || x > x1 || y < y0 || y > y1)) return false;
+      if (sum - sum !== 0 || (travel2 > warn2 * r2 && (warnOpen || travel2 > stop2 * r2)) || (hasDomain && (x < x0 || x > x1 || y < y0 || y > y1))) {
+        if (keeps) for (let k = first; k < i; k++) { velX[k] = keptX[k]; velY[k] = keptY[k]; angVel[k] = keptSpin[k]; }
+        return false;
+      }
     }
     if (mo !== MOTION_FREE) {
       // a clump's member is integrated with its clump (src/engine/clumps.ts), and does no boundary work
@@ -146,19 +160,25 @@ export function integratePositions(discs: Pick<DiscState, 'posX' | 'posY' | 'vel
 /**
  * integratePositions with the half-skin rule's test of the new positions (contacts.ts movedTooFar, the same
  * test): true when some disc moved more than `limit` = (skin/2)^2, squared, from its place at the last build
- * (refX, refY). One pass instead of two (the serial step's move and a team's velocity stage).
+ * (refX, refY). One pass instead of two (the serial step's move and a team's velocity stage). With `keep` (a
+ * team's thread), the positions and angles at t kept in it as the pass goes, for a guard that speaks on another
+ * thread (team.ts TeamStepper.restore).
  */
 export function integratePositionsMoved(
   discs: Pick<DiscState, 'posX' | 'posY' | 'velX' | 'velY' | 'angle' | 'angVel' | 'count'>, dt: number,
-  refX: Float64Array, refY: Float64Array, limit: number, first = 0, last = discs.count,
+  refX: Float64Array, refY: Float64Array, limit: number, first = 0, last = discs.count, keep: KeptPositions | null = null,
 ): boolean {
   const { posX, posY, velX, velY, angle, angVel } = discs;
   let moved = false;
+  const keeps = keep !== null;
+  const keptX = keeps ? keep.x : posX, keptY = keeps ? keep.y : posY, keptAngle = keeps ? keep.angle : angle;
   for (let i = first; i < last; i++) {
-    const x = posX[i] + velX[i] * dt, y = posY[i] + velY[i] * dt;
+    const x0 = posX[i], y0 = posY[i], a0 = angle[i];
+    if (keeps) { keptX[i] = x0; keptY[i] = y0; keptAngle[i] = a0; }
+    const x = x0 + velX[i] * dt, y = y0 + velY[i] * dt;
     posX[i] = x;
     posY[i] = y;
-    angle[i] += angVel[i] * dt;
+    angle[i] = a0 + angVel[i] * dt;
     const dx = x - refX[i], dy = y - refY[i];
     if (dx * dx + dy * dy > limit) moved = true;
   }

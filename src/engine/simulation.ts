@@ -284,7 +284,7 @@ export class Simulation {
     resetMotionTotals(motion);
     if (!r.done) {
       // as `integrate`: velocities restored when the fused pass ran, the guards' own pass, then the velocities
-      if (r.overlapDisc < 0) { discs.velX.set(this.old.x); discs.velY.set(this.old.y); discs.angVel.set(this.old.spin); this.stepper!.restorePositions(); }
+      if (r.overlapDisc < 0) this.stepper!.restore();
       this.guards();
     }
     if (walls.hasServo) walls.updateServo(this.scene.thickness);

@@ -10,8 +10,9 @@
  * 2. motion: thread t sums the forces of discs discSplit[t] .. discSplit[t+1]-1 in the serial loops' order
  *    (src/engine/gather.ts) and, when no contact broke the overlap guard, takes their velocities to t + dt/2 with
  *    the guards in the same pass (integrateVelocities) and, when that pass went through, their positions to
- *    t + dt with the half-skin test; the old velocities and positions are kept for a guard that speaks (on any
- *    thread: thread 0 then restores them all and takes the serial path);
+ *    t + dt with the half-skin test; the old velocities and positions are kept by those passes as they go, for a
+ *    guard that speaks (on any thread: its pass puts back what it took, thread 0 restores the other threads'
+ *    ranges, `restoreDone`, and takes the serial path);
  *    and, at a step that ends with dt_crit's re-estimate, the least m/k of its discs (timestep.ts leastShare);
  * then each worker counts itself done and waits for the next step, and thread 0 waits until all are done.
  * Which thread computes what never changes a result: every sum has one fixed order.
@@ -261,6 +262,22 @@ export function noOverlapBroken(v: TeamView): boolean {
   return true;
 }
 
+/**
+ * After a step whose velocity passes ran (no overlap guard broken) and not all went through: the velocities at
+ * t - dt/2 and the positions at t back in the ranges of the threads whose passes went through (a pass that a
+ * guard stopped put its own back, and its positions were not moved).
+ */
+export function restoreDone(v: TeamView): void {
+  const d = v.discs, old = v.old, before = v.before;
+  for (let t = 0; t < v.threads; t++) {
+    if (v.results[t * RESULTS + R_DONE] === 0) continue;
+    for (let i = v.discSplit[t], e = v.discSplit[t + 1]; i < e; i++) {
+      d.velX[i] = old.x[i]; d.velY[i] = old.y[i]; d.angVel[i] = old.spin[i];
+      d.posX[i] = before.x[i]; d.posY[i] = before.y[i]; d.angle[i] = before.angle[i];
+    }
+  }
+}
+
 export function allDone(v: TeamView): boolean {
   for (let t = 0; t < v.threads; t++) if (v.results[t * RESULTS + R_DONE] === 0) return false;
   return true;
@@ -269,8 +286,8 @@ export function allDone(v: TeamView): boolean {
 /**
  * The forces of discs first..last-1 summed, and, when no contact broke the overlap guard, their velocities to
  * t + dt/2 with the guards in the same pass and, when that pass went through, their positions to t + dt with the
- * half-skin test (the positions at t kept, as the velocities at t - dt/2 are, for a guard that speaks on another
- * thread: thread 0 then restores both and takes the serial path).
+ * half-skin test (the positions at t kept, as the velocities at t - dt/2 are, by the passes themselves, for a
+ * guard that speaks on another thread: thread 0 then restores both, `restoreDone`, and takes the serial path).
  */
 function motionStage(v: TeamView, t: number): void {
   const p = v.params, d = v.discs;
@@ -280,13 +297,6 @@ function motionStage(v: TeamView, t: number): void {
   gatherForces(d, v.wallPairs[p[P_WALL_PARITY]], v.index, v.slots, moments, v.flags.rolling, p[P_BASE], first, last);
   let done = false;
   if (noOverlapBroken(v)) {
-    const old = v.old, before = v.before;
-    old.x.set(d.velX.subarray(first, last), first);
-    old.y.set(d.velY.subarray(first, last), first);
-    old.spin.set(d.angVel.subarray(first, last), first);
-    before.x.set(d.posX.subarray(first, last), first);
-    before.y.set(d.posY.subarray(first, last), first);
-    before.angle.set(d.angle.subarray(first, last), first);
     const guards = p[P_HAS_DOMAIN] !== 0 ? v.limits : v.openLimits;
     guards.maxTravel = p[P_MAX_TRAVEL];
     guards.warnTravel = p[P_WARN_TRAVEL];
@@ -294,8 +304,9 @@ function motionStage(v: TeamView, t: number): void {
     const domain = v.limits.domain;
     domain[0] = p[P_X0]; domain[1] = p[P_Y0]; domain[2] = p[P_X1]; domain[3] = p[P_Y1];
     resetMotionTotals(v.motion);
-    done = integrateVelocities(d, p[P_GX], p[P_GY], p[P_ALPHA], p[P_DT], false, false, v.motion, guards, first, last);
-    if (done) v.results[t * RESULTS + R_MOVED] = integratePositionsMoved(d, p[P_DT], v.refX, v.refY, p[P_MOVED_LIMIT], first, last) ? 1 : 0;
+    // the velocities at t - dt/2 and the positions at t kept by the passes themselves (a stop puts its back)
+    done = integrateVelocities(d, p[P_GX], p[P_GY], p[P_ALPHA], p[P_DT], false, false, v.motion, guards, first, last, v.old);
+    if (done) v.results[t * RESULTS + R_MOVED] = integratePositionsMoved(d, p[P_DT], v.refX, v.refY, p[P_MOVED_LIMIT], first, last, v.before) ? 1 : 0;
   }
   v.results[t * RESULTS + R_DONE] = done ? 1 : 0;
   // dt_crit's re-estimate of this step's end, from this step's contacts (timestep.ts; only the active flags are read)

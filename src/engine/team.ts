@@ -23,7 +23,7 @@ import {
   allDone, barrier, C_CMD, C_READY, C_SPIN, SPIN_US, CMD_DETACH, CMD_QUIT, CMD_STEP, CONTROL_SIZE, noOverlapBroken, P_ALPHA, P_BASE, P_DT, P_GX, P_GY,
   P_HAS_DOMAIN, P_KERNEL, P_MAX_TRAVEL, P_MOVED_LIMIT, P_PARITY, P_WALL_PARITY, P_WALLS, P_WARN_OPEN, P_WARN_TRAVEL, P_X0, P_X1, P_Y0,
   P_Y1, P_TIMING, P_ESTIMATE, PARAMS_SIZE, R_BAD, R_BAD_DEPTH, R_BAD_PARTNER, R_CONTACTS, R_MOVED, R_WALL_BAD, R_WALL_BAD_DEPTH, R_WALL_BAD_PARTNER, R_LEAST, RESULTS, leastTables,
-  scratch, stepShare, T_OPEN, teamClock, TIMES, type TeamDescriptor, type TeamView,
+  restoreDone, scratch, stepShare, T_OPEN, teamClock, TIMES, type TeamDescriptor, type TeamView,
 } from './team-program.ts';
 
 /** A worker of the team as thread 0 sees it: where attach messages go, and how it is stopped. */
@@ -174,11 +174,10 @@ export class TeamStepper {
     this.before = { x: SHARED.f64(discs.count), y: SHARED.f64(discs.count), angle: SHARED.f64(discs.count) };
   }
 
-  /** After a step not `done` whose velocity pass ran (no overlap guard broken): the positions back at t. */
-  restorePositions(): void {
-    this.discs.posX.set(this.before.x);
-    this.discs.posY.set(this.before.y);
-    this.discs.angle.set(this.before.angle);
+  /** After a step not `done` whose velocity passes ran (no overlap guard broken): the velocities and positions
+   *  back as they were at the step's start (team-program.ts restoreDone). */
+  restore(): void {
+    restoreDone(this.view!);
   }
 
   /** One step's parallel part (after the candidate list and the bonds): contacts, forces, velocities, positions. */
