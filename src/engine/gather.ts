@@ -87,6 +87,8 @@ export function gatherForces(
   const direct = slots.direct;
   const wallStart = wallPairs.rowStart, wallActive = wallPairs.active;
   for (let i = first; i < last; i++) {
+    // a disc summed in place without walls has its sums (most discs: no read or write of its forces here)
+    if (direct[i] !== 0 && wallStart[i] === wallStart[i + 1]) continue;
     let fx = 0, fy = 0, t = 0;
     if (direct[i] !== 0 || base === BASE_HELD) { fx = forceX[i]; fy = forceY[i]; t = torque[i]; }
     else if (base === BASE_LOADS) { fx = loadX[i]; fy = loadY[i]; }
