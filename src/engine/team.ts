@@ -36,6 +36,11 @@ export interface TeamPort {
  *  estimate from the loop: a candidate is a distance test, a contact adds a square root, two divisions and the
  *  laws, about four times as much). */
 const CONTACT_WEIGHT = 3;
+/** What a disc-wall candidate weighs against a disc-disc candidate's one: the general wall loop (the segment's
+ *  closest point, every law's flag tested) took 8.6 times a disc-disc slot's time per slot in a CPU profile of the
+ *  10,000-disc bed, whose disc-disc slots weigh 3.5 on average (most touch); the floor's wall slots all fall in the
+ *  first thread's rows, whose contact stage took 5-30 % longer than the second's with a weight of one. */
+const WALL_WEIGHT = 30;
 
 /** The most threads a team has (the page's control offers up to this many). */
 export const MAX_THREADS = 8;
@@ -258,9 +263,9 @@ export class TeamStepper {
       this.slots.fit(pairs.capacity, n, wallPairs.capacity);
       const rows = pairs.rowStart, walls = wallPairs.rowStart;
       // contacts: rows of about equal work, a candidate weighing one, a contact (the flags carried over from the
-      // last list) CONTACT_WEIGHT more, a disc's walls and the row itself one each
+      // last list) CONTACT_WEIGHT more, a disc-wall candidate WALL_WEIGHT, the row itself one
       const active = this.activeBefore(pairs, n);
-      splitRows(team.rowSplit, team.threads, n, (i) => rows[i] + CONTACT_WEIGHT * active[i] + walls[i] + i);
+      splitRows(team.rowSplit, team.threads, n, (i) => rows[i] + CONTACT_WEIGHT * active[i] + WALL_WEIGHT * walls[i] + i);
       // sums and integration: about equal numbers of partner slots and discs
       splitRows(team.discSplit, team.threads, n, (i) => 2 * rows[i] + 3 * i);
       markDirect(this.slots.direct, this.index, team.rowSplit, team.threads, n);
