@@ -23,7 +23,7 @@ import {
   allDone, barrier, C_CMD, C_READY, C_SPIN, SPIN_US, CMD_DETACH, CMD_QUIT, CMD_STEP, CONTROL_SIZE, noOverlapBroken, P_ALPHA, P_BASE, P_DT, P_GX, P_GY,
   P_HAS_DOMAIN, P_KERNEL, P_MAX_TRAVEL, P_MOVED_LIMIT, P_PARITY, P_WALL_PARITY, P_WALLS, P_WARN_OPEN, P_WARN_TRAVEL, P_X0, P_X1, P_Y0,
   P_Y1, P_TIMING, P_ESTIMATE, PARAMS_SIZE, R_BAD, R_BAD_DEPTH, R_BAD_PARTNER, R_CONTACTS, R_MOVED, R_WALL_BAD, R_WALL_BAD_DEPTH, R_WALL_BAD_PARTNER, R_LEAST, RESULTS, leastTables,
-  scratch, stepShare, T_OPEN, TIMES, type TeamDescriptor, type TeamView,
+  restoreDone, scratch, stepShare, T_OPEN, teamClock, TIMES, type TeamDescriptor, type TeamView,
 } from './team-program.ts';
 
 /** A worker of the team as thread 0 sees it: where attach messages go, and how it is stopped. */
@@ -36,6 +36,11 @@ export interface TeamPort {
  *  estimate from the loop: a candidate is a distance test, a contact adds a square root, two divisions and the
  *  laws, about four times as much). */
 const CONTACT_WEIGHT = 3;
+/** What a disc-wall candidate weighs against a disc-disc candidate's one: the general wall loop (the segment's
+ *  closest point, every law's flag tested) took 8.6 times a disc-disc slot's time per slot in a CPU profile of the
+ *  10,000-disc bed, whose disc-disc slots weigh 3.5 on average (most touch); the floor's wall slots all fall in the
+ *  first thread's rows, whose contact stage took 5-30 % longer than the second's with a weight of one. */
+const WALL_WEIGHT = 30;
 
 /** The most threads a team has (the page's control offers up to this many). */
 export const MAX_THREADS = 8;
@@ -174,11 +179,10 @@ export class TeamStepper {
     this.before = { x: SHARED.f64(discs.count), y: SHARED.f64(discs.count), angle: SHARED.f64(discs.count) };
   }
 
-  /** After a step not `done` whose velocity pass ran (no overlap guard broken): the positions back at t. */
-  restorePositions(): void {
-    this.discs.posX.set(this.before.x);
-    this.discs.posY.set(this.before.y);
-    this.discs.angle.set(this.before.angle);
+  /** After a step not `done` whose velocity passes ran (no overlap guard broken): the velocities and positions
+   *  back as they were at the step's start (team-program.ts restoreDone). */
+  restore(): void {
+    restoreDone(this.view!);
   }
 
   /** One step's parallel part (after the candidate list and the bonds): contacts, forces, velocities, positions. */
@@ -201,9 +205,9 @@ export class TeamStepper {
     if (team.threads > 1) {
       Atomics.store(team.control, C_CMD, CMD_STEP);
       // timed: thread 0's wait for the workers to be back at the start (they were done; one may not be scheduled)
-      const since = p[P_TIMING] !== 0 ? performance.now() : -1;
+      const since = p[P_TIMING] !== 0 ? teamClock.now() : -1;
       barrier(team.control, team.threads);
-      if (since >= 0) team.times[T_OPEN] += performance.now() - since;
+      if (since >= 0) team.times[T_OPEN] += teamClock.now() - since;
     }
     stepShare(view, 0);
     return this.collect(view);
@@ -259,9 +263,9 @@ export class TeamStepper {
       this.slots.fit(pairs.capacity, n, wallPairs.capacity);
       const rows = pairs.rowStart, walls = wallPairs.rowStart;
       // contacts: rows of about equal work, a candidate weighing one, a contact (the flags carried over from the
-      // last list) CONTACT_WEIGHT more, a disc's walls and the row itself one each
+      // last list) CONTACT_WEIGHT more, a disc-wall candidate WALL_WEIGHT, the row itself one
       const active = this.activeBefore(pairs, n);
-      splitRows(team.rowSplit, team.threads, n, (i) => rows[i] + CONTACT_WEIGHT * active[i] + walls[i] + i);
+      splitRows(team.rowSplit, team.threads, n, (i) => rows[i] + CONTACT_WEIGHT * active[i] + WALL_WEIGHT * walls[i] + i);
       // sums and integration: about equal numbers of partner slots and discs
       splitRows(team.discSplit, team.threads, n, (i) => 2 * rows[i] + 3 * i);
       markDirect(this.slots.direct, this.index, team.rowSplit, team.threads, n);
