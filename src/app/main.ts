@@ -33,7 +33,7 @@ import { labelHu, MATERIALS_HU, SCENES_HU } from './i18n/scenes-hu.ts';
 import { messageHu } from './i18n/errors-hu.ts';
 import { decodeFragment, encodeFragment, MAX_FRAGMENT_CHARS, MAX_LINK_SCENE_CHARS, ShareError } from './share.ts';
 import { fitTransform, followDiscs, toModel, viewBounds, withOutflow, type Bounds, type Transform } from './transform.ts';
-import { drawFrame, drawLegend, legendBand, legendFont, type ColourBy, type Drawn, type Scales, type ViewOptions } from './view.ts';
+import { drawFrame, drawLegend, legendBand, legendFont, legendRowsFor, type ColourBy, type Drawn, type Scales, type ViewOptions } from './view.ts';
 
 // ---------------------------------------------------------------- elements
 const $ = <T extends HTMLElement>(id: string) => {
@@ -113,6 +113,8 @@ let lastPlotUpdate = 0;
 const drawn: Drawn = new Set();
 let legendRows = 1;
 let legendKeys: string[] = [];
+/** The legend's steady entries' widths (device px), as last drawn: the layout flows them at a candidate view's width. */
+let legendWidths: number[] = [];
 let legendLabels: string[] = [];
 /** Events of this run (marked on the plots), and the user's zoom and pan on top of the fit (1, 0, 0: the fit). */
 const events: RunEvent[] = [];
@@ -395,7 +397,11 @@ function viewOptions(): ViewOptions {
 /**
  * The first screen holds the view and the scene's two most important plots: a tall or round specimen (the pile's
  * box, the Brazilian disc) gets the plots in a column beside it, a wide one (the chain, the road) gets them in a
- * row below; whichever shows the specimen larger. The canvas is sized to the space, the plots to their column.
+ * row below; whichever shows the specimen larger. Each arrangement is weighed as it lays out: its plots' heights
+ * measured in it (a plot's legend wraps at its chart's width, so a narrow column makes the plots taller: measured
+ * in the column, the road's plots in Hungarian projector mode were taller than the screen, and the road was put
+ * beside them at 40 % of the screen's width), the legend's band at its view's width (more rows on a narrower view).
+ * The canvas is sized to the space, the plots to their column.
  */
 function layoutStage(): void {
   const top = stage.getBoundingClientRect().top + window.scrollY;
@@ -403,18 +409,38 @@ function layoutStage(): void {
   const height = Math.max(320, window.innerHeight - top - 12);
   const [x0, y0, x1, y1] = bounds;
   const aspect = Math.max(1e-3, (x1 - x0) / Math.max(1e-9, y1 - y0));
-  const band = legendBand(viewOptions(), legendRows) / (window.devicePixelRatio || 1);
-  // one row of plots (caption, chart, legend) as drawn, or a first guess before they are
-  const figureHeight = Math.max(0, ...[...document.querySelectorAll<HTMLElement>('.plot-grid figure:not([hidden])')].map((f) => f.offsetHeight));
-  const plotsBelow = Math.max(230, figureHeight + 12);
+  const options = viewOptions();
+  const ratio = window.devicePixelRatio || 1;
+  // the legend's band over a view `w` CSS px wide (the last legend drawn, flowed at that width)
+  const band = (w: number) => legendBand(options, legendWidths.length > 0 ? Math.max(1, legendRowsFor(legendWidths, w * ratio, legendFont(options))) : legendRows) / ratio;
   const sideColumn = Math.max(340, Math.round(width * 0.3));
-  const scaleBelow = Math.min(width / aspect, height - plotsBelow - band);
-  const scaleSide = Math.min((width - sideColumn - 12) / aspect, height - band);
-  const side = width > 700 && scaleSide > 1.1 * scaleBelow;
-  stage.classList.toggle('side', side);
   stage.style.setProperty('--side-column', `${sideColumn}px`);
-  const viewHeight = side ? height : Math.max(240, Math.min(height - plotsBelow, width / aspect + band + 24));
+  // the tallest plot (one row of them) laid out in an arrangement: its caption, its chart and its legend's first two
+  // lines (a long legend, the road's walls and platens, goes on below the fold)
+  const tallestPlot = (side: boolean) => {
+    stage.classList.toggle('side', side);
+    plots.resize();
+    return Math.max(0, ...[...document.querySelectorAll<HTMLElement>('.plot-grid figure:not([hidden])')].map(plotHeight));
+  };
+  const sideView = width - sideColumn - 12;
+  tallestPlot(true); // (laid out for the column: what the scale beside them needs is the view's width only)
+  const scaleSide = Math.min(sideView / aspect, height - band(sideView));
+  const plotsBelow = Math.max(230, tallestPlot(false) + 12);
+  const scaleBelow = Math.min(width / aspect, height - plotsBelow - band(width));
+  const side = width > 700 && scaleSide > 1.1 * scaleBelow;
+  if (side) tallestPlot(true);
+  const viewHeight = side ? height : Math.max(240, Math.min(height - plotsBelow, width / aspect + band(width) + 24));
   canvas.style.height = `${Math.round(viewHeight)}px`;
+}
+
+/** The height (CSS px) a plot needs in the first screen: from its top to its chart's bottom, and its legend's first
+ *  two lines (or the figure's own height, before it has a chart). */
+function plotHeight(figure: HTMLElement): number {
+  const chart = figure.querySelector('.u-wrap'), legend = figure.querySelector<HTMLElement>('.u-legend');
+  if (!chart) return figure.offsetHeight;
+  const top = figure.getBoundingClientRect().top;
+  const lines = legend ? Math.min(legend.offsetHeight, 2 * parseFloat(getComputedStyle(legend).lineHeight)) : 0;
+  return chart.getBoundingClientRect().bottom - top + lines + 8;
 }
 
 function resize(): void {
@@ -510,6 +536,7 @@ function draw(): void {
     number: scaleNumber,
   }, drawn);
   legendKeys = legend.keys;
+  legendWidths = legend.widths;
   legendLabels = legend.labels;
   drawMeasures(options.theme);
   chainKeys = legend.keys.filter((k) => k.startsWith('chain:') && k !== 'chain:scale').map((k) => (k === 'chain:compression' ? strings.legendCompression : strings.legendTension));

@@ -642,10 +642,11 @@ interface LegendEntry {
  * (`drawn`), and nothing else: a colour bar or the materials present (swatches in the colour the discs are drawn
  * in, force chains' paleness included), force chains by sign, fixed and driven discs, walls, measurement circles,
  * broken bonds by mode, applied loads, velocity and force arrows. Entries flow left to right in rows across the top
- * of the view. Returns the keys and labels drawn and the steady rows (the caller fits the view below them; an entry
- * that comes and goes with the pointer, drawn last, does not count, so it never rescales the view).
+ * of the view. Returns the keys and labels drawn, the steady rows (the caller fits the view below them; an entry
+ * that comes and goes with the pointer, drawn last, does not count, so it never rescales the view) and the steady
+ * entries' widths (device px: legendRowsFor tells the rows they take on a canvas of another width).
  */
-export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText, drawn: Drawn): { keys: string[]; labels: string[]; rows: number } {
+export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText, drawn: Drawn): { keys: string[]; labels: string[]; rows: number; widths: number[] } {
   const th = options.theme;
   const font = legendFont(options);
   const s = font / 14;
@@ -773,28 +774,20 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   ctx.font = `${font}px system-ui, sans-serif`;
   ctx.textBaseline = 'top';
-  const pad = 0.5 * font, gap = 1.1 * font, rowH = 1.7 * font;
+  const pad = 0.5 * font, rowH = 1.7 * font;
   // lay out: entries flow in rows across the canvas
   const width = ctx.canvas.width;
-  let x = pad, row = 0;
-  const placed = entries.map((e) => {
-    const w = (e.mark > 0 ? (e.mark + 0.4) * font : 0) + ctx.measureText(e.label).width;
-    if (x + w > width - pad && x > pad) { x = pad; row++; }
-    const at = { e, x, row };
-    x += w + gap;
-    return at;
-  });
-  const steady = placed.filter((p) => !TRANSIENT.has(p.e.key));
-  const rows = steady.length === 0 ? 0 : steady[steady.length - 1].row + 1;
+  const widths = entries.map((e) => (e.mark > 0 ? (e.mark + 0.4) * font : 0) + ctx.measureText(e.label).width);
+  const placed = flowLegend(widths, width, font).map((at, k) => ({ e: entries[k], ...at }));
+  const steadyWidths = widths.filter((_w, k) => !TRANSIENT.has(entries[k].key));
+  const rows = legendRowsFor(steadyWidths, width, font);
   const [br, bg, bb] = th.background;
   ctx.fillStyle = `rgba(${br}, ${bg}, ${bb}, 0.9)`;
   if (rows > 0) ctx.fillRect(0, 0, width, legendBand(options, rows));
   // a passing entry on a row of its own sits over the view, on a patch of the band's colour
-  for (const p of placed) {
-    if (p.row < rows) continue;
-    const w = (p.e.mark > 0 ? (p.e.mark + 0.4) * font : 0) + ctx.measureText(p.e.label).width;
-    ctx.fillRect(p.x - 0.3 * pad, pad + p.row * rowH - 0.2 * font, w + 0.6 * pad, rowH);
-  }
+  placed.forEach((p, k) => {
+    if (p.row >= rows) ctx.fillRect(p.x - 0.3 * pad, pad + p.row * rowH - 0.2 * font, widths[k] + 0.6 * pad, rowH);
+  });
   for (const { e, x: ex, row: r } of placed) {
     const y = pad + r * rowH;
     e.draw(ex, y + 0.1 * font, font);
@@ -802,5 +795,25 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
     ctx.fillText(e.label, ex + (e.mark > 0 ? (e.mark + 0.4) * font : 0), y + 0.1 * font);
   }
   ctx.restore();
-  return { keys: entries.map((e) => e.key), labels: entries.map((e) => e.label), rows };
+  return { keys: entries.map((e) => e.key), labels: entries.map((e) => e.label), rows, widths: steadyWidths };
+}
+
+/** Where the legend's entries go, flowing left to right in rows across a canvas `width` device px wide: each
+ *  entry's x (device px) and row, from the entries' widths (device px, mark and label) and the legend's font. */
+export function flowLegend(widths: readonly number[], width: number, font: number): { x: number; row: number }[] {
+  const pad = 0.5 * font, gap = 1.1 * font;
+  let x = pad, row = 0;
+  return widths.map((w) => {
+    if (x + w > width - pad && x > pad) { x = pad; row++; }
+    const at = { x, row };
+    x += w + gap;
+    return at;
+  });
+}
+
+/** The rows a legend of entries this wide (device px) takes on a canvas `width` device px wide: the page's
+ *  layout weighs a view's width against the band its legend needs there. */
+export function legendRowsFor(widths: readonly number[], width: number, font: number): number {
+  const placed = flowLegend(widths, width, font);
+  return placed.length === 0 ? 0 : placed[placed.length - 1].row + 1;
 }

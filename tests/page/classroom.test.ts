@@ -314,6 +314,45 @@ describe('the classroom page', () => {
     await page.close();
   }, 60_000);
 
+  it('the cycles plot\'s legend says when a value comes (the pass or the rest still running), never a bare "–"', async () => {
+    const { page, problems } = await open();
+    await openPreset(page, 'pavement-cycles.json');
+    const legend = () => page.$$eval('figure[data-plot="cycles"] .u-legend .u-series', (rows) => rows.slice(1)
+      .map((r) => `${r.querySelector('.u-label')?.textContent ?? ''}: ${r.querySelector('.u-value')?.textContent ?? ''}`));
+    // the first pass running: neither value is known yet
+    expect(await legend()).toEqual([`${en.seriesUnderLoad}: ${en.pendingPass}`, `${en.seriesAfterRest}: ${en.pendingRest}`]);
+    // the first pass ended by hand: its settlement under load is known, the rest after it is running
+    await page.click('#next-stage');
+    await page.waitForFunction(() => !document.querySelector('figure[data-plot="cycles"] .u-legend .u-series:nth-child(2) .u-value')?.textContent?.startsWith('at the'));
+    const [load, rest] = await legend();
+    expect(load).toMatch(new RegExp(`^${en.seriesUnderLoad}: -?[\\d.,]+ (m|mm|µm)$`));
+    expect(rest).toBe(`${en.seriesAfterRest}: ${en.pendingRest}`);
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 60_000);
+
+  it('in Hungarian projector mode at 1366x768 the road fills its space: the plots go below it, and it spans most of the view\'s width', async () => {
+    const { page, problems } = await open(1366, 768, 'hu');
+    await page.check('#projector');
+    await openPreset(page, 'pavement.json');
+    await page.click('#play');
+    await page.waitForTimeout(1500);
+    await page.click('#play');
+    await page.waitForTimeout(400);
+    const sizes = await page.evaluate(() => {
+      const h = (window as unknown as { dem2d: { discOnScreen(i: number): [number, number] | null } }).dem2d;
+      let left = Infinity, right = -Infinity;
+      for (let i = 0; ; i++) { const p = h.discOnScreen(i); if (!p) break; left = Math.min(left, p[0]); right = Math.max(right, p[0]); }
+      return { road: right - left, view: document.getElementById('view')!.clientWidth, stage: document.getElementById('stage')!.clientWidth, side: document.getElementById('stage')!.classList.contains('side') };
+    });
+    // a wide specimen with its plots beside it had 60 % of a 40 %-of-the-screen view (the plots' legends, wrapped in
+    // their narrow column, were measured taller than the screen, so a row of plots below seemed not to fit)
+    expect(sizes.side, JSON.stringify(sizes)).toBe(false);
+    expect(sizes.road, JSON.stringify(sizes)).toBeGreaterThan(0.7 * sizes.stage);
+    expect(problems).toEqual([]);
+    await page.close();
+  }, 60_000);
+
   it('"?" opens the keyboard help; Tab reaches the controls; S steps; F fits the view', async () => {
     const { page, problems } = await open();
     await page.focus('body');
