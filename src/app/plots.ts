@@ -488,7 +488,8 @@ class CyclesPlot extends OwnChart {
     const { strings, language, projector } = settings;
     const [pass, loaded, rest] = this.columns();
     const unit = scaledUnit(largest([loaded, rest]) || 1e-3, 'm');
-    const readout = (_u: uPlot, v: number | null) => (v === null ? '–' : formatQuantity(v, 'm', language, 3));
+    // a value not there yet is a pass or a rest still running: the legend says when it comes, not "–"
+    const readout = (pending: string) => (_u: uPlot, v: number | null) => (v === null ? pending : formatQuantity(v, 'm', language, 3));
     const points = { show: true, size: projector ? 10 : 7 };
     this.chart = new uPlot({
       width: this.width, height: this.height,
@@ -497,8 +498,8 @@ class CyclesPlot extends OwnChart {
       legend: { live: true },
       series: [
         { label: strings.axisPass, value: (_u, v) => (v === null ? '–' : formatPlain(v, language)) },
-        { label: strings.seriesUnderLoad, stroke: OKABE_ITO[5], width: line, points, spanGaps: true, value: readout },
-        { label: strings.seriesAfterRest, stroke: OKABE_ITO[4], width: line, points, spanGaps: true, value: readout },
+        { label: strings.seriesUnderLoad, stroke: OKABE_ITO[5], width: line, points, spanGaps: true, value: readout(strings.pendingPass) },
+        { label: strings.seriesAfterRest, stroke: OKABE_ITO[4], width: line, points, spanGaps: true, value: readout(strings.pendingRest) },
       ],
       axes: [
         { label: strings.axisPass, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5,

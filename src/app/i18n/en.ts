@@ -132,6 +132,9 @@ export const en = {
   axisDisplacement: 'displacement',
   seriesUnderLoad: 'under load',
   seriesAfterRest: 'after the rest (permanent)',
+  /** A cycles plot's value not known yet: the pass, or the rest after it, is still running. */
+  pendingPass: 'at the end of the pass',
+  pendingRest: 'at the end of the rest',
   seriesProfile: '{name}: circles',
   seriesProfileReference: '{name}: {label}',
   plotDepth: 'depth',

@@ -130,6 +130,8 @@ export const hu: Strings = {
   axisDisplacement: 'elmozdulás',
   seriesUnderLoad: 'terhelés alatt',
   seriesAfterRest: 'a pihenő után (maradó)',
+  pendingPass: 'az áthaladás végén',
+  pendingRest: 'a pihenő végén',
   seriesProfile: '{name}: mérőkörök',
   seriesProfileReference: '{name}: {label}',
   plotDepth: 'mélység',
