@@ -43,7 +43,12 @@ function buildOnce(): Promise<string> {
 
 /** `isolated`: with the cross-origin isolation headers (default), as `npm start` serves the page. */
 export async function buildAndServe(isolated = true): Promise<Site> {
-  const dir = await buildOnce();
+  return serve(await buildOnce(), isolated);
+}
+
+/** A page already built into `dir` (`npx vite build --outDir DIR`), served as buildAndServe serves its own: a bench
+ *  compares two builds of the page (before and after a change) in one run, alternating. */
+export async function serve(dir: string, isolated = true): Promise<Site> {
   const server: Server = createServer((req, res) => {
     const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
     let file = normalize(join(dir, path));

@@ -104,11 +104,18 @@ let drawMilliseconds = 0;
 let waitMilliseconds = 0, framesReceived = 0, frameHandlerMilliseconds = 0;
 /** Of that wait, the milliseconds until the worker posted the frame (its stats' postedAt; the rest is delivery). */
 let workerMilliseconds = 0;
+/** Milliseconds in the plots' updates (uPlot's redraws, a few times a second), summed (the page benchmark's part). */
+let plotMilliseconds = 0;
 /** When the stats panel was last written (performance.now, ms), and how often while playing. */
 let statsShownAt = 0;
 const STATS_EVERY_MS = 100;
 let askedAt = 0;
 let lastPlotUpdate = 0;
+/** The plots are updated four times a second, less often when an update is dear (uPlot's redraw of long histories,
+ *  several plots): at most 1/PLOTS_SHARE of the main thread's time, so the view keeps its frames; at least once a
+ *  second. */
+const PLOTS_EVERY_MS = 250, PLOTS_EVERY_MS_MOST = 1000, PLOTS_SHARE = 20;
+let plotEvery = PLOTS_EVERY_MS;
 /** What the last frame drew (the legend keys these) and the legend's rows (the view is fitted below them). */
 const drawn: Drawn = new Set();
 let legendRows = 1;
@@ -648,12 +655,19 @@ function onAnimationFrame(now: number): void {
   draw();
   drawMilliseconds += performance.now() - start;
   framesDrawn++;
-  if (now - lastPlotUpdate > 250) {
+  if (now - lastPlotUpdate > plotEvery) {
     lastPlotUpdate = now;
+    const t0 = performance.now();
     plots.update(history.rows);
     if (held) plots.updateProfiles(measurements);
     if (deviator.active) plots.updateDeviator(deviator.strain, deviator.deviator);
     summarisePlots();
+    // (uPlot redraws in a microtask after its setData: timed to the end of the ones queued by now)
+    queueMicrotask(() => {
+      const ms = performance.now() - t0;
+      plotMilliseconds += ms;
+      plotEvery = Math.min(PLOTS_EVERY_MS_MOST, Math.max(PLOTS_EVERY_MS, ms * PLOTS_SHARE));
+    });
   }
 }
 
@@ -1645,9 +1659,10 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
   drawMilliseconds(): number {
     return drawMilliseconds;
   },
-  /** The wait for the worker's frames and the frame handler's time (ms, summed) and the frames received. */
-  frameTimes(): { received: number; waitMs: number; workerMs: number; handlerMs: number } {
-    return { received: framesReceived, waitMs: waitMilliseconds, workerMs: workerMilliseconds, handlerMs: frameHandlerMilliseconds };
+  /** The wait for the worker's frames, the frame handler's time and the plots' updates' (ms, summed), and the
+   *  frames received. */
+  frameTimes(): { received: number; waitMs: number; workerMs: number; handlerMs: number; plotMs: number } {
+    return { received: framesReceived, waitMs: waitMilliseconds, workerMs: workerMilliseconds, handlerMs: frameHandlerMilliseconds, plotMs: plotMilliseconds };
   },
   chainKeys(): string[] {
     return chainKeys.slice();
