@@ -181,17 +181,12 @@ function hexRgb(hex: string): Rgb {
 let splatImage: ImageData | null = null;
 let splatPixels = new Uint32Array(0);
 
-/** The rectangle of the splat's pixels written this frame (left, top, right, bottom, device px), put on the canvas
- *  by putSplat once its lines are in too. */
-const splatRect = new Int32Array(4);
-
-/** The discs below SPLAT_RADIUS (keys in discKeys) on the background, into the splat's pixels over the rectangle
- *  they cover (splatRect; the canvas is already filled with the background: putting every pixel of a 1920 px canvas
- *  cost Chromium more than writing them, its conversion of the ImageData being per pixel); discs wider than
- *  `ringFrom` px get an outline ring `ringWidth` px wide in `ring` (r, g, b, alpha). Returns false when no disc is
- *  on the canvas (nothing to put). */
+/** The discs below SPLAT_RADIUS (keys in discKeys) on the background, into the canvas's pixels over the rectangle
+ *  they cover (the canvas is already filled with the background: putting every pixel of a 1920 px canvas cost
+ *  Chromium more than writing them, its conversion of the ImageData being per pixel); discs wider than `ringFrom`
+ *  px get an outline ring `ringWidth` px wide in `ring` (r, g, b, alpha). */
 function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array, n: number, colours: Uint32Array, background: Rgb, alpha: number,
-  ring: readonly number[], ringWidth: number, ringFrom: number): boolean {
+  ring: readonly number[], ringWidth: number, ringFrom: number): void {
   const rr = ring[0], rg = ring[1], rb = ring[2], ra = ring[3], half = ringWidth / 2;
   const { width, height } = ctx.canvas;
   if (!splatImage || splatImage.width !== width || splatImage.height !== height) {
@@ -215,8 +210,7 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
   }
   left = Math.max(0, Math.floor(left)); top = Math.max(0, Math.floor(top));
   right = Math.min(width - 1, Math.ceil(right)); bottom = Math.min(height - 1, Math.ceil(bottom));
-  if (right < left || bottom < top) return false;
-  splatRect[0] = left; splatRect[1] = top; splatRect[2] = right; splatRect[3] = bottom;
+  if (right < left || bottom < top) return;
   for (let y = top; y <= bottom; y++) px32.fill(backgroundPixel, y * width + left, y * width + right + 1);
   for (let i = 0; i < n; i++) {
     const o = DISC_STRIDE * i;
@@ -288,70 +282,7 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
       }
     }
   }
-  return true;
-}
-
-/** The splat's pixels over splatRect onto the canvas. */
-function putSplat(ctx: CanvasRenderingContext2D): void {
-  const [left, top, right, bottom] = splatRect;
-  ctx.putImageData(splatImage!, 0, 0, left, top, right - left + 1, bottom - top + 1);
-}
-
-/**
- * A line segment from (ax, ay) to (bx, by) (device px) `w` px wide into the splat's pixels, in colour r, g, b at
- * opacity `alpha`, over the rectangle splatRect (a disc's radius line or a force chain: both lie inside the discs'
- * rectangle), with round or butt caps. Anti-aliased as the discs are: a pixel's coverage is 0.5 - (its centre's
- * distance to the stroke's edge), clamped to [0, 1] (to [0, w] for a line under a pixel wide, whose coverage is its
- * width). Per row only the pixels within reach of the line are visited (its centre's x on the row, plus or minus
- * the reach over the row's slope). Software Skia spent about as long on the road's 3,700 chains as on its 1,875
- * discs before they were splatted (draw-bench: 27 to 40 ms a frame on a loaded machine, where JS writes them in a few).
- */
-function splatSegment(ax: number, ay: number, bx: number, by: number, w: number, r: number, g: number, b: number, alpha: number, round: boolean): void {
-  const dx = bx - ax, dy = by - ay;
-  const len = Math.sqrt(dx * dx + dy * dy);
-  if (!(len > 1e-3)) return;
-  const ux = dx / len, uy = dy / len;
-  const reach = w / 2 + 0.5, peak = w < 1 ? w : 1;
-  const width = splatImage!.width, px32 = splatPixels;
-  const left = splatRect[0], right = splatRect[2];
-  const y0 = Math.max(splatRect[1], Math.floor(Math.min(ay, by) - reach)), y1 = Math.min(splatRect[3], Math.ceil(Math.max(ay, by) + reach));
-  const boxL = Math.min(ax, bx) - reach, boxR = Math.max(ax, bx) + reach;
-  const slope = Math.abs(uy) > 1e-3 ? ux / uy : 0, spread = Math.abs(uy) > 1e-3 ? reach / Math.abs(uy) : 0;
-  // a pixel the line covers whole, at full opacity, is the line's colour: written without a blend
-  const solid = alpha >= 1 ? (255 << 24 | b << 16 | g << 8 | r) >>> 0 : -1;
-  for (let y = y0; y <= y1; y++) {
-    const qy = y + 0.5 - ay;
-    let xl = boxL, xr = boxR;
-    if (spread > 0) {
-      const xc = ax + qy * slope;
-      if (xc - spread > xl) xl = xc - spread;
-      if (xc + spread < xr) xr = xc + spread;
-    }
-    const xa = Math.max(left, Math.floor(xl - 0.5)), xb = Math.min(right, Math.ceil(xr - 0.5));
-    const row = y * width;
-    // the pixel centre's distance along the line from (ax, ay) and across it, stepped by the direction per pixel
-    let along = (xa + 0.5 - ax) * ux + qy * uy, cross = (xa + 0.5 - ax) * uy - qy * ux;
-    for (let x = xa; x <= xb; x++, along += ux, cross += uy) {
-      let cover = reach - (cross < 0 ? -cross : cross);
-      if (cover <= 0) continue; // (a cap only takes coverage away)
-      if (!round) {
-        const end = (along < len - along ? along : len - along) + 0.5;
-        if (end < cover) cover = end;
-      } else if (along < 0 || along > len) {
-        const ex = along < 0 ? x + 0.5 - ax : x + 0.5 - bx, ey = along < 0 ? qy : y + 0.5 - by;
-        cover = reach - Math.sqrt(ex * ex + ey * ey);
-      }
-      if (cover <= 0) continue;
-      if (cover >= peak) {
-        if (solid >= 0 && peak === 1) { px32[row + x] = solid; continue; }
-        cover = peak;
-      }
-      const a = cover * alpha;
-      const q = px32[row + x];
-      const qr = q & 255, qg = (q >>> 8) & 255, qb = (q >>> 16) & 255;
-      px32[row + x] = (255 << 24 | ((qb + (b - qb) * a + 0.5) | 0) << 16 | ((qg + (g - qg) * a + 0.5) | 0) << 8 | ((qr + (r - qr) * a + 0.5) | 0)) >>> 0;
-    }
-  }
+  ctx.putImageData(splatImage, 0, 0, left, top, right - left + 1, bottom - top + 1);
 }
 
 // Scratch arrays, grown when a frame outgrows them and reused: drawing a frame allocates nothing once warm.
@@ -379,26 +310,6 @@ function sortByKey(keys: Uint16Array | Uint8Array, n: number, buckets: number, s
   for (let i = 0; i < n; i++) order[start[keys[i]]++] = i;
   for (let b = buckets; b > 0; b--) start[b] = start[b - 1];
   start[0] = 0;
-}
-
-/** The contacts sorted by chain bucket (chainOrder, chainBucketStart): colour (0 compression, 1 tension) times
- *  CHAIN_BUCKETS plus the width bucket; zero forces in a last bucket, not drawn. Notes the chains' legend keys. */
-function sortChains(frame: FrameBuffers, m: number, scaleMax: number, drawn: Drawn): void {
-  const c = frame.contacts;
-  growChains(m);
-  const none = 2 * CHAIN_BUCKETS;
-  for (let k = 0; k < m; k++) {
-    const f = c[CONTACT_STRIDE * k + 4];
-    chainKeys[k] = f === 0 || !Number.isFinite(f) ? none : (f > 0 ? 0 : CHAIN_BUCKETS) + chainBucket(f, scaleMax);
-  }
-  sortByKey(chainKeys, m, none + 1, chainBucketStart, chainOrder);
-  if (chainBucketStart[CHAIN_BUCKETS] > 0) drawn.add('chain:compression');
-  if (chainBucketStart[none] > chainBucketStart[CHAIN_BUCKETS]) drawn.add('chain:tension');
-}
-
-/** The line width (device px) of chain bucket b: its width bucket's middle. */
-function bucketWidth(b: number, widest: number, dpr: number): number {
-  return Math.max(0.6 * dpr, (((b % CHAIN_BUCKETS) + 0.5) / CHAIN_BUCKETS) * widest);
 }
 
 function arrow(ctx: CanvasRenderingContext2D, x: number, y: number, dx: number, dy: number, head: number): void {
@@ -481,39 +392,7 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   const fillAlpha = options.chains ? th.discAlphaUnderChains : 1;
   // Splatting pays once there are many small discs (it writes every pixel of the canvas once).
   const splat = small > SPLAT_FROM;
-  const outlineColour = parseColour(th.discOutline);
-  const put = splat && splatDiscs(ctx, t, d, n, packedColours(options.colourBy), th.background, fillAlpha, outlineColour, outline, 2 * dpr);
-  // Every disc in the splat: the radius lines and the force chains go into its pixels too (in the order they were
-  // drawn in: the chains over the discs), so Skia draws none of them; the rings of fixed discs and clumps' lines,
-  // drawn after, lie over the chains.
-  const lines = put && small === n;
-  if (lines) {
-    const [or, og, ob, oa] = outlineColour;
-    for (let i = 0; i < n; i++) {
-      const o = D * i;
-      const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = d[o + 2] * t.scale;
-      if (r <= 2 * dpr) continue;
-      splatSegment(px, py, px + r * Math.cos(d[o + 3]), py - r * Math.sin(d[o + 3]), outline, or, og, ob, oa, false);
-    }
-  }
-  const chainsOn = options.chains && scales.chain > 0;
-  const widest = Math.min(Math.max(1.2 * meanR, 2 * dpr), 10 * dpr) * Math.sqrt(th.weight);
-  if (chainsOn) sortChains(frame, counts.contacts, scales.chain, drawn);
-  if (lines && chainsOn) {
-    const c = frame.contacts;
-    for (let b = 0; b < 2 * CHAIN_BUCKETS; b++) {
-      const first = chainBucketStart[b], last = chainBucketStart[b + 1];
-      if (first === last) continue;
-      const w = bucketWidth(b, widest, dpr);
-      const [cr, cg, cb] = b < CHAIN_BUCKETS ? th.compression : th.tension;
-      const round = w >= ROUND_CAP_WIDTH * dpr;
-      for (let k = first; k < last; k++) {
-        const o = CONTACT_STRIDE * chainOrder[k];
-        splatSegment(t.offsetX + c[o] * t.scale, t.offsetY - c[o + 1] * t.scale, t.offsetX + c[o + 2] * t.scale, t.offsetY - c[o + 3] * t.scale, w, cr, cg, cb, 1, round);
-      }
-    }
-  }
-  if (put) putSplat(ctx);
+  if (splat) splatDiscs(ctx, t, d, n, packedColours(options.colourBy), th.background, fillAlpha, parseColour(th.discOutline), outline, 2 * dpr);
   sortByKey(discKeys, n, colourBuckets, discBucketStart, discOrder);
   ctx.globalAlpha = fillAlpha;
   for (let b = 0; b < colourBuckets; b++) {
@@ -536,7 +415,7 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   // Outlines and a radius line that shows the rotation, on discs wide enough to show them (over 2 CSS pixels).
   ctx.lineWidth = outline;
   ctx.strokeStyle = th.discOutline;
-  if (!lines) {
+  {
     ctx.beginPath();
     let inPath = 0;
     for (let i = 0; i < n; i++) {
@@ -599,20 +478,33 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
   }
 
   // Force chains: centre to centre, width in proportion to |F_n| (in CHAIN_BUCKETS widths, one stroke each);
-  // compression and tension in their colours (splatted above when the discs all were).
-  if (chainsOn && !lines) {
+  // compression and tension in their colours.
+  if (options.chains && scales.chain > 0) {
     const c = frame.contacts;
+    const C = CONTACT_STRIDE;
+    const m = counts.contacts;
+    const widest = Math.min(Math.max(1.2 * meanR, 2 * dpr), 10 * dpr) * Math.sqrt(th.weight);
     const compression = rgb(th.compression), tension = rgb(th.tension);
-    for (let b = 0; b < 2 * CHAIN_BUCKETS; b++) {
+    growChains(m);
+    // Key: colour (0 compression, 1 tension) * CHAIN_BUCKETS + width bucket; zero forces go to a bucket not drawn.
+    const none = 2 * CHAIN_BUCKETS;
+    for (let k = 0; k < m; k++) {
+      const f = c[C * k + 4];
+      chainKeys[k] = f === 0 || !Number.isFinite(f) ? none : (f > 0 ? 0 : CHAIN_BUCKETS) + chainBucket(f, scales.chain);
+    }
+    sortByKey(chainKeys, m, none + 1, chainBucketStart, chainOrder);
+    if (chainBucketStart[CHAIN_BUCKETS] > 0) drawn.add('chain:compression');
+    if (chainBucketStart[none] > chainBucketStart[CHAIN_BUCKETS]) drawn.add('chain:tension');
+    for (let b = 0; b < none; b++) {
       const first = chainBucketStart[b], last = chainBucketStart[b + 1];
       if (first === last) continue;
-      const w = bucketWidth(b, widest, dpr);
+      const w = Math.max(0.6 * dpr, (((b % CHAIN_BUCKETS) + 0.5) / CHAIN_BUCKETS) * widest);
       ctx.strokeStyle = b < CHAIN_BUCKETS ? compression : tension;
       ctx.lineWidth = w;
       ctx.lineCap = w < ROUND_CAP_WIDTH * dpr ? 'butt' : 'round';
       ctx.beginPath();
       for (let k = first; k < last; k++) {
-        const o = CONTACT_STRIDE * chainOrder[k];
+        const o = C * chainOrder[k];
         ctx.moveTo(t.offsetX + c[o] * t.scale, t.offsetY - c[o + 1] * t.scale);
         ctx.lineTo(t.offsetX + c[o + 2] * t.scale, t.offsetY - c[o + 3] * t.scale);
       }
