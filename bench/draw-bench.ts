@@ -26,6 +26,7 @@ const frames = Number(option('--frames', '100'));
 const rounds = Number(option('--rounds', '3'));
 const against = option('--against', '');
 const profile = process.argv.includes('--profile');
+const BLOCK = 10;
 
 const root = new URL('..', import.meta.url).pathname;
 const sim = new Simulation(parseSceneText(readFileSync(join(root, 'public', 'scenes', `${preset}.json`), 'utf8')));
@@ -101,7 +102,8 @@ try {
   for (let round = 0; round <= rounds; round++) {
     const cells = new Map<string, number>();
     for (const [part, chains, extras, legend] of parts) {
-      for (const s of sides) {
+      // the versions alternate in blocks of BLOCK frames, so a change in the machine's load falls on both alike
+      for (let block = 0; block < Math.ceil(frames / BLOCK); block++) for (const s of sides) {
         const before = rendererCpuMs();
         await page.evaluate(({ frame, counts, bounds, circles, loads, frames, name, summary, chains, extras, legend }) => {
           const canvas = document.getElementById('c') as HTMLCanvasElement;
@@ -120,10 +122,10 @@ try {
             if (legend) side.view.drawLegend(ctx, options, scales, text, drawn);
             ctx.getImageData(0, 0, 1, 1);
           }
-        }, { frame, counts, bounds: [x0, y0, x1, y1], circles, loads, frames: round === 0 ? 10 : frames, name: s.name, summary, chains, extras, legend });
-        const after = rendererCpuMs();
-        cells.set(`${s.name}|${part}`, (after.main - before.main) / frames);
-        cells.set(`${s.name}|${part}|all`, (after.all - before.all) / frames);
+        }, { frame, counts, bounds: [x0, y0, x1, y1], circles, loads, frames: BLOCK, name: s.name, summary, chains, extras, legend });
+        const after = rendererCpuMs(), blocks = Math.ceil(frames / BLOCK) * BLOCK;
+        cells.set(`${s.name}|${part}`, (cells.get(`${s.name}|${part}`) ?? 0) + (after.main - before.main) / blocks);
+        cells.set(`${s.name}|${part}|all`, (cells.get(`${s.name}|${part}|all`) ?? 0) + (after.all - before.all) / blocks);
       }
     }
     if (round === 0) continue;

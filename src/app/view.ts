@@ -282,7 +282,52 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
       }
     }
   }
+  // the radius lines that show the discs' rotation, over every splatted disc wider than 2 CSS px (as Skia drew them
+  // after all the discs), `ringWidth` wide in the outline's colour
+  if (ringFrom > 0) {
+    for (let i = 0; i < n; i++) {
+      const o = DISC_STRIDE * i;
+      const r = d[o + 2] * t.scale;
+      if (r >= SPLAT_RADIUS || r <= ringFrom) continue;
+      const cx = t.offsetX + d[o] * t.scale, cy = t.offsetY - d[o + 1] * t.scale;
+      splatLine(px32, width, left, top, right, bottom, cx, cy, cx + r * Math.cos(d[o + 3]), cy - r * Math.sin(d[o + 3]), ringWidth, rr, rg, rb, ra);
+    }
+  }
   ctx.putImageData(splatImage, 0, 0, left, top, right - left + 1, bottom - top + 1);
+}
+
+/**
+ * A thin straight line (a disc's radius line, up to a few px wide) into the splat's pixels, within the rectangle
+ * left..right, top..bottom: stepped one pixel at a time along its longer axis, each step covering the pixels
+ * across it by their overlap with the line's extent there (w / cos of its angle to that axis, centred on the line),
+ * in colour r, g, b at opacity `alpha`; butt ends at the pixel. Software Skia took 2 to 3.5 ms a frame for the road's
+ * 1,875 radius lines as strokes (draw-bench, the radius lines on and off); this writes about 15 pixels a line.
+ */
+function splatLine(px32: Uint32Array, width: number, left: number, top: number, right: number, bottom: number,
+  x0: number, y0: number, x1: number, y1: number, w: number, r: number, g: number, b: number, alpha: number): void {
+  const dx = x1 - x0, dy = y1 - y0;
+  const steep = Math.abs(dy) > Math.abs(dx);
+  // along: the major axis (x, or y when steep); across: the other
+  const a0 = steep ? y0 : x0, a1 = steep ? y1 : x1, c0 = steep ? x0 : y0;
+  const da = steep ? dy : dx, dc = steep ? dx : dy;
+  if (Math.abs(da) < 1e-6) return;
+  const slope = dc / da;
+  const half = 0.5 * w * Math.sqrt(1 + slope * slope);
+  const from = Math.floor(Math.min(a0, a1)), to = Math.floor(Math.max(a0, a1));
+  const aMin = steep ? top : left, aMax = steep ? bottom : right, cMin = steep ? left : top, cMax = steep ? right : bottom;
+  for (let m = Math.max(from, aMin); m <= Math.min(to, aMax); m++) {
+    const c = c0 + (m + 0.5 - a0) * slope;
+    const lo = c - half, hi = c + half;
+    for (let k = Math.max(Math.floor(lo), cMin); k <= Math.min(Math.floor(hi), cMax); k++) {
+      const cover = Math.min(k + 1, hi) - Math.max(k, lo);
+      if (cover <= 0) continue;
+      const a = cover * alpha;
+      const at = steep ? m * width + k : k * width + m;
+      const q = px32[at];
+      const qr = q & 255, qg = (q >>> 8) & 255, qb = (q >>> 16) & 255;
+      px32[at] = (255 << 24 | ((qb + (b - qb) * a + 0.5) | 0) << 16 | ((qg + (g - qg) * a + 0.5) | 0) << 8 | ((qr + (r - qr) * a + 0.5) | 0)) >>> 0;
+    }
+  }
 }
 
 // Scratch arrays, grown when a frame outgrows them and reused: drawing a frame allocates nothing once warm.
@@ -423,11 +468,10 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
       const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = d[o + 2] * t.scale;
       if (r <= 2 * dpr || px + r < 0 || px - r > width || py + r < 0 || py - r > height) continue;
       const a = d[o + 3];
-      // a splatted disc has its ring already; it gets only the radius line
-      if (!(splat && r < SPLAT_RADIUS)) {
-        ctx.moveTo(px + r, py);
-        ctx.arc(px, py, r, 0, 2 * Math.PI);
-      }
+      // a splatted disc has its ring and its radius line already
+      if (splat && r < SPLAT_RADIUS) continue;
+      ctx.moveTo(px + r, py);
+      ctx.arc(px, py, r, 0, 2 * Math.PI);
       ctx.moveTo(px, py);
       ctx.lineTo(px + r * Math.cos(a), py - r * Math.sin(a));
       if (++inPath === DISCS_PER_PATH) { ctx.stroke(); ctx.beginPath(); inPath = 0; }
