@@ -181,10 +181,11 @@ describe('colour maps and themes', () => {
     // across and 5 to 195 px down, a radius and half a pixel more each way, whole pixels: x 2 to 298, y 2 to 198
     expect(rect()).toEqual([2, 2, 297, 197]);
   });
-  it('splatted discs wider than 2 px get their outline as a ring (the road: 1,875 discs of 5 to 8 px)', () => {
+  it('splatted discs wider than 2 px get their outline as a ring and their radius line (the road: 1,875 discs of 5 to 8 px)', () => {
     const n = 200;
     const frame = { discs: new Float32Array(n * DISC_STRIDE), contacts: new Float32Array(0), walls: new Float32Array(0) };
-    for (let i = 0; i < n; i++) { frame.discs[DISC_STRIDE * i] = 20 * (i % 20) + 10; frame.discs[DISC_STRIDE * i + 1] = 20 * Math.floor(i / 20) + 10; frame.discs[DISC_STRIDE * i + 2] = 8; }
+    // each turned a quarter: its radius line points up, from (x, y) to (x, y + 8) in the model
+    for (let i = 0; i < n; i++) { frame.discs[DISC_STRIDE * i] = 20 * (i % 20) + 10; frame.discs[DISC_STRIDE * i + 1] = 20 * Math.floor(i / 20) + 10; frame.discs[DISC_STRIDE * i + 2] = 8; frame.discs[DISC_STRIDE * i + 3] = Math.PI / 2; }
     const width = 400, height = 200;
     const { ctx, put: image } = splatCanvas(width, height);
     expect(SPLAT_RADIUS).toBeGreaterThan(8);
@@ -201,6 +202,14 @@ describe('colour maps and themes', () => {
     const blended = [orr, org, orb].map((c, k) => sand[k] + (c - sand[k]) * oa);
     for (let k = 0; k < 3; k++) expect(Math.abs(rim[k] - blended[k])).toBeLessThanOrEqual(Math.abs(sand[k] - blended[k]) * 0.5 + 1);
     expect(rim).not.toEqual([...sand, 255]);
+    // the radius line, from the canvas's (10, 190) up to (10, 182), outline-wide (1 px: the mean radius / 8), half of
+    // it in column 10: pixel (10, 186) is the fill with the outline blended over it at half its alpha (within the
+    // rounding of the channels to integers)
+    const line = pixel(10, 186);
+    const onLine = [orr, org, orb].map((c, k) => sand[k] + (c - sand[k]) * oa * 0.5);
+    for (let k = 0; k < 3; k++) expect(Math.abs(line[k] - onLine[k]), `${line} ${onLine}`).toBeLessThanOrEqual(1);
+    // and it ends at the centre: the pixel below it is the fill
+    expect(pixel(10, 191)).toEqual([...sand, 255]);
   });
 });
 

@@ -313,13 +313,15 @@ function splatLine(px32: Uint32Array, width: number, left: number, top: number, 
   if (Math.abs(da) < 1e-6) return;
   const slope = dc / da;
   const half = 0.5 * w * Math.sqrt(1 + slope * slope);
-  const from = Math.floor(Math.min(a0, a1)), to = Math.floor(Math.max(a0, a1));
+  const start = Math.min(a0, a1), end = Math.max(a0, a1);
   const aMin = steep ? top : left, aMax = steep ? bottom : right, cMin = steep ? left : top, cMax = steep ? right : bottom;
-  for (let m = Math.max(from, aMin); m <= Math.min(to, aMax); m++) {
+  for (let m = Math.max(Math.floor(start), aMin); m <= Math.min(Math.ceil(end) - 1, aMax); m++) {
+    // the part of this step the line spans (its ends cover their pixels in part)
+    const span = Math.min(m + 1, end) - Math.max(m, start);
     const c = c0 + (m + 0.5 - a0) * slope;
     const lo = c - half, hi = c + half;
     for (let k = Math.max(Math.floor(lo), cMin); k <= Math.min(Math.floor(hi), cMax); k++) {
-      const cover = Math.min(k + 1, hi) - Math.max(k, lo);
+      const cover = (Math.min(k + 1, hi) - Math.max(k, lo)) * span;
       if (cover <= 0) continue;
       const a = cover * alpha;
       const at = steep ? m * width + k : k * width + m;
