@@ -282,7 +282,54 @@ function splatDiscs(ctx: CanvasRenderingContext2D, t: Transform, d: Float32Array
       }
     }
   }
+  // the radius lines that show the discs' rotation, over every splatted disc wider than 2 CSS px (as Skia drew them
+  // after all the discs), `ringWidth` wide in the outline's colour
+  if (ringFrom > 0) {
+    for (let i = 0; i < n; i++) {
+      const o = DISC_STRIDE * i;
+      const r = d[o + 2] * t.scale;
+      if (r >= SPLAT_RADIUS || r <= ringFrom) continue;
+      const cx = t.offsetX + d[o] * t.scale, cy = t.offsetY - d[o + 1] * t.scale;
+      splatLine(px32, width, left, top, right, bottom, cx, cy, cx + r * Math.cos(d[o + 3]), cy - r * Math.sin(d[o + 3]), ringWidth, rr, rg, rb, ra);
+    }
+  }
   ctx.putImageData(splatImage, 0, 0, left, top, right - left + 1, bottom - top + 1);
+}
+
+/**
+ * A thin straight line (a disc's radius line, up to a few px wide) into the splat's pixels, within the rectangle
+ * left..right, top..bottom: stepped one pixel at a time along its longer axis, each step covering the pixels
+ * across it by their overlap with the line's extent there (w / cos of its angle to that axis, centred on the line),
+ * in colour r, g, b at opacity `alpha`; butt ends at the pixel. Software Skia took 2 to 3.5 ms a frame for the road's
+ * 1,875 radius lines as strokes (draw-bench, the radius lines on and off); this writes about 15 pixels a line.
+ */
+function splatLine(px32: Uint32Array, width: number, left: number, top: number, right: number, bottom: number,
+  x0: number, y0: number, x1: number, y1: number, w: number, r: number, g: number, b: number, alpha: number): void {
+  const dx = x1 - x0, dy = y1 - y0;
+  const steep = Math.abs(dy) > Math.abs(dx);
+  // along: the major axis (x, or y when steep); across: the other
+  const a0 = steep ? y0 : x0, a1 = steep ? y1 : x1, c0 = steep ? x0 : y0;
+  const da = steep ? dy : dx, dc = steep ? dx : dy;
+  if (Math.abs(da) < 1e-6) return;
+  const slope = dc / da;
+  const half = 0.5 * w * Math.sqrt(1 + slope * slope);
+  const start = Math.min(a0, a1), end = Math.max(a0, a1);
+  const aMin = steep ? top : left, aMax = steep ? bottom : right, cMin = steep ? left : top, cMax = steep ? right : bottom;
+  for (let m = Math.max(Math.floor(start), aMin); m <= Math.min(Math.ceil(end) - 1, aMax); m++) {
+    // the part of this step the line spans (its ends cover their pixels in part)
+    const span = Math.min(m + 1, end) - Math.max(m, start);
+    const c = c0 + (m + 0.5 - a0) * slope;
+    const lo = c - half, hi = c + half;
+    for (let k = Math.max(Math.floor(lo), cMin); k <= Math.min(Math.floor(hi), cMax); k++) {
+      const cover = (Math.min(k + 1, hi) - Math.max(k, lo)) * span;
+      if (cover <= 0) continue;
+      const a = cover * alpha;
+      const at = steep ? m * width + k : k * width + m;
+      const q = px32[at];
+      const qr = q & 255, qg = (q >>> 8) & 255, qb = (q >>> 16) & 255;
+      px32[at] = (255 << 24 | ((qb + (b - qb) * a + 0.5) | 0) << 16 | ((qg + (g - qg) * a + 0.5) | 0) << 8 | ((qr + (r - qr) * a + 0.5) | 0)) >>> 0;
+    }
+  }
 }
 
 // Scratch arrays, grown when a frame outgrows them and reused: drawing a frame allocates nothing once warm.
@@ -423,11 +470,10 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
       const px = t.offsetX + d[o] * t.scale, py = t.offsetY - d[o + 1] * t.scale, r = d[o + 2] * t.scale;
       if (r <= 2 * dpr || px + r < 0 || px - r > width || py + r < 0 || py - r > height) continue;
       const a = d[o + 3];
-      // a splatted disc has its ring already; it gets only the radius line
-      if (!(splat && r < SPLAT_RADIUS)) {
-        ctx.moveTo(px + r, py);
-        ctx.arc(px, py, r, 0, 2 * Math.PI);
-      }
+      // a splatted disc has its ring and its radius line already
+      if (splat && r < SPLAT_RADIUS) continue;
+      ctx.moveTo(px + r, py);
+      ctx.arc(px, py, r, 0, 2 * Math.PI);
       ctx.moveTo(px, py);
       ctx.lineTo(px + r * Math.cos(a), py - r * Math.sin(a));
       if (++inPath === DISCS_PER_PATH) { ctx.stroke(); ctx.beginPath(); inPath = 0; }
@@ -642,10 +688,11 @@ interface LegendEntry {
  * (`drawn`), and nothing else: a colour bar or the materials present (swatches in the colour the discs are drawn
  * in, force chains' paleness included), force chains by sign, fixed and driven discs, walls, measurement circles,
  * broken bonds by mode, applied loads, velocity and force arrows. Entries flow left to right in rows across the top
- * of the view. Returns the keys and labels drawn and the steady rows (the caller fits the view below them; an entry
- * that comes and goes with the pointer, drawn last, does not count, so it never rescales the view).
+ * of the view. Returns the keys and labels drawn, the steady rows (the caller fits the view below them; an entry
+ * that comes and goes with the pointer, drawn last, does not count, so it never rescales the view) and the steady
+ * entries' widths (device px: legendRowsFor tells the rows they take on a canvas of another width).
  */
-export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText, drawn: Drawn): { keys: string[]; labels: string[]; rows: number } {
+export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, scales: Scales, text: LegendText, drawn: Drawn): { keys: string[]; labels: string[]; rows: number; widths: number[] } {
   const th = options.theme;
   const font = legendFont(options);
   const s = font / 14;
@@ -773,28 +820,20 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   ctx.font = `${font}px system-ui, sans-serif`;
   ctx.textBaseline = 'top';
-  const pad = 0.5 * font, gap = 1.1 * font, rowH = 1.7 * font;
+  const pad = 0.5 * font, rowH = 1.7 * font;
   // lay out: entries flow in rows across the canvas
   const width = ctx.canvas.width;
-  let x = pad, row = 0;
-  const placed = entries.map((e) => {
-    const w = (e.mark > 0 ? (e.mark + 0.4) * font : 0) + ctx.measureText(e.label).width;
-    if (x + w > width - pad && x > pad) { x = pad; row++; }
-    const at = { e, x, row };
-    x += w + gap;
-    return at;
-  });
-  const steady = placed.filter((p) => !TRANSIENT.has(p.e.key));
-  const rows = steady.length === 0 ? 0 : steady[steady.length - 1].row + 1;
+  const widths = entries.map((e) => (e.mark > 0 ? (e.mark + 0.4) * font : 0) + ctx.measureText(e.label).width);
+  const placed = flowLegend(widths, width, font).map((at, k) => ({ e: entries[k], ...at }));
+  const steadyWidths = widths.filter((_w, k) => !TRANSIENT.has(entries[k].key));
+  const rows = legendRowsFor(steadyWidths, width, font);
   const [br, bg, bb] = th.background;
   ctx.fillStyle = `rgba(${br}, ${bg}, ${bb}, 0.9)`;
   if (rows > 0) ctx.fillRect(0, 0, width, legendBand(options, rows));
   // a passing entry on a row of its own sits over the view, on a patch of the band's colour
-  for (const p of placed) {
-    if (p.row < rows) continue;
-    const w = (p.e.mark > 0 ? (p.e.mark + 0.4) * font : 0) + ctx.measureText(p.e.label).width;
-    ctx.fillRect(p.x - 0.3 * pad, pad + p.row * rowH - 0.2 * font, w + 0.6 * pad, rowH);
-  }
+  placed.forEach((p, k) => {
+    if (p.row >= rows) ctx.fillRect(p.x - 0.3 * pad, pad + p.row * rowH - 0.2 * font, widths[k] + 0.6 * pad, rowH);
+  });
   for (const { e, x: ex, row: r } of placed) {
     const y = pad + r * rowH;
     e.draw(ex, y + 0.1 * font, font);
@@ -802,5 +841,25 @@ export function drawLegend(ctx: CanvasRenderingContext2D, options: ViewOptions, 
     ctx.fillText(e.label, ex + (e.mark > 0 ? (e.mark + 0.4) * font : 0), y + 0.1 * font);
   }
   ctx.restore();
-  return { keys: entries.map((e) => e.key), labels: entries.map((e) => e.label), rows };
+  return { keys: entries.map((e) => e.key), labels: entries.map((e) => e.label), rows, widths: steadyWidths };
+}
+
+/** Where the legend's entries go, flowing left to right in rows across a canvas `width` device px wide: each
+ *  entry's x (device px) and row, from the entries' widths (device px, mark and label) and the legend's font. */
+export function flowLegend(widths: readonly number[], width: number, font: number): { x: number; row: number }[] {
+  const pad = 0.5 * font, gap = 1.1 * font;
+  let x = pad, row = 0;
+  return widths.map((w) => {
+    if (x + w > width - pad && x > pad) { x = pad; row++; }
+    const at = { x, row };
+    x += w + gap;
+    return at;
+  });
+}
+
+/** The rows a legend of entries this wide (device px) takes on a canvas `width` device px wide: the page's
+ *  layout weighs a view's width against the band its legend needs there. */
+export function legendRowsFor(widths: readonly number[], width: number, font: number): number {
+  const placed = flowLegend(widths, width, font);
+  return placed.length === 0 ? 0 : placed[placed.length - 1].row + 1;
 }
