@@ -4,7 +4,8 @@ calibration's subgrade; docs/calibration.md "The subgrade"): the box of public/s
 side rollers; reference/elastic/layered.py) with table 3's asphalt and base, and the subgrade at table 3's E' = 192.5
 MPa with nu' from 0 (the road's square lattice) to 0.887 (table 3), and at E' = 150 MPa, nu' = 0 (the preset's, as
 measured). Prints sigma_zz and sigma_xx at the circles' depths under tyre A and between the tyres, at planes bb and
-cc under tyre A, and the surface deflection under tyre A, each against table 3's subgrade. About 10 s.
+cc under tyre A, and the surface deflection under tyre A, each against table 3's subgrade; and with the
+subgrade at nu' = 0 and E' = table 3's constrained modulus E'/(1 - nu'^2) (a square lattice matched to it). About 10 s.
 
     .venv/bin/python tools/calibration/subgrade-poisson.py
 """
@@ -52,7 +53,11 @@ def main() -> None:
         return out
 
     ref = answer(192.5e6, 0.887)
-    cases = [(192.5e6, 0.0), (192.5e6, 0.5), (192.5e6, 0.8), (150e6, 0.0)]
+    # the constrained (oedometric) modulus of table 3's subgrade in plane strain, M = E'/(1 - nu'^2): what a thin
+    # layer on a rigid floor shows under a vertical load; a square lattice (nu' = 0) of E' = M has the same
+    constrained = 192.5e6 / (1 - 0.887 ** 2)
+    print(f"table 3's subgrade: constrained modulus M = E'/(1 - nu'^2) = {constrained / 1e6:.0f} MPa")
+    cases = [(192.5e6, 0.0), (192.5e6, 0.5), (192.5e6, 0.8), (150e6, 0.0), (constrained, 0.0)]
     print(f"{'quantity':<24}{'table 3 (192.5, 0.887)':>24}" + "".join(f"{f'{e/1e6:.1f}, {n:.3f}':>22}" for e, n in cases))
     results = [answer(e, n) for e, n in cases]
     for key, v in ref.items():
