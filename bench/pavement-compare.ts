@@ -8,7 +8,7 @@
  * docs/pavement.md and docs/plots/pavement-*.svg.
  * Options: --calibration FILE (tools/calibration/table3.calibrated.json: the layers calibrated to table 3 as far as
  * they go, docs/calibration.md; the preset's materials, measured: public/scenes/reference/pavement.preset-moduli.json)  --roads N (5; base seeds 11, 21,
- * ..., asphalt seed base + 1)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/).
+ * ..., asphalt seed base + 1)  --bases LIST (the base seeds instead: 11,21,31,41,61)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/).
  * About 2 min per road on this machine (its build and its loading).
  */
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -21,6 +21,8 @@ import { svgLines } from './svg-plot.ts';
 const root = new URL('..', import.meta.url).pathname;
 const calibrationFile = option('--calibration', join(root, 'tools/calibration/table3.calibrated.json'));
 const roadCount = Number(option('--roads', '5'));
+/** The roads' base placement seeds (each road's asphalt seed is base + 1): --bases LIST, default 11, 21, ... (--roads of them). */
+const baseSeeds = option('--bases', '') === '' ? Array.from({ length: roadCount }, (_, k) => 11 + 10 * k) : option('--bases', '').split(',').map(Number);
 /** Loading: for `--time` seconds (default 0.034 s, the preset's 20,000 steps; the asphalt's Burgers modulus is
  * calibrated at this loading time), or for `--steps` steps when given. */
 const loadingTime = Number(option('--time', '0.034'));
@@ -31,8 +33,7 @@ function main(): void {
   const cal: Calibration = JSON.parse(readFileSync(calibrationFile, 'utf8'));
   const { road, moduli } = calibratedRoad(cal);
   const roads: Road[] = [];
-  for (let k = 0; k < roadCount; k++) {
-    const base = 11 + 10 * k;
+  for (const base of baseSeeds) {
     const t0 = performance.now();
     const built = pavementScene({ base, asphalt: base + 1 }, road);
     const r = runRoad(`base ${base}, asphalt ${base + 1}`, built, moduli, { time: loadingTime, steps: fixedSteps, checkpoint: CHECKPOINT });
