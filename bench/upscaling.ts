@@ -163,7 +163,8 @@ const kPa = (v: number) => (v / 1e3).toFixed(1);
 const buildSteps = (r: Row) => r.build!.stages.reduce((s, t) => s + t.steps * t.discs, 0);
 
 type Lines = (r: Row) => Record<'bb' | 'cc' | 'axis', { bias: number; rms: number }>;
-/** One road's scatter of sigma_yy along each line at the page's scale, as a fraction of the line's peak (docs/pavement.md: bb, cc and tyre A's axis). */
+/** One road's scatter of sigma_yy along each line at the page's scale, as a fraction of the line's peak (bb, cc and tyre A's axis): the preset's
+ * roads, docs/pavement.md as it was before table 3's layers (git 9e6df3b; now `npm run bench:pavement -- --calibration public/scenes/reference/pavement.preset-moduli.json`). */
 const SCATTER = { bb: 0.24, cc: 0.45, axis: 0.18 } as const;
 const signed = (v: number) => `${v >= 0 ? '+' : ''}${(100 * v).toFixed(0)} %`;
 
