@@ -6,11 +6,9 @@
  * surface), bb (asphalt/base) and cc (base/subgrade) and along the axis of tyre A and the twin's centre line; the
  * change of stress the load makes, mean and spread over the roads; the surface's deflection bowl. Writes
  * docs/pavement.md and docs/plots/pavement-*.svg.
- * Options: --calibration FILE (public/scenes/reference/pavement.preset-moduli.json: the preset's materials, measured)  --roads N (5; base seeds 11, 21,
- * ..., asphalt seed base + 1)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/)
- * --first-road FILE (the first road (seeds 11 and 12) read from a scene file instead of built: the smoke test's,
- * tests/fixtures/built/pavement-road2.json, which `npm run scenes` builds and its lock holds to the builder's sources;
- * refused unless its materials and bond are the calibration's).
+ * Options: --calibration FILE (tools/calibration/table3.calibrated.json: the layers calibrated to table 3 as far as
+ * they go, docs/calibration.md; the preset's materials, measured: public/scenes/reference/pavement.preset-moduli.json)  --roads N (5; base seeds 11, 21,
+ * ..., asphalt seed base + 1)  --bases LIST (the base seeds instead: 11,21,31,41,61)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/).
  * About 2 min per road on this machine (its build and its loading).
  */
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -19,38 +17,25 @@ import { pavementScene, PAVEMENT } from '../src/lab/pavement.ts';
 import { agreement, AXES, AXIS_DEPTHS, calibratedRoad, CHECKPOINT, COMPONENTS, kPa, mean, percent, PLANE_X, PLANES, sd, stats, TYRE_A, type Calibration, type Road, runRoad } from './pavement-road.ts';
 import { option } from './options.ts';
 import { svgLines } from './svg-plot.ts';
-import type { SceneInput } from '../src/scenes/schema.ts';
 
 const root = new URL('..', import.meta.url).pathname;
-const calibrationFile = option('--calibration', join(root, 'public/scenes/reference/pavement.preset-moduli.json'));
+const calibrationFile = option('--calibration', join(root, 'tools/calibration/table3.calibrated.json'));
 const roadCount = Number(option('--roads', '5'));
+/** The roads' base placement seeds (each road's asphalt seed is base + 1): --bases LIST, default 11, 21, ... (--roads of them). */
+const baseSeeds = option('--bases', '') === '' ? Array.from({ length: roadCount }, (_, k) => 11 + 10 * k) : option('--bases', '').split(',').map(Number);
 /** Loading: for `--time` seconds (default 0.034 s, the preset's 20,000 steps; the asphalt's Burgers modulus is
  * calibrated at this loading time), or for `--steps` steps when given. */
 const loadingTime = Number(option('--time', '0.034'));
 const fixedSteps = option('--steps', '') === '' ? null : Number(option('--steps', ''));
 const outDir = option('--out', join(root, 'docs'));
-const firstRoadFile = option('--first-road', '');
-
-/** The first road from `--first-road`: a built road of these materials, else an error naming what differs. */
-function firstRoad(road: ReturnType<typeof calibratedRoad>['road']): SceneInput {
-  const scene = JSON.parse(readFileSync(firstRoadFile, 'utf8')) as SceneInput;
-  const bond = scene.bonds?.find((b) => b.kind === 'parallel');
-  const same = (a: unknown, b: unknown) => JSON.stringify(a) === JSON.stringify(b);
-  if (!same(scene.materials, road.materials)) throw new Error(`--first-road ${firstRoadFile}: its materials are not the calibration's`);
-  if (bond === undefined || !same({ ...bond, materials: undefined }, { ...road.bond, materials: undefined })) {
-    throw new Error(`--first-road ${firstRoadFile}: its parallel bond is not the calibration's`);
-  }
-  return scene;
-}
 
 function main(): void {
   const cal: Calibration = JSON.parse(readFileSync(calibrationFile, 'utf8'));
   const { road, moduli } = calibratedRoad(cal);
   const roads: Road[] = [];
-  for (let k = 0; k < roadCount; k++) {
-    const base = 11 + 10 * k;
+  for (const base of baseSeeds) {
     const t0 = performance.now();
-    const built = k === 0 && firstRoadFile !== '' ? firstRoad(road) : pavementScene({ base, asphalt: base + 1 }, road);
+    const built = pavementScene({ base, asphalt: base + 1 }, road);
     const r = runRoad(`base ${base}, asphalt ${base + 1}`, built, moduli, { time: loadingTime, steps: fixedSteps, checkpoint: CHECKPOINT });
     console.log(`road ${r.name}: built and loaded in ${((performance.now() - t0) / 1000).toFixed(0)} s`);
     roads.push(r);
@@ -70,8 +55,8 @@ function main(): void {
     const c = cal.calibration[n];
     md.push(`| ${n} | ${(c.targetPlaneStrain.modulus / 1e6).toFixed(0)} MPa, ${c.targetPlaneStrain.poisson.toFixed(3)} | ${(c.achieved.modulus / 1e6).toFixed(0)} +- ${(c.achieved.modulusSpread / 1e6).toFixed(0)} | ${c.achieved.poisson.toFixed(3)} +- ${c.achieved.poissonSpread.toFixed(3)} | ${(moduli[n][0] / 1e6).toFixed(0)}, ${moduli[n][1].toFixed(3)} |`);
   }
-  // why nu' above 1/3 is reachable (issue 15's calibration; the numbers from docs/calibration.md and tools/calibration/base-low-r.json's run)
-  md.push('', '**Is table 3\'s nu\' out of reach?** A reading went: an isotropic packing of linear contacts deforming uniformly (the affine, Voigt estimate: every contact displaced as the mean strain says, no rotation) has, in plane strain, nu\' = (k_n - k_s)/(3 k_n + k_s) = (1 - r)/(3 + r) <= 1/3 (r = K_s/K_n), so table 3\'s nu\' of 0.54-0.89 (nu of 0.35-0.47) would be unreachable. The formula is right but it bounds the affine estimate, not the packing: Agnolin & Kruyt (2008, "On the elastic moduli of two-dimensional assemblies of disks: relevance and modeling of fluctuations in particle displacements and rotations", Int. J. Solids Struct.; arXiv:0711.2894) measure 2D disc assemblies of constant k_n, k_t and find the uniform-strain moduli inaccurate because of large fluctuations of the grains\' displacements and rotations, which relax the assembly (its shear modulus most, the more so at few contacts per grain and small k_t/k_n); Elias ("Elastic properties of isotropic discrete systems: connections between geometric structure and Poisson\'s ratio", Int. J. Solids Struct.; arXiv:1907.05777) derives the affine limits of isotropic discrete models and finds the real restriction less severe than derived. In 2D nu\' = (K - G)/(K + G) with K, G the area bulk and shear moduli: the only bound is -1 < nu\' < 1, and nu\' tends to 1 as G/K falls. Measured here (the calibration\'s elastic test): the preset\'s base, r = 0.0875, nu\' = 0.686 +- 0.067 (5 packings; affine 0.296); at r = 0.04, 0.758 +- 0.074 (affine 0.316); at r = 0.005, `npm run calibrate -- tools/calibration/base-low-r.json`, nu\' = 0.804 +- 0.079 (3 packings, 604 discs each; affine 0.331), within 0.014 of table 3\'s 0.818 (its output beside the spec, tools/calibration/base-low-r.calibrated.json), at E\' = 21.6 +- 4.9 MPa for k_n = 1.6e9 N/m: table 3\'s 1003 MPa needs k_n about 46 times larger at that r. The reading is refuted for the granular layers: nu\' above 1/3 is reached, table 3\'s base value within the bar. It holds only where the packing has no such freedom: the subgrade, two rows of a square lattice, has nu\' = 0 whatever r (a lattice loaded along its axes: no isotropic formula applies, tests/validation/calibrate.test.ts); the bonded asphalt measured 0.237 +- 0.101 at r = 0.34 (affine 0.197) and 0.43-0.49 at r = 0.055-0.085 (docs/calibration.md), so its 0.538 is not excluded either.');
+  // why nu' above 1/3 is reachable (issue 15's calibration; the numbers from docs/calibration.md's "Table 3" and the runs of tools/calibration/)
+  md.push('', '**Is table 3\'s nu\' out of reach?** A reading went: an isotropic packing of linear contacts deforming uniformly (the affine, Voigt estimate: every contact displaced as the mean strain says, no rotation) has, in plane strain, nu\' = (k_n - k_s)/(3 k_n + k_s) = (1 - r)/(3 + r) <= 1/3 (r = K_s/K_n), so table 3\'s nu\' of 0.54-0.89 (nu of 0.35-0.47) would be unreachable. The formula is right but it bounds the affine estimate, not the packing: Agnolin & Kruyt (2008, "On the elastic moduli of two-dimensional assemblies of disks: relevance and modeling of fluctuations in particle displacements and rotations", Int. J. Solids Struct.; arXiv:0711.2894) measure 2D disc assemblies of constant k_n, k_t and find the uniform-strain moduli inaccurate because of large fluctuations of the grains\' displacements and rotations, which relax the assembly (its shear modulus most, the more so at few contacts per grain and small k_t/k_n); Elias ("Elastic properties of isotropic discrete systems: connections between geometric structure and Poisson\'s ratio", Int. J. Solids Struct.; arXiv:1907.05777) derives the affine limits of isotropic discrete models and finds the real restriction less severe than derived. In 2D nu\' = (K - G)/(K + G) with K, G the area bulk and shear moduli: the only bound is -1 < nu\' < 1, and nu\' tends to 1 as G/K falls. Measured here (the calibration\'s elastic test, docs/calibration.md "Table 3"): nu\' rises as r falls, 0.686 +- 0.067 for the preset\'s base at r = 0.0875 (affine 0.296), 0.804 +- 0.079 at r = 0.005 (affine 0.331), and table 3\'s 0.818 is met at r = 0.005, k_n 8e9 N/m: 0.819 +- 0.056 over 5 packings (tools/calibration/probe-8e9.json). The reading is refuted for the granular layers. What is out of reach there is E\' with it: 53.6 +- 22 MPa at that k_n, and on packings consolidated at their own k_n E\' grows only as k_n^0.56 (21.6 MPa at 1.6e9) while nu\' rises further, so table 3\'s 1003 MPa and 0.818 are not had together this way. The bonded asphalt reaches both on its five calibration packings (2554 +- 1225 MPa, 0.520 +- 0.072 at r = 0.0915), not on five others or on larger ones (docs/calibration.md). The reading holds only where the packing has no such freedom: the subgrade, two rows of a square lattice, has nu\' = 0 whatever r (a lattice loaded along its axes: no isotropic formula applies, tests/validation/calibrate.test.ts).');
   md.push('', '## Across the planes', '', `Circles every 0.1 m from x = 0.4 to 1.6 m (tyres at ${TYRE_A.toFixed(3)} and ${(PAVEMENT.width - TYRE_A).toFixed(3)} m). ` +
     '"mean/ref - 1": the DEM\'s mean over roads summed over the loaded points (where the reference exceeds 10 % of its peak on the line) against the reference\'s; ' +
     '"RMS": the RMS of (DEM mean - reference) over all points, "spread": the mean standard deviation over the roads (one road\'s scatter; the mean\'s is this over sqrt ' + roads.length + '), both as fractions of the reference\'s peak on the line (at least 0.05 p). ' +
