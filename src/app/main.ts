@@ -655,7 +655,9 @@ function onAnimationFrame(now: number): void {
   draw();
   drawMilliseconds += performance.now() - start;
   framesDrawn++;
-  if (now - lastPlotUpdate > plotEvery) {
+  // paused, every frame drawn updates the plots too (few: a pause's last frame, a step, a drag), so that the plots of
+  // a paused run show its last state, not one up to a second older
+  if (now - lastPlotUpdate > plotEvery || !playing) {
     lastPlotUpdate = now;
     const t0 = performance.now();
     plots.update(history.rows);
