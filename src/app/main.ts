@@ -111,6 +111,8 @@ let statsShownAt = 0;
 const STATS_EVERY_MS = 100;
 let askedAt = 0;
 let lastPlotUpdate = 0;
+/** The history's last row at the plots' last update (paused, a newer one updates them at once). */
+let lastPlotRow: unknown = undefined;
 /** The plots are updated four times a second, less often when an update is dear (uPlot's redraw of long histories,
  *  several plots): at most 1/PLOTS_SHARE of the main thread's time, so the view keeps its frames; at least once a
  *  second. */
@@ -655,10 +657,12 @@ function onAnimationFrame(now: number): void {
   draw();
   drawMilliseconds += performance.now() - start;
   framesDrawn++;
-  // paused, every frame drawn updates the plots too (few: a pause's last frame, a step, a drag), so that the plots of
-  // a paused run show its last state, not one up to a second older
-  if (now - lastPlotUpdate > plotEvery || !playing) {
+  // paused, a frame that brought new history updates the plots at once (a pause's last frame, a step), so that the
+  // plots of a paused run show its last state, not one up to a second older; a replay's frames bring none
+  const latest = history.rows.at(-1);
+  if (now - lastPlotUpdate > plotEvery || (!playing && latest !== lastPlotRow)) {
     lastPlotUpdate = now;
+    lastPlotRow = latest;
     const t0 = performance.now();
     plots.update(history.rows);
     if (held) plots.updateProfiles(measurements);
@@ -1696,6 +1700,10 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
   /** A plot's tick labels as drawn, with their extent along the axis in CSS px (the tests check none overlap). */
   plotTicks(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
     return plots.ticksOf(id);
+  },
+  /** A plot's axis titles as drawn: each one's length in CSS px and the plot's extent along its axis. */
+  plotTitles(id: PlotId): { axis: number; text: string; length: number; room: number }[] {
+    return plots.titlesOf(id);
   },
   /** Whether a plot has values to draw. */
   plotHasData(id: PlotId): boolean {

@@ -87,6 +87,44 @@ function fonts(projector: boolean): { tick: string; label: string; px: number } 
   return { tick: `${px}px system-ui, sans-serif`, label: `600 ${px}px system-ui, sans-serif`, px };
 }
 
+/** A canvas to measure text with (one for the page). */
+let measurer: CanvasRenderingContext2D | null = null;
+
+/**
+ * The y axis's title font: the axes' label font, smaller where the title is longer than the plot's height (a
+ * chart of `height` CSS px less its x axis, its title and uPlot's padding), down to 0.6 of its size; uPlot draws
+ * the title centred on the plot and clips what is longer (Hungarian at 1366x768: "energia (mJ)" 91 px along 80;
+ * projector mode: "feszültség (kPa" for "feszültség (kPa)").
+ */
+function fittedTitleFont(title: string, f: ReturnType<typeof fonts>, height: number): string {
+  measurer ??= typeof document === 'undefined' ? null : document.createElement('canvas').getContext('2d');
+  if (!measurer) return f.label;
+  measurer.font = f.label;
+  const room = height - f.px * 4 - 18; // (measured: 80 px of plot in a 150 px chart of 13 px fonts)
+  const width = measurer.measureText(title).width;
+  if (width <= room) return f.label;
+  return `600 ${Math.max(0.6 * f.px, Math.floor((10 * f.px * room) / width) / 10).toFixed(1)}px system-ui, sans-serif`;
+}
+
+/**
+ * Each axis title as uPlot drew it: its length in CSS px (measured in the font it was drawn in) and the plot's
+ * extent along that axis. For the page tests, which assert that every title fits.
+ */
+function drawnTitles(u: uPlot | null): { axis: number; text: string; length: number; room: number }[] {
+  if (!u) return [];
+  const ctx = u.ctx;
+  return u.axes.map((axis, k) => {
+    const text = String(axis.label ?? '');
+    ctx.save();
+    // after init uPlot keeps an axis's label font as [font scaled to device px, size]
+    const font = axis.labelFont as unknown;
+    ctx.font = Array.isArray(font) ? String(font[0]) : String(font ?? ctx.font);
+    const length = ctx.measureText(text).width / uPlot.pxRatio;
+    ctx.restore();
+    return { axis: k, text, length, room: (k === 0 ? u.bbox.width : u.bbox.height) / uPlot.pxRatio };
+  });
+}
+
 function largest(columns: (number | null)[][]): number {
   let m = 0;
   for (const c of columns) for (const v of c) if (v !== null && Number.isFinite(v) && Math.abs(v) > m) m = Math.abs(v);
@@ -191,6 +229,7 @@ class Plot {
   get title(): string { return this.spec.title(this.settings.strings); }
   get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
   get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
+  get titles(): { axis: number; text: string; length: number; room: number }[] { return drawnTitles(this.chart); }
   /** Whether any series has a value to draw (an empty sandbox has no ratio). */
   get hasData(): boolean { return hasValues(this.chart); }
   /** The axes' labels as drawn, for the page tests (no two may overlap). */
@@ -225,7 +264,7 @@ class Plot {
         { label: this.xTitle(), font: f.tick, labelFont: f.label, stroke: axisColour, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5,
           values: (_u, splits) => tickLabels(splits, this.xUnit, language) },
         // y ticks at least a line of text apart (1.8 font sizes), so a short plot still shows two or more
-        { label: this.yTitle(), font: f.tick, labelFont: f.label, stroke: axisColour, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8,
+        { label: this.yTitle(), font: f.tick, labelFont: fittedTitleFont(this.yTitle(), f, this.height), stroke: axisColour, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8,
           values: (_u, splits) => (this.spec.log ? logTickLabels(splits, 6, language) : tickLabels(splits, this.yUnit, language)) },
       ],
       // the legend's latest values are set after uPlot's own draw, which resets it to the (absent) pointer's
@@ -309,6 +348,7 @@ abstract class OwnChart {
 
   get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
   get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
+  get titles(): { axis: number; text: string; length: number; room: number }[] { return drawnTitles(this.chart); }
   get hasData(): boolean { return hasValues(this.chart); }
 
   resize(width: number): void {
@@ -367,7 +407,7 @@ class ProfilePlot extends OwnChart {
       series,
       axes: [
         { label: series[0].label as string, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5, values: (_u, s) => tickLabels(s, depthUnit, language) },
-        { label: stressTitle, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8, values: (_u, s) => tickLabels(s, { symbol: '', factor: 1 }, language) },
+        { label: stressTitle, font: f.tick, labelFont: fittedTitleFont(stressTitle, f, this.height), grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8, values: (_u, s) => tickLabels(s, { symbol: '', factor: 1 }, language) },
       ],
       hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
     }, [this.depths, ...series.slice(1).map(() => this.depths.map(() => null))] as uPlot.AlignedData, this.host);
@@ -433,7 +473,7 @@ class DeviatorPlot extends OwnChart {
       ],
       axes: [
         { label: strainTitle, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5, values: (_u, splits) => tickLabels(splits, percent, language) },
-        { label: stressTitle, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8, values: (_u, splits) => tickLabels(splits, { symbol: '', factor: 1 }, language) },
+        { label: stressTitle, font: f.tick, labelFont: fittedTitleFont(stressTitle, f, this.height), grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8, values: (_u, splits) => tickLabels(splits, { symbol: '', factor: 1 }, language) },
       ],
       hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
     }, [[], []], this.host);
@@ -504,7 +544,7 @@ class CyclesPlot extends OwnChart {
       axes: [
         { label: strings.axisPass, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5,
           incrs: [1, 2, 5, 10, 20, 50, 100], values: (_u, s) => s.map((v) => formatPlain(v, language)) },
-        { label: `${strings.axisDisplacement} (${unit.symbol})`, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8,
+        { label: `${strings.axisDisplacement} (${unit.symbol})`, font: f.tick, labelFont: fittedTitleFont(`${strings.axisDisplacement} (${unit.symbol})`, f, this.height), grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8,
           values: (_u, s) => tickLabels(s, unit, language) },
       ],
       hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
@@ -638,7 +678,7 @@ export class Plots {
   }
 
   /** The chart canvas of a plot (for its PNG) and its axis titles (for the tests). */
-  private of(id: PlotId): { canvas: HTMLCanvasElement | null; hasData: boolean; ticks: { axis: number; text: string; from: number; to: number }[] } {
+  private of(id: PlotId): { canvas: HTMLCanvasElement | null; hasData: boolean; ticks: { axis: number; text: string; from: number; to: number }[]; titles: { axis: number; text: string; length: number; room: number }[] } {
     return id === 'profiles' ? this.profiles : id === 'deviator' ? this.deviator : id === 'cycles' ? this.cycles : this.plots[id];
   }
 
@@ -652,6 +692,10 @@ export class Plots {
 
   ticksOf(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
     return this.of(id).ticks;
+  }
+
+  titlesOf(id: PlotId): { axis: number; text: string; length: number; room: number }[] {
+    return this.of(id).titles;
   }
 
   axisTitles(id: Exclude<PlotId, 'profiles' | 'deviator' | 'cycles'>): string[] {

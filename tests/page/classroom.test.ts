@@ -15,6 +15,7 @@ const fixture = usePage();
 type Hook = {
   drawnClasses(): string[]; legendKeys(): string[];
   plotTicks(id: string): { axis: number; text: string; from: number; to: number }[];
+  plotTitles(id: string): { axis: number; text: string; length: number; room: number }[];
   plotAxes(id: string): string[];
   plotHasData(id: string): boolean;
 };
@@ -70,6 +71,15 @@ function englishVocabulary(): { phrases: string[]; words: Set<string> } {
 
 /** For a preset open and paused after a second of play: the header is one row, the view and the scene's two first
  *  plots are in the first screen, and no two tick labels of any plot repeat or overlap. */
+/** Every shown plot's axis titles fit along their axes (uPlot clips a longer title at the canvas's edges). */
+async function checkTitles(page: Page, file: string): Promise<void> {
+  const shown = await page.evaluate(() => [...document.querySelectorAll<HTMLElement>('.plot-grid figure:not([hidden])')].map((f) => f.dataset.plot!));
+  for (const plot of shown) {
+    const titles = await hook(page, new Function('h', `return h.plotTitles(${JSON.stringify(plot)})`) as (h: Hook) => ReturnType<Hook['plotTitles']>);
+    for (const t of titles) expect(t.length, `${file} ${plot} axis ${t.axis}: "${t.text}" ${t.length.toFixed(0)} px along ${t.room.toFixed(0)} px`).toBeLessThanOrEqual(t.room);
+  }
+}
+
 async function checkFirstScreen(page: Page, file: string): Promise<void> {
   const layout = await page.evaluate(() => {
     const rect = (e: Element) => { const r = e.getBoundingClientRect(); return { top: r.top, bottom: r.bottom, left: r.left, right: r.right }; };
@@ -79,6 +89,7 @@ async function checkFirstScreen(page: Page, file: string): Promise<void> {
     return { view: rect(document.getElementById('view')!), header: rect(document.querySelector('header')!), figures, height: innerHeight, width: innerWidth };
   });
   const where = `${file}: ${JSON.stringify(layout)}`;
+  await checkTitles(page, file);
   expect(layout.header.bottom, where).toBeLessThan(60); // the header is one row
   expect(layout.view.bottom, where).toBeLessThanOrEqual(layout.height);
   expect(layout.view.right, where).toBeLessThanOrEqual(layout.width);
@@ -158,6 +169,9 @@ describe('the classroom page', () => {
         await page.click('#play'); // "Szünet" in place of the play button's label
         expect(await headerHeight(), `${p.file}, projector, playing`).toBeLessThan(50);
         await page.click('#play');
+        // the larger fonts' axis titles fit their plots (the stress plot's "feszültség (kPa)" was clipped)
+        await page.waitForTimeout(300);
+        await checkTitles(page, `${p.file}, projector`);
         await page.uncheck('#projector');
       }
     }
