@@ -30,7 +30,8 @@ function timed(name, promise) {
   return promise.then((result) => { walls.push(`${name} ${((performance.now() - t0) / 1000).toFixed(0)} s`); return result; });
 }
 
-/** A run's name in the wall-time line: "vitest", "vitest (page tests)", "pytest tests/crosscheck tests/lammps", "tsc". */
+/** A run's name in the wall-time line: "vitest", "vitest (page tests)", "pytest tests/crosscheck tests/lammps", "tsc",
+ *  "venv and LAMMPS check". */
 function label(cmd, args) {
   if (args.includes('--setup-python')) return 'venv and LAMMPS check';
   if (args.includes('pytest')) return `pytest ${args.filter((a) => a.startsWith('tests')).join(' ')}`;
@@ -128,7 +129,7 @@ if (fast) {
   if (run(venvPython, ['-m', 'pytest', '-q', 'tests', '-m', 'not quick']) !== 0) failed++;
 } else {
   // Everything: the type check beside four runs side by side: vitest without the page tests (in two forks), the page
-  // tests (tests/page: Chromium) with three long validation files, and pytest in two runs. The page tests wait on the wall clock for about half their time (a run played
+  // tests (tests/page: Chromium) with three long validation files, and pytest in two runs (after the set-up below). The page tests wait on the wall clock for about half their time (a run played
   // for seconds, the clock averaged over 6 s: 120 s of CPU in 255 s, measured), which the other two fill. The page
   // tests' and pytest's outputs are held and printed when they end, so that the logs do not interleave.
   // Three long validation files join the page tests' run, so that the two vitest runs and pytest end at about the

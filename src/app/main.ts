@@ -5,7 +5,7 @@
  * names, descriptions, error messages) reaches the page through textContent only.
  */
 import type { FrameBuffers, FrameStats, FromWorker, LiveParameters, ParameterChange, ToWorker } from '../../worker/protocol.ts';
-import { historyCsv, particlesCsv } from '../io/csv.ts';
+import { historyCsv, particlesCsv, type HistoryRow } from '../io/csv.ts';
 import { snapshotFromFrame } from '../io/from-engine.ts';
 import type { FrameSnapshot } from '../io/snapshot.ts';
 import { vtkSeries } from '../io/vtk.ts';
@@ -14,7 +14,7 @@ import { PROJECTOR, SCREEN, type Theme } from './colors.ts';
 import { download, fileStem } from './download.ts';
 import { History } from './history.ts';
 import { applyStrings, format, formatNumber, isLanguage, LANGUAGES, type Language, type StringKey, type Strings } from './i18n/index.ts';
-import { plotPicture, Plots, type PlotId, type PlotSettings } from './plots.ts';
+import { plotPicture, Plots, type DrawnTick, type DrawnTitle, type PlotId, type PlotSettings } from './plots.ts';
 import { formatFactor, formatPlain, formatQuantity } from './units.ts';
 import { CONTACT_STRIDE, DISC_STRIDE, speedRate, WALL_STRIDE, type RunEvent } from '../../worker/protocol.ts';
 import { frameAt, ReplayBuffer, type ReplayFrame } from './replay.ts';
@@ -112,7 +112,7 @@ const STATS_EVERY_MS = 100;
 let askedAt = 0;
 let lastPlotUpdate = 0;
 /** The history's last row at the plots' last update (paused, a newer one updates them at once). */
-let lastPlotRow: unknown = undefined;
+let lastPlotRow: HistoryRow | undefined;
 /** The plots are updated four times a second, less often when an update is dear (uPlot's redraw of long histories,
  *  several plots): at most 1/PLOTS_SHARE of the main thread's time, so the view keeps its frames; at least once a
  *  second. */
@@ -1698,11 +1698,11 @@ languageSelect.addEventListener('change', () => { if (isLanguage(languageSelect.
     return legendLabels.slice();
   },
   /** A plot's tick labels as drawn, with their extent along the axis in CSS px (the tests check none overlap). */
-  plotTicks(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
+  plotTicks(id: PlotId): DrawnTick[] {
     return plots.ticksOf(id);
   },
   /** A plot's axis titles as drawn: each one's length in CSS px and the plot's extent along its axis. */
-  plotTitles(id: PlotId): { axis: number; text: string; length: number; room: number }[] {
+  plotTitles(id: PlotId): DrawnTitle[] {
     return plots.titlesOf(id);
   },
   /** Whether a plot has values to draw. */

@@ -106,19 +106,45 @@ function fittedTitleFont(title: string, f: ReturnType<typeof fonts>, height: num
   return `600 ${Math.max(0.6 * f.px, Math.floor((10 * f.px * room) / width) / 10).toFixed(1)}px system-ui, sans-serif`;
 }
 
+/** What an axis is drawn with besides its title and tick labels: the grid's and ticks' stroke, an axis colour. */
+type AxisStyle = { grid: { stroke: string; width: number }; stroke?: string; incrs?: number[] };
+
+/** The x axis of a chart: its title, its tick labels, in the axes' fonts (`f`). */
+function xAxis(title: string, f: ReturnType<typeof fonts>, style: AxisStyle, values: uPlot.Axis['values']): uPlot.Axis {
+  const { grid, ...rest } = style;
+  return { label: title, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5, values, ...rest };
+}
+
+/** The y axis of a chart `height` CSS px tall: its title fitted to the plot's height (fittedTitleFont), ticks at
+ *  least a line of text apart (1.8 font sizes), so a short plot still shows two or more. */
+function yAxis(title: string, f: ReturnType<typeof fonts>, height: number, style: AxisStyle, values: uPlot.Axis['values']): uPlot.Axis {
+  const { grid, ...rest } = style;
+  return { label: title, font: f.tick, labelFont: fittedTitleFont(title, f, height), grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8, values, ...rest };
+}
+
+/** A font as uPlot keeps it after init ([font scaled to device px, size]), or as given (CSS px, scaled here), for
+ *  measuring on its canvas. */
+function drawnFont(font: unknown, fallback: string): string {
+  if (Array.isArray(font)) return String(font[0]);
+  return typeof font === 'string' ? font.replace(/(\d+(\.\d+)?)px/, (_, n: string) => `${Number(n) * uPlot.pxRatio}px`) : fallback;
+}
+
+/** A tick label as drawn (drawnTicks), with its extent along its axis in CSS px. */
+export interface DrawnTick { axis: number; text: string; from: number; to: number }
+/** An axis title as drawn (drawnTitles): its length in CSS px and the plot's extent along its axis. */
+export interface DrawnTitle { axis: number; text: string; length: number; room: number }
+
 /**
  * Each axis title as uPlot drew it: its length in CSS px (measured in the font it was drawn in) and the plot's
  * extent along that axis. For the page tests, which assert that every title fits.
  */
-function drawnTitles(u: uPlot | null): { axis: number; text: string; length: number; room: number }[] {
+function drawnTitles(u: uPlot | null): DrawnTitle[] {
   if (!u) return [];
   const ctx = u.ctx;
   return u.axes.map((axis, k) => {
     const text = String(axis.label ?? '');
     ctx.save();
-    // after init uPlot keeps an axis's label font as [font scaled to device px, size]
-    const font = axis.labelFont as unknown;
-    ctx.font = Array.isArray(font) ? String(font[0]) : String(font ?? ctx.font);
+    ctx.font = drawnFont(axis.labelFont, ctx.font);
     const length = ctx.measureText(text).width / uPlot.pxRatio;
     ctx.restore();
     return { axis: k, text, length, room: (k === 0 ? u.bbox.width : u.bbox.height) / uPlot.pxRatio };
@@ -163,17 +189,15 @@ function drawEvents(u: uPlot, events: readonly PlotEvent[], font: string, colour
  * along the axis in CSS px: the x axis's labels are centred on their ticks, the y axis's too (rotated text is not
  * used). For the page tests, which assert that no two labels overlap.
  */
-function drawnTicks(u: uPlot | null): { axis: number; text: string; from: number; to: number }[] {
+function drawnTicks(u: uPlot | null): DrawnTick[] {
   if (!u) return [];
-  const out: { axis: number; text: string; from: number; to: number }[] = [];
+  const out: DrawnTick[] = [];
   const ctx = u.ctx;
   u.axes.forEach((axis, k) => {
     const internal = axis as uPlot.Axis & { _splits?: number[]; _values?: (string | number | null)[] };
     const splits = internal._splits ?? [], values = internal._values ?? [];
     ctx.save();
-    // after init uPlot keeps an axis's font as [font scaled to device px, size]
-    const font = axis.font as unknown;
-    ctx.font = Array.isArray(font) ? String(font[0]) : typeof font === 'string' ? font.replace(/(\d+(\.\d+)?)px/, (_, n: string) => `${Number(n) * uPlot.pxRatio}px`) : ctx.font;
+    ctx.font = drawnFont(axis.font, ctx.font);
     splits.forEach((v, i) => {
       const text = values[i] === null || values[i] === undefined ? '' : String(values[i]);
       if (text === '') return;
@@ -228,8 +252,8 @@ class Plot {
 
   get title(): string { return this.spec.title(this.settings.strings); }
   get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
-  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
-  get titles(): { axis: number; text: string; length: number; room: number }[] { return drawnTitles(this.chart); }
+  get ticks(): DrawnTick[] { return drawnTicks(this.chart); }
+  get titles(): DrawnTitle[] { return drawnTitles(this.chart); }
   /** Whether any series has a value to draw (an empty sandbox has no ratio). */
   get hasData(): boolean { return hasValues(this.chart); }
   /** The axes' labels as drawn, for the page tests (no two may overlap). */
@@ -261,11 +285,9 @@ class Plot {
         })),
       ],
       axes: [
-        { label: this.xTitle(), font: f.tick, labelFont: f.label, stroke: axisColour, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5,
-          values: (_u, splits) => tickLabels(splits, this.xUnit, language) },
-        // y ticks at least a line of text apart (1.8 font sizes), so a short plot still shows two or more
-        { label: this.yTitle(), font: f.tick, labelFont: fittedTitleFont(this.yTitle(), f, this.height), stroke: axisColour, grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8,
-          values: (_u, splits) => (this.spec.log ? logTickLabels(splits, 6, language) : tickLabels(splits, this.yUnit, language)) },
+        xAxis(this.xTitle(), f, { grid, stroke: axisColour }, (_u, splits) => tickLabels(splits, this.xUnit, language)),
+        yAxis(this.yTitle(), f, this.height, { grid, stroke: axisColour },
+          (_u, splits) => (this.spec.log ? logTickLabels(splits, 6, language) : tickLabels(splits, this.yUnit, language))),
       ],
       // the legend's latest values are set after uPlot's own draw, which resets it to the (absent) pointer's
       hooks: { draw: [(u) => drawEvents(u, this.events, f.tick, projector ? '#000' : '#555'), (u) => showLatest(u, u.data[0]?.length ?? 0)] },
@@ -347,8 +369,8 @@ abstract class OwnChart {
   constructor(protected readonly host: HTMLElement, protected readonly height: number) {}
 
   get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
-  get ticks(): { axis: number; text: string; from: number; to: number }[] { return drawnTicks(this.chart); }
-  get titles(): { axis: number; text: string; length: number; room: number }[] { return drawnTitles(this.chart); }
+  get ticks(): DrawnTick[] { return drawnTicks(this.chart); }
+  get titles(): DrawnTitle[] { return drawnTitles(this.chart); }
   get hasData(): boolean { return hasValues(this.chart); }
 
   resize(width: number): void {
@@ -406,8 +428,8 @@ class ProfilePlot extends OwnChart {
       legend: { live: true, markers: { dash: (_u, k) => (series[k]?.dash ? 'dashed' : 'solid') } },
       series,
       axes: [
-        { label: series[0].label as string, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5, values: (_u, s) => tickLabels(s, depthUnit, language) },
-        { label: stressTitle, font: f.tick, labelFont: fittedTitleFont(stressTitle, f, this.height), grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8, values: (_u, s) => tickLabels(s, { symbol: '', factor: 1 }, language) },
+        xAxis(series[0].label as string, f, { grid }, (_u, s) => tickLabels(s, depthUnit, language)),
+        yAxis(stressTitle, f, this.height, { grid }, (_u, s) => tickLabels(s, { symbol: '', factor: 1 }, language)),
       ],
       hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
     }, [this.depths, ...series.slice(1).map(() => this.depths.map(() => null))] as uPlot.AlignedData, this.host);
@@ -472,8 +494,8 @@ class DeviatorPlot extends OwnChart {
         { label: strings.seriesDeviator, stroke: OKABE_ITO[5], width: projector ? 3 : 1.75, value: (_u, v) => (v === null ? '–' : formatQuantity(v * this.stressUnit.factor, 'Pa', language, 3)) },
       ],
       axes: [
-        { label: strainTitle, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5, values: (_u, splits) => tickLabels(splits, percent, language) },
-        { label: stressTitle, font: f.tick, labelFont: fittedTitleFont(stressTitle, f, this.height), grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8, values: (_u, splits) => tickLabels(splits, { symbol: '', factor: 1 }, language) },
+        xAxis(strainTitle, f, { grid }, (_u, splits) => tickLabels(splits, percent, language)),
+        yAxis(stressTitle, f, this.height, { grid }, (_u, splits) => tickLabels(splits, { symbol: '', factor: 1 }, language)),
       ],
       hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
     }, [[], []], this.host);
@@ -542,10 +564,8 @@ class CyclesPlot extends OwnChart {
         { label: strings.seriesAfterRest, stroke: OKABE_ITO[4], width: line, points, spanGaps: true, value: readout(strings.pendingRest) },
       ],
       axes: [
-        { label: strings.axisPass, font: f.tick, labelFont: f.label, grid, ticks: grid, size: f.px * 2.4, labelSize: f.px * 1.6, space: f.px * 5,
-          incrs: [1, 2, 5, 10, 20, 50, 100], values: (_u, s) => s.map((v) => formatPlain(v, language)) },
-        { label: `${strings.axisDisplacement} (${unit.symbol})`, font: f.tick, labelFont: fittedTitleFont(`${strings.axisDisplacement} (${unit.symbol})`, f, this.height), grid, ticks: grid, size: f.px * 4.2, labelSize: f.px * 1.6, space: f.px * 1.8,
-          values: (_u, s) => tickLabels(s, unit, language) },
+        xAxis(strings.axisPass, f, { grid, incrs: [1, 2, 5, 10, 20, 50, 100] }, (_u, s) => s.map((v) => formatPlain(v, language))),
+        yAxis(`${strings.axisDisplacement} (${unit.symbol})`, f, this.height, { grid }, (_u, s) => tickLabels(s, unit, language)),
       ],
       hooks: { draw: [(u) => showLatest(u, u.data[0]?.length ?? 0)] },
     }, [pass, loaded, rest] as uPlot.AlignedData, this.host);
@@ -678,7 +698,7 @@ export class Plots {
   }
 
   /** The chart canvas of a plot (for its PNG) and its axis titles (for the tests). */
-  private of(id: PlotId): { canvas: HTMLCanvasElement | null; hasData: boolean; ticks: { axis: number; text: string; from: number; to: number }[]; titles: { axis: number; text: string; length: number; room: number }[] } {
+  private of(id: PlotId): { canvas: HTMLCanvasElement | null; hasData: boolean; ticks: DrawnTick[]; titles: DrawnTitle[] } {
     return id === 'profiles' ? this.profiles : id === 'deviator' ? this.deviator : id === 'cycles' ? this.cycles : this.plots[id];
   }
 
@@ -690,11 +710,11 @@ export class Plots {
     return this.of(id).hasData;
   }
 
-  ticksOf(id: PlotId): { axis: number; text: string; from: number; to: number }[] {
+  ticksOf(id: PlotId): DrawnTick[] {
     return this.of(id).ticks;
   }
 
-  titlesOf(id: PlotId): { axis: number; text: string; length: number; room: number }[] {
+  titlesOf(id: PlotId): DrawnTitle[] {
     return this.of(id).titles;
   }
 
