@@ -91,6 +91,12 @@ async function checkFirstScreen(page: Page, file: string): Promise<void> {
   const where = `${file}: ${JSON.stringify(layout)}`;
   await checkTitles(page, file);
   expect(layout.header.bottom, where).toBeLessThan(60); // the header is one row
+  // every value of the stats panel inside the panel (a long one, "nem értelmezett (nincs kontaktus)", wraps)
+  const outside = await page.evaluate(() => {
+    const box = document.getElementById('stats')!.getBoundingClientRect();
+    return [...document.querySelectorAll('#stats dd')].filter((e) => e.getBoundingClientRect().right > box.right + 0.5).map((e) => e.textContent);
+  });
+  expect(outside, where).toEqual([]);
   expect(layout.view.bottom, where).toBeLessThanOrEqual(layout.height);
   expect(layout.view.right, where).toBeLessThanOrEqual(layout.width);
   for (const f of layout.figures.slice(0, 2)) {
