@@ -8,12 +8,14 @@
  * docs/pavement.md and docs/plots/pavement-*.svg.
  * Options: --calibration FILE (tools/calibration/table3.calibrated.json: the layers calibrated to table 3 as far as
  * they go, docs/calibration.md; the preset's materials, measured: public/scenes/reference/pavement.preset-moduli.json)  --roads N (5; base seeds 11, 21,
- * ..., asphalt seed base + 1)  --bases LIST (the base seeds instead: 11,21,31,41,61)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/).
+ * ..., asphalt seed base + 1)  --bases LIST (the base seeds instead: 11,21,31,41,61)  --time T (s of loading, 0.034)  --steps S (instead of --time)  --out DIR (docs/)
+ * --built FILE (the first road read as built, not built: tests/fixtures/built/pavement-table3-road.json).
  * About 2 min per road on this machine (its build and its loading).
  */
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pavementScene, PAVEMENT } from '../src/lab/pavement.ts';
+import type { SceneInput } from '../src/scenes/schema.ts';
 import { agreement, AXES, AXIS_DEPTHS, calibratedRoad, CHECKPOINT, COMPONENTS, kPa, mean, percent, PLANE_X, PLANES, sd, stats, TYRE_A, type Calibration, type Road, runRoad } from './pavement-road.ts';
 import { option } from './options.ts';
 import { svgLines } from './svg-plot.ts';
@@ -28,6 +30,9 @@ const baseSeeds = option('--bases', '') === '' ? Array.from({ length: roadCount 
 const loadingTime = Number(option('--time', '0.034'));
 const fixedSteps = option('--steps', '') === '' ? null : Number(option('--steps', ''));
 const outDir = option('--out', join(root, 'docs'));
+/** --built FILE: the first road as built already (tests/fixtures/built/pavement-table3-road.json, `npm run scenes`:
+ * base seed 11 with the default calibration's materials), read instead of built again; the report's smoke uses it. */
+const builtFirst = option('--built', '');
 
 function main(): void {
   const cal: Calibration = JSON.parse(readFileSync(calibrationFile, 'utf8'));
@@ -35,7 +40,7 @@ function main(): void {
   const roads: Road[] = [];
   for (const base of baseSeeds) {
     const t0 = performance.now();
-    const built = pavementScene({ base, asphalt: base + 1 }, road);
+    const built = base === baseSeeds[0] && builtFirst !== '' ? (JSON.parse(readFileSync(builtFirst, 'utf8')) as SceneInput) : pavementScene({ base, asphalt: base + 1 }, road);
     const r = runRoad(`base ${base}, asphalt ${base + 1}`, built, moduli, { time: loadingTime, steps: fixedSteps, checkpoint: CHECKPOINT });
     console.log(`road ${r.name}: built and loaded in ${((performance.now() - t0) / 1000).toFixed(0)} s`);
     roads.push(r);
@@ -111,7 +116,7 @@ function main(): void {
   md.push('', '## Surface deflection bowl', '', `The settlement of the highest asphalt grain of each 5 cm column (mean over roads) against u_y at the surface. ` +
     `Under the tyres (within 0.1 m of their centres) the DEM settles ${bowlRatio.toFixed(2)} times the layered solution's ` +
     `(${(-mean(under.map(({ q }) => bowlDem[q]))).toFixed(3)} mm against ${(-mean(under.map(({ q }) => bowlRef[q]))).toFixed(3)} mm).`, '', '![deflection bowl](plots/pavement-bowl.svg)');
-  md.push('', '## Per road', '', `The vertical stress change at the circle under tyre A at bb and cc (kPa), each road (the draw of force chains one road is), after the loading and after ${CHECKPOINT} steps (deterministic: tests/validation/pavement-bench-smoke.test.ts rebuilds the first road and checks these to the printed digit).`, '', `| road | bb under tyre A | cc under tyre A | bb at ${CHECKPOINT} steps | cc at ${CHECKPOINT} steps | s of loading |`, '|---|---|---|---|---|---|');
+  md.push('', '## Per road', '', `The vertical stress change at the circle under tyre A at bb and cc (kPa), each road (the draw of force chains one road is), after the loading and after ${CHECKPOINT} steps (deterministic: tests/validation/pavement-bench-smoke.test.ts loads the first road, as npm run scenes built it into tests/fixtures/built/, and checks these to the printed digit).`, '', `| road | bb under tyre A | cc under tyre A | bb at ${CHECKPOINT} steps | cc at ${CHECKPOINT} steps | s of loading |`, '|---|---|---|---|---|---|');
   const kA = PLANE_X.findIndex((x) => Math.abs(x - TYRE_A) < 0.05);
   const at = (m: Map<string, number[]>, name: string) => (m.has(name) ? kPa(m.get(name)![3]) : '-');
   for (const r of roads) md.push(`| ${r.name} | ${at(r.dem, `bb${kA}`)} | ${at(r.dem, `cc${kA}`)} | ${at(r.checkpoint, `bb${kA}`)} | ${at(r.checkpoint, `cc${kA}`)} | ${r.seconds.toFixed(0)} |`);

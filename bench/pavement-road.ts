@@ -10,7 +10,9 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { parseScene } from '../src/scenes/load.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
-import { PAVEMENT, surfaceGrains, type RoadMaterials } from '../src/lab/pavement.ts';
+import { calibratedMaterials, PAVEMENT, surfaceGrains, type Calibration, type RoadMaterials } from '../src/lab/pavement.ts';
+
+export type { Calibration };
 import { measureCircles } from '../src/engine/measure.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 
@@ -34,12 +36,6 @@ export const AXIS_RADIUS = 0.04;
  * (tests/validation/pavement-bench-smoke.test.ts) reproduces with `--roads 1 --steps 2000`. */
 export const CHECKPOINT = 2000;
 export const COMPONENTS = [['sigma_yy', 3, 'vertical'], ['sigma_xx', 0, 'horizontal'], ['sigma_xy', 1, 'shear']] as const;
-
-export interface Calibration {
-  materials: RoadMaterials['materials'];
-  bonds: Record<string, RoadMaterials['bond']>;
-  calibration: Record<string, { achieved: { modulus: number; poisson: number; modulusSpread: number; poissonSpread: number }; targetPlaneStrain: { modulus: number; poisson: number } }>;
-}
 
 /** Per circle: the change of [s_xx, s_xy, s_yx, s_yy] the load made (Pa); the reference's mean over it. */
 export interface Road { name: string; checkpoint: Map<string, number[]>; dem: Map<string, number[]>; reference: Map<string, number[]>; bowl: { x: number; dem: number; reference: number }[]; steps: number; time: number; seconds: number }
@@ -125,7 +121,6 @@ export const percent = (v: number | null) => (v === null ? '-' : `${(100 * v).to
 
 /** A calibration file's road materials (with the walls' steel) and its layers' moduli as the layered module takes them. */
 export function calibratedRoad(cal: Calibration): { road: RoadMaterials; moduli: Record<string, [number, number]> } {
-  const road: RoadMaterials = { materials: { ...cal.materials, steel: { density: 7800, normalStiffness: 2e10, shearStiffness: 2e9, friction: 0.8, restitution: 0.5 } }, bond: cal.bonds.asphalt };
   const moduli = Object.fromEntries(['asphalt', 'base', 'subgrade'].map((n) => [n, fromPlaneStrain(cal.calibration[n].achieved.modulus, cal.calibration[n].achieved.poisson)])) as Record<string, [number, number]>;
-  return { road, moduli };
+  return { road: calibratedMaterials(cal), moduli };
 }

@@ -1,14 +1,10 @@
 /** `npm run scenes`: writes the scenes made by builders (src/lab/) into public/scenes/, and their lock. */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { BUILT_FIXTURES, BUILT_SCENES } from '../src/lab/index.ts';
-import { LOCK_PATH, sha256, sourcesHash, type BuiltLock } from './built-lock.ts';
+import { builtTargets, LOCK_PATH, sha256, sourcesHash, type BuiltLock } from './built-lock.ts';
 
 const files: Record<string, string> = {};
-const targets = [
-  ...Object.entries(BUILT_SCENES).map(([file, build]) => ({ key: file, path: join(import.meta.dirname, '..', 'public', 'scenes', file), build })),
-  ...Object.entries(BUILT_FIXTURES).map(([file, build]) => ({ key: `fixtures/${file}`, path: join(import.meta.dirname, '..', 'tests', 'fixtures', 'built', file), build })),
-];
+const targets = builtTargets();
 mkdirSync(join(import.meta.dirname, '..', 'tests', 'fixtures', 'built'), { recursive: true });
 for (const { key: file, path, build } of targets) {
   const text = JSON.stringify(build(), null, 1) + '\n';

@@ -3,7 +3,7 @@ import type { SceneInput } from '../scenes/schema.ts';
 import { brazilianScene } from './brazilian.ts';
 import { biaxialDense, biaxialLoose } from './biaxial.ts';
 import { siloScene } from './silo.ts';
-import { pavementScene } from './pavement.ts';
+import { calibratedMaterials, pavementScene, type Calibration } from './pavement.ts';
 import { pavementCyclesScene, repeatedLoadBed } from './repeated-load.ts';
 
 /** The page's road, built once for both presets that use it. */
@@ -24,4 +24,11 @@ export const BUILT_SCENES: Record<string, () => SceneInput> = {
 export const BUILT_FIXTURES: Record<string, () => SceneInput> = {
   'pavement-road2.json': () => pavementScene({ base: 11, asphalt: 12 }),
   'repeated-load-bed.json': () => repeatedLoadBed(),
+};
+
+/** Fixtures built from a calibration file (its path from the repository's root; `npm run scenes` reads it and the
+ *  lock hashes it with the sources): the first road of docs/pavement.md (table 3's materials, base seed 11),
+ *  which the report's smoke test loads instead of building it again (its build takes about 25 s). */
+export const CALIBRATED_FIXTURES: Record<string, { calibration: string; build: (cal: Calibration) => SceneInput }> = {
+  'pavement-table3-road.json': { calibration: 'tools/calibration/table3.calibrated.json', build: (cal) => pavementScene({ base: 11, asphalt: 12 }, calibratedMaterials(cal)) },
 };

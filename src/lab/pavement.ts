@@ -52,6 +52,19 @@ export const ASPHALT_BOND: BondInput = { kind: 'parallel', gap: 1e-4, radiusMult
 export interface RoadMaterials { materials: Record<string, MaterialInput>; bond: BondInput }
 const PRESET: RoadMaterials = { materials: MATERIALS, bond: ASPHALT_BOND };
 
+/** A calibration file's contents (npm run calibrate; tools/calibration/table3.calibrated.json): each layer's
+ *  materials, the asphalt's bond, and each layer's measured plane-strain moduli. */
+export interface Calibration {
+  materials: RoadMaterials['materials'];
+  bonds: Record<string, RoadMaterials['bond']>;
+  calibration: Record<string, { achieved: { modulus: number; poisson: number; modulusSpread: number; poissonSpread: number }; targetPlaneStrain: { modulus: number; poisson: number } }>;
+}
+
+/** A road's materials from a calibration file: its layers and asphalt bond, and the preset's steel tyres. */
+export function calibratedMaterials(cal: Calibration): RoadMaterials {
+  return { materials: { ...cal.materials, steel: MATERIALS.steel }, bond: cal.bonds.asphalt };
+}
+
 /** A build's stages as they ran (the upscaling study's cost): discs, steps, and whether equilibrium ended it. */
 export interface BuildStage { stage: string; discs: number; steps: number; equilibrium: boolean; ratio: number | null }
 function logged(sim: Simulation, stage: string, log: BuildStage[] | undefined): Simulation {

@@ -3,12 +3,12 @@
 // file written; one scene is rebuilt in full to show that a build gives those bits here too.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { BUILT_FIXTURES, BUILT_SCENES } from '../../src/lab/index.ts';
-import { LOCK_PATH, sha256, sourcesHash, type BuiltLock } from '../../tools/built-lock.ts';
+import { BUILT_SCENES } from '../../src/lab/index.ts';
+import { builtTargets, LOCK_PATH, sha256, sourcesHash, type BuiltLock } from '../../tools/built-lock.ts';
 
 const lock = JSON.parse(readFileSync(LOCK_PATH, 'utf8')) as BuiltLock;
 const committed = (file: string) => readFileSync(new URL(file.startsWith('fixtures/') ? `../fixtures/built/${file.slice(9)}` : `../../public/scenes/${file}`, import.meta.url), 'utf8');
-const ALL = [...Object.keys(BUILT_SCENES), ...Object.keys(BUILT_FIXTURES).map((f) => `fixtures/${f}`)];
+const ALL = builtTargets().map((t) => t.key);
 
 describe('built scenes', () => {
   it('were built from the sources in the tree (else: npm run scenes)', () => {

@@ -1,6 +1,8 @@
-// docs/pavement.md is what the code computes (issue 15, part 3): the first road of the committed report rebuilt
-// and loaded for the report's checkpoint (2,000 steps) gives the same stresses under tyre A at bb and cc, to the
-// printed digit (a road's build and loading are deterministic: the same bits on every run).
+// docs/pavement.md is what the code computes (issue 15, part 3): the first road of the committed report loaded for
+// the report's checkpoint (2,000 steps) gives the same stresses under tyre A at bb and cc, to the printed digit (a
+// road's build and loading are deterministic: the same bits on every run). The road is read as built
+// (tests/fixtures/built/pavement-table3-road.json, `npm run scenes`; its lock, checked by built-scenes.test.ts,
+// holds the hash of the builders' sources and of the calibration file), which saves its 25 s build.
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -20,7 +22,7 @@ describe('bench/pavement-compare.ts (smoke)', () => {
   it('reproduces the committed report\'s first road at its checkpoint', () => {
     const dir = mkdtempSync(join(tmpdir(), 'dem2d-pav-smoke-'));
     try {
-      const r = spawnSync(join(root, 'node_modules', '.bin', 'tsx'), ['bench/pavement-compare.ts', '--roads', '1', '--steps', '2000', '--out', dir], { cwd: root, encoding: 'utf8' });
+      const r = spawnSync(join(root, 'node_modules', '.bin', 'tsx'), ['bench/pavement-compare.ts', '--roads', '1', '--steps', '2000', '--out', dir, '--built', join(root, 'tests', 'fixtures', 'built', 'pavement-table3-road.json')], { cwd: root, encoding: 'utf8' });
       expect(r.status, r.stderr).toBe(0);
       const fresh = roads(readFileSync(join(dir, 'pavement.md'), 'utf8'));
       const committed = roads(readFileSync(join(root, 'docs', 'pavement.md'), 'utf8'));
