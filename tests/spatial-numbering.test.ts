@@ -45,7 +45,8 @@ describe('spatial numbering of large generated groups', () => {
     let rsum = 0;
     for (let i = 0; i < d.count; i++) rsum += d.radius[i];
     const w = (4 * rsum) / d.count;
-    const strip = (i: number) => Math.floor((d.y[i] - Math.min(...d.y)) / w); // the box is wider than tall: strips along x
+    const bottom = Math.min(...d.y);
+    const strip = (i: number) => Math.floor((d.y[i] - bottom) / w); // the box is wider than tall: strips along x
     for (let i = 1; i < d.count; i++) {
       const s0 = strip(i - 1), s1 = strip(i);
       expect(s1).toBeGreaterThanOrEqual(s0);
@@ -61,10 +62,12 @@ describe('spatial numbering of large generated groups', () => {
   });
 
   it("carries a grading group's expansion with its discs: r'/r = c for every disc, and r after the expansion", () => {
-    // Diameters 8-12 mm at porosity 0.2 in a 1.2 x 0.6 m box: about 6,000 discs, placed at r' = c r.
+    // Diameters 8-12 mm at porosity 0.2 in a 1.2 x 0.6 m box: about 7,000 discs, placed at r' = c r, grown in 300
+    // steps (slow enough for the guard: grown in 100 the discs overlap by half a radius; the length changes nothing
+    // checked here).
     const grading = {
       kind: 'grading' as const, material: 'glass', seed: 5, box: [0, 0, 1.2, 0.6] as [number, number, number, number],
-      curve: [[0.008, 0], [0.012, 100]] as [number, number][], porosity: 0.2, expansionSteps: 1000,
+      curve: [[0.008, 0], [0.012, 100]] as [number, number][], porosity: 0.2, expansionSteps: 300,
     };
     const built = buildScene(parseScene(scene([grading])));
     const g = built.growth[0];
@@ -80,7 +83,7 @@ describe('spatial numbering of large generated groups', () => {
     // The true radii came out of the sieve sorted largest first; renumbered, they are not (they follow space).
     expect(Array.from(g.to).every((r, i) => i === 0 || r <= g.to[i - 1])).toBe(false);
     const sim = new Simulation(parseScene(scene([grading])));
-    for (let n = 0; n <= 1000; n++) sim.step(); // step 1000 starts at the true radii
+    for (let n = 0; n <= grading.expansionSteps; n++) sim.step(); // the step after the expansion starts at the true radii
     for (let i = 0; i < g.to.length; i++) expect(sim.discs.radius[i]).toBe(g.to[i]);
   });
 });
