@@ -52,7 +52,7 @@ def test_a_step_longer_than_max_travel_stops_at_once():
 
 def test_leaving_the_domain_stops_at_the_first_step_outside():
     scene = load_scene(make_scene(particles=[{"kind": "list", "material": "glass", "discs": [
-        {"x": 0, "y": 0.5, "radius": 0.01, "vx": 1}]}], guards={"domain": [-1, -1, 1, 1]},
+        {"x": 0.9, "y": 0.5, "radius": 0.01, "vx": 1}]}], guards={"domain": [-1, -1, 1, 1]},
         timeStep={"mode": "fixed", "dt": 1e-4}, run={"steps": 20000}))
     result = run_scene(scene)
     assert result.stopped_by == "guard" and "left the domain" in result.error
