@@ -106,15 +106,16 @@ describe('pile and angle of repose (heap.json)', () => {
     const scene = JSON.parse(readFileSync(new URL('../../public/scenes/heap.json', import.meta.url), 'utf8'));
     for (const m of Object.values<{ friction: number; rollingFriction: number }>(scene.materials)) { m.friction = friction; m.rollingFriction = rollingFriction; }
     const sim = new Simulation(parseScene(scene));
-    for (let n = 0; n < 40_000; n++) sim.step();
+    for (let n = 0; n < 20_000; n++) sim.step(); // 1.3 s: each heap's angle is at its plateau by 10,000 steps (measured every 5,000 to 40,000)
     return reposeAngle(sim, 0.012);
   }
 
   it('stands steeper with more friction and with rolling resistance', () => {
     // Expected (the lesson, and what DEM studies of disc heaps report): round discs without rolling resistance
-    // roll away and make a flat heap; rolling resistance and friction each raise the angle. Measured here:
-    // 22.5 degrees (mu 0.6, mu_r 0.3), 10.7 (mu_r 0), 9.7 (mu 0.2). A 5 degree margin is well above the
-    // few-degree scatter of a 300-grain heap's flanks.
+    // roll away and make a flat heap; rolling resistance and friction each raise the angle. Measured here at
+    // 20,000 steps: 22.5 degrees (mu 0.6, mu_r 0.3), 9.6 (mu_r 0), 9.7 (mu 0.2); at 40,000: 22.5, 10.7, 9.7 (the
+    // rolling discs' heap wanders by 2 degrees as it creeps). A 5 degree margin is well above the few-degree
+    // scatter of a 300-grain heap's flanks.
     const both = heapAngle(0.6, 0.3);
     expect(both).toBeGreaterThan(heapAngle(0.6, 0) + 5);
     expect(both).toBeGreaterThan(heapAngle(0.2, 0.3) + 5);
