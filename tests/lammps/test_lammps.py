@@ -4,6 +4,7 @@ kinetic energy's history; the 2-rank run equals the serial one. The deck is the 
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 from pathlib import Path
 
@@ -33,12 +34,20 @@ def kinetic_from_log(log: Path) -> dict[int, float]:
     return rows
 
 
+# The pip package's MPICH (ch4) polls for messages without yielding: on 2 cores shared with the suite's other runs,
+# each of the 4-disc run's 8,000 steps waited for the other rank to be scheduled (measured beside 3 other jobs:
+# 32 s of wall and 18 s of CPU against 0.2 s serially). Told to sleep after polls that find nothing (MPICH's progress
+# throttle with its heavy yield), the same run took 6.7 s and 3.5 s of CPU: the answer is the same, only the wait
+# changes. (bench/lammps-bench.ts, which measures speed, runs MPICH as shipped, on a quiet machine.)
+MPI_YIELD = {"MPIR_CVAR_CH4_PROGRESS_THROTTLE": "1", "MPIR_CVAR_ENABLE_HEAVY_YIELD": "1"}
+
+
 def run_lammps(deck: Path, ranks: int) -> dict[int, float]:
     log = deck / f"log.{ranks}"
     cmd = [str(VENV / "lmp"), "-in", "in.dem2d", "-log", log.name, "-screen", "none"]
     if ranks > 1:
         cmd = [str(VENV / "mpirun"), "-np", str(ranks)] + cmd
-    subprocess.run(cmd, cwd=deck, check=True, capture_output=True, text=True, timeout=300)
+    subprocess.run(cmd, cwd=deck, check=True, capture_output=True, text=True, timeout=300, env={**os.environ, **MPI_YIELD})
     return kinetic_from_log(log)
 
 
