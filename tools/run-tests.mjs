@@ -140,7 +140,10 @@ if (fast) {
   // The type check and the page tests need no Python: they start at once, beside the venv's and LAMMPS's set-up
   // (on a fresh clone pip installs for about 25 s, which kept both cores idle before); the rest waits for it.
   const types = typeCheck();
-  const pageRun = runHeld('npx', ['vitest', 'run', ...second]);
+  // Two forks here too: in one (vitest's default on 2 cores) the six files ran one after another, 404 s of wall
+  // time in CI (the page tests' 212 s of it mostly waiting on the clock), the suite's longest run; in two, a
+  // validation file computes while a page test waits.
+  const pageRun = runHeld('npx', ['vitest', 'run', '--maxWorkers', '2', ...second]);
   const setup = await runAsync(process.execPath, [new URL(import.meta.url).pathname, '--setup-python']);
   if (setup !== 0) failed++;
   const [vitest, pyReference, pyCross] = await Promise.all([
