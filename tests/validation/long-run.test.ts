@@ -30,5 +30,5 @@ describe('long runs', () => {
     // Far from the origin the coordinates lose 20 bits, contacts none: the band is the same to 1e-4.
     expect(Math.abs(far.band[0] - near.band[0])).toBeLessThan(1e-4);
     expect(Math.abs(far.band[1] - near.band[1])).toBeLessThan(1e-4);
-  }, 120_000);
+  });
 });
