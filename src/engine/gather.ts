@@ -121,13 +121,21 @@ export function gatherForces(
  * Which discs the contact stage sums in place (SlotForces.direct): those whose partner slots all lie in rows of
  * the thread that owns the disc's own row (its lowest partner row, the first of its ascending list, at or after
  * the first row of that thread's range; rowSplit's ranges). On strips of a spatial order that is all but a band
- * at the start of each thread's range; on one thread, every disc.
+ * at the start of each thread's range; on one thread, every disc. `bandEnd[t]`: one past the last disc of thread
+ * t's range that is not (its first row when none is): the discs from there on are read and written by thread
+ * t's rows only (a pair lies in the row of its lower disc).
  */
-export function markDirect(direct: Uint8Array, index: PartnerIndex, rowSplit: Int32Array, threads: number, discCount: number): void {
+export function markDirect(direct: Uint8Array, bandEnd: Int32Array, index: PartnerIndex, rowSplit: Int32Array, threads: number, discCount: number): void {
   const { start, row } = index;
   for (let t = 0; t < threads; t++) {
     const first = rowSplit[t];
-    for (let j = first, last = rowSplit[t + 1]; j < last; j++) direct[j] = start[j] === start[j + 1] || row[start[j]] >= first ? 1 : 0;
+    let end = first;
+    for (let j = first, last = rowSplit[t + 1]; j < last; j++) {
+      const own = start[j] === start[j + 1] || row[start[j]] >= first;
+      direct[j] = own ? 1 : 0;
+      if (!own) end = j + 1;
+    }
+    bandEnd[t] = end;
   }
   if (discCount > rowSplit[threads]) direct.fill(0, rowSplit[threads], discCount);
 }

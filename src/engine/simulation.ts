@@ -283,8 +283,9 @@ export class Simulation {
     const motion = this.motionTotals;
     resetMotionTotals(motion);
     if (!r.done) {
-      // as `integrate`: velocities restored when the fused pass ran, the guards' own pass, then the velocities
-      if (r.overlapDisc < 0) this.stepper!.restore();
+      // as `integrate`: the velocities and positions restored where a fused pass went through, the guards' own
+      // pass, then the velocities
+      this.stepper!.restore();
       this.guards();
     }
     if (walls.hasServo) walls.updateServo(this.scene.thickness);

@@ -1,21 +1,26 @@
 /**
  * What every thread of a team runs (issue 17; the main side is src/engine/team.ts): the same function on the
  * thread that owns the Simulation (thread 0) and on each worker (worker/team-thread.*.ts), over the same
- * SharedArrayBuffer arrays, one barrier between the two stages, no message per step.
+ * SharedArrayBuffer arrays, no full barrier inside a step, no message per step.
  *
- * A step's parallel part, after the serial one (the candidate list, its rebuild, the bonds):
- * 1. contacts: thread t computes the contacts of rows rowSplit[t] .. rowSplit[t+1]-1 (disc-disc and disc-wall),
- *    each slot's forces stored in the slot (the `Rows` loops of kernels.generated.ts); a slot's history is
- *    written by its row's thread only;
- * 2. motion: thread t sums the forces of discs discSplit[t] .. discSplit[t+1]-1 in the serial loops' order
- *    (src/engine/gather.ts) and, when no contact broke the overlap guard, takes their velocities to t + dt/2 with
- *    the guards in the same pass (integrateVelocities) and, when that pass went through, their positions to
- *    t + dt with the half-skin test; the old velocities and positions are kept by those passes as they go, for a
- *    guard that speaks (on any thread: its pass puts back what it took, thread 0 restores the other threads'
- *    ranges, `restoreDone`, and takes the serial path);
- *    and, at a step that ends with dt_crit's re-estimate, the least m/k of its discs (timestep.ts leastShare);
- * then each worker counts itself done and waits for the next step, and thread 0 waits until all are done.
- * Which thread computes what never changes a result: every sum has one fixed order.
+ * A step's parallel part, after the serial one (the candidate list, its rebuild, the bonds), thread t on rows
+ * rowSplit[t] .. rowSplit[t+1]-1:
+ * 1. contacts: thread t computes the contacts of its rows (disc-disc and disc-wall), each slot's forces stored
+ *    in the slot or added in place (the `Rows` loops of kernels.generated.ts); a slot's history is written by
+ *    its row's thread only; then it says so (control[C_CONTACTS + t] = the step's number);
+ * 2. motion of its discs but the band: a disc at or after bandEnd[t] is touched by thread t's rows only (the
+ *    lists put a pair in the row of its lower disc, and the band ends after the range's last disc with a partner
+ *    row of an earlier thread: gather.ts markDirect), so thread t at once sums its forces in the serial loops'
+ *    order (src/engine/gather.ts) and, when its own contacts broke no overlap guard, takes its velocity to
+ *    t + dt/2 with the guards in the same pass (integrateVelocities) and, when that pass went through, its
+ *    position to t + dt with the half-skin test, while the other threads are still in their contacts;
+ * 3. the band (rowSplit[t] .. bandEnd[t]-1, none on thread 0): once every earlier thread has said its contacts
+ *    are done (they read the band's positions and velocities, and wrote forces the band's sums read), the same;
+ *    and at a step that ends with dt_crit's re-estimate, the least m/k of its discs (timestep.ts leastShare);
+ * then each worker counts itself done and waits for the next step, and thread 0 waits until all are done. The old
+ * velocities and positions are kept by the passes as they go, for a guard that speaks (on any thread, or a broken
+ * overlap guard on another thread: thread 0 restores the ranges that went through, `restoreDone`, and takes the
+ * serial path). Which thread computes what never changes a result: every sum has one fixed order.
  */
 import type { DiscState } from './discs.ts';
 import { PairList } from './contacts.ts';
@@ -28,9 +33,13 @@ import { integratePositionsMoved, integrateVelocities, resetMotionTotals, type M
 import type { GuardLimits } from './guards.ts';
 import { leastShare, type LeastTables } from './timestep.ts';
 
+/** The most threads a team has (the page's control offers up to this many). */
+export const MAX_THREADS = 8;
 /** control (Int32Array): the barrier's generation and count, the command, workers ready after an attach, the
- *  barrier's poll in microseconds, the workers done with a step. */
-export const C_GEN = 0, C_COUNT = 1, C_CMD = 2, C_READY = 3, C_SPIN = 4, C_ARRIVED = 5, CONTROL_SIZE = 6;
+ *  barrier's poll in microseconds, the workers done with a step, the step's number (thread 0 counts), and per
+ *  thread the number of the last step whose contacts it has done. */
+export const C_GEN = 0, C_COUNT = 1, C_CMD = 2, C_READY = 3, C_SPIN = 4, C_ARRIVED = 5, C_STEP = 6, C_CONTACTS = 7;
+export const CONTROL_SIZE = C_CONTACTS + MAX_THREADS;
 export const CMD_STEP = 0, CMD_DETACH = 1, CMD_QUIT = 2;
 /** params (Float64Array), written by thread 0 before a step. */
 export const P_DT = 0, P_GX = 1, P_GY = 2, P_ALPHA = 3, P_MAX_TRAVEL = 4, P_WARN_TRAVEL = 5, P_WARN_OPEN = 6;
@@ -38,15 +47,16 @@ export const P_HAS_DOMAIN = 7, P_X0 = 8, P_Y0 = 9, P_X1 = 10, P_Y1 = 11, P_MOVED
 export const P_PARITY = 14, P_WALL_PARITY = 15, P_KERNEL = 16, P_WALLS = 17, P_TIMING = 18, P_ESTIMATE = 19, PARAMS_SIZE = 20;
 /** results (Float64Array), RESULTS values per thread (R_LEAST: the least m/k of its discs when P_ESTIMATE is 1). */
 export const R_CONTACTS = 0, R_BAD = 1, R_BAD_PARTNER = 2, R_BAD_DEPTH = 3, R_WALL_BAD = 4, R_WALL_BAD_PARTNER = 5;
-export const R_WALL_BAD_DEPTH = 6, R_DONE = 7, R_MOVED = 8, R_LEAST = 9, RESULTS = 10;
+export const R_WALL_BAD_DEPTH = 6, R_DONE = 7, R_MOVED = 8, R_LEAST = 9, R_BAND_DONE = 10, RESULTS = 11;
 /**
  * times (Float64Array), TIMES values per thread, in ms, summed over the steps while params[P_TIMING] is 1 (the
  * opt-in timing mode of bench/profile.ts; off, a step reads the flag once and no clock): each stage's work and
- * the wait after it; T_OPEN, a worker's wait for the step to start (thread 0's serial part), and thread 0's for
- * the workers to be back at the start; T_END, thread 0's wait for the workers to finish the step.
+ * the waits; T_OPEN, a worker's wait for the step to start (thread 0's serial part), and thread 0's for the
+ * workers to be back at the start; T_BAND_WAIT, a thread's wait for the earlier threads' contacts before its
+ * band; T_END, thread 0's wait for the workers to finish the step.
  */
-export const T_OPEN = 0, T_CONTACT = 1, T_CONTACT_WAIT = 2, T_MOTION = 3, T_END = 4, TIMES = 5;
-export const TIME_NAMES = ['wait at the start', 'contacts', 'wait after contacts', 'sums, velocities, positions', 'wait for the workers'] as const;
+export const T_OPEN = 0, T_CONTACT = 1, T_BAND_WAIT = 2, T_MOTION = 3, T_END = 4, TIMES = 5;
+export const TIME_NAMES = ['wait at the start', 'contacts', 'wait for the band', 'sums, velocities, positions', 'wait for the workers'] as const;
 /**
  * The timing mode's clock, in ms: the wall clock, or where a host can read it, the thread's own time on a core
  * (worker/cpu-clock.ts: Linux's schedstat, so that a stage's time leaves out the time its thread waited for a
@@ -70,7 +80,8 @@ interface TeamShared {
   results: Float64Array;
   times: Float64Array;
   rowSplit: Int32Array;
-  discSplit: Int32Array;
+  /** Per thread, where its band ends (rowSplit[t] .. bandEnd[t]-1: the discs that wait for earlier threads). */
+  bandEnd: Int32Array;
   old: { x: Float64Array; y: Float64Array; spin: Float64Array };
   /** The positions and angles at t, kept by the velocity pass for a guard that speaks (the step then goes serial). */
   before: { x: Float64Array; y: Float64Array; angle: Float64Array };
@@ -119,7 +130,7 @@ const newTotals = (): ContactTotals => ({ contacts: 0, forceMagnitude: 0, dashpo
 export function viewOf(d: TeamDescriptor): TeamView {
   const pairs = (p: Record<string, unknown>) => Object.assign(Object.create(PairList.prototype) as PairList, p);
   return {
-    threads: d.threads, control: d.control, params: d.params, results: d.results, times: d.times, rowSplit: d.rowSplit, discSplit: d.discSplit,
+    threads: d.threads, control: d.control, params: d.params, results: d.results, times: d.times, rowSplit: d.rowSplit, bandEnd: d.bandEnd,
     discs: d.discs as unknown as DiscState,
     walls: d.walls as unknown as WallState,
     discPairs: d.discPairs.map(pairs),
@@ -158,6 +169,13 @@ function poll(control: Int32Array, slot: number, value: number): boolean {
   return false;
 }
 
+/** Waits until `control[slot]` is `target` (polls, then sleeps). */
+function waitFor(control: Int32Array, slot: number, target: number): void {
+  for (let n = Atomics.load(control, slot); n !== target; n = Atomics.load(control, slot)) {
+    if (!poll(control, slot, n)) Atomics.wait(control, slot, n);
+  }
+}
+
 /** A barrier of all the team's threads: the last to arrive opens it. */
 export function barrier(control: Int32Array, threads: number): void {
   const generation = Atomics.load(control, C_GEN);
@@ -178,11 +196,13 @@ function arrive(control: Int32Array, threads: number): void {
 
 /** Thread 0's end of a step: it waits until every worker is done (they cannot arrive again before the next step). */
 function join(control: Int32Array, threads: number): void {
-  const all = threads - 1;
-  for (let n = Atomics.load(control, C_ARRIVED); n !== all; n = Atomics.load(control, C_ARRIVED)) {
-    if (!poll(control, C_ARRIVED, n)) Atomics.wait(control, C_ARRIVED, n);
-  }
+  waitFor(control, C_ARRIVED, threads - 1);
   Atomics.store(control, C_ARRIVED, 0);
+}
+
+/** Thread 0, before it opens a step: the step's number, by which the threads say their contacts are done. */
+export function nextStep(control: Int32Array): void {
+  control[C_STEP] = (control[C_STEP] + 1) | 0;
 }
 
 /** A worker's loop: a step's share at each command, until thread 0 detaches the team (or closes it). */
@@ -203,28 +223,34 @@ function lap(times: Float64Array, t: number, slot: number, since: number): numbe
   return now;
 }
 
-/** Thread t's share of one step (thread 0 calls it after opening the step's barrier): two stages, one barrier. */
+/**
+ * Thread t's share of one step (thread 0 calls it after opening the step's barrier): its contacts, its discs but
+ * the band, then, once the earlier threads' contacts are done, its band (the file's comment). No barrier: a
+ * thread waits only for the earlier threads' contacts, and thread 0 at the end for the workers.
+ */
 export function stepShare(v: TeamView, t: number): void {
-  if (v.params[P_TIMING] !== 0) { timedShare(v, t); return; }
+  const c = v.control, r = v.results, o = t * RESULTS, step = c[C_STEP];
+  const timed = v.params[P_TIMING] !== 0, times = v.times;
+  let mark = timed ? teamClock.now() : 0;
   contactStage(v, t);
-  barrier(v.control, v.threads);
-  motionStage(v, t);
-  if (t === 0) join(v.control, v.threads);
-  else arrive(v.control, v.threads);
-}
-
-/** stepShare with each stage and each wait timed (bench/profile.ts). */
-function timedShare(v: TeamView, t: number): void {
-  const times = v.times;
-  let mark = teamClock.now();
-  contactStage(v, t);
-  mark = lap(times, t, T_CONTACT, mark);
-  barrier(v.control, v.threads);
-  mark = lap(times, t, T_CONTACT_WAIT, mark);
-  motionStage(v, t);
-  mark = lap(times, t, T_MOTION, mark);
-  if (t === 0) { join(v.control, v.threads); lap(times, t, T_END, mark); }
-  else arrive(v.control, v.threads);
+  // the later threads' bands wait for this (Atomics.store: the contacts' writes are seen before the number)
+  if (t < v.threads - 1) { Atomics.store(c, C_CONTACTS + t, step); Atomics.notify(c, C_CONTACTS + t); }
+  if (timed) mark = lap(times, t, T_CONTACT, mark);
+  r[o + R_MOVED] = 0;
+  r[o + R_LEAST] = Infinity;
+  const first = v.rowSplit[t], band = v.bandEnd[t], last = v.rowSplit[t + 1];
+  r[o + R_DONE] = motionPart(v, t, band, last, overlapFine(v, t, t)) ? 1 : 0;
+  if (timed) mark = lap(times, t, T_MOTION, mark);
+  if (band > first) {
+    for (let s = 0; s < t; s++) waitFor(c, C_CONTACTS + s, step);
+    if (timed) mark = lap(times, t, T_BAND_WAIT, mark);
+    r[o + R_BAND_DONE] = motionPart(v, t, first, band, overlapFine(v, 0, t)) ? 1 : 0;
+    if (timed) mark = lap(times, t, T_MOTION, mark);
+  } else r[o + R_BAND_DONE] = 1;
+  if (t === 0) {
+    join(c, v.threads);
+    if (timed) lap(times, t, T_END, mark);
+  } else arrive(c, v.threads);
 }
 
 function contactStage(v: TeamView, t: number): void {
@@ -256,47 +282,59 @@ function contactStage(v: TeamView, t: number): void {
   r[o + R_WALL_BAD_DEPTH] = wall.overlapDepth;
 }
 
-/** No contact of any thread broke the overlap guard: the velocity pass may test the guards itself. */
-export function noOverlapBroken(v: TeamView): boolean {
-  for (let t = 0; t < v.threads; t++) if (v.results[t * RESULTS + R_BAD] >= 0 || v.results[t * RESULTS + R_WALL_BAD] >= 0) return false;
+/** No contact of threads from..to broke the overlap guard (their contacts done): a velocity pass may test the guards itself. */
+function overlapFine(v: TeamView, from: number, to: number): boolean {
+  for (let t = from; t <= to; t++) if (v.results[t * RESULTS + R_BAD] >= 0 || v.results[t * RESULTS + R_WALL_BAD] >= 0) return false;
   return true;
 }
 
+/** No contact of any thread broke the overlap guard. */
+export function noOverlapBroken(v: TeamView): boolean {
+  return overlapFine(v, 0, v.threads - 1);
+}
+
 /**
- * After a step whose velocity passes ran (no overlap guard broken) and not all went through: the velocities at
- * t - dt/2 and the positions at t back in the ranges of the threads whose passes went through (a pass that a
- * guard stopped put its own back, and its positions were not moved).
+ * After a step not all of whose velocity passes went through (a guard that could speak, or a broken overlap
+ * guard on some thread): the velocities at t - dt/2 and the positions at t back in the parts (a thread's discs
+ * but the band, its band) whose passes went through (a pass that a guard stopped put its own back, and its
+ * positions were not moved; a part that skipped its pass changed nothing).
  */
 export function restoreDone(v: TeamView): void {
-  const d = v.discs, old = v.old, before = v.before;
   for (let t = 0; t < v.threads; t++) {
-    if (v.results[t * RESULTS + R_DONE] === 0) continue;
-    for (let i = v.discSplit[t], e = v.discSplit[t + 1]; i < e; i++) {
-      d.velX[i] = old.x[i]; d.velY[i] = old.y[i]; d.angVel[i] = old.spin[i];
-      d.posX[i] = before.x[i]; d.posY[i] = before.y[i]; d.angle[i] = before.angle[i];
-    }
+    const o = t * RESULTS;
+    if (v.results[o + R_DONE] !== 0) restoreRange(v, v.bandEnd[t], v.rowSplit[t + 1]);
+    if (v.results[o + R_BAND_DONE] !== 0) restoreRange(v, v.rowSplit[t], v.bandEnd[t]);
+  }
+}
+
+function restoreRange(v: TeamView, first: number, last: number): void {
+  const d = v.discs, old = v.old, before = v.before;
+  for (let i = first; i < last; i++) {
+    d.velX[i] = old.x[i]; d.velY[i] = old.y[i]; d.angVel[i] = old.spin[i];
+    d.posX[i] = before.x[i]; d.posY[i] = before.y[i]; d.angle[i] = before.angle[i];
   }
 }
 
 export function allDone(v: TeamView): boolean {
-  for (let t = 0; t < v.threads; t++) if (v.results[t * RESULTS + R_DONE] === 0) return false;
+  for (let t = 0; t < v.threads; t++) if (v.results[t * RESULTS + R_DONE] === 0 || v.results[t * RESULTS + R_BAND_DONE] === 0) return false;
   return true;
 }
 
 /**
- * The forces of discs first..last-1 summed, and, when no contact broke the overlap guard, their velocities to
- * t + dt/2 with the guards in the same pass and, when that pass went through, their positions to t + dt with the
- * half-skin test (the positions at t kept, as the velocities at t - dt/2 are, by the passes themselves, for a
- * guard that speaks on another thread: thread 0 then restores both, `restoreDone`, and takes the serial path).
+ * The forces of discs first..last-1 summed and, when `integrate` (no contact that the discs' partner rows are
+ * part of broke the overlap guard), their velocities to t + dt/2 with the guards in the same pass and, when that
+ * pass went through, their positions to t + dt with the half-skin test (the positions at t kept, as the
+ * velocities at t - dt/2 are, by the passes themselves, for a guard that speaks: thread 0 then restores both,
+ * `restoreDone`, and takes the serial path); true: the pass went through. At a step that ends with dt_crit's
+ * re-estimate, the least m/k of these discs too.
  */
-function motionStage(v: TeamView, t: number): void {
-  const p = v.params, d = v.discs;
-  const first = v.discSplit[t], last = v.discSplit[t + 1];
+function motionPart(v: TeamView, t: number, first: number, last: number, integrate: boolean): boolean {
+  const p = v.params, d = v.discs, r = v.results, o = t * RESULTS;
   const kernel = p[P_KERNEL];
   const moments = kernel >= 0 ? SPECIALISED[kernel].moments : v.flags.rolling;
   gatherForces(d, v.wallPairs[p[P_WALL_PARITY]], v.index, v.slots, moments, v.flags.rolling, p[P_BASE], first, last);
   let done = false;
-  if (noOverlapBroken(v)) {
+  if (integrate) {
     const guards = p[P_HAS_DOMAIN] !== 0 ? v.limits : v.openLimits;
     guards.maxTravel = p[P_MAX_TRAVEL];
     guards.warnTravel = p[P_WARN_TRAVEL];
@@ -306,11 +344,11 @@ function motionStage(v: TeamView, t: number): void {
     resetMotionTotals(v.motion);
     // the velocities at t - dt/2 and the positions at t kept by the passes themselves (a stop puts its back)
     done = integrateVelocities(d, p[P_GX], p[P_GY], p[P_ALPHA], p[P_DT], false, false, v.motion, guards, first, last, v.old);
-    if (done) v.results[t * RESULTS + R_MOVED] = integratePositionsMoved(d, p[P_DT], v.refX, v.refY, p[P_MOVED_LIMIT], first, last, v.before) ? 1 : 0;
+    if (done && integratePositionsMoved(d, p[P_DT], v.refX, v.refY, p[P_MOVED_LIMIT], first, last, v.before)) r[o + R_MOVED] = 1;
   }
-  v.results[t * RESULTS + R_DONE] = done ? 1 : 0;
   // dt_crit's re-estimate of this step's end, from this step's contacts (timestep.ts; only the active flags are read)
-  if (p[P_ESTIMATE] !== 0) v.results[t * RESULTS + R_LEAST] = leastShare(d, v.discPairs[p[P_PARITY]], v.wallPairs[p[P_WALL_PARITY]], v.walls.material, v.index, v.least, first, last);
+  if (p[P_ESTIMATE] !== 0) r[o + R_LEAST] = Math.min(r[o + R_LEAST], leastShare(d, v.discPairs[p[P_PARITY]], v.wallPairs[p[P_WALL_PARITY]], v.walls.material, v.index, v.least, first, last));
+  return done;
 }
 
 /** A worker's side of the team: `listen` hands it each message (worker/team-node-thread.ts, worker/team.worker.ts). */

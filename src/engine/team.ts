@@ -20,7 +20,7 @@ import { markDirect, PartnerIndex, splitRows, wallReactions } from './gather.ts'
 import { SHARED } from './memory.ts';
 import { SPECIALISED } from './kernels.generated.ts';
 import {
-  allDone, barrier, C_CMD, C_READY, C_SPIN, SPIN_US, CMD_DETACH, CMD_QUIT, CMD_STEP, CONTROL_SIZE, noOverlapBroken, P_ALPHA, P_BASE, P_DT, P_GX, P_GY,
+  allDone, barrier, C_CMD, MAX_THREADS, nextStep, C_READY, C_SPIN, SPIN_US, CMD_DETACH, CMD_QUIT, CMD_STEP, CONTROL_SIZE, noOverlapBroken, P_ALPHA, P_BASE, P_DT, P_GX, P_GY,
   P_HAS_DOMAIN, P_KERNEL, P_MAX_TRAVEL, P_MOVED_LIMIT, P_PARITY, P_WALL_PARITY, P_WALLS, P_WARN_OPEN, P_WARN_TRAVEL, P_X0, P_X1, P_Y0,
   P_Y1, P_TIMING, P_ESTIMATE, PARAMS_SIZE, R_BAD, R_BAD_DEPTH, R_BAD_PARTNER, R_CONTACTS, R_MOVED, R_WALL_BAD, R_WALL_BAD_DEPTH, R_WALL_BAD_PARTNER, R_LEAST, RESULTS, leastTables,
   restoreDone, scratch, stepShare, T_OPEN, teamClock, TIMES, type TeamDescriptor, type TeamView,
@@ -41,9 +41,11 @@ const CONTACT_WEIGHT = 3;
  *  10,000-disc bed, whose disc-disc slots weigh 3.5 on average (most touch); the floor's wall slots all fall in the
  *  first thread's rows, whose contact stage took 5-30 % longer than the second's with a weight of one. */
 const WALL_WEIGHT = 30;
+/** What a disc's own share weighs (its force sum, velocity, position, in the thread of its row): in a profile of
+ *  the 10,000-disc bed the motion passes took 0.27 of the contact pass, whose discs weigh about 14 each. */
+const DISC_WEIGHT = 4;
 
-/** The most threads a team has (the page's control offers up to this many). */
-export const MAX_THREADS = 8;
+export { MAX_THREADS };
 
 export class ThreadTeam {
   readonly threads: number;
@@ -53,7 +55,8 @@ export class ThreadTeam {
   /** Per thread, the time of each stage and barrier while timing is on (team-program.ts TIMES; `timing`). */
   readonly times: Float64Array;
   readonly rowSplit: Int32Array;
-  readonly discSplit: Int32Array;
+  /** Per thread, where its band ends (team-program.ts: the discs that wait for the earlier threads' contacts). */
+  readonly bandEnd: Int32Array;
   /** The stepper whose arrays the workers hold (null: none yet, or detached). */
   attached: TeamStepper | null = null;
   private closed = false;
@@ -66,7 +69,7 @@ export class ThreadTeam {
     this.results = SHARED.f64(RESULTS * this.threads);
     this.times = SHARED.f64(TIMES * this.threads);
     this.rowSplit = SHARED.i32(this.threads + 1);
-    this.discSplit = SHARED.i32(this.threads + 1);
+    this.bandEnd = SHARED.i32(this.threads);
   }
 
   /** Sends the workers a stepper's arrays and waits until each has its view (at most `timeoutMs`). */
@@ -204,6 +207,7 @@ export class TeamStepper {
     p[P_ESTIMATE] = input.estimate ? 1 : 0;
     if (team.threads > 1) {
       Atomics.store(team.control, C_CMD, CMD_STEP);
+      nextStep(team.control);
       // timed: thread 0's wait for the workers to be back at the start (they were done; one may not be scheduled)
       const since = p[P_TIMING] !== 0 ? teamClock.now() : -1;
       barrier(team.control, team.threads);
@@ -262,13 +266,12 @@ export class TeamStepper {
       this.index.build(pairs, n);
       this.slots.fit(pairs.capacity, n, wallPairs.capacity);
       const rows = pairs.rowStart, walls = wallPairs.rowStart;
-      // contacts: rows of about equal work, a candidate weighing one, a contact (the flags carried over from the
-      // last list) CONTACT_WEIGHT more, a disc-wall candidate WALL_WEIGHT, the row itself one
+      // rows of about equal work: a candidate weighing one, a contact (the flags carried over from the last list)
+      // CONTACT_WEIGHT more, a disc-wall candidate WALL_WEIGHT, the row itself (its sums, velocity and position)
+      // DISC_WEIGHT
       const active = this.activeBefore(pairs, n);
-      splitRows(team.rowSplit, team.threads, n, (i) => rows[i] + CONTACT_WEIGHT * active[i] + WALL_WEIGHT * walls[i] + i);
-      // sums and integration: about equal numbers of partner slots and discs
-      splitRows(team.discSplit, team.threads, n, (i) => 2 * rows[i] + 3 * i);
-      markDirect(this.slots.direct, this.index, team.rowSplit, team.threads, n);
+      splitRows(team.rowSplit, team.threads, n, (i) => rows[i] + CONTACT_WEIGHT * active[i] + WALL_WEIGHT * walls[i] + DISC_WEIGHT * i);
+      markDirect(this.slots.direct, team.bandEnd, this.index, team.rowSplit, team.threads, n);
       this.splitBuild = build;
     }
     const spare = this.neighbors.spareLists;
@@ -281,7 +284,7 @@ export class TeamStepper {
     const descriptor = this.describe(constants, table, wallTable, critical);
     const lone = { tran: critical.loneTran, shear: critical.loneShear };
     this.view = {
-      threads: team.threads, control: team.control, params: team.params, results: team.results, times: team.times, rowSplit: team.rowSplit, discSplit: team.discSplit,
+      threads: team.threads, control: team.control, params: team.params, results: team.results, times: team.times, rowSplit: team.rowSplit, bandEnd: team.bandEnd,
       discs: this.discs, walls: this.walls, discPairs: this.pairsSent, wallPairs: this.wallPairsSent, constants, slots: this.slots, index: this.index,
       old: this.old, before: this.before, refX: this.neighbors.refX, refY: this.neighbors.refY, table, wallTable, flags: this.flags, lone,
       least: leastTables({ table, wallTable, flags: this.flags, lone } as TeamDescriptor), ...scratch(),
@@ -294,7 +297,7 @@ export class TeamStepper {
   private describe(constants: PairConstants, table: MaterialTable, wallTable: MaterialTable, critical: CriticalStep): TeamDescriptor {
     const team = this.team;
     return {
-      threads: team.threads, control: team.control, params: team.params, results: team.results, times: team.times, rowSplit: team.rowSplit, discSplit: team.discSplit,
+      threads: team.threads, control: team.control, params: team.params, results: team.results, times: team.times, rowSplit: team.rowSplit, bandEnd: team.bandEnd,
       discs: pick(this.discs, DISC_FIELDS),
       walls: pick(this.walls, WALL_FIELDS),
       discPairs: this.pairsSent.map((l) => pick(l, PAIR_FIELDS)),
