@@ -12,7 +12,7 @@
  * After each timed run, one more step's contacts are compared with brute force (`bruteForceCheck`); a difference
  * is printed and fails the run (exit code 1).
  * Options: --sizes 1000,10000  --steps N  --skin F (fraction of the mean radius; 0 rebuilds every step)  --order spatial|poured
- * --threads 1,2  --rounds 2  --poll US (a team's barrier poll before it sleeps, microseconds).
+ * --threads 1,2  --rounds 2  --poll US (a team's barrier poll before it sleeps at most, microseconds)  --fixed-poll.
  */
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { parseScene } from '../src/scenes/load.ts';
@@ -35,6 +35,8 @@ for (const n of threadCounts) if (n > 1) teams.set(n, await nodeTeam(n));
 // --poll US: how long a team's thread polls at a barrier before it sleeps (default: the team's, src/engine/team-program.ts SPIN_US)
 const poll = option('--poll', '');
 if (poll !== '') for (const team of teams.values()) team.pollMicroseconds = Number(poll);
+// --fixed-poll: a barrier polls its whole poll each time (default: twice what the same wait took lately, at most the poll)
+for (const team of teams.values()) team.fixedPoll = flag('--fixed-poll');
 if (order !== 'spatial' && order !== 'poured') throw new Error(`--order: spatial or poured, not ${order}`);
 
 console.log(`engine speed on a dense settled frictional bed (Node), dt = 0.2 dt_crit, discs in ${order === 'spatial' ? 'spatial order' : 'the order poured'}, on ${threadCounts.join(', ')} threads (best of ${rounds} alternating runs; a team's barrier polls ${[...teams.values()][0]?.pollMicroseconds ?? 0} us before it sleeps); parallel efficiency = rate / (threads x the 1-thread rate)`);

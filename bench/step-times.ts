@@ -18,6 +18,8 @@ const steps = Number(option('--steps', String(Math.max(300, Math.round(2e7 / cou
 const team = threads > 1 || flag('--team') ? await nodeTeam(threads) : undefined;
 const poll = option('--poll', '');
 if (team && poll !== '') team.pollMicroseconds = Number(poll);
+// --fixed-poll: a barrier polls its whole poll each time (default: twice its recent wait, at most the poll)
+if (team) team.fixedPoll = flag('--fixed-poll');
 const sim = new Simulation(parseScene(measurementScene(settle(count), 0.2, { spatialOrder: true })), { ledger: false, team });
 for (let n = 0; n < 200; n++) sim.step();
 const times = new Float64Array(steps);

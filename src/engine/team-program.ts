@@ -36,9 +36,9 @@ import { leastShare, type LeastTables } from './timestep.ts';
 /** The most threads a team has (the page's control offers up to this many). */
 export const MAX_THREADS = 8;
 /** control (Int32Array): the barrier's generation and count, the command, workers ready after an attach, the
- *  barrier's poll in microseconds, the workers done with a step, the step's number (thread 0 counts), and per
- *  thread the number of the last step whose contacts it has done. */
-export const C_GEN = 0, C_COUNT = 1, C_CMD = 2, C_READY = 3, C_SPIN = 4, C_ARRIVED = 5, C_STEP = 6, C_CONTACTS = 7;
+ *  barrier's poll in microseconds (its cap; C_FIXED 1: always that long), the workers done with a step, the
+ *  step's number (thread 0 counts), and per thread the number of the last step whose contacts it has done. */
+export const C_GEN = 0, C_COUNT = 1, C_CMD = 2, C_READY = 3, C_SPIN = 4, C_ARRIVED = 5, C_STEP = 6, C_FIXED = 7, C_CONTACTS = 8;
 export const CONTROL_SIZE = C_CONTACTS + MAX_THREADS;
 export const CMD_STEP = 0, CMD_DETACH = 1, CMD_QUIT = 2;
 /** params (Float64Array), written by thread 0 before a step. */
@@ -64,13 +64,21 @@ export const TIME_NAMES = ['wait at the start', 'contacts', 'wait for the band',
  */
 export const teamClock: { now: () => number } = { now: () => performance.now() };
 /**
- * Barrier: polls for SPIN_US microseconds before it sleeps (a stage of 10,000 discs takes ~100-500 us; a sleep and
- * its wake-up cost tens of microseconds, more in a virtual machine, whose wake-up is an interrupt between virtual
- * cores); no poll when the team has more threads than the machine has cores (a poll then holds a core another
+ * A wait polls before it sleeps (a stage of 10,000 discs takes ~100-500 us; a sleep and its wake-up cost 57-73 us
+ * a round trip on this 2-core VM, whose wake-up is an interrupt between virtual cores, a poll's check under a
+ * microsecond): for twice what the same wait took lately (`WaitClock`, at least POLL_FLOOR_US), at most SPIN_US
+ * (control[C_SPIN]; with control[C_FIXED] = 1, always that long). So a thread that arrives a few microseconds
+ * early does not sleep, and one that waits for a rebuild (milliseconds, every few tens of steps) soon gives its
+ * core away. No poll when the team has more threads than the machine has cores (a poll then holds a core another
  * thread needs). The clock is read every POLLS loads (a load alone is a fraction of a nanosecond).
  */
-export const SPIN_US = 50;
+export const SPIN_US = 2000;
+export const POLL_FLOOR_US = 50;
 const POLLS = 64;
+/** A thread's wait sites (WaitClock): a worker's wait for the step, a band's for the earlier threads, thread 0's for the workers. */
+export const W_OPEN = 0, W_BAND = 1, W_END = 2, WAIT_SITES = 3;
+/** How fast a site's recent wait follows a new one (an exponential mean over about 1 / WAIT_FOLLOW waits). */
+const WAIT_FOLLOW = 1 / 8;
 
 /** What a team's threads share, whether sent (a descriptor) or held (a view). */
 interface TeamShared {
@@ -122,6 +130,8 @@ export interface TeamView extends TeamShared {
   /** The guards' limits with the scene's domain, and without one. */
   limits: GuardLimits & { domain: number[] };
   openLimits: GuardLimits;
+  /** This thread's recent wait per wait site, ms (W_*; the poll's length follows it). */
+  waits: Float64Array;
 }
 
 const newTotals = (): ContactTotals => ({ contacts: 0, forceMagnitude: 0, dashpotWork: 0, slipWork: 0, strainEnergy: 0, overlapDisc: -1, overlapPartner: -1, overlapDepth: 0 });
@@ -149,8 +159,9 @@ export function leastTables(d: TeamShared): LeastTables {
 }
 
 /** A thread's own scratch (reused every step: the step allocates nothing). */
-export function scratch(): Pick<TeamView, 'totals' | 'wallTotals' | 'motion' | 'limits' | 'openLimits'> {
+export function scratch(): Pick<TeamView, 'totals' | 'wallTotals' | 'motion' | 'limits' | 'openLimits' | 'waits'> {
   return {
+    waits: new Float64Array(WAIT_SITES),
     totals: newTotals(), wallTotals: newTotals(),
     motion: { kinetic: 0, gravitational: 0, localDampingWork: 0, drivenWork: 0, loadWork: 0, unbalanced: 0 },
     limits: { maxTravel: 0, warnTravel: 0, domain: [0, 0, 0, 0], warnOpen: true },
@@ -158,26 +169,42 @@ export function scratch(): Pick<TeamView, 'totals' | 'wallTotals' | 'motion' | '
   };
 }
 
-/** Polls `control[slot]` until it is no longer `value`, for the team's poll time at most; true: it changed. */
-function poll(control: Int32Array, slot: number, value: number): boolean {
-  const spin = control[C_SPIN];
-  if (spin <= 0) return false;
-  const until = performance.now() + spin / 1000;
+/** Polls `control[slot]` until it is no longer `value`, until performance.now() is `until` at most; true: it changed. */
+function pollUntil(control: Int32Array, slot: number, value: number, until: number): boolean {
   do {
     for (let s = 0; s < POLLS; s++) if (Atomics.load(control, slot) !== value) return true;
   } while (performance.now() < until);
   return false;
 }
 
-/** Waits until `control[slot]` is `target` (polls, then sleeps). */
-function waitFor(control: Int32Array, slot: number, target: number): void {
-  for (let n = Atomics.load(control, slot); n !== target; n = Atomics.load(control, slot)) {
-    if (!poll(control, slot, n)) Atomics.wait(control, slot, n);
+/**
+ * Waits while `control[slot]` is `value` (once it changed, returns): polls first, for the team's poll (without
+ * `waits`: the cap) or twice the site's recent wait between POLL_FLOOR_US and the cap, then sleeps; the wait's
+ * length goes into the site's recent one.
+ */
+function waitWhile(control: Int32Array, slot: number, value: number, waits: Float64Array | null, site: number): void {
+  if (Atomics.load(control, slot) !== value) return;
+  const cap = control[C_SPIN] / 1000;
+  if (cap > 0) {
+    const since = performance.now();
+    const recent = waits === null ? cap : waits[site];
+    const spin = waits === null || control[C_FIXED] !== 0 ? cap : Math.min(cap, Math.max(POLL_FLOOR_US / 1000, 2 * recent));
+    if (!pollUntil(control, slot, value, since + spin)) {
+      while (Atomics.load(control, slot) === value) Atomics.wait(control, slot, value);
+    }
+    if (waits !== null) waits[site] = recent + (Math.min(cap, performance.now() - since) - recent) * WAIT_FOLLOW;
+    return;
   }
+  while (Atomics.load(control, slot) === value) Atomics.wait(control, slot, value);
 }
 
-/** A barrier of all the team's threads: the last to arrive opens it. */
-export function barrier(control: Int32Array, threads: number): void {
+/** Waits until `control[slot]` is `target` (waitWhile). */
+function waitFor(control: Int32Array, slot: number, target: number, waits: Float64Array | null, site: number): void {
+  for (let n = Atomics.load(control, slot); n !== target; n = Atomics.load(control, slot)) waitWhile(control, slot, n, waits, site);
+}
+
+/** A barrier of all the team's threads: the last to arrive opens it (`waits`: a worker's at a step's start). */
+export function barrier(control: Int32Array, threads: number, waits: Float64Array | null = null): void {
   const generation = Atomics.load(control, C_GEN);
   if (Atomics.add(control, C_COUNT, 1) === threads - 1) {
     Atomics.store(control, C_COUNT, 0);
@@ -185,8 +212,7 @@ export function barrier(control: Int32Array, threads: number): void {
     Atomics.notify(control, C_GEN);
     return;
   }
-  if (poll(control, C_GEN, generation)) return;
-  while (Atomics.load(control, C_GEN) === generation) Atomics.wait(control, C_GEN, generation);
+  waitWhile(control, C_GEN, generation, waits, W_OPEN);
 }
 
 /** A worker's end of a step: it counts itself done (the last wakes thread 0) and goes on to wait for the next. */
@@ -195,8 +221,8 @@ function arrive(control: Int32Array, threads: number): void {
 }
 
 /** Thread 0's end of a step: it waits until every worker is done (they cannot arrive again before the next step). */
-function join(control: Int32Array, threads: number): void {
-  waitFor(control, C_ARRIVED, threads - 1);
+function join(control: Int32Array, threads: number, waits: Float64Array): void {
+  waitFor(control, C_ARRIVED, threads - 1, waits, W_END);
   Atomics.store(control, C_ARRIVED, 0);
 }
 
@@ -209,7 +235,7 @@ export function nextStep(control: Int32Array): void {
 export function runThread(v: TeamView, t: number): void {
   for (;;) {
     const since = v.params[P_TIMING] !== 0 ? teamClock.now() : -1;
-    barrier(v.control, v.threads);
+    barrier(v.control, v.threads, v.waits);
     if (Atomics.load(v.control, C_CMD) !== CMD_STEP) return;
     if (since >= 0 && v.params[P_TIMING] !== 0) lap(v.times, t, T_OPEN, since);
     stepShare(v, t);
@@ -242,13 +268,13 @@ export function stepShare(v: TeamView, t: number): void {
   r[o + R_DONE] = motionPart(v, t, band, last, overlapFine(v, t, t)) ? 1 : 0;
   if (timed) mark = lap(times, t, T_MOTION, mark);
   if (band > first) {
-    for (let s = 0; s < t; s++) waitFor(c, C_CONTACTS + s, step);
+    for (let s = 0; s < t; s++) waitFor(c, C_CONTACTS + s, step, v.waits, W_BAND);
     if (timed) mark = lap(times, t, T_BAND_WAIT, mark);
     r[o + R_BAND_DONE] = motionPart(v, t, first, band, overlapFine(v, 0, t)) ? 1 : 0;
     if (timed) mark = lap(times, t, T_MOTION, mark);
   } else r[o + R_BAND_DONE] = 1;
   if (t === 0) {
-    join(c, v.threads);
+    join(c, v.threads, v.waits);
     if (timed) lap(times, t, T_END, mark);
   } else arrive(c, v.threads);
 }

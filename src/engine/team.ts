@@ -20,7 +20,7 @@ import { markDirect, PartnerIndex, splitRows, wallReactions } from './gather.ts'
 import { SHARED } from './memory.ts';
 import { SPECIALISED } from './kernels.generated.ts';
 import {
-  allDone, barrier, C_CMD, MAX_THREADS, nextStep, C_READY, C_SPIN, SPIN_US, CMD_DETACH, CMD_QUIT, CMD_STEP, CONTROL_SIZE, noOverlapBroken, P_ALPHA, P_BASE, P_DT, P_GX, P_GY,
+  allDone, barrier, C_CMD, C_FIXED, MAX_THREADS, nextStep, C_READY, C_SPIN, SPIN_US, CMD_DETACH, CMD_QUIT, CMD_STEP, CONTROL_SIZE, noOverlapBroken, P_ALPHA, P_BASE, P_DT, P_GX, P_GY,
   P_HAS_DOMAIN, P_KERNEL, P_MAX_TRAVEL, P_MOVED_LIMIT, P_PARITY, P_WALL_PARITY, P_WALLS, P_WARN_OPEN, P_WARN_TRAVEL, P_X0, P_X1, P_Y0,
   P_Y1, P_TIMING, P_ESTIMATE, PARAMS_SIZE, R_BAD, R_BAD_DEPTH, R_BAD_PARTNER, R_CONTACTS, R_MOVED, R_WALL_BAD, R_WALL_BAD_DEPTH, R_WALL_BAD_PARTNER, R_LEAST, RESULTS, leastTables,
   restoreDone, scratch, stepShare, T_OPEN, teamClock, TIMES, type TeamDescriptor, type TeamView,
@@ -101,7 +101,7 @@ export class ThreadTeam {
     this.params[P_TIMING] = on ? 1 : 0;
   }
 
-  /** How long a thread polls at a barrier before it sleeps, in microseconds (team-program.ts SPIN_US; 0: never). */
+  /** How long a thread polls at most at a barrier before it sleeps, in microseconds (team-program.ts SPIN_US; 0: never). */
   set pollMicroseconds(us: number) {
     if (!(us >= 0 && us <= 1e6)) throw new RangeError(`a barrier's poll: 0 to 1,000,000 microseconds, not ${us}`);
     this.control[C_SPIN] = Math.round(us);
@@ -109,6 +109,16 @@ export class ThreadTeam {
 
   get pollMicroseconds(): number {
     return this.control[C_SPIN];
+  }
+
+  /** true: a barrier polls its whole `pollMicroseconds` each time; false (the default): twice what the same wait
+   *  took lately, between team-program.ts POLL_FLOOR_US and `pollMicroseconds` (the measured best: README Threads). */
+  set fixedPoll(on: boolean) {
+    this.control[C_FIXED] = on ? 1 : 0;
+  }
+
+  get fixedPoll(): boolean {
+    return this.control[C_FIXED] !== 0;
   }
 
   /** Stops the workers (the team cannot be used again). */
