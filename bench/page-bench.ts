@@ -12,8 +12,10 @@
  * bundle, started by a bare page that draws nothing and asks for no frames (`measureAlone` below), stepping the same
  * scene in windows of about a second that alternate with Node over the same steps from the same state. That is
  * issue 5's "the same engine inside Chromium's worker" without the page's drawing competing for the cores.
+ * Issue 17's threads: the worker alone on 1 and 2 threads, the pile as the page runs it (its energy record on: every
+ * step keeps the ledger, which the engine computes on one thread) and without the energy record (the team's steps).
  * Options: --sizes 2000,10000,20000  --seconds 5  --rounds 3  --pairs 5 (the worker alone's windows per size and
- * round)  --screenshots DIR (PNG of the view at each N)
+ * round)  --screenshots DIR (PNG of the view at each N)  --threads-only (only the threads' windows)
  */
 import { mkdirSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -23,13 +25,14 @@ import type { SceneInput } from '../src/scenes/schema.ts';
 import { Simulation } from '../src/engine/simulation.ts';
 import { buildAndServe, launch, type Site } from '../tools/serve.ts';
 import type { Browser } from 'playwright-core';
-import { option } from './options.ts';
+import { flag, option } from './options.ts';
 
 const sizes = option('--sizes', '2000,10000,20000').split(',').map(Number);
 const seconds = Number(option('--seconds', '5'));
 const warmSeconds = 1.5;
 const shots = option('--screenshots', '');
 const rounds_ = Number(option('--rounds', '3'));
+const threadsOnly = flag('--threads-only');
 
 /**
  * public/scenes/pile.json scaled up: N sand grains (radii 0.8 to 1.2 of the mean, 5 mm) placed at random in a box
@@ -107,18 +110,28 @@ window.alone = {
 
 type Alone = { alone: { init(text: string): Promise<number>; steps(n: number): Promise<{ step: number; ms: number }>; threads(n: number): Promise<number>; errors(): string[] } };
 
+/** The threads' windows of one variant of the pile: steps per second on 1 and on 2 workers, pair by pair. */
+interface ThreadRates { one: number[]; two: number[] }
+/** The pile's variants for the threads: as the page runs it, and without the energy record (no ledger). */
+const THREAD_VARIANTS = [
+  { name: 'as the page runs it (energy record on: every step keeps the ledger, on one thread)', energy: true },
+  { name: 'energy record off (the team\'s steps)', energy: false },
+] as const;
+
 /**
  * Issue 17's bar in Chromium: the pile of 10,000 discs in the worker alone on 1 and on 2 threads (the engine worker
  * and one helper over shared memory; the page is served cross-origin isolated), alternating windows of the same
- * steps, --pairs of them. Returns the steps per second of each window.
+ * steps, --pairs of them. `energy`: the scene's energy record (on, the ledger makes every step serial). Returns the
+ * steps per second of each window.
  */
-async function measureThreads(browser: Browser, url: string, count = 10_000): Promise<{ one: number[]; two: number[] }> {
+async function measureThreads(browser: Browser, url: string, energy: boolean, count = 10_000): Promise<ThreadRates> {
   const page = await browser.newPage({ viewport: { width: 400, height: 300 } });
   const one: number[] = [], two: number[] = [];
   try {
     await page.goto(url);
     await page.waitForFunction(() => 'alone' in window);
-    const text = JSON.stringify(pileScene(count));
+    const scene = pileScene(count);
+    const text = JSON.stringify({ ...scene, record: { ...scene.record, energy } });
     await page.evaluate((t) => (window as unknown as Alone).alone.init(t), text);
     const threads = (n: number) => page.evaluate((k) => (window as unknown as Alone).alone.threads(k), n);
     const steps = (n: number) => page.evaluate((k) => (window as unknown as Alone).alone.steps(k), n);
@@ -178,12 +191,12 @@ async function measureAlone(browser: Browser, url: string): Promise<AloneRow[]> 
   return rows;
 }
 
-async function measurePage(): Promise<{ rows: Row[]; alone: AloneRow[]; threads: { one: number[]; two: number[] } }> {
+async function measurePage(): Promise<{ rows: Row[]; alone: AloneRow[]; threads: ThreadRates[] }> {
   const site = await buildAndServe();
   const { browser, close } = await launch();
   const rows: Row[] = [];
   let alone: AloneRow[] = [];
-  let threads = { one: [] as number[], two: [] as number[] };
+  let threads: ThreadRates[] = [];
   try {
     if (shots) {
       // The look at a size where outlines and rotation lines show: the default pile, settled, paused.
@@ -199,7 +212,7 @@ async function measurePage(): Promise<{ rows: Row[]; alone: AloneRow[]; threads:
       await page.locator('#view').screenshot({ path: join(shots, 'pile-600.png') });
       await page.close();
     }
-    for (const count of sizes) {
+    for (const count of threadsOnly ? [] : sizes) {
       const text = JSON.stringify(pileScene(count));
       const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
       const problems: string[] = [];
@@ -237,8 +250,9 @@ async function measurePage(): Promise<{ rows: Row[]; alone: AloneRow[]; threads:
       process.stderr.write(`N = ${count}: ${(frames / wall).toFixed(1)} fps, ${((b.step - a.step) / wall).toFixed(0)} steps/s in the worker\n`);
     }
     const aloneUrl = writeAlonePage(site);
-    alone = await measureAlone(browser, aloneUrl);
-    threads = await measureThreads(browser, aloneUrl);
+    if (!threadsOnly) alone = await measureAlone(browser, aloneUrl);
+    threads = [];
+    for (const variant of THREAD_VARIANTS) threads.push(await measureThreads(browser, aloneUrl, variant.energy));
   } finally {
     await close();
     await site.close();
@@ -262,38 +276,43 @@ async function main(): Promise<void> {
   // drifts between windows, so the ratio is taken per window, and its median and range printed.
   const rounds: Row[][] = [];
   const aloneRounds: AloneRow[][] = [];
-  let threadRates: { one: number[]; two: number[] } = { one: [], two: [] };
+  const threadRates: ThreadRates[] = THREAD_VARIANTS.map(() => ({ one: [], two: [] }));
   for (let round = 0; round < rounds_; round++) {
     const { rows, alone, threads } = await measurePage();
-    threadRates = { one: [...threadRates.one, ...threads.one], two: [...threadRates.two, ...threads.two] };
+    threads.forEach((t, k) => { threadRates[k].one.push(...t.one); threadRates[k].two.push(...t.two); });
     for (const row of rows) row.nodeRate = measureNode(row.discs, row.steps[0], row.steps[1]);
     rounds.push(rows);
     aloneRounds.push(alone);
   }
-  console.log(`\nthe page in headless Chromium (software canvas, no GPU), 1280 x 900, "as fast as it can", force chains on, ${seconds} s each, ${rounds_} rounds (each the page's window, then Node over the same steps)`);
-  console.log('discs    contacts   frames/s   draw ms/frame   worker steps/s (shown)   Node steps/s   worker/Node per round   median');
-  sizes.forEach((_, k) => {
-    const rows = rounds.map((r) => r[k]);
-    const r = rows[rows.length - 1];
-    console.log(
-      `${String(r.discs).padEnd(8)} ${String(r.contacts).padEnd(10)} ${r.fps.toFixed(1).padEnd(10)} ${r.drawMs.toFixed(1).padEnd(15)} `
-      + `${`${r.pageRate.toFixed(0)} (${r.shownRate})`.padEnd(24)} ${r.nodeRate.toFixed(0).padEnd(14)} ${rows.map((x) => (x.pageRate / x.nodeRate).toFixed(2)).join(' ').padEnd(23)} ${median(rows.map((x) => x.pageRate / x.nodeRate)).toFixed(2)}`,
-    );
-  });
-  console.log(`\nthe engine in Chromium's worker alone (the page's worker bundle; no drawing, no frames): windows of about 1 s of the worker's \`step\` command, each followed by Node over the same steps from the same state, ${ALONE_PAIRS} pairs per size per round (issue 5's bar: worker/Node >= 0.9)`);
-  console.log('discs    worker steps/s   Node steps/s   worker/Node: least, median, most (pairs)');
-  sizes.forEach((count) => {
-    const rows = aloneRounds.flat().filter((r) => r.discs === count);
-    const ratios = rows.map((r) => r.workerRate / r.nodeRate).sort((x, y) => x - y);
-    console.log(
-      `${String(count).padEnd(8)} ${median(rows.map((r) => r.workerRate)).toFixed(0).padEnd(16)} ${median(rows.map((r) => r.nodeRate)).toFixed(0).padEnd(14)} `
-      + `${ratios[0].toFixed(2)}, ${median(ratios).toFixed(2)}, ${ratios[ratios.length - 1].toFixed(2)} (${ratios.length})`,
-    );
-  });
-  const pairs = threadRates.one.map((r, k) => threadRates.two[k] / r).sort((x, y) => x - y);
+  if (!threadsOnly) {
+    console.log(`\nthe page in headless Chromium (software canvas, no GPU), 1280 x 900, "as fast as it can", force chains on, ${seconds} s each, ${rounds_} rounds (each the page's window, then Node over the same steps)`);
+    console.log('discs    contacts   frames/s   draw ms/frame   worker steps/s (shown)   Node steps/s   worker/Node per round   median');
+    sizes.forEach((_, k) => {
+      const rows = rounds.map((r) => r[k]);
+      const r = rows[rows.length - 1];
+      console.log(
+        `${String(r.discs).padEnd(8)} ${String(r.contacts).padEnd(10)} ${r.fps.toFixed(1).padEnd(10)} ${r.drawMs.toFixed(1).padEnd(15)} `
+        + `${`${r.pageRate.toFixed(0)} (${r.shownRate})`.padEnd(24)} ${r.nodeRate.toFixed(0).padEnd(14)} ${rows.map((x) => (x.pageRate / x.nodeRate).toFixed(2)).join(' ').padEnd(23)} ${median(rows.map((x) => x.pageRate / x.nodeRate)).toFixed(2)}`,
+      );
+    });
+    console.log(`\nthe engine in Chromium's worker alone (the page's worker bundle; no drawing, no frames): windows of about 1 s of the worker's \`step\` command, each followed by Node over the same steps from the same state, ${ALONE_PAIRS} pairs per size per round (issue 5's bar: worker/Node >= 0.9)`);
+    console.log('discs    worker steps/s   Node steps/s   worker/Node: least, median, most (pairs)');
+    sizes.forEach((count) => {
+      const rows = aloneRounds.flat().filter((r) => r.discs === count);
+      const ratios = rows.map((r) => r.workerRate / r.nodeRate).sort((x, y) => x - y);
+      console.log(
+        `${String(count).padEnd(8)} ${median(rows.map((r) => r.workerRate)).toFixed(0).padEnd(16)} ${median(rows.map((r) => r.nodeRate)).toFixed(0).padEnd(14)} `
+        + `${ratios[0].toFixed(2)}, ${median(ratios).toFixed(2)}, ${ratios[ratios.length - 1].toFixed(2)} (${ratios.length})`,
+      );
+    });
+  }
   console.log(`
 threads in Chromium's worker alone (issue 17's bar: the pile of 10,000 discs on 2 workers >= 1.6x on 1): windows of about 1 s, alternating`);
-  console.log(`1 worker ${median(threadRates.one).toFixed(0)} steps/s, 2 workers ${median(threadRates.two).toFixed(0)} steps/s; 2 / 1: least ${pairs[0].toFixed(2)}, median ${median(pairs).toFixed(2)}, most ${pairs[pairs.length - 1].toFixed(2)} (${pairs.length} pairs)`);
+  THREAD_VARIANTS.forEach((variant, k) => {
+    const { one, two } = threadRates[k];
+    const pairs = one.map((r, p) => two[p] / r).sort((x, y) => x - y);
+    console.log(`${variant.name}: 1 worker ${median(one).toFixed(0)} steps/s, 2 workers ${median(two).toFixed(0)} steps/s; 2 / 1: least ${pairs[0].toFixed(2)}, median ${median(pairs).toFixed(2)}, most ${pairs[pairs.length - 1].toFixed(2)} (${pairs.length} pairs)`);
+  });
 }
 
 if (import.meta.url === pathToFileURL(process.argv[1] ?? '').href) await main();
