@@ -140,7 +140,9 @@ async function measureThreads(browser: Browser, url: string, energy: boolean, co
     for (let pair = 0; pair < ALONE_PAIRS; pair++) {
       for (const [n, into] of [[1, one], [2, two]] as const) {
         if (await threads(n) !== n) throw new Error(`the worker did not start ${n} threads (is the page cross-origin isolated?)`);
-        await steps(20); // the team attached and warm
+        // a new team's helper starts cold (its loops interpreted until the JIT has seen them): as many steps to warm
+        // it as the engine worker had
+        await steps(200);
         const w = await steps(chunk);
         into.push(chunk / (w.ms / 1000));
       }

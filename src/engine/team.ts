@@ -41,9 +41,10 @@ const CONTACT_WEIGHT = 3;
  *  10,000-disc bed, whose disc-disc slots weigh 3.5 on average (most touch); the floor's wall slots all fall in the
  *  first thread's rows, whose contact stage took 5-30 % longer than the second's with a weight of one. */
 const WALL_WEIGHT = 30;
-/** What a disc's own share weighs (its force sum, velocity, position, in the thread of its row): in a profile of
- *  the 10,000-disc bed the motion passes took 0.27 of the contact pass, whose discs weigh about 14 each. */
-const DISC_WEIGHT = 4;
+/** What a disc's own share weighs (its force sum, velocity, position, in the thread of its row): in a CPU profile
+ *  of the 10,000-disc bed on 2 threads the motion took about half the contacts' time, whose discs weigh about 14
+ *  each; with 4 the second thread's work was 1.09 times the first's, with 8 0.97 (bench/profile.ts --clock cpu). */
+const DISC_WEIGHT = 8;
 
 export { MAX_THREADS };
 
