@@ -6,7 +6,7 @@
  * guards, the move (positions, walls), the time step's re-estimate. Each stage is timed by wrapping the method
  * (two clock reads per call, ~0.1 us, against ~1 ms for a step of 10,000 discs); ns per disc and step.
  * With a team (`--threads 2`), the team's opt-in timing mode (ThreadTeam.timing) adds, per thread, each stage of
- * the parallel part and the wait after it, and a worker's wait for the step to start (thread 0's serial part);
+ * the parallel part and the waits (a band's for the earlier threads' contacts, thread 0's for the workers), and a worker's wait for the step to start (thread 0's serial part);
  * the serial fraction f is thread 0's time outside its stages and waits over that plus every thread's stage work
  * (Amdahl: the speed-up on T threads is at most 1 / (f + (1 - f) / T)).
  * `--team`: a team even of one thread (the team's loops and passes without a worker). `--clock cpu`: every time is

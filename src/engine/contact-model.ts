@@ -91,7 +91,7 @@ export class SlotForces {
   /**
    * Per disc: 1 when every row with a slot of it as partner is computed by the disc's own row's thread, so that
    * thread adds its forces in place in the serial loop's order (no slot stored, no per-disc sum of slots:
-   * src/engine/gather.ts markDirect); 0: its slots are stored and summed in the second stage.
+   * src/engine/gather.ts markDirect); 0: its slots are stored and summed in its motion stage.
    */
   direct: Uint8Array = new Uint8Array(0);
 

@@ -4,7 +4,7 @@
  * run src/engine/team-program.ts over the same SharedArrayBuffer arrays. This file is thread 0's side: the
  * team's shared control block, and `TeamStepper`, which binds a team to one simulation's arrays, keeps the
  * workers' views current (an attach message only when an array was reallocated: a grown list, new material
- * tables) and runs a step's parallel part. Coordination is by Atomics barriers only; nothing is copied per step.
+ * tables) and runs a step's parallel part. Coordination is by Atomics waits only; nothing is copied per step.
  *
  * The split of the work by rows (discs in the spatial order the scenes number them in, so rows are strips of
  * the packing) decides only which thread computes what: every sum keeps the serial engine's order, so a run gives
@@ -95,7 +95,7 @@ export class ThreadTeam {
     this.attached = null;
   }
 
-  /** The opt-in timing mode (bench/profile.ts): on, every step adds each thread's stage and barrier times to
+  /** The opt-in timing mode (bench/profile.ts): on, every step adds each thread's stage and wait times to
    *  `times` (zeroed when it is turned on); off, a step costs nothing more than a flag's read. */
   timing(on: boolean): void {
     if (on) this.times.fill(0);
