@@ -50,6 +50,8 @@ function main(argv: string[]): number {
         consolidatedAt: { normalStiffness: round(t.network.normalStiffness), ratio: round(t.network.ratio) },
         modulus: round(t.modulus.mean), modulusSpread: round(t.modulus.spread), poisson: round(t.poisson.mean), poissonSpread: round(t.poisson.spread),
         modulusValues: t.modulus.values.map(round), poissonValues: t.poisson.values.map(round), seconds: Number(t.seconds.toFixed(1)),
+        census: t.census.map((c) => ({ ...c, coordination: round(c.coordination) })),
+        ...(t.firstLoading ? { firstLoading: { modulus: round(t.firstLoading.modulus), poisson: round(t.firstLoading.poisson) } } : {}),
       })),
     }])),
   };

@@ -16,7 +16,7 @@ import { z } from 'zod';
 import { bondSchema, materialSchema, type BondInput, type MaterialInput } from '../scenes/schema.ts';
 import { issuesOf } from '../scenes/load.ts';
 import type { SceneIssue } from '../scenes/errors.ts';
-import { elasticTest, type ElasticResult, type SpecimenSource } from './elastic-test.ts';
+import { elasticTest, type ElasticResult, type SpecimenSource, type StepCensus } from './elastic-test.ts';
 
 const positive = (what: string) => z.number().gt(0).lte(1e100).describe(what);
 
@@ -51,6 +51,7 @@ const materialSpec = z.strictObject({
   confining: positive('sigma_3 of the test (Pa)'),
   stressSteps: z.tuple([z.number().gte(0).describe('B: Delta sigma_1 / sigma_3 (-)'), positive('C: Delta sigma_1 / sigma_3 (-)')]).refine(([a, b]) => a < b && b <= 1000, 'B < C <= 1000').default([0.02, 0.1]).describe('the lid\'s stress steps over sigma_3 at B and C, fractions of sigma_3'),
   loadingTime: positive('creep time (s) of a viscoelastic material').optional(),
+  cycle: z.boolean().default(false).describe('a linear material: E\', nu\' read on the reload of an unload-reload cycle between B and C (a resilient modulus)'),
   ratioRange: z.tuple([positive('r min'), positive('r max')]).refine(([a, b]) => a < b, 'min < max').optional().describe('this material\'s range of K_s/K_n (default the spec\'s)'),
   maxTrials: z.number().int().gte(1).lte(50).optional().describe('this material\'s trials at most (default the spec\'s)'),
 });
@@ -71,6 +72,7 @@ export const calibrationSpecSchema = z.strictObject({
     if (m.material.burgers && m.loadingTime === undefined) {
       ctx.addIssue({ code: 'custom', path: ['materials', name, 'loadingTime'], message: 'required with Burgers contacts (the creep time at which the modulus is read)' });
     }
+    if (m.cycle && m.material.burgers) ctx.addIssue({ code: 'custom', path: ['materials', name, 'cycle'], message: 'the unload-reload cycle is for linear materials (a Burgers material is read at its loading time)' });
     if (m.bond && m.bond.kind !== 'parallel') ctx.addIssue({ code: 'custom', path: ['materials', name, 'bond', 'kind'], message: 'only "parallel" bonds are calibrated' });
   }
 });
@@ -127,6 +129,10 @@ export interface Trial {
   poisson: { mean: number; spread: number; values: number[] };
   /** Discs per specimen (mean). */
   discs: number;
+  /** Each packing's census of the measuring step (src/lab/elastic-test.ts StepCensus). */
+  census: StepCensus[];
+  /** With the spec's `cycle`: the first loading's E' (scaled as E') and nu', mean over the packings; else null. */
+  firstLoading: { modulus: number; poisson: number } | null;
   seconds: number;
 }
 
@@ -193,14 +199,17 @@ export function runTrial(spec: CalibrationSpec, m: MaterialSpec, p: TrialParamet
   const confining = m.bond && m.packing.kind === 'grading' ? (m.confining * p.normalStiffness) / m.material.normalStiffness! : m.confining;
   const results: ElasticResult[] = specimenSources(spec, m, network).map((source) => elasticTest(source, trialMaterial(m, tested), {
     confining, targetModulus: target.modulus, stressSteps: [m.stressSteps[0] * m.confining, m.stressSteps[1] * m.confining],
-    loadingTime: m.loadingTime ?? null, ratio: spec.equilibrium.ratio, maxSteps: spec.equilibrium.maxSteps,
+    loadingTime: m.loadingTime ?? null, ratio: spec.equilibrium.ratio, maxSteps: spec.equilibrium.maxSteps, cycle: m.cycle,
   }));
+  const first = results.map((r) => r.firstLoading).filter((f) => f !== null);
   const E = results.map((r) => r.modulus * scale), nu = results.map((r) => r.poisson);
   return {
     parameters: p, round, network,
     modulus: { mean: mean(E), spread: spread(E), values: E },
     poisson: { mean: mean(nu), spread: spread(nu), values: nu },
     discs: mean(results.map((r) => r.discs)),
+    census: results.map((r) => r.census),
+    firstLoading: first.length === results.length ? { modulus: mean(first.map((f) => f.modulus * scale)), poisson: mean(first.map((f) => f.poisson)) } : null,
     seconds: (performance.now() - t0) / 1000,
   };
 }
@@ -209,7 +218,18 @@ export function runTrial(spec: CalibrationSpec, m: MaterialSpec, p: TrialParamet
 function scaledTrial(last: Trial, p: TrialParameters): Trial {
   const f = p.normalStiffness / last.parameters.normalStiffness;
   const values = last.modulus.values.map((v) => v * f);
-  return { ...last, parameters: p, modulus: { mean: last.modulus.mean * f, spread: last.modulus.spread * f, values }, seconds: 0 };
+  const firstLoading = last.firstLoading && { ...last.firstLoading, modulus: last.firstLoading.modulus * f };
+  return { ...last, parameters: p, modulus: { mean: last.modulus.mean * f, spread: last.modulus.spread * f, values }, firstLoading, seconds: 0 };
+}
+
+/** A trial's census in words: per packing, the bonds broken, the contacts that slid, were made and were lost in
+ *  the measuring step, of the contacts at its start, and the coordination number. */
+export function censusLine(t: Trial): string {
+  const each = (f: (c: StepCensus) => number) => t.census.map(f).join('/');
+  const z = mean(t.census.map((c) => c.coordination));
+  const bonds = t.census.some((c) => c.bonds > 0) ? `bonds broken ${each((c) => c.broken)} of ${each((c) => c.bonds)}, ` : '';
+  return `${bonds}contacts slid ${each((c) => c.slid)}, made ${each((c) => c.made)}, lost ${each((c) => c.lost)} of ${each((c) => c.contacts)}, z ${z.toFixed(2)}` +
+    (t.firstLoading ? `; first loading E' ${(t.firstLoading.modulus / 1e6).toPrecision(4)} MPa, nu' ${t.firstLoading.poisson.toFixed(3)}` : '');
 }
 
 /**
@@ -237,7 +257,7 @@ export function calibrateMaterial(spec: CalibrationSpec, name: string, log: (lin
       ? scaledTrial(last, p)
       : runTrial(spec, m, p, network, round);
     trials.push(trial);
-    log(`${name} trial ${k + 1} (round ${round + 1}${own(trial) ? '' : ', on its packings'}): k_n ${p.normalStiffness.toPrecision(4)} N/m, K_s/K_n ${p.ratio.toPrecision(3)} -> E' ${(trial.modulus.mean / 1e6).toPrecision(4)} +- ${(trial.modulus.spread / 1e6).toPrecision(2)} MPa (target ${(target.modulus / 1e6).toPrecision(4)}), nu' ${trial.poisson.mean.toFixed(3)} +- ${trial.poisson.spread.toFixed(3)} (target ${target.poisson.toFixed(3)}), ${trial.modulus.values.length} packings, ${trial.seconds.toFixed(1)} s`);
+    log(`${name} trial ${k + 1} (round ${round + 1}${own(trial) ? '' : ', on its packings'}): k_n ${p.normalStiffness.toPrecision(4)} N/m, K_s/K_n ${p.ratio.toPrecision(3)} -> E' ${(trial.modulus.mean / 1e6).toPrecision(4)} +- ${(trial.modulus.spread / 1e6).toPrecision(2)} MPa (target ${(target.modulus / 1e6).toPrecision(4)}), nu' ${trial.poisson.mean.toFixed(3)} +- ${trial.poisson.spread.toFixed(3)} (target ${target.poisson.toFixed(3)}), ${trial.modulus.values.length} packings, ${trial.seconds.toFixed(1)} s; ${censusLine(trial)}`);
     const prev = k > 0 && trials[k - 1].round === round ? trials[k - 1] : null;
     if (prev) {
       // Broyden: J += (df - J dx) dx^T / (dx^T dx), from the last two trials on the same packings

@@ -48,6 +48,26 @@ export interface ElasticTestOptions {
    *  their targets (creeping: within 5 % of sigma_3); at most maxSteps steps per stage. */
   ratio: number;
   maxSteps: number;
+  /** A linear material only: read E', nu' on the reload of an unload-reload cycle (B, C, back to B, C again: a
+   *  resilient modulus, as a PFC user reads one), not on the first loading B to C (which it reports beside). */
+  cycle?: boolean;
+}
+
+/** What the contact network did in the measuring step (B to C, or the reload's B to C): whether the test read
+ *  elasticity (no bond broken, few contacts made, lost or slid) or damage and rearrangement. */
+export interface StepCensus {
+  /** Disc-disc contacts at B, and the coordination number 2 C / N over the discs with a disc contact. */
+  contacts: number;
+  coordination: number;
+  /** Contacts made and lost between B and C (pairs in contact at one and not the other). */
+  made: number;
+  lost: number;
+  /** Distinct disc-disc contacts that slid at some step between B and C, and those sliding at C. */
+  slid: number;
+  slidingAtC: number;
+  /** Bonds intact at B and broken between B and C (0 and 0 without bonds). */
+  bonds: number;
+  broken: number;
 }
 
 export interface ElasticResult {
@@ -60,6 +80,10 @@ export interface ElasticResult {
   /** Steps run (all stages) and discs. */
   steps: number;
   discs: number;
+  /** The network's census over the measuring step. */
+  census: StepCensus;
+  /** With `cycle`: E' and nu' of the first loading B to C (the reported ones are the reload's); else null. */
+  firstLoading: { modulus: number; poisson: number } | null;
 }
 
 /** The trial material of the test: the grains' (and walls') material, and a parallel bond between its grains. */
@@ -146,43 +170,96 @@ export function elasticTest(source: SpecimenSource, trial: TestMaterial, options
   // held to 5 % of sigma_3 (of a stress step 10 to 100 times larger).
   const tolerance = options.loadingTime === null ? 0.05 * (stepC - stepB) : 0.05 * options.confining;
   let steps = 0;
+  const state = () => ({ x: Float64Array.from(sim.discs.posX), y: Float64Array.from(sim.discs.posY), right: w.startX[RIGHT], lid: w.startY[LID], sigma1: stress(LID), sigma3: stress(RIGHT) });
+  const n = sim.discs.count;
+  // the pair list is read anew each time: a rebuild of the neighbour lists swaps it for its double buffer
+  const contactKeys = () => {
+    const dp = sim.neighbors.discPairs, keys = new Set<number>();
+    for (let i = 0; i < n; i++) for (let k = dp.rowStart[i]; k < dp.rowStart[i + 1]; k++) if (dp.active[k]) keys.add(i * n + dp.partner[k]);
+    return keys;
+  };
+  const intactBonds = () => { const b = sim.bonds; if (!b) return 0; let m = 0; for (let k = 0; k < b.count; k++) m += b.intact[k]; return m; };
+  // the measuring step's census: its start (the contacts and bonds at B), every step's sliding contacts, its end
+  let slid: Set<number> | null = null;
+  const watch = () => {
+    if (slid === null) return;
+    const dp = sim.neighbors.discPairs;
+    for (let i = 0; i < n; i++) for (let k = dp.rowStart[i]; k < dp.rowStart[i + 1]; k++) if (dp.active[k] && dp.sliding[k]) slid.add(i * n + dp.partner[k]);
+  };
   const settle = (stage: string) => {
-    for (let n = 0; ; n++) {
+    for (let k = 0; ; k++) {
       sim.step(null, false, options.ratio);
       steps++;
+      watch();
       const servoOk = Math.abs(stress(RIGHT) - w.servoStress[RIGHT]) < tolerance && Math.abs(stress(LID) - w.servoStress[LID]) < tolerance;
       if (servoOk && sim.ratio !== null && sim.ratio < options.ratio) return;
-      if (n >= options.maxSteps) throw new Error(`the elastic test did not reach equilibrium ${stage} in ${options.maxSteps} steps (ratio ${sim.ratio}, walls ${stress(RIGHT)} and ${stress(LID)} Pa against ${w.servoStress[RIGHT]} and ${w.servoStress[LID]})`);
+      if (k >= options.maxSteps) throw new Error(`the elastic test did not reach equilibrium ${stage} in ${options.maxSteps} steps (ratio ${sim.ratio}, walls ${stress(RIGHT)} and ${stress(LID)} Pa against ${w.servoStress[RIGHT]} and ${w.servoStress[LID]})`);
     }
   };
-  const state = () => ({ x: Float64Array.from(sim.discs.posX), y: Float64Array.from(sim.discs.posY), right: w.startX[RIGHT], lid: w.startY[LID], sigma1: stress(LID), sigma3: stress(RIGHT) });
+  let atB = { keys: new Set<number>(), bonds: 0 };
+  const startCensus = () => { atB = { keys: contactKeys(), bonds: intactBonds() }; slid = new Set(); };
+  const endCensus = (): StepCensus => {
+    const keys = contactKeys();
+    const dp = sim.neighbors.discPairs;
+    let made = 0, lost = 0, sliding = 0;
+    for (const key of keys) if (!atB.keys.has(key)) made++;
+    for (const key of atB.keys) if (!keys.has(key)) lost++;
+    for (let i = 0; i < n; i++) for (let k = dp.rowStart[i]; k < dp.rowStart[i + 1]; k++) sliding += dp.active[k] & dp.sliding[k];
+    const touching = new Set<number>();
+    for (const key of atB.keys) { touching.add(Math.floor(key / n)); touching.add(key % n); }
+    return {
+      contacts: atB.keys.size, coordination: touching.size > 0 ? (2 * atB.keys.size) / touching.size : 0,
+      made, lost, slid: slid!.size, slidingAtC: sliding, bonds: atB.bonds, broken: atB.bonds - intactBonds(),
+    };
+  };
   settle('under sigma_3');
   let b = state();
+  let firstLoading: { modulus: number; poisson: number } | null = null;
   if (options.loadingTime === null) {
     w.servoStress[LID] = options.confining + stepB;
     settle('at the first stress step');
     b = state();
+    startCensus();
     w.servoStress[LID] = options.confining + stepC;
     settle('at the second stress step');
+    if (options.cycle) {
+      firstLoading = constants(sim, b, state());
+      w.servoStress[LID] = options.confining + stepB;
+      settle('unloaded to the first stress step');
+      b = state();
+      startCensus();
+      w.servoStress[LID] = options.confining + stepC;
+      settle('reloaded to the second stress step');
+    }
   } else {
+    if (options.cycle) throw new Error('the unload-reload cycle is for linear materials (a creeping one is read at its loading time)');
+    startCensus();
     w.servoStress[LID] = options.confining + stepC;
     const end = sim.time + options.loadingTime;
-    while (sim.time < end) { sim.step(); steps++; }
+    while (sim.time < end) { sim.step(); steps++; watch(); }
   }
   const c = state();
+  const { modulus, poisson, strain } = constants(sim, b, c);
+  return {
+    modulus, poisson, strain,
+    wallStrain: { axial: (b.lid - c.lid) / b.lid, lateral: (b.right - c.right) / b.right },
+    steps,
+    discs: sim.discs.count,
+    census: endCensus(),
+    firstLoading,
+  };
+}
+
+interface TestState { x: Float64Array; y: Float64Array; right: number; lid: number; sigma1: number; sigma3: number }
+
+/** E', nu' between two states (the interior strain and both walls' stress changes; compression positive). */
+function constants(sim: Simulation, b: TestState, c: TestState): { modulus: number; poisson: number; strain: { axial: number; lateral: number } } {
   const strain = interiorStrain(sim, b, c);
   // plane-strain Hooke with both stress changes (compression positive): eps_1 = a s_1 - b s_3, eps_3 = a s_3 - b s_1,
   // a = 1/E', b = nu'/E' (with s_3 = 0 it is E' = s_1/eps_1, nu' = -eps_3/eps_1)
   const s1 = c.sigma1 - b.sigma1, s3 = c.sigma3 - b.sigma3, det = s3 * s3 - s1 * s1;
   const a = (s3 * strain.lateral - s1 * strain.axial) / det, bb = (s1 * strain.lateral - s3 * strain.axial) / det;
-  return {
-    modulus: 1 / a,
-    poisson: bb / a,
-    strain,
-    wallStrain: { axial: (b.lid - c.lid) / b.lid, lateral: (b.right - c.right) / b.right },
-    steps,
-    discs: sim.discs.count,
-  };
+  return { modulus: 1 / a, poisson: bb / a, strain };
 }
 
 /**
