@@ -222,13 +222,13 @@ function scaledTrial(last: Trial, p: TrialParameters): Trial {
   return { ...last, parameters: p, modulus: { mean: last.modulus.mean * f, spread: last.modulus.spread * f, values }, firstLoading, seconds: 0 };
 }
 
-/** A trial's census in words: per packing, the bonds broken, the contacts that slid, were made and were lost in
+/** A trial's census in words: per packing, E' and nu', the bonds broken, the contacts that slid, were made and were lost in
  *  the measuring step, of the contacts at its start, and the coordination number. */
 export function censusLine(t: Trial): string {
   const each = (f: (c: StepCensus) => number) => t.census.map(f).join('/');
   const z = mean(t.census.map((c) => c.coordination));
   const bonds = t.census.some((c) => c.bonds > 0) ? `bonds broken ${each((c) => c.broken)} of ${each((c) => c.bonds)}, ` : '';
-  return `${bonds}contacts slid ${each((c) => c.slid)}, made ${each((c) => c.made)}, lost ${each((c) => c.lost)} of ${each((c) => c.contacts)}, z ${z.toFixed(2)}` +
+  return `per packing E' ${t.modulus.values.map((v) => (v / 1e6).toPrecision(3)).join('/')} MPa, nu' ${t.poisson.values.map((v) => v.toFixed(2)).join('/')}; ${bonds}contacts slid ${each((c) => c.slid)}, made ${each((c) => c.made)}, lost ${each((c) => c.lost)} of ${each((c) => c.contacts)}, z ${z.toFixed(2)}` +
     (t.firstLoading ? `; first loading E' ${(t.firstLoading.modulus / 1e6).toPrecision(4)} MPa, nu' ${t.firstLoading.poisson.toFixed(3)}` : '');
 }
 
