@@ -104,7 +104,8 @@ export function elasticTestScene(specimen: Specimen, trial: TestMaterial, option
     version: 1, name: 'elastic biaxial test', gravity: [0, 0],
     materials: { [MATERIAL]: trial.material },
     contactTypes: { discWall: { friction: 0 } },
-    contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
+    // rolling resistance (PFC's rrlinear) where the material has a rolling friction
+    contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7, rolling: (trial.material.rollingFriction ?? 0) > 0 ? 'linear' : 'none' },
     particles: [{ kind: 'list', material: MATERIAL, discs: specimen.discs }],
     walls: [
       { from: [0, 0], to: [W, 0], material: MATERIAL },

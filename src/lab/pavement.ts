@@ -45,6 +45,9 @@ export const MATERIALS: Record<'asphalt' | 'base' | 'subgrade' | 'steel', Materi
   steel: { density: 7800, normalStiffness: 2e10, shearStiffness: 2e9, friction: 0.8, restitution: 0.5 },
 };
 
+/** The base grows at most this times the subgrade's k_n (settledLayers): the preset's ratio, 1.6e9 / 3e8. */
+const BASE_GROWTH = (MATERIALS.base.normalStiffness as number) / (MATERIALS.subgrade.normalStiffness as number);
+
 /** The asphalt's parallel bonds. */
 export const ASPHALT_BOND: BondInput = { kind: 'parallel', gap: 1e-4, radiusMultiplier: 0.8, normalStiffness: 2e11, shearStiffness: 7e10, tensileStrength: 8e6, shearStrength: 1.6e7 };
 
@@ -79,10 +82,20 @@ function settledLayers(seeds: RoadSeeds, road: RoadMaterials, { grain = 1, settl
   const top = subgrade + base + asphalt;
   const R = 0.0125 * grain;
   const size = (curve: [number, number][]) => curve.map(([d, p]) => [d * grain, p] as [number, number]);
+  // built with little friction (0.2), so the grown layers pack densely without locking in high stresses
+  const materials: Record<string, MaterialInput> = Object.fromEntries(Object.entries(road.materials).map(([k, m]) => [k, { ...m, friction: 0.2 }]));
+  // The base grows against the subgrade's lattice, which lies on the floor: the growth's pressure is the base's
+  // stiffness times its grains' overlaps, and a base much stiffer than the lattice crushes it (table 3's base at
+  // k_n 8e9 on the lattice at 3.9e8: two lattice discs overlapped by half a radius, seeds 51 and 61). So the base
+  // grows at most BASE_GROWTH times the subgrade's k_n (the preset's ratio, so the preset grows as it always has;
+  // its K_s/K_n kept), then the layers settle again at its own stiffness.
+  const baseMaterial = road.materials.base, cap = BASE_GROWTH * road.materials.subgrade.normalStiffness!;
+  const softer = baseMaterial.normalStiffness! > cap * (1 + 1e-12);
+  if (softer) materials.base = { ...materials.base, normalStiffness: cap, shearStiffness: (baseMaterial.shearStiffness! * cap) / baseMaterial.normalStiffness! };
+  const maxSteps = Math.round((fraction * 40_000) / grain);
   const scene: SceneInput = {
     version: 1, name: 'pavement-layers', gravity: [0, -9.81],
-    // built with little friction (0.2), so the grown layers pack densely without locking in high stresses
-    materials: Object.fromEntries(Object.entries(road.materials).map(([k, m]) => [k, { ...m, friction: 0.2 }])),
+    materials,
     contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
     particles: [
       { kind: 'square', material: 'subgrade', origin: [R, R], rows: Math.round(subgrade / (2 * R)), columns: Math.floor(W / (2 * R)), radius: R },
@@ -98,7 +111,12 @@ function settledLayers(seeds: RoadSeeds, road: RoadMaterials, { grain = 1, settl
       { from: [W, top], to: [0, top], material: 'steel', servo: { stress: 2e4, gain: 2e-7, maxSpeed: 0.05 } },
     ],
     neighbor: { skin: 0.002 * grain },
-    run: { untilEquilibrium: true, ratio: 1e-3, maxSteps: Math.round((fraction * 40_000) / grain) },
+    ...(softer
+      ? { stages: [
+        { name: 'grown', until: { ratio: 1e-3 }, maxSteps },
+        { name: 'the base at its stiffness', materials: { base: { normalStiffness: baseMaterial.normalStiffness!, shearStiffness: baseMaterial.shearStiffness! } }, until: { ratio: 1e-3 }, maxSteps },
+      ] }
+      : { run: { untilEquilibrium: true, ratio: 1e-3, maxSteps } }),
   };
   return logged(settle(scene, 'the layers'), 'the layers', log);
 }
