@@ -6,6 +6,10 @@
  * src/lab/pavement.ts from the base seeds of bench/pavement-compare.ts). The closed form: the layered elastic
  * solution over the same circles (public/scenes/reference/pavement.layered.json: seed table 3's moduli, the targets;
  * the preset's layers measure softer, docs/pavement.md "The moduli", so the gap to it is the road's, not a knob's).
+ * These are the preset's roads (its materials), not table 3's calibrated roads of docs/pavement.md (npm run
+ * bench:pavement): the question is how far the knobs (time-step fraction, stiffness and mass scaling) move the answer
+ * of the road the page runs, against that road's reference setting; table 3's roads take twice the steps for the same
+ * loading (their asphalt is 5 times stiffer) and would rerun the study's pavement question (docs/calibration.md).
  */
 import { readFileSync } from 'node:fs';
 import type { SceneInput } from '../../src/scenes/schema.ts';
