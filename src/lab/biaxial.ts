@@ -51,7 +51,8 @@ export function consolidatedSpecimen(spec: SpecimenSpec): Simulation {
     version: 1, name: 'biaxial-consolidation', gravity: [0, 0],
     materials: { sand: spec.material },
     ...(spec.wallFriction === undefined ? {} : { contactTypes: { discWall: { friction: spec.wallFriction } } }),
-    contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7 },
+    // rolling resistance (PFC's rrlinear) where the material has a rolling friction
+    contactModel: { normal: 'linear', tangential: 'coulomb', damping: 'viscous', localDamping: 0.7, rolling: (spec.material.rollingFriction ?? 0) > 0 ? 'linear' : 'none' },
     particles: [{ kind: 'grading', material: 'sand', seed: spec.seed, box: [0, 0, W, H], curve: spec.curve, porosity: spec.porosity, expansionSteps: spec.expansionSteps }],
     walls: [
       { from: [0, 0], to: [W, 0], material: 'sand' },
