@@ -12,12 +12,21 @@ describe('the elastic biaxial test', () => {
     // Expected: a square lattice under vertical load is columns of contacts in series, sigma = K_n delta / (2R t),
     // eps = delta / (2R), so E' = K_n / t with K_n = k_n / 2 (two like bodies in series) and no lateral strain.
     // Tolerance 0.5 %: the equilibrium's (ratio 1e-5; servo walls within 0.2 % of the stress step).
-    for (const ratio of [0.02, 0.5]) {
-      const r = elasticTest(LATTICE, { material: { density: 4000, normalStiffness: 3e8, shearStiffness: ratio * 3e8, friction: 0.8, restitution: 0.5 }, bond: null }, { ...TEST, targetModulus: 1.5e8 });
+    // The second reads the reload of an unload-reload cycle: a lattice is elastic, so the reload and the first loading
+    // give the same constants.
+    for (const [ratio, cycle] of [[0.02, false], [0.5, true]] as const) {
+      const r = elasticTest(LATTICE, { material: { density: 4000, normalStiffness: 3e8, shearStiffness: ratio * 3e8, friction: 0.8, restitution: 0.5 }, bond: null }, { ...TEST, targetModulus: 1.5e8, cycle });
       expect(r.modulus / 1.5e8 - 1).toBeCloseTo(0, 2);
       expect(Math.abs(r.modulus / 1.5e8 - 1)).toBeLessThan(5e-3);
       expect(Math.abs(r.poisson)).toBeLessThan(1e-3);
       expect(r.discs).toBe(100);
+      if (cycle) {
+        expect(Math.abs(r.firstLoading!.modulus / 1.5e8 - 1)).toBeLessThan(5e-3);
+        expect(Math.abs(r.firstLoading!.poisson)).toBeLessThan(1e-3);
+      } else expect(r.firstLoading).toBeNull();
+      // the step's census: a 10 x 10 lattice has 2 x 10 x 9 = 180 contacts (coordination 3.6), none made, lost or
+      // sliding under a vertical load along its columns, and no bonds
+      expect(r.census).toEqual({ contacts: 180, coordination: 3.6, made: 0, lost: 0, slid: 0, slidingAtC: 0, bonds: 0, broken: 0 });
     }
   });
 
