@@ -217,20 +217,19 @@ export function elasticTest(source: SpecimenSource, trial: TestMaterial, options
   let b = state();
   let firstLoading: { modulus: number; poisson: number } | null = null;
   if (options.loadingTime === null) {
-    w.servoStress[LID] = options.confining + stepB;
-    settle('at the first stress step');
-    b = state();
-    startCensus();
-    w.servoStress[LID] = options.confining + stepC;
-    settle('at the second stress step');
-    if (options.cycle) {
-      firstLoading = constants(sim, b, state());
+    // B, then C with the census between them: the first loading, and with a cycle the reload after unloading to B
+    const load = (toB: string, toC: string) => {
       w.servoStress[LID] = options.confining + stepB;
-      settle('unloaded to the first stress step');
+      settle(toB);
       b = state();
       startCensus();
       w.servoStress[LID] = options.confining + stepC;
-      settle('reloaded to the second stress step');
+      settle(toC);
+    };
+    load('at the first stress step', 'at the second stress step');
+    if (options.cycle) {
+      firstLoading = constants(sim, b, state());
+      load('unloaded to the first stress step', 'reloaded to the second stress step');
     }
   } else {
     if (options.cycle) throw new Error('the unload-reload cycle is for linear materials (a creeping one is read at its loading time)');
