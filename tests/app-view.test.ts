@@ -9,8 +9,8 @@ import { History } from '../src/app/history.ts';
 import { applyStrings, format, formatNumber, LANGUAGES } from '../src/app/i18n/index.ts';
 import { en } from '../src/app/i18n/en.ts';
 import { decodeFragment, encodeFragment, fromBase64Url, MAX_FRAGMENT_CHARS, MAX_LINK_SCENE_CHARS, ShareError, toBase64Url } from '../src/app/share.ts';
-import { CHAIN_BUCKETS, chainBucket, chainWidth, colourRange, discColour, drawFrame, parseColour, SPLAT_RADIUS } from '../src/app/view.ts';
-import { DISC_STRIDE } from '../worker/protocol.ts';
+import { CHAIN_BUCKETS, CHAIN_COVERAGE, chainBucket, chainShown, chainWidth, colourRange, discColour, drawFrame, parseColour, SPLAT_RADIUS } from '../src/app/view.ts';
+import { CONTACT_STRIDE, DISC_STRIDE } from '../worker/protocol.ts';
 import { readFileSync } from 'node:fs';
 
 /** A stand-in 2D context that keeps the ImageData the view puts (the splat) and ignores every other call. */
@@ -161,6 +161,35 @@ describe('colour maps and themes', () => {
     expect(chainBucket(0.001, 100)).toBe(0);
     expect(chainBucket(-50, 100)).toBe(CHAIN_BUCKETS / 2);
     expect(chainBucket(100, 100)).toBe(CHAIN_BUCKETS - 1);
+  });
+  it('a chain thinner than a quarter pixel at its true width is not drawn, nor keyed (the road: most of its contacts)', () => {
+    // widest 8 px at 100 N: 3.125 N is a quarter pixel wide, the least force drawn
+    expect(CHAIN_COVERAGE).toBe(0.25);
+    expect(chainShown(3.125, 100, 8)).toBe(true);
+    expect(chainShown(-3.125, 100, 8)).toBe(true);
+    expect(chainShown(3.1, 100, 8)).toBe(false);
+    expect(chainShown(0, 100, 8)).toBe(false);
+    expect(chainShown(NaN, 100, 8)).toBe(false);
+    // two discs of 40 px, one compressive contact between them, at 1/100 and at 1/2 of the scale: the weak one is
+    // neither stroked nor in the legend's keys; the strong one is both
+    const strokes = (f: number) => {
+      const frame = { discs: new Float32Array(2 * DISC_STRIDE), contacts: new Float32Array(CONTACT_STRIDE), walls: new Float32Array(0) };
+      frame.discs.set([50, 50, 40], 0); frame.discs.set([130, 50, 40], DISC_STRIDE);
+      frame.contacts.set([50, 50, 130, 50, f], 0);
+      let segments = 0;
+      const ctx = new Proxy({ canvas: { width: 200, height: 100 } } as Record<string | symbol, unknown>, {
+        get(target, key) {
+          if (key in target) return target[key];
+          if (key === 'lineTo') return () => { if (target.strokeStyle === `rgb(${SCREEN.compression.join(', ')})`) segments++; };
+          return () => undefined;
+        },
+        set(target, key, value) { target[key] = value; return true; },
+      }) as unknown as CanvasRenderingContext2D;
+      const drawn = drawFrame(ctx, { scale: 1, offsetX: 0, offsetY: 100 }, frame, { discs: 2, contacts: 1, walls: 0 }, { colourBy: 'material', chains: true, velocity: false, force: false, theme: SCREEN, dpr: 1 }, { colour: 0, chain: 100, velocity: 0, force: 0 });
+      return { segments, keyed: drawn.has('chain:compression') };
+    };
+    expect(strokes(1)).toEqual({ segments: 0, keyed: false });
+    expect(strokes(50)).toEqual({ segments: 1, keyed: true });
   });
   it('many small discs are splatted into pixels: the disc colour at alpha over the field, the field elsewhere', () => {
     const n = 600;

@@ -117,6 +117,19 @@ export function chainWidth(f: number, scaleMax: number, widest: number, dpr: num
   return Math.max(0.6 * dpr, (Math.abs(f) / scaleMax) * widest);
 }
 
+/**
+ * A chain narrower than this at its true width (|F_n| / scale x widest, device px) is not drawn: it would cover less
+ * than a quarter of the pixels it crosses, so drawn at chainWidth's hairline it shows a force it does not carry, and
+ * on the road early in a pass two thirds of the 3,700 contacts are that weak (under 1/32 of the largest force): they
+ * cost Chromium's software rasteriser most of the chains' time for lines no one can read against the strong ones.
+ */
+export const CHAIN_COVERAGE = 0.25;
+
+/** Whether a chain of normal force f (N) is drawn, at a scale of scaleMax (N) and the widest chain `widest` px. */
+export function chainShown(f: number, scaleMax: number, widest: number): boolean {
+  return Number.isFinite(f) && f !== 0 && (Math.abs(f) / scaleMax) * widest >= CHAIN_COVERAGE;
+}
+
 /** Force chains are drawn in CHAIN_BUCKETS widths per colour, one stroke each: chain k's width is that of its
  *  bucket's middle, within widest / (2 CHAIN_BUCKETS) of chainWidth (under a third of a pixel at the widest). */
 export const CHAIN_BUCKETS = 16;
@@ -532,11 +545,12 @@ export function drawFrame(ctx: CanvasRenderingContext2D, t: Transform, frame: Fr
     const widest = Math.min(Math.max(1.2 * meanR, 2 * dpr), 10 * dpr) * Math.sqrt(th.weight);
     const compression = rgb(th.compression), tension = rgb(th.tension);
     growChains(m);
-    // Key: colour (0 compression, 1 tension) * CHAIN_BUCKETS + width bucket; zero forces go to a bucket not drawn.
+    // Key: colour (0 compression, 1 tension) * CHAIN_BUCKETS + width bucket; zero forces and chains thinner than
+    // CHAIN_COVERAGE go to a bucket not drawn.
     const none = 2 * CHAIN_BUCKETS;
     for (let k = 0; k < m; k++) {
       const f = c[C * k + 4];
-      chainKeys[k] = f === 0 || !Number.isFinite(f) ? none : (f > 0 ? 0 : CHAIN_BUCKETS) + chainBucket(f, scales.chain);
+      chainKeys[k] = !chainShown(f, scales.chain, widest) ? none : (f > 0 ? 0 : CHAIN_BUCKETS) + chainBucket(f, scales.chain);
     }
     sortByKey(chainKeys, m, none + 1, chainBucketStart, chainOrder);
     if (chainBucketStart[CHAIN_BUCKETS] > 0) drawn.add('chain:compression');
