@@ -16,6 +16,7 @@
  * step keeps the ledger, which the engine computes on one thread) and without the energy record (the team's steps).
  * Options: --sizes 2000,10000,20000  --seconds 5  --rounds 3  --pairs 5 (the worker alone's windows per size and
  * round)  --screenshots DIR (PNG of the view at each N)  --threads-only (only the threads' windows)
+ * --thread-discs N (10000: the pile of the threads' windows)  --thread-seconds S (1: each threads' window)
  */
 import { mkdirSync, readdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -33,6 +34,8 @@ const warmSeconds = 1.5;
 const shots = option('--screenshots', '');
 const rounds_ = Number(option('--rounds', '3'));
 const threadsOnly = flag('--threads-only');
+const threadDiscs = Number(option('--thread-discs', '10000'));
+const threadSeconds = Number(option('--thread-seconds', '1'));
 
 /**
  * public/scenes/pile.json scaled up: N sand grains (radii 0.8 to 1.2 of the mean, 5 mm) placed at random in a box
@@ -124,7 +127,7 @@ const THREAD_VARIANTS = [
  * steps, --pairs of them. `energy`: the scene's energy record (on, the ledger makes every step serial). Returns the
  * steps per second of each window.
  */
-async function measureThreads(browser: Browser, url: string, energy: boolean, count = 10_000): Promise<ThreadRates> {
+async function measureThreads(browser: Browser, url: string, energy: boolean, count = threadDiscs): Promise<ThreadRates> {
   const page = await browser.newPage({ viewport: { width: 400, height: 300 } });
   const one: number[] = [], two: number[] = [];
   try {
@@ -136,7 +139,7 @@ async function measureThreads(browser: Browser, url: string, energy: boolean, co
     const threads = (n: number) => page.evaluate((k) => (window as unknown as Alone).alone.threads(k), n);
     const steps = (n: number) => page.evaluate((k) => (window as unknown as Alone).alone.steps(k), n);
     const warm = await steps(200);
-    const chunk = Math.max(50, Math.round(200 / (warm.ms / 1000)));
+    const chunk = Math.max(50, Math.round((threadSeconds * 200) / (warm.ms / 1000)));
     for (let pair = 0; pair < ALONE_PAIRS; pair++) {
       for (const [n, into] of [[1, one], [2, two]] as const) {
         if (await threads(n) !== n) throw new Error(`the worker did not start ${n} threads (is the page cross-origin isolated?)`);
@@ -309,7 +312,7 @@ async function main(): Promise<void> {
     });
   }
   console.log(`
-threads in Chromium's worker alone (issue 17's bar: the pile of 10,000 discs on 2 workers >= 1.6x on 1): windows of about 1 s, alternating`);
+threads in Chromium's worker alone (issue 17's bar: the pile of 10,000 discs on 2 workers >= 1.6x on 1), the pile of ${threadDiscs.toLocaleString('en')} discs: windows of about ${threadSeconds} s, alternating`);
   THREAD_VARIANTS.forEach((variant, k) => {
     const { one, two } = threadRates[k];
     const pairs = one.map((r, p) => two[p] / r).sort((x, y) => x - y);

@@ -29,7 +29,7 @@ describe('bench/page-bench.ts (smoke)', () => {
   // against Node; both tables print with positive rates. (Chromium: see tests/page/serve.ts.) 1,200 discs: a count
   // the page's stats write with a thousands separator, as the bench's 10,000 (a 400 let a bench reading the text pass).
   it('measures the page and the worker alone and prints both tables', () => {
-    const r = tsx(['bench/page-bench.ts', '--sizes', '1200', '--seconds', '1', '--rounds', '1', '--pairs', '2']);
+    const r = tsx(['bench/page-bench.ts', '--sizes', '1200', '--seconds', '1', '--rounds', '1', '--pairs', '2', '--thread-discs', '1200', '--thread-seconds', '0.25']);
     expect(r.stderr).not.toMatch(/Error/);
     expect(r.status).toBe(0);
     const lines = r.stdout.split('\n');
