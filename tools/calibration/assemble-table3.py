@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-SOURCES = {"asphalt": "table3.asphalt.calibrated.json", "base": "probe-8e9.base.calibrated.json",
+SOURCES = {"asphalt": "table3-gap15.asphalt.calibrated.json", "base": "probe-8e9.base.calibrated.json",
            "subgrade": "table3.subgrade.calibrated.json"}
 
 out = {"format": "dem2d-calibration", "version": 1,
