@@ -87,22 +87,12 @@ function fonts(projector: boolean): { tick: string; label: string; px: number } 
   return { tick: `${px}px system-ui, sans-serif`, label: `600 ${px}px system-ui, sans-serif`, px };
 }
 
-/**
- * A chart's height (CSS px) for its height on a screen: taller in projector mode by its fonts' ratio, so the plot
- * keeps the room its larger tick labels and titles take (at 150 px and 17 px fonts the energy plot kept 65 px of
- * plot, its title "energia (J)" shrunk to 10.7 px; the road's stress-against-depth title to about 10).
- */
-function chartHeight(screen: number, projector: boolean): number {
-  return projector ? Math.round((screen * fonts(true).px) / fonts(false).px) : screen;
-}
-
 /** A canvas to measure text with (one for the page). */
 let measurer: CanvasRenderingContext2D | null = null;
 
 /**
  * The y axis's title font: the axes' label font, smaller where the title is longer than the plot's height (a
- * chart of `height` CSS px less its x axis, its title and uPlot's padding), down to 0.8 of its size (a smaller one
- * is not read from the back row: the chart is made tall enough instead, chartHeight); uPlot draws
+ * chart of `height` CSS px less its x axis, its title and uPlot's padding), down to 0.6 of its size; uPlot draws
  * the title centred on the plot and clips what is longer (Hungarian at 1366x768: "energia (mJ)" 91 px along 80;
  * projector mode: "feszültség (kPa" for "feszültség (kPa)").
  */
@@ -113,7 +103,7 @@ function fittedTitleFont(title: string, f: ReturnType<typeof fonts>, height: num
   const room = height - f.px * 4 - 18; // (measured: 80 px of plot in a 150 px chart of 13 px fonts)
   const width = measurer.measureText(title).width;
   if (width <= room) return f.label;
-  return `600 ${Math.max(0.8 * f.px, Math.floor((10 * f.px * room) / width) / 10).toFixed(1)}px system-ui, sans-serif`;
+  return `600 ${Math.max(0.6 * f.px, Math.floor((10 * f.px * room) / width) / 10).toFixed(1)}px system-ui, sans-serif`;
 }
 
 /** What an axis is drawn with besides its title and tick labels: the grid's and ticks' stroke, an axis colour. */
@@ -141,20 +131,12 @@ function drawnFont(font: unknown, fallback: string): string {
 
 /** A tick label as drawn (drawnTicks), with its extent along its axis in CSS px. */
 export interface DrawnTick { axis: number; text: string; from: number; to: number }
-/** An axis title as drawn (drawnTitles): its length in CSS px and the plot's extent along its axis, its font's size
- *  and its tick labels' (CSS px). */
-export interface DrawnTitle { axis: number; text: string; length: number; room: number; size: number; tickSize: number }
-
-/** The size in CSS px of a font as drawnFont gives it (device px). */
-function fontSize(font: string): number {
-  const m = /(\d+(\.\d+)?)px/.exec(font);
-  return m ? Number(m[1]) / uPlot.pxRatio : NaN;
-}
+/** An axis title as drawn (drawnTitles): its length in CSS px and the plot's extent along its axis. */
+export interface DrawnTitle { axis: number; text: string; length: number; room: number }
 
 /**
- * Each axis title as uPlot drew it: its length in CSS px (measured in the font it was drawn in), the plot's extent
- * along that axis, and the sizes of its font and of its tick labels' font. For the page tests, which assert that
- * every title fits and stays readable.
+ * Each axis title as uPlot drew it: its length in CSS px (measured in the font it was drawn in) and the plot's
+ * extent along that axis. For the page tests, which assert that every title fits.
  */
 function drawnTitles(u: uPlot | null): DrawnTitle[] {
   if (!u) return [];
@@ -162,12 +144,10 @@ function drawnTitles(u: uPlot | null): DrawnTitle[] {
   return u.axes.map((axis, k) => {
     const text = String(axis.label ?? '');
     ctx.save();
-    const font = drawnFont(axis.labelFont, ctx.font);
-    ctx.font = font;
+    ctx.font = drawnFont(axis.labelFont, ctx.font);
     const length = ctx.measureText(text).width / uPlot.pxRatio;
     ctx.restore();
-    const room = (k === 0 ? u.bbox.width : u.bbox.height) / uPlot.pxRatio;
-    return { axis: k, text, length, room, size: fontSize(font), tickSize: fontSize(drawnFont(axis.font, ctx.font)) };
+    return { axis: k, text, length, room: (k === 0 ? u.bbox.width : u.bbox.height) / uPlot.pxRatio };
   });
 }
 
@@ -268,10 +248,7 @@ class Plot {
   private shown: number[] = [];
   private width = 300;
   private events: readonly PlotEvent[] = [];
-  /** `screen`: the chart's height in CSS px off projector mode (chartHeight). */
-  constructor(private readonly host: HTMLElement, private spec: PlotSpec, private settings: PlotSettings, private readonly screen: number) {}
-
-  private get height(): number { return chartHeight(this.screen, this.settings.projector); }
+  constructor(private readonly host: HTMLElement, private spec: PlotSpec, private settings: PlotSettings, private readonly height: number) {}
 
   get title(): string { return this.spec.title(this.settings.strings); }
   get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
@@ -389,10 +366,7 @@ abstract class OwnChart {
   protected width = 300;
   protected settings: PlotSettings | null = null;
   protected stressUnit: ScaledUnit = { symbol: 'Pa', factor: 1 };
-  /** `screen`: the chart's height in CSS px off projector mode (chartHeight). */
-  constructor(protected readonly host: HTMLElement, private readonly screen: number) {}
-
-  protected get height(): number { return chartHeight(this.screen, this.settings?.projector ?? false); }
+  constructor(protected readonly host: HTMLElement, protected readonly height: number) {}
 
   get canvas(): HTMLCanvasElement | null { return this.chart?.ctx.canvas ?? null; }
   get ticks(): DrawnTick[] { return drawnTicks(this.chart); }
