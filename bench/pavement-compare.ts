@@ -15,6 +15,7 @@
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pavementScene, PAVEMENT } from '../src/lab/pavement.ts';
+import { TABLE3_ROAD } from '../src/lab/index.ts';
 import type { SceneInput } from '../src/scenes/schema.ts';
 import { agreement, AXES, AXIS_DEPTHS, calibratedRoad, CHECKPOINT, COMPONENTS, kPa, mean, percent, PLANE_X, PLANES, sd, stats, TYRE_A, type Calibration, type Road, runRoad } from './pavement-road.ts';
 import { option } from './options.ts';
@@ -33,6 +34,10 @@ const outDir = option('--out', join(root, 'docs'));
 /** --built FILE: the first road as built already (tests/fixtures/built/pavement-table3-road.json, `npm run scenes`:
  * base seed 11 with the default calibration's materials), read instead of built again; the report's smoke uses it. */
 const builtFirst = option('--built', '');
+// the built road is the fixture's (its calibration, its seeds): refused for other roads rather than run as theirs
+if (builtFirst !== '' && (calibrationFile !== join(root, TABLE3_ROAD.calibration) || baseSeeds[0] !== TABLE3_ROAD.seeds.base)) {
+  throw new Error(`--built: the built road is base ${TABLE3_ROAD.seeds.base} of ${TABLE3_ROAD.calibration}; it needs that calibration and ${TABLE3_ROAD.seeds.base} as the first base seed`);
+}
 
 function main(): void {
   const cal: Calibration = JSON.parse(readFileSync(calibrationFile, 'utf8'));

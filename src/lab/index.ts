@@ -29,6 +29,7 @@ export const BUILT_FIXTURES: Record<string, () => SceneInput> = {
 /** Fixtures built from a calibration file (its path from the repository's root; `npm run scenes` reads it and the
  *  lock hashes it with the sources): the first road of docs/pavement.md (table 3's materials, base seed 11),
  *  which the report's smoke test loads instead of building it again (its build takes about 25 s). */
+export const TABLE3_ROAD = { calibration: 'tools/calibration/table3.calibrated.json', seeds: { base: 11, asphalt: 12 } };
 export const CALIBRATED_FIXTURES: Record<string, { calibration: string; build: (cal: Calibration) => SceneInput }> = {
-  'pavement-table3-road.json': { calibration: 'tools/calibration/table3.calibrated.json', build: (cal) => pavementScene({ base: 11, asphalt: 12 }, calibratedMaterials(cal)) },
+  'pavement-table3-road.json': { calibration: TABLE3_ROAD.calibration, build: (cal) => pavementScene(TABLE3_ROAD.seeds, calibratedMaterials(cal)) },
 };
